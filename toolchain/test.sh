@@ -10,10 +10,12 @@ cd "$ARREG_ROOT"
 status=0
 # The sanitizer build runs everything but the golden label: those are the long rendered-frame runs, already run
 # by the host build; under ASan they take about ten times as long and find nothing the unit tests do not reach.
+# Nor the timing label: its instruction counts come from valgrind, which does not run ASan builds (and counts an
+# instrumented binary's instructions, not the firmware's).
 log "ctest: host"
 ctest --preset host -j "$(nproc)" || status=1
-log "ctest: host-asan (all but golden)"
-ctest --preset host-asan -j "$(nproc)" -LE golden || status=1
+log "ctest: host-asan (all but golden and timing)"
+ctest --preset host-asan -j "$(nproc)" -LE "golden|timing" || status=1
 log "ctest: board-aarch64 (under qemu-aarch64, with the host/board identity check)"
 ctest --preset board-aarch64 -j "$(nproc)" || status=1
 exit $status

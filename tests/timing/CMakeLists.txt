@@ -1,0 +1,25 @@
+# Timing-budget verification (label `timing`): instruction counts per stage under valgrind's callgrind against
+# tests/timing/budgets.json, static RAM of the board program and the deepest stack against the same file.
+# docs/timing_budget.md is the written budget. The callgrind tests need the host build with sim/ (rendered frames)
+# and valgrind: they are not registered in the board build (no valgrind under qemu-user) nor in sanitizer builds
+# (valgrind and ASan do not mix; test.sh also excludes the label there).
+set(ARREG_TIMING_BUDGET_FILE ${CMAKE_CURRENT_SOURCE_DIR}/budgets.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ARREG_TIMING_BUDGET_FILE})
+string(FIND "${CMAKE_CXX_FLAGS}" "-fsanitize" ARREG_SANITIZED)
+
+if(TARGET arreg_sim AND NOT CMAKE_CROSSCOMPILING AND ARREG_SANITIZED EQUAL -1)
+  find_program(ARREG_VALGRIND valgrind)
+  add_executable(timing_probe timing_probe.cpp)
+  target_include_directories(timing_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/support)
+  target_link_libraries(timing_probe PRIVATE arreg_app arreg_sim arreg_warnings)
+  if(ARREG_VALGRIND)
+    arreg_add_gtest(timing_budget_test LABEL timing SOURCES budget_test.cpp LIBS arreg_core arreg_sim)
+    target_compile_definitions(timing_budget_test PRIVATE ARREG_VALGRIND="${ARREG_VALGRIND}"
+                               ARREG_TIMING_PROBE="$<TARGET_FILE:timing_probe>"
+                               ARREG_TIMING_BUDGET_FILE="${ARREG_TIMING_BUDGET_FILE}")
+    add_dependencies(timing_budget_test timing_probe)
+  else()
+    message(WARNING "valgrind not found: the callgrind timing-budget tests are not registered (toolchain/setup.sh "
+                    "installs it)")
+  endif()
+endif()

@@ -1,0 +1,143 @@
+// Timing-budget verification: every stage of the frame path, on typical frames and on worst-case inputs built to
+// hit each capacity of limits.hpp, counted in instructions by callgrind (deterministic: the same binary and input
+// give the same count) and checked against tests/timing/budgets.json (derived in docs/timing_budget.md). Each
+// test also checks that its worst case really hit the capacity it is about, so the count shows what the
+// capacity bounds. A stage over its design budget fails, unless the file waives it with a today_ceiling (today's
+// worst + 10 %: still a failure above that); ARREG_TIMING_STRICT=1 drops the waivers, ARREG_TIMING_BUDGET_SCALE
+// scales every budget (both show the tests failing).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "budget_file.hpp"
+#include "callgrind_run.hpp"
+#include "core/limits.hpp"
+
+namespace arreg::timing {
+namespace {
+
+class TimingBudget : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string error;
+    ASSERT_TRUE(loadBudgets(budgets_, error)) << error;
+  }
+
+  /// Runs the probe on `scenario` and checks every stage count against its budget.
+  ProbeRun measure(const std::string& scenario) {
+    ProbeRun run = runUnderCallgrind(ARREG_VALGRIND, ARREG_TIMING_PROBE, scenario);
+    EXPECT_EQ(run.exitCode, 0) << run.error;
+    EXPECT_FALSE(run.counts.empty()) << "no callgrind dumps from " << scenario;
+    for (const auto& [frame, stages] : run.counts) {
+      uint64_t vision = 0;
+      for (const auto& [stage, count] : stages) {
+        check(frame, stage, count);
+        for (const std::string& s : budgets_.groups["vision"]) vision += s == stage ? count : 0;
+      }
+      if (frame.rfind("loop.", 0) == 0) check(frame, "vision", vision);
+    }
+    return run;
+  }
+
+  void check(const std::string& frame, const std::string& stage, uint64_t count) {
+    const auto b = budgets_.stages.find(stage);
+    if (b == budgets_.stages.end()) {
+      ADD_FAILURE() << frame << ": stage '" << stage << "' has no budget in " << budgetPath();
+      return;
+    }
+    const StageBudget& budget = b->second;
+    const double cycles = double(count) * budgets_.cpi;
+    const double boardUs = cycles / budgets_.clockHz * 1e6;
+    const bool over = double(count) > budget.instructions;
+    const bool waived = over && !budgets_.strict && budget.todayCeiling && double(count) <= *budget.todayCeiling;
+    std::printf("%-22s %-11s %11llu instr  budget %10.0f  board %11.0f cycles %8.1f us  %s\n", frame.c_str(),
+                stage.c_str(), (unsigned long long)count, budget.instructions, cycles, boardUs,
+                !over ? "ok" : waived ? "OVER DESIGN BUDGET (waived: today_ceiling)" : "OVER BUDGET");
+    if (over && !waived) {
+      ADD_FAILURE() << frame << ": " << stage << " counted " << count << " instructions, budget "
+                    << budget.instructions
+                    << (budget.todayCeiling && !budgets_.strict
+                            ? " and today's ceiling " + std::to_string(uint64_t(*budget.todayCeiling))
+                            : std::string());
+    }
+  }
+
+  Budgets budgets_;
+};
+
+TEST_F(TimingBudget, FileDerivesTheVisionShareOfTheFramePeriod) {
+  // a quarter of one core's frame period: 1.2e9 / 60 / 4 = 5.0 M cycles, in instructions at the file's CPI
+  // (ARREG_TIMING_BUDGET_SCALE scales the budgets, not the frame period: compare unscaled)
+  const double cycles = budgets_.clockHz / budgets_.frameHz * budgets_.visionShare;
+  EXPECT_NEAR(budgets_.stages["vision"].instructions / budgets_.scale * budgets_.cpi, cycles, cycles * 1e-6 + 1);
+  double sum = 0;
+  for (const std::string& s : budgets_.groups["vision"]) sum += budgets_.stages[s].instructions;
+  EXPECT_LE(sum, budgets_.stages["vision"].instructions) << "the vision stages' budgets exceed their share";
+}
+
+TEST_F(TimingBudget, TypicalFrames) {
+  const ProbeRun run = measure("typical");
+  for (int i = 0; i < 3; ++i) {
+    const std::string f = "loop.typical" + std::to_string(i);
+    EXPECT_GE(run.fact(f, "loop_targets"), 1) << f << ": a typical frame shows its target (pose and overlay run)";
+  }
+}
+
+TEST_F(TimingBudget, NoiseFillsTheComponentCapacity) {
+  const ProbeRun run = measure("noise");
+  EXPECT_EQ(run.fact("api.noise", "components_max"), long(limits::kMaxComponents));
+  EXPECT_GT(run.fact("api.noise", "component_overflow"), 0);
+  EXPECT_GE(run.fact("loop.noise", "loop_component_overflows"), 1);
+}
+
+TEST_F(TimingBudget, StripesFillTheRunCapacity) {
+  const ProbeRun run = measure("stripes");
+  EXPECT_GE(run.fact("api.stripes", "runs_max"), long(limits::kMaxRuns * 9 / 10)) << "within capacity, near it";
+  EXPECT_EQ(run.fact("api.stripes", "run_overflow"), 0);
+  EXPECT_EQ(run.fact("api.stripes_over", "runs_max"), long(limits::kMaxRuns));
+  EXPECT_GT(run.fact("api.stripes_over", "run_overflow"), 0);
+  EXPECT_GE(run.fact("loop.stripes_over", "loop_run_overflows"), 1);
+}
+
+TEST_F(TimingBudget, DotsFillTheComponentCapacity) {
+  const ProbeRun run = measure("dots");
+  EXPECT_GE(run.fact("api.dots", "components_max"), long(limits::kMaxComponents * 9 / 10));
+  EXPECT_EQ(run.fact("api.dots", "component_overflow"), 0);
+  EXPECT_GT(run.fact("api.dots_over", "component_overflow"), 0);
+}
+
+TEST_F(TimingBudget, RingsFillTheCandidateAndRecogniserCapacities) {
+  const ProbeRun run = measure("rings");
+  EXPECT_EQ(run.fact("api.rings", "candidates_max"), long(limits::kMaxCccCandidates));
+  EXPECT_GT(run.fact("api.rings", "candidate_overflow"), 0);
+  EXPECT_EQ(run.fact("api.rings", "cccs"), long(limits::kMaxCccs)) << "every candidate refined";
+  EXPECT_GT(run.fact("api.rings", "cccs_dropped"), 0) << "more than kMaxTargetCccs white CCCs";
+  EXPECT_EQ(run.fact("api.rings", "triple_cap_hit"), 1);
+  EXPECT_GT(run.fact("api.rings", "candidates_dropped"), 0) << "more than kMaxTargetCandidates matches";
+  EXPECT_GE(run.fact("loop.rings", "loop_candidate_overflows"), 1);
+}
+
+TEST_F(TimingBudget, RecogniserCapsBoundItsSearch) {
+  const ProbeRun run = measure("recogniser");
+  for (const char* f : {"lattice", "rows"}) {
+    EXPECT_EQ(run.fact(f, "triple_cap_hit"), 1) << f;
+    EXPECT_GT(run.fact(f, "candidates_dropped"), 0) << f;
+  }
+  EXPECT_GT(run.fact("lattice", "cccs_dropped"), 0);
+}
+
+TEST_F(TimingBudget, PoseOfEveryTargetAFrameHolds) {
+  const ProbeRun run = measure("pose");
+  EXPECT_EQ(run.fact("pose8", "pose_targets"), long(limits::kMaxTargetPoses));
+  EXPECT_GT(run.fact("pose8", "pose_iterations"), long(limits::kMaxTargetPoses) * 2 * 4) << "long refinements";
+}
+
+TEST_F(TimingBudget, OverlayAtEveryCapacity) {
+  const ProbeRun run = measure("overlay");
+  EXPECT_EQ(run.fact("overlay8", "overlay_edges"), long(limits::kMaxOverlayEdges));
+  EXPECT_EQ(run.fact("overlay8", "overlay_targets"), long(limits::kMaxDrawnTargets));
+  EXPECT_GT(run.fact("overlay8", "overlay_segments"), long(limits::kMaxOverlayEdges)) << "edges in view";
+}
+
+}  // namespace
+}  // namespace arreg::timing

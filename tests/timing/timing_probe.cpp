@@ -1,0 +1,253 @@
+// timing_probe SCENARIO [REPEATS]: runs the firmware's stages on one scenario's inputs (probe_scenes.hpp).
+// Under `valgrind --tool=callgrind --instr-atstart=no` every stage is one callgrind dump named "<frame>:<stage>"
+// (tests/timing/budget_test.cpp parses them against tests/timing/budgets.json); run natively it prints the median
+// microseconds of each stage over REPEATS runs ("time <frame>:<stage> <us>"). Either way it prints what the stages
+// saw ("fact <frame> <key> <value>"): sizes and overflow counters, so a test can check a capacity was hit.
+#include <cstdlib>
+#include <cstring>
+
+#include "probe_rig.hpp"
+#include "probe_scenes.hpp"
+
+namespace arreg::timing {
+
+void StageRig::vision(Marks& marks, const std::string& frame, const test::TestImage& img) {
+  const vision::LumaView luma = vision::LumaView::grey(img.cview());
+  marks.section(frame + ":threshold", [&] { (void)vision::run(vision::ThresholdInput{luma, &params}, threshold); });
+  marks.section(frame + ":morphology",
+                [&] { (void)vision::run(vision::MorphologyInput{&threshold.mask, &params}, morphology); });
+  merge.clear();
+  struct MaskPass { const char* name; const vision::PackedMask* mask; bool white, black; };
+  const MaskPass passes[3] = {{"mid", &morphology.mask, true, true},
+                              {"white", &threshold.whiteCccMask, true, false},
+                              {"black", &threshold.blackCccMask, false, true}};
+  std::size_t maxRuns = 0, maxComponents = 0, maxCandidates = 0;
+  long long runOverflow = 0, componentOverflow = 0, candidateOverflow = 0, labelFailures = 0;
+  for (int k = 0; k < (threshold.kindBiased ? 3 : 1); ++k) {
+    const MaskPass& p = passes[k];
+    bool labelled = false;
+    marks.section(frame + ":labelling." + p.name,
+                  [&] { labelled = vision::run(vision::LabellingInput{p.mask}, labelling).isOk(); });
+    maxRuns = std::max(maxRuns, labelling.runs.size());
+    maxComponents = std::max(maxComponents, labelling.components.size());
+    runOverflow += labelling.runs.overflowCount();
+    componentOverflow += labelling.components.overflowCount();
+    if (!labelled) {  // the front end ends the frame here: the labelling output is unusable
+      ++labelFailures;
+      break;
+    }
+    marks.section(frame + ":pairing." + p.name, [&] {
+      (void)vision::run(vision::PairingInput{&labelling.components, p.mask, &params, p.white, p.black}, pairing);
+      (void)vision::run(vision::CandidateMergeInput{&pairing.candidates, &params}, merge);
+    });
+    maxCandidates = std::max(maxCandidates, pairing.candidates.size());
+    candidateOverflow += pairing.candidates.overflowCount();
+  }
+  cccs.clear();
+  if (labelFailures == 0) {
+    marks.section(frame + ":refinement", [&] {
+      vision::RefinementOutput out{&cccs, 0};
+      (void)vision::run(vision::RefinementInput{luma, &merge.merged, &params}, out);
+    });
+  }
+  fact(frame, "runs_max", (long long)maxRuns);
+  fact(frame, "run_overflow", runOverflow);
+  fact(frame, "components_max", (long long)maxComponents);
+  fact(frame, "component_overflow", componentOverflow);
+  fact(frame, "candidates_max", (long long)maxCandidates);
+  fact(frame, "candidate_overflow", candidateOverflow + merge.merged.overflowCount());
+  fact(frame, "merged", (long long)merge.merged.size());
+  fact(frame, "cccs", (long long)cccs.size());
+}
+
+void StageRig::targetAndPose(Marks& marks, const std::string& frame) {
+  marks.section(frame + ":target", [&] { (void)recogniser.run(cccs, model, matches); });
+  const target::RecogniserStats& s = recogniser.stats();
+  fact(frame, "white_cccs", s.whiteCccs);
+  fact(frame, "cccs_dropped", s.cccsDropped);
+  fact(frame, "colinear_triples", s.colinearTriples);
+  fact(frame, "triple_cap_hit", s.tripleCapHit ? 1 : 0);
+  fact(frame, "pairs_tested", s.pairsTested);
+  fact(frame, "candidates_dropped", s.candidatesDropped);
+  fact(frame, "matches", (long long)matches.size());
+  fact(frame, "matches_overflow", matches.overflowCount());
+  long long ok = 0, iterations = 0;
+  marks.section(frame + ":pose", [&] {
+    ok = iterations = 0;
+    for (std::size_t i = 0; i < matches.size(); ++i) {
+      ok += estimator.run(matches[i], model, camera, poses[i]).isOk() ? 1 : 0;
+      iterations += poses[i].iterations;
+    }
+  });
+  fact(frame, "poses", ok);
+  fact(frame, "pose_iterations", iterations);
+}
+
+LoopRig::LoopRig(Marks& marks)
+    : profiling(marks, {"capture", "front_end", "target", "pose", "track", "overlay", "present"}) {
+  // the names follow app::Stage; kStageCount guards against a stage added there and not here
+  static_assert(app::kStageCount == 7, "name the new frame-loop stage in LoopRig's CountingClock");
+  test::fillDefaultModel(model);
+  (void)overlay::buildPcMaintenanceLibrary(overlays);
+  app::FrameLoopConfig c;
+  c.camera = test::DCamera{}.toFixed();
+  c.target = &model;
+  c.overlays = &overlays;
+  c.stereo = overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
+  if (!loop.init(platform, c)) {
+    std::fprintf(stderr, "timing_probe: FrameLoop::init failed\n");
+    std::exit(2);
+  }
+}
+
+void LoopRig::step(Marks& marks, const std::string& frame, const test::TestImage& img) {
+  camera.set(&img);
+  profiling.beginStep(frame);
+  if (!loop.step()) std::fprintf(stderr, "timing_probe: %s: FrameLoop::step failed\n", frame.c_str());
+  const app::FrameRecord& r = loop.last();
+  if (!marks.underValgrind()) {
+    for (std::size_t s = 0; s < app::kStageCount; ++s)
+      marks.addTime(frame + ":" + app::stageName(app::Stage(s)), double(r.stageUs[s]));
+  }
+  fact(frame, "loop_cccs", r.cccs);
+  fact(frame, "loop_matches", r.matches);
+  fact(frame, "loop_targets", (long long)r.targetCount);
+  fact(frame, "loop_runs", r.frontEnd.runs);
+  fact(frame, "loop_components", r.frontEnd.components);
+  fact(frame, "loop_run_overflows", r.frontEnd.runOverflows);
+  fact(frame, "loop_component_overflows", r.frontEnd.componentOverflows);
+  fact(frame, "loop_candidate_overflows", r.frontEnd.candidateOverflows);
+}
+
+}  // namespace arreg::timing
+
+namespace arreg::timing {
+namespace {
+
+/// The vision stages, recognition and pose through the stage APIs, then the same frame through the frame loop.
+void frameBoth(Marks& marks, StageRig& rig, LoopRig& loop, const std::string& name, const test::TestImage& img,
+               int repeats) {
+  rig.vision(marks, "api." + name, img);
+  rig.targetAndPose(marks, "api." + name);
+  for (int i = 0; i < (marks.underValgrind() ? 1 : repeats); ++i) loop.step(marks, "loop." + name, img);
+}
+
+/// Eight targets (limits::kMaxTargetPoses) seen through a distorting lens with 1 px of centre noise, so the
+/// refinement runs long: the pose stage's worst frame.
+void poseWorst(Marks& marks, StageRig& rig) {
+  test::DCamera cam;
+  cam.k1 = -0.25, cam.k2 = 0.08, cam.p1 = 0.0008;
+  rig.camera = cam.toFixed();
+  std::mt19937_64 rng(5);
+  rig.matches.clear();
+  for (std::size_t i = 0; i < limits::kMaxTargetPoses; ++i) {
+    const test::DPose p = test::randomPose(rng, 300, 1500, 65, 0.05);
+    const uint8_t pattern = uint8_t(i % 2);
+    (void)rig.matches.push_back(
+        test::matchFromPixels(test::projectPattern(cam, p, rig.model.patterns[pattern], &rng, 1.0), pattern));
+  }
+  long long ok = 0, iterations = 0;
+  marks.section("pose8:pose", [&] {
+    ok = iterations = 0;
+    for (std::size_t i = 0; i < rig.matches.size(); ++i) {
+      ok += rig.estimator.run(rig.matches[i], rig.model, rig.camera, rig.poses[i]).isOk() ? 1 : 0;
+      iterations += rig.poses[i].iterations;
+    }
+  });
+  fact("pose8", "poses", ok);
+  fact("pose8", "pose_targets", (long long)rig.matches.size());
+  fact("pose8", "pose_iterations", iterations);
+}
+
+/// Overlay model at every capacity: kMaxOverlayVertices vertices and kMaxOverlayEdges edges as closed zigzag
+/// outlines whose edges cross the whole view at 1 m, drawn for kMaxDrawnTargets targets in both eyes.
+bool fullModel(overlay::OverlayModel& m) {
+  m.reset("A");
+  constexpr int kPerOutline = 64;
+  static_assert(limits::kMaxOverlayVertices % kPerOutline == 0 && limits::kMaxOverlayEdges == limits::kMaxOverlayVertices);
+  for (std::size_t o = 0; o < limits::kMaxOverlayVertices / kPerOutline; ++o) {
+    std::array<overlay::Vec3, kPerOutline> pts{};
+    for (int i = 0; i < kPerOutline; ++i)
+      pts[std::size_t(i)] = overlay::vec3Mm(i % 2 == 0 ? -250 : 250, -180 + 6 * i, int64_t(o) * 10);
+    if (!overlay::addOutline(m, pts)) return false;
+  }
+  return m.edges().size() == limits::kMaxOverlayEdges && m.verticesMm().size() == limits::kMaxOverlayVertices;
+}
+
+void overlayWorst(Marks& marks, LoopRig& loop) {
+  auto model = std::make_unique<overlay::OverlayModel>();
+  if (!fullModel(*model)) std::fprintf(stderr, "timing_probe: full overlay model did not build\n");
+  const overlay::StereoCalibration stereo =
+      overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
+  overlay::ObjectPose pose;
+  pose.tMm = overlay::vec3Mm(0, 60, 1000);  // 1 m ahead, level with the eyes (the camera sits 60 mm higher)
+  overlay::ProjectStage project;
+  overlay::RasterStage raster;
+  auto out = std::make_unique<std::array<overlay::ProjectedOverlay, limits::kMaxDrawnTargets>>();
+  long long segments = 0;
+  marks.section("overlay8:overlay", [&] {
+    segments = 0;
+    for (int e = 0; e < 2; ++e) {
+      const GreyView back = loop.display.backBuffer(hal::Eye(e));
+      overlay::clearEye(back);
+      for (overlay::ProjectedOverlay& o : *out) {
+        (void)project.run(*model, pose, e == 0 ? stereo.left : stereo.right, o);
+        (void)raster.run(o, back);
+        segments += (long long)o.segments.size();
+      }
+    }
+  });
+  fact("overlay8", "overlay_edges", (long long)model->edges().size());
+  fact("overlay8", "overlay_targets", (long long)out->size());
+  fact("overlay8", "overlay_segments", segments);
+}
+
+int run(const std::string& scenario, int repeats) {
+  Marks marks(repeats);
+  auto rig = std::make_unique<StageRig>();
+  auto loop = std::make_unique<LoopRig>(marks);
+  std::vector<std::pair<std::string, test::TestImage>> frames;
+  if (scenario == "typical") {
+    for (int i = 0; i < 3; ++i) frames.emplace_back("typical" + std::to_string(i), typicalFrame(i));
+  } else if (scenario == "noise") {
+    frames.emplace_back("noise", noiseFrame());
+  } else if (scenario == "stripes") {
+    frames.emplace_back("stripes", stripesFrame(5, 2));
+    frames.emplace_back("stripes_over", stripesFrame(3, 1));
+  } else if (scenario == "dots") {
+    frames.emplace_back("dots", dotsFrame(4, 5));
+    frames.emplace_back("dots_over", dotsFrame(4, 4));
+  } else if (scenario == "rings") {
+    frames.emplace_back("rings", ringsFrame());
+  } else if (scenario != "recogniser" && scenario != "pose" && scenario != "overlay") {
+    std::fprintf(stderr, "timing_probe: unknown scenario '%s' (typical, noise, stripes, dots, rings, recogniser, "
+                 "pose, overlay)\n", scenario.c_str());
+    return 2;
+  }
+  marks.startCounting();
+  for (const auto& [name, img] : frames) frameBoth(marks, *rig, *loop, name, img, repeats);
+  if (scenario == "recogniser") {
+    rig->cccs.clear();
+    latticeCccs(rig->cccs);
+    rig->targetAndPose(marks, "lattice");
+    rig->cccs.clear();
+    candidateRowsCccs(rig->cccs);
+    rig->targetAndPose(marks, "rows");
+  }
+  if (scenario == "pose") poseWorst(marks, *rig);
+  if (scenario == "overlay") overlayWorst(marks, *loop);
+  if (!marks.underValgrind()) marks.printTimes();
+  return 0;
+}
+
+}  // namespace
+}  // namespace arreg::timing
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: timing_probe SCENARIO [REPEATS]\n");
+    return 2;
+  }
+  const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
+  return arreg::timing::run(argv[1], repeats);
+}
