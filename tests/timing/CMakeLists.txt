@@ -23,3 +23,24 @@ if(TARGET arreg_sim AND NOT CMAKE_CROSSCOMPILING AND ARREG_SANITIZED EQUAL -1)
                     "installs it)")
   endif()
 endif()
+
+# Memory budgets, read from the same file at configure time (string(JSON)), checked in every build that runs the
+# label: the host's, and the board's (the stack test under qemu-aarch64, the static RAM check on the host side with
+# readelf on the aarch64 binary).
+file(READ ${ARREG_TIMING_BUDGET_FILE} ARREG_BUDGETS_JSON)
+string(JSON ARREG_STACK_BUDGET GET "${ARREG_BUDGETS_JSON}" memory stack_bytes)
+string(JSON ARREG_STATIC_RAM_BUDGET GET "${ARREG_BUDGETS_JSON}" memory static_ram_bytes)
+
+arreg_add_gtest(timing_stack_test LABEL timing SOURCES stack_test.cpp LIBS arreg_app)
+target_include_directories(timing_stack_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(timing_stack_test PRIVATE ARREG_STACK_BUDGET_BYTES=${ARREG_STACK_BUDGET})
+
+if(NOT CMAKE_READELF)
+  find_program(CMAKE_READELF readelf)
+endif()
+if(TARGET arreg AND CMAKE_READELF)
+  add_test(NAME timing.static_ram.arreg
+           COMMAND ${CMAKE_COMMAND} -DREADELF=${CMAKE_READELF} -DBINARY=$<TARGET_FILE:arreg>
+                   -DBUDGET=${ARREG_STATIC_RAM_BUDGET} -P ${CMAKE_CURRENT_SOURCE_DIR}/static_ram_check.cmake)
+  set_tests_properties(timing.static_ram.arreg PROPERTIES LABELS timing)
+endif()

@@ -68,7 +68,7 @@ class Marks {
 class CountingClock : public hal::Clock {
  public:
   /// `stageNames[i]` names the i-th interval of a step (after the step's first read).
-  CountingClock(const Marks& marks, std::vector<std::string> stageNames)
+  CountingClock(Marks& marks, std::vector<std::string> stageNames)
       : marks_(marks), names_(std::move(stageNames)) {}
   /// The next step's dumps are named "<frame>:<stage>".
   void beginStep(const std::string& frame) {
@@ -77,21 +77,26 @@ class CountingClock : public hal::Clock {
     reads_ = 0;
   }
   uint64_t nowNs() override {
-    if (marks_.underValgrind()) {
-      if (reads_ > 0 && reads_ <= full_.size()) CALLGRIND_DUMP_STATS_AT(full_[reads_ - 1].c_str());
-      CALLGRIND_ZERO_STATS;
+    const bool counting = marks_.underValgrind();
+    if (counting && reads_ > 0 && reads_ <= full_.size()) CALLGRIND_DUMP_STATS_AT(full_[reads_ - 1].c_str());
+    if (counting) CALLGRIND_ZERO_STATS;
+    const uint64_t now = uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                      std::chrono::steady_clock::now().time_since_epoch())
+                                      .count());
+    if (!counting && reads_ > 0 && reads_ <= full_.size()) {
+      marks_.addTime(full_[reads_ - 1], double(now - last_) / 1e3);
     }
+    last_ = now;
     ++reads_;
-    return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                        std::chrono::steady_clock::now().time_since_epoch())
-                        .count());
+    return now;
   }
 
  private:
-  const Marks& marks_;
+  Marks& marks_;
   std::vector<std::string> names_;
   std::vector<std::string> full_;
   std::size_t reads_ = 0;
+  uint64_t last_ = 0;
 };
 
 }  // namespace arreg::timing

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "probe_rig.hpp"
+#include "pose_reference.hpp"
 #include "probe_scenes.hpp"
 
 namespace arreg::timing {
@@ -84,31 +85,15 @@ void StageRig::targetAndPose(Marks& marks, const std::string& frame) {
 }
 
 LoopRig::LoopRig(Marks& marks)
-    : profiling(marks, {"capture", "front_end", "target", "pose", "track", "overlay", "present"}) {
+    : profiling(marks, {"capture", "front_end", "target", "pose", "track", "overlay", "present"}), replay(profiling) {
   // the names follow app::Stage; kStageCount guards against a stage added there and not here
   static_assert(app::kStageCount == 7, "name the new frame-loop stage in LoopRig's CountingClock");
-  test::fillDefaultModel(model);
-  (void)overlay::buildPcMaintenanceLibrary(overlays);
-  app::FrameLoopConfig c;
-  c.camera = test::DCamera{}.toFixed();
-  c.target = &model;
-  c.overlays = &overlays;
-  c.stereo = overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
-  if (!loop.init(platform, c)) {
-    std::fprintf(stderr, "timing_probe: FrameLoop::init failed\n");
-    std::exit(2);
-  }
 }
 
-void LoopRig::step(Marks& marks, const std::string& frame, const test::TestImage& img) {
-  camera.set(&img);
+void LoopRig::step(const std::string& frame, const test::TestImage& img) {
   profiling.beginStep(frame);
-  if (!loop.step()) std::fprintf(stderr, "timing_probe: %s: FrameLoop::step failed\n", frame.c_str());
-  const app::FrameRecord& r = loop.last();
-  if (!marks.underValgrind()) {
-    for (std::size_t s = 0; s < app::kStageCount; ++s)
-      marks.addTime(frame + ":" + app::stageName(app::Stage(s)), double(r.stageUs[s]));
-  }
+  if (!replay.step(img)) std::fprintf(stderr, "timing_probe: %s: FrameLoop::step failed\n", frame.c_str());
+  const app::FrameRecord& r = replay.loop.last();
   fact(frame, "loop_cccs", r.cccs);
   fact(frame, "loop_matches", r.matches);
   fact(frame, "loop_targets", (long long)r.targetCount);
@@ -129,7 +114,7 @@ void frameBoth(Marks& marks, StageRig& rig, LoopRig& loop, const std::string& na
                int repeats) {
   rig.vision(marks, "api." + name, img);
   rig.targetAndPose(marks, "api." + name);
-  for (int i = 0; i < (marks.underValgrind() ? 1 : repeats); ++i) loop.step(marks, "loop." + name, img);
+  for (int i = 0; i < (marks.underValgrind() ? 1 : repeats); ++i) loop.step("loop." + name, img);
 }
 
 /// Eight targets (limits::kMaxTargetPoses) seen through a distorting lens with 1 px of centre noise, so the
@@ -164,7 +149,8 @@ void poseWorst(Marks& marks, StageRig& rig) {
 bool fullModel(overlay::OverlayModel& m) {
   m.reset("A");
   constexpr int kPerOutline = 64;
-  static_assert(limits::kMaxOverlayVertices % kPerOutline == 0 && limits::kMaxOverlayEdges == limits::kMaxOverlayVertices);
+  static_assert(limits::kMaxOverlayVertices % kPerOutline == 0 &&
+                limits::kMaxOverlayEdges == limits::kMaxOverlayVertices);
   for (std::size_t o = 0; o < limits::kMaxOverlayVertices / kPerOutline; ++o) {
     std::array<overlay::Vec3, kPerOutline> pts{};
     for (int i = 0; i < kPerOutline; ++i)
@@ -188,7 +174,7 @@ void overlayWorst(Marks& marks, LoopRig& loop) {
   marks.section("overlay8:overlay", [&] {
     segments = 0;
     for (int e = 0; e < 2; ++e) {
-      const GreyView back = loop.display.backBuffer(hal::Eye(e));
+      const GreyView back = loop.replay.display.backBuffer(hal::Eye(e));
       overlay::clearEye(back);
       for (overlay::ProjectedOverlay& o : *out) {
         (void)project.run(*model, pose, e == 0 ? stereo.left : stereo.right, o);
