@@ -11,6 +11,9 @@ ARREG_PACKAGES_HOST=(build-essential cmake ninja-build pkg-config python3 ca-cer
   libeigen3-dev libgpiod-dev libpng-dev zlib1g-dev googletest libgtest-dev libbenchmark-dev
   libgif-dev valgrind)
 ARREG_PACKAGES_BOARD=(g++-aarch64-linux-gnu qemu-user libgpiod-dev:arm64 libpng-dev:arm64 zlib1g-dev:arm64)
+# Benchmark-only and optional: the build and the tests do not need them (CMake skips what uses them when absent).
+# libapriltag-dev: tests/bench/apriltag_compare, arreg against AprilTag 3 on frames of the same scene.
+ARREG_PACKAGES_BENCH=(libapriltag-dev)
 
 log() { printf '[arreg] %s\n' "$*" >&2; }
 
@@ -27,7 +30,7 @@ missing_packages() {
 }
 
 install_packages() {
-  local want=("${ARREG_PACKAGES_HOST[@]}")
+  local want=("${ARREG_PACKAGES_HOST[@]}" "${ARREG_PACKAGES_BENCH[@]}")
   if [[ " ${ARREG_PRESETS:-host} " == *" board-aarch64 "* ]]; then
     want+=("${ARREG_PACKAGES_BOARD[@]}")
     dpkg --print-foreign-architectures | grep -qx arm64 || as_root dpkg --add-architecture arm64

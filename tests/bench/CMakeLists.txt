@@ -12,3 +12,16 @@ if(ARREG_BUILD_BENCH)
     target_link_libraries(vision_bench PRIVATE arreg_app arreg_sim arreg_test_support benchmark::benchmark)
   endif()
 endif()
+
+# AprilTag 3 comparison: optional, only when Debian's libapriltag-dev is installed (toolchain/setup.sh installs it
+# as a benchmark-only package); the build does not need it.
+if(ARREG_BUILD_BENCH AND TARGET arreg_sim)
+  find_package(apriltag CONFIG QUIET)
+  if(apriltag_FOUND)
+    add_executable(apriltag_compare apriltag_compare.cpp)
+    target_include_directories(apriltag_compare PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+    target_link_libraries(apriltag_compare PRIVATE arreg_app arreg_sim apriltag::apriltag arreg_warnings)
+  else()
+    message(STATUS "libapriltag-dev not found: apriltag_compare (AprilTag 3 comparison benchmark) not built")
+  endif()
+endif()
