@@ -23,8 +23,10 @@ pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod>=1.6)
 add_library(arreg_warnings INTERFACE)
 target_compile_options(arreg_warnings INTERFACE -Wall -Wextra -Werror)
 # firmware/ and hal/: no exceptions, no RTTI; Eigen never allocates and its asserts survive release builds.
+# -fstack-usage and -fcallgraph-info=su write each function's frame and direct calls next to its object, for the
+# static stack bound of tests/timing/stack_callgraph.py.
 add_library(arreg_firmware_flags INTERFACE)
-target_compile_options(arreg_firmware_flags INTERFACE -fno-exceptions -fno-rtti -fstack-usage)
+target_compile_options(arreg_firmware_flags INTERFACE -fno-exceptions -fno-rtti -fstack-usage -fcallgraph-info=su)
 target_compile_definitions(arreg_firmware_flags INTERFACE EIGEN_NO_MALLOC)
 target_link_libraries(arreg_firmware_flags INTERFACE arreg_warnings)
 

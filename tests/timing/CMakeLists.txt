@@ -35,12 +35,25 @@ arreg_add_gtest(timing_stack_test LABEL timing SOURCES stack_test.cpp LIBS arreg
 target_include_directories(timing_stack_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(timing_stack_test PRIVATE ARREG_STACK_BUDGET_BYTES=${ARREG_STACK_BUDGET})
 
+# The static bound on the same stack: the deepest direct call chain from FrameLoop::step / init over gcc's
+# call-graph files (-fcallgraph-info=su on firmware/ and hal/, set in the top-level CMakeLists.txt).
+find_program(ARREG_PYTHON3 python3)
+if(ARREG_PYTHON3)
+  add_test(NAME timing.stack_callgraph
+           COMMAND ${ARREG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/stack_callgraph.py ${CMAKE_BINARY_DIR}
+                   ${ARREG_STACK_BUDGET})
+  set_tests_properties(timing.stack_callgraph PROPERTIES LABELS timing)
+endif()
+
 if(NOT CMAKE_READELF)
   find_program(CMAKE_READELF readelf)
 endif()
-if(TARGET arreg AND CMAKE_READELF)
-  add_test(NAME timing.static_ram.arreg
-           COMMAND ${CMAKE_COMMAND} -DREADELF=${CMAKE_READELF} -DBINARY=$<TARGET_FILE:arreg>
-                   -DBUDGET=${ARREG_STATIC_RAM_BUDGET} -P ${CMAKE_CURRENT_SOURCE_DIR}/static_ram_check.cmake)
-  set_tests_properties(timing.static_ram.arreg PROPERTIES LABELS timing)
-endif()
+# The board programs: `arreg` (detect), and `arreg-fw` (the frame loop on hal/linux) where it is built.
+foreach(program arreg arreg-fw)
+  if(TARGET ${program} AND CMAKE_READELF)
+    add_test(NAME timing.static_ram.${program}
+             COMMAND ${CMAKE_COMMAND} -DREADELF=${CMAKE_READELF} -DBINARY=$<TARGET_FILE:${program}>
+                     -DBUDGET=${ARREG_STATIC_RAM_BUDGET} -P ${CMAKE_CURRENT_SOURCE_DIR}/static_ram_check.cmake)
+    set_tests_properties(timing.static_ram.${program} PROPERTIES LABELS timing)
+  endif()
+endforeach()
