@@ -76,6 +76,8 @@ class CountingClock : public hal::Clock {
     for (const std::string& n : names_) full_.push_back(frame + ":" + n);
     reads_ = 0;
   }
+  /// Reads since beginStep: one at the start of a step and one after each stage.
+  std::size_t reads() const { return reads_; }
   uint64_t nowNs() override {
     const bool counting = marks_.underValgrind();
     if (counting && reads_ > 0 && reads_ <= full_.size()) CALLGRIND_DUMP_STATS_AT(full_[reads_ - 1].c_str());

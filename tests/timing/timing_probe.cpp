@@ -93,6 +93,11 @@ LoopRig::LoopRig(Marks& marks)
 void LoopRig::step(const std::string& frame, const test::TestImage& img) {
   profiling.beginStep(frame);
   if (!replay.step(img)) std::fprintf(stderr, "timing_probe: %s: FrameLoop::step failed\n", frame.c_str());
+  if (profiling.reads() != app::kStageCount + 1) {  // the dumps would be misnamed
+    std::fprintf(stderr, "timing_probe: FrameLoop::step read its profiling clock %zu times, expected one per stage "
+                 "plus one (%zu): update LoopRig's stage names\n", profiling.reads(), app::kStageCount + 1);
+    std::exit(3);
+  }
   const app::FrameRecord& r = replay.loop.last();
   fact(frame, "loop_cccs", r.cccs);
   fact(frame, "loop_matches", r.matches);
