@@ -54,6 +54,9 @@ std::size_t highWaterMark() {
 }
 
 TEST(StackDepth, FrameLoopStaysWithinItsBudget) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's redzones grow every frame (45 KB here): the budget is for the real build";
+#endif
   Work w;
   w.frames.push_back(targetFrame());
   w.frames.push_back(targetFrame());  // the second step runs the track filter on a previous pose
