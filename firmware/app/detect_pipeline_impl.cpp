@@ -65,7 +65,7 @@ void DetectPipelineImpl::adaptPoses(IVector<TargetJson>& targets) {
     t.reprojRmsPx = p.reprojRmsPx;
     t.ambiguity = p.ambiguity;
     if (!targets.push_back(t)) {
-      // limits::kMaxTargetPoses == kMaxReportedTargets, so only a smaller caller vector gets here.
+      // limits::kMaxTargetPoses <= kMaxReportedTargets, so only a smaller caller vector gets here.
       warning_ = "more targets than the report holds; the first are reported";
       return;
     }

@@ -122,8 +122,12 @@ void FrameLoop::detect(const hal::CameraFrame& frame) {
 
 void FrameLoop::estimate() {
   record_.poseFailures = 0;
+  record_.targetsDropped = 0;
   for (const target::TargetMatch& m : matches_) {
-    if (record_.targetCount == record_.targets.size()) break;  // cannot happen: kMaxDrawnTargets >= kMaxTargets
+    if (record_.targetCount == record_.targets.size()) {  // kMaxDrawnTargets (4) < kMaxTargets (8): not posed
+      ++record_.targetsDropped;
+      continue;
+    }
     DrawnTarget& d = record_.targets[record_.targetCount];
     d.model = nullptr;
     if (estimator_.run(m, *config_.target, config_.camera, d.measured)) {
@@ -160,11 +164,13 @@ void FrameLoop::updateStatus() {
 }
 
 void FrameLoop::draw() {
+  const uint32_t cappedBefore = raster_.cappedSegments();
   for (int e = 0; e < 2; ++e) {
     const hal::Eye eye = hal::Eye(e);
     const overlay::EyeCalibration& cal = e == 0 ? config_.stereo.left : config_.stereo.right;
     const GreyView back = platform_->display.backBuffer(eye);
     overlay::clearEye(back);
+    raster_.beginEye(limits::kMaxRasterColumnsPerEye);  // bounds the rasteriser's time; overflow counted
     for (std::size_t i = 0; i < record_.targetCount; ++i) {
       DrawnTarget& d = record_.targets[i];
       overlay::ProjectedOverlay& out = d.eyes[std::size_t(e)];
@@ -174,6 +180,7 @@ void FrameLoop::draw() {
       (void)raster_.run(out, back);  // kSegmentOutside cannot come from ProjectStage output; counted if it does
     }
   }
+  record_.overlayCappedSegments = raster_.cappedSegments() - cappedBefore;
 }
 
 void FrameLoop::drainImu() {

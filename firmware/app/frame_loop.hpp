@@ -77,6 +77,8 @@ struct FrameRecord {
   uint32_t cccs = 0;
   uint32_t matches = 0;
   uint32_t poseFailures = 0;
+  uint32_t targetsDropped = 0;
+  uint32_t overlayCappedSegments = 0;  ///< segments not drawn: limits::kMaxRasterColumnsPerEye spent (both eyes)  ///< recognised beyond limits::kMaxDrawnTargets: not posed nor drawn this frame
   uint32_t imuBytes = 0;
   /// targets[0 .. targetCount): DrawnTarget holds fixed-capacity vectors and is not copied, so a plain array.
   std::array<DrawnTarget, limits::kMaxDrawnTargets> targets;

@@ -7,6 +7,10 @@ namespace {
 bool acceptPose(const target::TargetMatch& m, const TargetModel& model, const CameraIntrinsics& camera,
                 pose::PoseEstimator& estimator, IVector<pose::TargetPose>& poses, uint32_t& used, bool& full) {
   if ((m.cccMask & used) != 0) return false;
+  if (poses.full()) {  // no pose is taken that could not be stored: the stage's cost is bounded by the capacity
+    full = true;
+    return false;
+  }
   pose::TargetPose p;
   if (!estimator.run(m, model, camera, p)) return false;
   if (!poses.push_back(p)) {
@@ -27,7 +31,8 @@ Status<TargetPipelineError> runTargetPipeline(const IVector<vision::Ccc>& cccs, 
   poses.clear();
   const Status<target::TargetError> rec = recogniser.run(cccs, model, matches);
   report.matches = uint32_t(matches.size());
-  report.recognitionCapHit = recogniser.stats().cccsDropped > 0 || recogniser.stats().tripleCapHit;
+  const target::RecogniserStats& rs = recogniser.stats();
+  report.recognitionCapHit = rs.cccsDropped > 0 || rs.tripleCapHit || rs.quadCapHit || rs.candidateCapHit;
   if (!rec && rec.error() == target::TargetError::kNoTarget) return TargetPipelineError::kNoTarget;
   if (!rec && rec.error() == target::TargetError::kBadModel) return TargetPipelineError::kBadModel;
   bool full = !rec;  // kOutputFull: the matches we have are still good

@@ -47,13 +47,6 @@ bool pairRadiiFit(const vision::Ccc& c, Q32 rMean, Q32 ratioMax) {
 
 /// Both corners strictly on one side of the line, each between minOffset and maxOffset from it (in units of
 /// |cross| = distance * chord length), and within ratioMax of each other.
-bool cornersPlausible(int64_t sa, int64_t sb, I128 minOffset, I128 maxOffset, int64_t ratioMax) {
-  if (signOf(sa) != signOf(sb) || sa == 0) return false;
-  const I128 da = sa < 0 ? -I128(sa) : I128(sa), db = sb < 0 ? -I128(sb) : I128(sb);
-  return da >= minOffset && db >= minOffset && da <= maxOffset && db <= maxOffset && da <= db * ratioMax &&
-         db <= da * ratioMax;
-}
-
 bool sameSignAll(const std::array<IPoint, 4>& q, int sense) {
   for (int i = 0; i < 4; ++i)
     if (signOf(cross(q[i], q[(i + 1) % 4], q[(i + 2) % 4])) != sense) return false;
@@ -151,42 +144,68 @@ bool Recogniser::colinear(int e0, int mid, int e1, int64_t len2) const {
   return along >= margin && along <= len2 - margin;
 }
 
-/// max/min of three outer radii within radiusRatioMax (true when any is unknown).
-bool Recogniser::radiiAlike(int i, int j, int k) const {
-  const int64_t r0 = cccs_[i].outerRadiusPx.raw(), r1 = cccs_[j].outerRadiusPx.raw(), r2 = cccs_[k].outerRadiusPx.raw();
-  const int64_t lo = std::min({r0, r1, r2}), hi = std::max({r0, r1, r2});
+/// Outer radii of CCCs i and j within radiusRatioMax of each other (true when either is unknown). Three radii are
+/// alike (max/min within the ratio) exactly when each pair of them is.
+bool Recogniser::radiiAlike(int i, int j) const {
+  const int64_t r0 = cccs_[i].outerRadiusPx.raw(), r1 = cccs_[j].outerRadiusPx.raw();
+  const int64_t lo = std::min(r0, r1), hi = std::max(r0, r1);
   return lo <= 0 || Q32::fromInt(hi) <= Q32::fromInt(lo) * params_.radiusRatioMax;
+}
+
+/// Pairwise tables of one run, O(n^2) once instead of per triple: squared distances and the radii-alike bits.
+void Recogniser::preparePairTables() {
+  const int n = int(cccs_.size());
+  for (int i = 0; i < n; ++i) {
+    alike_[i] = 0;
+    for (int j = 0; j < n; ++j) {
+      dist2_[i][j] = dist2(ipt(cccs_[i]), ipt(cccs_[j]));
+      if (j != i && radiiAlike(i, j)) alike_[i] |= 1u << j;
+    }
+  }
 }
 
 void Recogniser::searchTriples() {
   const int n = int(cccs_.size());
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      for (int k = j + 1; k < n; ++k) {
-        ++stats_.triplesTested;
-        if (!radiiAlike(i, j, k)) {
-          ++stats_.tripleRadiiRejected;
-          continue;
-        }
-        const IPoint a = ipt(cccs_[i]), b = ipt(cccs_[j]), c = ipt(cccs_[k]);
-        const int64_t dab = dist2(a, b), dac = dist2(a, c), dbc = dist2(b, c);
-        // The two farthest apart are the side's ends; the third is the candidate P4.
-        int e0 = i, mid = k, e1 = j;
-        int64_t len2 = dab;
-        if (dac >= len2 && dac >= dbc) e0 = i, mid = j, e1 = k, len2 = dac;
-        else if (dbc > len2) e0 = j, mid = i, e1 = k, len2 = dbc;
-        if (!colinear(e0, mid, e1, len2)) continue;
-        if (!sideToRingFits(e0, mid, e1, len2)) {
-          ++stats_.tripleRadiiRejected;
-          continue;
-        }
-        ++stats_.colinearTriples;
-        if (stats_.colinearTriples > limits::kMaxColinearTriples) {
-          stats_.tripleCapHit = true;
-          return;
-        }
-        searchPairs(e0, mid, e1);
+  stats_.triplesTested = uint32_t(n * (n - 1) * (n - 2) / 6);
+  preparePairTables();
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (((alike_[i] >> j) & 1u) == 0) {  // every triple (i, j, k) has unlike radii
+        stats_.tripleRadiiRejected += uint32_t(n - 1 - j);
+        continue;
       }
+      const uint32_t both = alike_[i] & alike_[j];
+      for (int k = j + 1; k < n; ++k) {
+        if (((both >> k) & 1u) == 0) {
+          ++stats_.tripleRadiiRejected;
+          continue;
+        }
+        if (!searchTriple(i, j, k)) return;
+      }
+    }
+  }
+}
+
+/// One triple of alike radii: colinear with a side's scale, then its corner pairs. False when a cap ends the search.
+bool Recogniser::searchTriple(int i, int j, int k) {
+  const int64_t dab = dist2_[i][j], dac = dist2_[i][k], dbc = dist2_[j][k];
+  // The two farthest apart are the side's ends; the third is the candidate P4.
+  int e0 = i, mid = k, e1 = j;
+  int64_t len2 = dab;
+  if (dac >= len2 && dac >= dbc) e0 = i, mid = j, e1 = k, len2 = dac;
+  else if (dbc > len2) e0 = j, mid = i, e1 = k, len2 = dbc;
+  if (!colinear(e0, mid, e1, len2)) return true;
+  if (!sideToRingFits(e0, mid, e1, len2)) {
+    ++stats_.tripleRadiiRejected;
+    return true;
+  }
+  ++stats_.colinearTriples;
+  if (stats_.colinearTriples > limits::kMaxColinearTriples) {
+    stats_.tripleCapHit = true;
+    return false;
+  }
+  searchPairs(e0, mid, e1);
+  return !stats_.quadCapHit && !stats_.candidateCapHit;
 }
 
 // The side's length to the scale of its rings. Squares of Q16 raw values are the Q32 raw values of the
@@ -203,39 +222,66 @@ bool Recogniser::sideToRingFits(int e0, int mid, int e1, int64_t len2) const {
   return num >= I128(sideToRing2Lo_.raw()) * den && num <= I128(sideToRing2Hi_.raw()) * den;
 }
 
-void Recogniser::searchPairs(int e0, int mid, int e1) {
+/// The corners a side can have: every other CCC of a fitting ring size whose offset from the line (|cross| =
+/// distance x chord length) is in [minOffset, maxOffset], with that signed offset. O(n) per side, so the pair loop
+/// below only meets plausible corners.
+std::size_t Recogniser::sideCorners(int e0, int mid, int e1, std::array<Corner, limits::kMaxTargetCccs>& out) {
   const int n = int(cccs_.size());
   const IPoint p0 = ipt(cccs_[e0]), p1 = ipt(cccs_[e1]);
-  const I128 minOffset = scaled(dist2(p0, p1), params_.cornerOffsetRel);  // |cross| = offset * len
-  const I128 maxOffset = I128(dist2(p0, p1)) * params_.cornerOffsetMaxRel.roundToInt();
+  const I128 minOffset = scaled(dist2_[e0][e1], params_.cornerOffsetRel);
+  const I128 maxOffset = I128(dist2_[e0][e1]) * params_.cornerOffsetMaxRel.roundToInt();
   const Q32 rMean = Q32::fromInt(int64_t(cccs_[e0].outerRadiusPx.raw()) + cccs_[mid].outerRadiusPx.raw() +
                                  cccs_[e1].outerRadiusPx.raw())
                         .divInt(3);  // Q16 raw units
+  std::size_t count = 0;
   for (int a = 0; a < n; ++a) {
     if (a == e0 || a == mid || a == e1) continue;
-    for (int b = a + 1; b < n; ++b) {
-      if (b == e0 || b == mid || b == e1) continue;
+    if (!pairRadiiFit(cccs_[a], rMean, params_.radiusRatioMax)) {
+      ++stats_.pairRadiiRejected;
+      continue;
+    }
+    const int64_t s = cross(p0, p1, ipt(cccs_[a]));
+    const I128 d = s < 0 ? -I128(s) : I128(s);
+    if (s == 0 || d < minOffset || d > maxOffset) {
+      ++stats_.sideRejected;
+      continue;
+    }
+    out[count++] = Corner{a, s};
+  }
+  return count;
+}
+
+void Recogniser::searchPairs(int e0, int mid, int e1) {
+  std::array<Corner, limits::kMaxTargetCccs> corners;
+  const std::size_t m = sideCorners(e0, mid, e1, corners);
+  const int64_t ratioMax = params_.cornerOffsetRatioMax.roundToInt();
+  for (std::size_t x = 0; x < m; ++x) {
+    for (std::size_t y = x + 1; y < m; ++y) {
+      const Corner ca = corners[x], cb = corners[y];
       ++stats_.pairsTested;
-      if (!pairRadiiFit(cccs_[a], rMean, params_.radiusRatioMax) ||
-          !pairRadiiFit(cccs_[b], rMean, params_.radiusRatioMax)) {
-        ++stats_.pairRadiiRejected;
-        continue;
-      }
-      const int64_t sa = cross(p0, p1, ipt(cccs_[a])), sb = cross(p0, p1, ipt(cccs_[b]));
-      if (!cornersPlausible(sa, sb, minOffset, maxOffset, params_.cornerOffsetRatioMax.roundToInt())) {
+      const I128 da = ca.s < 0 ? -I128(ca.s) : I128(ca.s), db = cb.s < 0 ? -I128(cb.s) : I128(cb.s);
+      if (signOf(ca.s) != signOf(cb.s) || da > db * ratioMax || db > da * ratioMax) {
         ++stats_.sideRejected;
         continue;
       }
       // The other corners lie on the side the model's turning sense puts them: that end of the chord is P0.
-      const bool forward = signOf(sa) == sense_;
-      const int i0 = forward ? e0 : e1, i1 = forward ? e1 : e0;
+      const bool forward = signOf(ca.s) == sense_;
+      const int i0 = forward ? e0 : e1, i1 = forward ? e1 : e0, a = ca.index, b = cb.index;
+      std::array<int, 5> quad{};
       if (sameSignAll({ipt(cccs_[i0]), ipt(cccs_[i1]), ipt(cccs_[a]), ipt(cccs_[b])}, sense_)) {
-        tryQuad({i0, i1, a, b, mid});
+        quad = {i0, i1, a, b, mid};
       } else if (sameSignAll({ipt(cccs_[i0]), ipt(cccs_[i1]), ipt(cccs_[b]), ipt(cccs_[a])}, sense_)) {
-        tryQuad({i0, i1, b, a, mid});
+        quad = {i0, i1, b, a, mid};
       } else {
         ++stats_.convexRejected;
+        continue;
       }
+      if (++stats_.quadsTested > limits::kMaxQuadTests) {
+        stats_.quadCapHit = true;
+        return;
+      }
+      tryQuad(quad);
+      if (stats_.candidateCapHit) return;
     }
   }
 }
@@ -275,7 +321,10 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx) {
   cand.match.sideU = uv.x;
   cand.match.sideV = uv.y;
   cand.match.score = bestScore;
-  if (!candidates_.push_back(cand)) ++stats_.candidatesDropped;
+  if (!candidates_.push_back(cand)) {  // full: the search ends here (its cost bounded by the capacity)
+    ++stats_.candidatesDropped;
+    stats_.candidateCapHit = true;
+  }
 }
 
 bool Recogniser::radiiFit(const std::array<int, 5>& idx, const std::array<Point2, 5>& local,

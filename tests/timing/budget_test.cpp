@@ -80,6 +80,8 @@ TEST_F(TimingBudget, TypicalFrames) {
   for (int i = 0; i < 3; ++i) {
     const std::string f = "loop.typical" + std::to_string(i);
     EXPECT_GE(run.fact(f, "loop_targets"), 1) << f << ": a typical frame shows its target (pose and overlay run)";
+    EXPECT_EQ(run.fact(f, "loop_overlay_capped"), 0) << f << ": kMaxRasterColumnsPerEye holds a typical overlay";
+    EXPECT_EQ(run.fact("api.typical" + std::to_string(i), "quad_cap_hit"), 0) << f;
   }
 }
 
@@ -112,31 +114,31 @@ TEST_F(TimingBudget, RingsFillTheCandidateAndRecogniserCapacities) {
   EXPECT_GT(run.fact("api.rings", "candidate_overflow"), 0);
   EXPECT_EQ(run.fact("api.rings", "cccs"), long(limits::kMaxCccs)) << "every candidate refined";
   EXPECT_GT(run.fact("api.rings", "cccs_dropped"), 0) << "more than kMaxTargetCccs white CCCs";
-  EXPECT_EQ(run.fact("api.rings", "triple_cap_hit"), 1);
-  EXPECT_GT(run.fact("api.rings", "candidates_dropped"), 0) << "more than kMaxTargetCandidates matches";
+  EXPECT_EQ(run.fact("api.rings", "quad_cap_hit"), 1) << "the recogniser's search ended at kMaxQuadTests";
   EXPECT_GE(run.fact("loop.rings", "loop_candidate_overflows"), 1);
 }
 
 TEST_F(TimingBudget, RecogniserCapsBoundItsSearch) {
   const ProbeRun run = measure("recogniser");
   for (const char* f : {"lattice", "rows"}) {
-    EXPECT_EQ(run.fact(f, "triple_cap_hit"), 1) << f;
-    EXPECT_GT(run.fact(f, "candidates_dropped"), 0) << f;
+    EXPECT_EQ(run.fact(f, "quad_cap_hit"), 1) << f << ": the search ends at kMaxQuadTests";
+    EXPECT_EQ(run.fact(f, "quads_tested"), long(limits::kMaxQuadTests) + 1) << f;
   }
   EXPECT_GT(run.fact("lattice", "cccs_dropped"), 0);
 }
 
 TEST_F(TimingBudget, PoseOfEveryTargetAFrameHolds) {
   const ProbeRun run = measure("pose");
-  EXPECT_EQ(run.fact("pose8", "pose_targets"), long(limits::kMaxTargetPoses));
-  EXPECT_GT(run.fact("pose8", "pose_iterations"), long(limits::kMaxTargetPoses) * 2 * 4) << "long refinements";
+  EXPECT_EQ(run.fact("pose_full", "pose_targets"), long(limits::kMaxTargetPoses));
+  EXPECT_GT(run.fact("pose_full", "pose_iterations"), long(limits::kMaxTargetPoses) * 2 * 4) << "long refinements";
 }
 
 TEST_F(TimingBudget, OverlayAtEveryCapacity) {
   const ProbeRun run = measure("overlay");
-  EXPECT_EQ(run.fact("overlay8", "overlay_edges"), long(limits::kMaxOverlayEdges));
-  EXPECT_EQ(run.fact("overlay8", "overlay_targets"), long(limits::kMaxDrawnTargets));
-  EXPECT_GT(run.fact("overlay8", "overlay_segments"), long(limits::kMaxOverlayEdges)) << "edges in view";
+  EXPECT_EQ(run.fact("overlay_full", "overlay_edges"), long(limits::kMaxOverlayEdges));
+  EXPECT_EQ(run.fact("overlay_full", "overlay_targets"), long(limits::kMaxDrawnTargets));
+  EXPECT_GT(run.fact("overlay_full", "overlay_segments"), long(limits::kMaxOverlayEdges)) << "edges in view";
+  EXPECT_GT(run.fact("overlay_full", "overlay_capped_segments"), 0) << "the raster column cap was hit";
 }
 
 }  // namespace

@@ -69,6 +69,9 @@ void StageRig::targetAndPose(Marks& marks, const std::string& frame) {
   fact(frame, "colinear_triples", s.colinearTriples);
   fact(frame, "triple_cap_hit", s.tripleCapHit ? 1 : 0);
   fact(frame, "pairs_tested", s.pairsTested);
+  fact(frame, "quads_tested", s.quadsTested);
+  fact(frame, "quad_cap_hit", s.quadCapHit ? 1 : 0);
+  fact(frame, "candidate_cap_hit", s.candidateCapHit ? 1 : 0);
   fact(frame, "candidates_dropped", s.candidatesDropped);
   fact(frame, "matches", (long long)matches.size());
   fact(frame, "matches_overflow", matches.overflowCount());
@@ -102,6 +105,13 @@ void LoopRig::step(const std::string& frame, const test::TestImage& img) {
   fact(frame, "loop_cccs", r.cccs);
   fact(frame, "loop_matches", r.matches);
   fact(frame, "loop_targets", (long long)r.targetCount);
+  long long columns = 0;
+  for (std::size_t i = 0; i < r.targetCount; ++i)
+    for (const overlay::ProjectedOverlay& o : r.targets[i].eyes)
+      for (const overlay::Segment2& s : o.segments) columns += overlay::segmentColumns(s, o.width, o.height);
+  fact(frame, "loop_overlay_columns", columns);
+  fact(frame, "loop_overlay_capped", r.overlayCappedSegments);
+  fact(frame, "loop_targets_dropped", r.targetsDropped);
   fact(frame, "loop_runs", r.frontEnd.runs);
   fact(frame, "loop_components", r.frontEnd.components);
   fact(frame, "loop_run_overflows", r.frontEnd.runOverflows);
@@ -137,16 +147,16 @@ void poseWorst(Marks& marks, StageRig& rig) {
         test::matchFromPixels(test::projectPattern(cam, p, rig.model.patterns[pattern], &rng, 1.0), pattern));
   }
   long long ok = 0, iterations = 0;
-  marks.section("pose8:pose", [&] {
+  marks.section("pose_full:pose", [&] {
     ok = iterations = 0;
     for (std::size_t i = 0; i < rig.matches.size(); ++i) {
       ok += rig.estimator.run(rig.matches[i], rig.model, rig.camera, rig.poses[i]).isOk() ? 1 : 0;
       iterations += rig.poses[i].iterations;
     }
   });
-  fact("pose8", "poses", ok);
-  fact("pose8", "pose_targets", (long long)rig.matches.size());
-  fact("pose8", "pose_iterations", iterations);
+  fact("pose_full", "poses", ok);
+  fact("pose_full", "pose_targets", (long long)rig.matches.size());
+  fact("pose_full", "pose_iterations", iterations);
 }
 
 /// Overlay model at every capacity: kMaxOverlayVertices vertices and kMaxOverlayEdges edges as closed zigzag
@@ -175,22 +185,26 @@ void overlayWorst(Marks& marks, LoopRig& loop) {
   overlay::ProjectStage project;
   overlay::RasterStage raster;
   auto out = std::make_unique<std::array<overlay::ProjectedOverlay, limits::kMaxDrawnTargets>>();
-  long long segments = 0;
-  marks.section("overlay8:overlay", [&] {
-    segments = 0;
+  long long segments = 0, columns = 0;
+  marks.section("overlay_full:overlay", [&] {
+    segments = columns = 0;
     for (int e = 0; e < 2; ++e) {
       const GreyView back = loop.replay.display.backBuffer(hal::Eye(e));
       overlay::clearEye(back);
+      raster.beginEye(limits::kMaxRasterColumnsPerEye);
       for (overlay::ProjectedOverlay& o : *out) {
         (void)project.run(*model, pose, e == 0 ? stereo.left : stereo.right, o);
         (void)raster.run(o, back);
         segments += (long long)o.segments.size();
+        for (const overlay::Segment2& s : o.segments) columns += overlay::segmentColumns(s, o.width, o.height);
       }
     }
   });
-  fact("overlay8", "overlay_edges", (long long)model->edges().size());
-  fact("overlay8", "overlay_targets", (long long)out->size());
-  fact("overlay8", "overlay_segments", segments);
+  fact("overlay_full", "overlay_edges", (long long)model->edges().size());
+  fact("overlay_full", "overlay_targets", (long long)out->size());
+  fact("overlay_full", "overlay_segments", segments);
+  fact("overlay_full", "overlay_columns", columns);
+  fact("overlay_full", "overlay_capped_segments", raster.cappedSegments());
 }
 
 int run(const std::string& scenario, int repeats) {

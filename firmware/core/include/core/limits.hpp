@@ -76,10 +76,21 @@ inline constexpr std::size_t kMaxCccs = kMaxCccCandidates;
 /// integer colinearity tests (~10 ns each), so the bound also bounds the time. More white CCCs than this: the
 /// best ones by contrast are kept (an order-independent choice) and the rest are counted as dropped.
 inline constexpr std::size_t kMaxTargetCccs = 24;
-/// Colinear triples (candidate sides P0-P4-P1) that go on to the corner-pair search, each at most C(21,2) = 210
-/// pairs. A real target gives one; accidental triples among 24 points with the colinearity tolerance are rare.
-/// 48 = 24 targets' worth; beyond it the search stops and the cap is reported (RecogniserStats::tripleCapHit).
-inline constexpr std::size_t kMaxColinearTriples = 48;
+/// Colinear triples (candidate sides P0-P4-P1) that go on to the corner-pair search. A real target gives one
+/// (its side), accidental triples among 24 points within the colinearity and side-to-ring tolerances are rare.
+/// Time: the search is bounded by kMaxQuadTests, so this only bounds the per-side corner scan (~1 k instructions
+/// over 21 CCCs, 16 k in all). Two targets in view with 6 clutter rings (recogniser_property_test) need up to ~12
+/// accidental sides before both real ones: 16 (at 8, 12 % of those scenes lose a target). Beyond it the search stops and the cap
+/// is reported (RecogniserStats::tripleCapHit).
+inline constexpr std::size_t kMaxColinearTriples = 16;
+/// Convex quadrilaterals (side + corner pair) whose homography the recogniser takes per frame, over all sides.
+/// Each costs ~0.8 k instructions when P4's place rejects it, ~1.4 k when the radii are checked too (square-to-quad
+/// homography, P4 mapped back). A single target needs one (golden frames), but every side meets the other
+/// target's rings and clutter as plausible corners: two targets and 6 clutter rings need up to ~240 before both
+/// are found (recogniser_property_test: 99 % at 256, 86 % at 160, 50 % at 96). 256 cost up to ~360 k
+/// (lattice frame), over the target stage's 200 k design budget: see docs/timing_budget.md. Beyond it the search stops and
+/// the cap is reported (RecogniserStats::quadCapHit).
+inline constexpr std::size_t kMaxQuadTests = 256;
 /// Candidate 5-point matches collected before overlapping ones are resolved: 2 per target in view (the true one
 /// and at most one impostor sharing CCCs with it) for up to kMaxTargets targets.
 inline constexpr std::size_t kMaxTargetCandidates = 16;
@@ -87,8 +98,12 @@ inline constexpr std::size_t kMaxTargetCandidates = 16;
 inline constexpr std::size_t kMaxTargets = kMaxPatterns;
 
 // ---- Pose (firmware/pose) ---------------------------------------------------------------------------------------
-/// Poses per frame: one per recognised target.
-inline constexpr std::size_t kMaxTargetPoses = kMaxTargets;
+/// Poses per frame: one per recognised target, at most 4. Time: a pose costs up to ~150 k instructions (5 centres
+/// undistorted, Hung-Yeh-Harwood, two LM refinements of up to 10 iterations in Q32; measured 1.19 M for 8 targets
+/// with lens distortion and 1 px centre noise), and the pose stage's budget is 600 k (docs/timing_budget.md):
+/// 600 k / 150 k = 4. The paper's scenario shows at most two patterns at once. Recognised targets beyond it
+/// (kMaxTargets = 8) are not posed that frame: counted (FrameRecord::targetsDropped, kOutputFull).
+inline constexpr std::size_t kMaxTargetPoses = 4;
 /// Pose hypotheses refined per target: the Hung-Yeh-Harwood solution and its planar flip (the two minima of a
 /// planar pose, reflected about the line of sight).
 inline constexpr std::size_t kPoseHypotheses = 2;
@@ -120,6 +135,15 @@ inline constexpr std::size_t kMaxOverlayEdges = 384;
 /// paper's VGA i-glasses in width. Keeps Q16 pixel coordinates (+-32768 px) far from overflow in the rasteriser.
 inline constexpr int kMaxDisplayWidth = 1920;
 inline constexpr int kMaxDisplayHeight = 1200;
+/// Rasteriser columns (major-axis steps of an anti-aliased line, each <= 3 pixels of its cross section) drawn per
+/// eye per frame (overlay::RasterStage::beginEye), over every target. Time: the overlay budget is 3.0 M
+/// instructions a frame (docs/timing_budget.md); clearing both eyes (~40 k) and projecting kMaxDrawnTargets full
+/// models into both (8 x ~280 k = 2.24 M) leave ~700 k for the rasteriser, at ~125 instructions a column (measured)
+/// 5.6 k columns a frame, less the margin: 1280 an eye (320 k a frame; the full-capacity frame then counts 2.92 M).
+/// Measured need: the PC models on the golden frames draw 270-570 columns an eye; 1280 is two display-wide lines,
+/// or the PC interior model at ~2.3x the size of the largest golden one. Beyond it the remaining segments (the targets drawn last, in both eyes alike) are not drawn
+/// and counted (RasterStage::cappedSegments).
+inline constexpr uint32_t kMaxRasterColumnsPerEye = 1280;
 // ---- IMU (firmware/imu) ----------------------------------------------------------------------------------------
 /// Largest standard Xbus payload: LEN is one byte and 0xFF is reserved for the extended-length escape, so 254
 /// (MTi User Manual MT0605P.E §5.3.1). Our largest MTData2 configuration (counter, SampleTimeFine, status word,
@@ -134,7 +158,7 @@ inline constexpr std::size_t kXbusMaxFrameBytes = kXbusMaxPayloadBytes + 5;
 inline constexpr std::size_t kMaxImuSamplesPerRead = 32;
 
 // ---- Frame loop (firmware/app) --------------------------------------------------------------------------------------
-/// Targets drawn per frame: every pose the pose stage can report (kMaxTargetPoses), so nothing recognised is
+/// Targets drawn per frame: every pose the pose stage can report (kMaxTargetPoses), so nothing posed is
 /// dropped for want of space. Each costs two projected overlays (one per eye, ~20 KB each).
 inline constexpr std::size_t kMaxDrawnTargets = kMaxTargetPoses;
 /// IMU bytes read per call while draining the link each frame: 4 messages of 26 bytes arrive per 60 Hz frame at

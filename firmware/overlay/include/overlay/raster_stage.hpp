@@ -39,14 +39,29 @@ class RasterStage {
   /// Segments skipped for lying outside the viewport, since construction.
   uint32_t rejectedSegments() const { return rejected_; }
 
+  /// Starts one eye's frame: at most `columns` major-axis columns (each <= 3 pixels of one line's cross section)
+  /// are drawn until the next call, over every run(). The first segment that does not fit, and every later one,
+  /// is skipped and counted (cappedSegments): the frame shows the overlays drawn first, the rest missing. The
+  /// rasteriser's cost is then bounded by the budget, not by the models. Until the first call: no limit.
+  void beginEye(uint32_t columns) { columnsLeft_ = columns; }
+  /// Columns the current eye may still draw.
+  uint32_t columnsLeft() const { return columnsLeft_; }
+  /// Segments skipped because the column budget was spent, since construction.
+  uint32_t cappedSegments() const { return capped_; }
+
  private:
   RasterParams params_;
   uint32_t rejected_ = 0;
+  uint32_t capped_ = 0;
+  uint32_t columnsLeft_ = UINT32_MAX;
 };
 
 /// Draws one segment (endpoints in display px, Q16, within one pixel of the viewport) with saturating addition.
 /// Pixels outside `eye` are not touched. Exposed for tests.
 void drawSegment(GreyView eye, const Segment2& s, uint8_t intensity);
+
+/// Major-axis columns drawSegment steps through for `s` in a width x height view (its cost: <= 3 pixels each).
+uint32_t segmentColumns(const Segment2& s, int width, int height);
 
 /// Sets every pixel of `eye` to 0 (transparent).
 void clearEye(GreyView eye);

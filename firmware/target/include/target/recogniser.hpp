@@ -104,8 +104,11 @@ struct RecogniserStats {
   uint32_t tripleRadiiRejected = 0;  ///< ring sizes unequal (tested first), or not to a colinear side's scale
   uint32_t colinearTriples = 0;   ///< triples that passed colinearity and radii (including those beyond the cap)
   bool tripleCapHit = false;      ///< more than kMaxColinearTriples colinear triples: search stopped there
-  uint32_t pairsTested = 0;
-  uint32_t sideRejected = 0;      ///< pair not on one side of the line, too close to it or too far
+  uint32_t pairsTested = 0;       ///< pairs of plausible corners (ring size and offset fit the side)
+  uint32_t quadsTested = 0;       ///< convex quadrilaterals whose homography was taken (including the one past the cap)
+  bool quadCapHit = false;        ///< more than kMaxQuadTests quadrilaterals: search stopped there
+  bool candidateCapHit = false;   ///< kMaxTargetCandidates full and one more found: search stopped there
+  uint32_t sideRejected = 0;      ///< corner too close to the line or too far, or a pair not on one side of it
   uint32_t pairRadiiRejected = 0; ///< a corner's ring size unlike the side's
   uint32_t convexRejected = 0;    ///< no convex quadrilateral with the model's turning sense
   uint32_t patternRejected = 0;   ///< P4 matches no pattern's place on the side (u, v)
@@ -148,7 +151,14 @@ class Recogniser {
   void collectCccs(const IVector<vision::Ccc>& cccs, const TargetModel& model);
   void searchTriples();
   bool colinear(int e0, int mid, int e1, int64_t len2) const;
-  bool radiiAlike(int i, int j, int k) const;
+  bool radiiAlike(int i, int j) const;
+  void preparePairTables();
+  bool searchTriple(int i, int j, int k);
+  struct Corner {
+    int index;  ///< into cccs_
+    int64_t s;  ///< signed offset from the side's line: cross(P0, P1, corner), Q16 raw squared
+  };
+  std::size_t sideCorners(int e0, int mid, int e1, std::array<Corner, limits::kMaxTargetCccs>& out);
   bool sideToRingFits(int e0, int mid, int e1, int64_t len2) const;
   void searchPairs(int e0, int mid, int e1);
   void tryQuad(const std::array<int, 5>& idx);
@@ -162,6 +172,8 @@ class Recogniser {
   StaticVector<PatternFrame, limits::kMaxPatterns> patterns_;
   StaticVector<Candidate, limits::kMaxTargetCandidates> candidates_;
   StaticVector<TargetMatch, limits::kMaxTargetCandidates> alternates_;
+  std::array<std::array<int64_t, limits::kMaxTargetCccs>, limits::kMaxTargetCccs> dist2_{};  ///< Q16 raw squared
+  std::array<uint32_t, limits::kMaxTargetCccs> alike_{};  ///< bit j of alike_[i]: radii i, j alike
   int sense_ = 0;
   Q32 sideToRing2Lo_, sideToRing2Hi_;  ///< bounds on (side length / ring radius)^2 over the patterns
   int64_t colinearRelDen_ = 100;       ///< 1 / params_.colinearTolRel, once per run
