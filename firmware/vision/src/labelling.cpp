@@ -1,47 +1,41 @@
 #include "vision/labelling.hpp"
 
 #include <algorithm>
+#include <array>
 
 namespace arreg::vision {
 namespace {
 
-/// 0^2 + 1^2 + ... + m^2 (zero for m = -1).
-constexpr int64_t sumSquares(int64_t m) { return m * (m + 1) * (2 * m + 1) / 6; }
-
-uint32_t findRoot(IVector<uint32_t>& parent, uint32_t x) {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];  // path halving keeps parent[x] < x
-    x = parent[x];
+/// Prefix sums over the columns, so a run's x moments are two table reads instead of a cubic with a division:
+/// sum of x over [a, b) = kSumX[b] - kSumX[a], of x^2 = kSumXX[b] - kSumXX[a]. 2 x 1281 int64 (20 KB), built at
+/// compile time.
+struct ColumnSums {
+  std::array<int64_t, limits::kMaxFrameWidth + 1> x{}, xx{};
+  constexpr ColumnSums() {
+    for (int64_t t = 1; t <= limits::kMaxFrameWidth; ++t) {
+      x[std::size_t(t)] = x[std::size_t(t - 1)] + (t - 1);
+      xx[std::size_t(t)] = xx[std::size_t(t - 1)] + (t - 1) * (t - 1);
+    }
   }
-  return x;
-}
+};
+constexpr ColumnSums kColumnSums{};
 
-/// Joins the sets of a and b; the lower root wins so roots stay the first label in raster order.
-uint32_t unite(IVector<uint32_t>& parent, uint32_t a, uint32_t b) {
-  const uint32_t ra = findRoot(parent, a), rb = findRoot(parent, b);
-  if (ra == rb) return ra;
-  if (ra < rb) {
-    parent[rb] = ra;
-    return ra;
-  }
-  parent[ra] = rb;
-  return rb;
-}
-
-void addRun(Component& c, const Run& r, int width, int height) {
+/// Adds run r to its provisional component. Runs reach a label in raster order, so the label's minY is its
+/// first run's (set when it opened) and its maxY is the current row.
+inline void addRun(Component& c, const Run& r, int width, int height) {
   const int64_t a = r.x0, b = r.x1, y = r.y, n = b - a;
-  const int64_t sx = n * (a + b - 1) / 2;
+  const int64_t sx = kColumnSums.x[r.x1] - kColumnSums.x[r.x0];
   c.area += n;
   c.sumX += sx;
   c.sumY += n * y;
-  c.sumXX += sumSquares(b - 1) - sumSquares(a - 1);
+  c.sumXX += kColumnSums.xx[r.x1] - kColumnSums.xx[r.x0];
   c.sumXY += sx * y;
   c.sumYY += n * y * y;
   c.minX = std::min<int16_t>(c.minX, int16_t(a));
   c.maxX = std::max<int16_t>(c.maxX, int16_t(b - 1));
-  c.minY = std::min<int16_t>(c.minY, int16_t(y));
-  c.maxY = std::max<int16_t>(c.maxY, int16_t(y));
-  if (a == 0 || b == width || y == 0 || y == height - 1) c.touchesBorder = 1;
+  c.maxY = int16_t(y);
+  // bitwise, not ||: one unpredictable branch per run less
+  c.touchesBorder |= uint8_t((a == 0) | (b == width) | (y == 0) | (y == height - 1));
 }
 
 void mergeInto(Component& dst, const Component& src) {
@@ -58,55 +52,94 @@ void mergeInto(Component& dst, const Component& src) {
   dst.touchesBorder = uint8_t(dst.touchesBorder | src.touchesBorder);
 }
 
+/// The labelling of one mask over raw pointers into the output's storage (the IVector bookkeeping, re-read after
+/// every store through a uint8_t member, cost a third of the stage); sizes are committed once at the end.
 class RowLabeller {
  public:
-  RowLabeller(LabellingOutput& out, int width, int height) : out_(out), width_(width), height_(height) {}
+  RowLabeller(LabellingOutput& out, int width, int height)
+      : runs_(out.runs.data()),
+        comps_(out.components.data()),
+        parent_(out.parent.data()),
+        runCap_(uint32_t(out.runs.capacity())),
+        compCap_(uint32_t(std::min(out.components.capacity(), out.parent.capacity()))),
+        width_(width),
+        height_(height) {}
 
-  /// Appends run [x0, x1) of row y and links it to the row above ([prevBegin, prevEnd) in out_.runs).
-  bool emit(int x0, int x1, int y, bool white, uint32_t prevBegin, uint32_t prevEnd, uint32_t rowBegin) {
-    Run r;
-    r.x0 = uint16_t(x0);
-    r.x1 = uint16_t(x1);
-    r.y = uint16_t(y);
-    r.white = white ? 1 : 0;
-    uint32_t label = kNoComponent;
-    // 6-connectivity: the row above touches [x0, x1] (one pixel to the right included)
-    while (j_ < prevEnd && out_.runs[j_].x1 <= x0) ++j_;
-    if (j_ < prevBegin) j_ = prevBegin;
-    for (uint32_t k = j_; k < prevEnd && out_.runs[k].x0 <= x1; ++k) {
-      if (out_.runs[k].white != r.white) continue;
-      label = label == kNoComponent ? findRoot(out_.parent, out_.runs[k].label)
-                                    : unite(out_.parent, label, out_.runs[k].label);
-    }
-    if (label == kNoComponent && !open(r, rowBegin, label)) return false;
-    r.label = label;
-    addRun(out_.components[label], r, width_, height_);
-    if (!out_.runs.push_back(r)) {
+  /// Appends run [x0, x1) of row y and links it to the row above ([prevBegin, prevEnd) of the runs).
+  [[gnu::always_inline]] bool emit(int x0, int x1, int y, uint8_t white, uint32_t prevEnd, uint32_t rowBegin) {
+    if (nRuns_ == runCap_) {
       overflow_ = VisionError::kRunOverflow;
       return false;
     }
+    uint32_t label = kNoComponent;
+    // 6-connectivity: the row above touches [x0, x1] (one pixel to the right included)
+    while (j_ < prevEnd && runs_[j_].x1 <= x0) ++j_;
+    // colours alternate along a row, so the same-colour runs above are every other one from the first: no
+    // per-run colour test (a branch the predictor missed on one run in three)
+    uint32_t k = j_ < prevEnd ? j_ + uint32_t(runs_[j_].white ^ white) : prevEnd;
+    for (; k < prevEnd && runs_[k].x0 <= x1; k += 2) {
+      label = label == kNoComponent ? findRoot(runs_[k].label) : unite(label, runs_[k].label);
+    }
+    if (label == kNoComponent && !open(x0, y, white, rowBegin, label)) return false;
+    Run& r = runs_[nRuns_++];
+    r.x0 = uint16_t(x0);
+    r.x1 = uint16_t(x1);
+    r.y = uint16_t(y);
+    r.white = white;
+    r.reserved = 0;
+    r.label = label;
+    addRun(comps_[label], r, width_, height_);
     return true;
   }
   void startRow(uint32_t prevBegin) { j_ = prevBegin; }
+  uint32_t runCount() const { return nRuns_; }
   VisionError overflow() const { return overflow_; }
+  /// Sets the output's sizes (and, after an overflow, counts the refused element in its IVector).
+  void commit(LabellingOutput& out) const {
+    out.runs.commitSize(nRuns_);
+    out.components.commitSize(nComps_);
+    out.parent.commitSize(nComps_);
+    if (overflow_ == VisionError::kRunOverflow) (void)out.runs.push_back(Run{});
+    if (overflow_ == VisionError::kComponentOverflow) (void)out.components.emplaceDefault();
+  }
 
  private:
-  bool open(const Run& r, uint32_t rowBegin, uint32_t& label) {
-    label = uint32_t(out_.components.size());
-    Component* c = out_.components.emplaceDefault();
-    if (c == nullptr || !out_.parent.push_back(label)) {
+  uint32_t findRoot(uint32_t x) {
+    while (parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];  // path halving keeps parent[x] < x
+      x = parent_[x];
+    }
+    return x;
+  }
+  /// Joins the sets of a and b; the lower root wins so roots stay the first label in raster order.
+  uint32_t unite(uint32_t a, uint32_t b) {
+    const uint32_t ra = findRoot(a), rb = findRoot(b);
+    if (ra < rb) parent_[rb] = ra;
+    if (rb < ra) parent_[ra] = rb;
+    return std::min(ra, rb);
+  }
+  bool open(int x0, int y, uint8_t white, uint32_t rowBegin, uint32_t& label) {
+    if (nComps_ == compCap_) {
       overflow_ = VisionError::kComponentOverflow;
       return false;
     }
-    c->white = r.white;
-    c->minX = c->maxX = int16_t(r.x0);
-    c->minY = c->maxY = int16_t(r.y);
+    label = nComps_++;
+    parent_[label] = label;
+    Component& c = comps_[label];
+    c = Component{};
+    c.white = white;
+    c.minX = c.maxX = int16_t(x0);
+    c.minY = c.maxY = int16_t(y);
     // the run left of this one (same row) surrounds the new region; provisional label, resolved at the end
-    c->enclosing = out_.runs.size() > rowBegin ? out_.runs.back().label : kNoComponent;
+    c.enclosing = nRuns_ > rowBegin ? runs_[nRuns_ - 1].label : kNoComponent;
     return true;
   }
 
-  LabellingOutput& out_;
+  Run* runs_;
+  Component* comps_;
+  uint32_t* parent_;
+  uint32_t runCap_, compCap_;
+  uint32_t nRuns_ = 0, nComps_ = 0;
   int width_, height_;
   uint32_t j_ = 0;
   VisionError overflow_ = VisionError::kBadInput;
@@ -136,6 +169,13 @@ void compact(LabellingOutput& out) {
   for (Run& r : out.runs) r.label = parent[r.label];
 }
 
+/// The output after an overflow in row y: what was labelled, the overflow counted; unusable for pairing.
+VisionError finish(const RowLabeller& labeller, LabellingOutput& out, int y) {
+  out.rowStart.commitSize(std::size_t(y) + 1);
+  labeller.commit(out);
+  return labeller.overflow();
+}
+
 }  // namespace
 
 Status<VisionError> run(const LabellingInput& in, LabellingOutput& out) {
@@ -148,13 +188,14 @@ Status<VisionError> run(const LabellingInput& in, LabellingOutput& out) {
   RowLabeller labeller(out, m.width(), m.height());
   const int words = m.wordsPerRow();
   const uint64_t lastMask = m.lastWordMask();
-  uint32_t prevBegin = 0, prevEnd = 0;
+  uint32_t prevEnd = 0;
+  uint32_t* rowStart = out.rowStart.data();  // capacity kMaxFrameHeight + 1 >= height + 1
   for (int y = 0; y < m.height(); ++y) {
     const uint64_t* w = m.row(y);
-    const uint32_t rowBegin = uint32_t(out.runs.size());
-    (void)out.rowStart.push_back(rowBegin);
-    labeller.startRow(prevBegin);
-    bool white = (w[0] & 1u) != 0;
+    const uint32_t rowBegin = labeller.runCount();
+    rowStart[y] = rowBegin;
+    labeller.startRow(y > 0 ? rowStart[y - 1] : 0);
+    uint8_t white = uint8_t(w[0] & 1u);
     int start = 0;
     uint64_t carry = w[0] & 1u;  // pixel "left of x = 0" equals pixel 0: no transition there
     for (int k = 0; k < words; ++k) {
@@ -164,16 +205,17 @@ Status<VisionError> run(const LabellingInput& in, LabellingOutput& out) {
       while (t != 0) {
         const int x = k * 64 + __builtin_ctzll(t);
         t &= t - 1;
-        if (!labeller.emit(start, x, y, white, prevBegin, prevEnd, rowBegin)) return labeller.overflow();
-        white = !white;
+        if (!labeller.emit(start, x, y, white, prevEnd, rowBegin)) return finish(labeller, out, y);
+        white ^= 1u;
         start = x;
       }
     }
-    if (!labeller.emit(start, m.width(), y, white, prevBegin, prevEnd, rowBegin)) return labeller.overflow();
-    prevBegin = rowBegin;
-    prevEnd = uint32_t(out.runs.size());
+    if (!labeller.emit(start, m.width(), y, white, prevEnd, rowBegin)) return finish(labeller, out, y);
+    prevEnd = labeller.runCount();
   }
-  (void)out.rowStart.push_back(uint32_t(out.runs.size()));
+  rowStart[m.height()] = labeller.runCount();
+  out.rowStart.commitSize(std::size_t(m.height()) + 1);
+  labeller.commit(out);
   compact(out);
   return Status<VisionError>::ok();
 }

@@ -47,6 +47,9 @@ class IVector {
     if (size_ > 0) --size_;
   }
   void clear() { size_ = 0; }
+  /// Takes elements [size(), n) as written: for a fast producer that stores through data() up to capacity() and
+  /// then commits once (the caller has checked n <= capacity(); larger n is clamped).
+  void commitSize(std::size_t n) { size_ = n < capacity_ ? n : capacity_; }
   /// Shrinks to `n` elements (no-op when n >= size()).
   void truncate(std::size_t n) {
     if (n < size_) size_ = n;
