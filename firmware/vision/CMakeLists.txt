@@ -2,6 +2,9 @@
 # fixed point only, no heap, no exceptions; app/ sequences the stages.
 add_library(arreg_vision STATIC
   src/threshold.cpp
+  src/pixel_kernels.cpp
+  src/pixel_kernels_x86.cpp
+  src/pixel_kernels_neon.cpp
   src/morphology.cpp
   src/labelling.cpp
   src/pairing.cpp

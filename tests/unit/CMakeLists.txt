@@ -9,7 +9,7 @@ arreg_add_gtest(overlay_test LABEL unit
   SOURCES overlay_model_test.cpp overlay_project_test.cpp overlay_raster_test.cpp overlay_pipeline_test.cpp overlay_determinism_test.cpp
   LIBS arreg_overlay)
 arreg_add_gtest(vision_test LABEL unit
-  SOURCES threshold_test.cpp morphology_test.cpp labelling_test.cpp pairing_test.cpp refinement_test.cpp
+  SOURCES threshold_test.cpp pixel_kernels_test.cpp morphology_test.cpp labelling_test.cpp pairing_test.cpp refinement_test.cpp
           candidate_merge_test.cpp
   LIBS arreg_vision Eigen3::Eigen)
 arreg_add_gtest(pose_math_test LABEL unit

@@ -124,63 +124,7 @@ TEST(Threshold, FlatFrameIsOneColour) {
   EXPECT_EQ(out->noEdgeTiles, uint32_t(out->tilesX * out->tilesY));
 }
 
-TEST(Threshold, FastRowMatchesReferenceBitForBit) {
-  std::mt19937 rng(2024);
-  std::printf("seed 2024\n");
-  std::vector<uint8_t> row(2 * 1280 + 64), thr(80);
-  uint64_t a[20], b[20];
-  for (int iter = 0; iter < 300; ++iter) {
-    for (auto& v : row) v = uint8_t(rng());
-    for (auto& v : thr) v = uint8_t(rng());
-    if (iter % 3 == 0) thr.assign(80, 255);
-    if (iter % 5 == 0) thr.assign(80, 0);
-    const int width = 1 + int(rng() % 1280);
-    for (int step : {1, 2}) {
-      vision::thresholdRowReference(row.data(), step, width, thr.data(), a);
-      vision::thresholdRowFast(row.data(), step, width, thr.data(), b);
-      for (int k = 0; k < (width + 63) / 64; ++k) ASSERT_EQ(a[k], b[k]) << "width " << width << " step " << step;
-      // the fused three-mask comparison, with the thresholds rotated so the three differ
-      std::vector<uint8_t> thr1(thr.begin() + 1, thr.end()), thr2(thr.begin() + 2, thr.end());
-      thr1.resize(80, 17);
-      thr2.resize(80, 230);
-      const uint8_t* t3[3] = {thr.data(), thr1.data(), thr2.data()};
-      uint64_t c0[20], c1[20], c2[20], r1[20], r2[20];
-      uint64_t* d3[3] = {c0, c1, c2};
-      vision::thresholdRow3Fast(row.data(), step, width, t3, d3);
-      vision::thresholdRowReference(row.data(), step, width, thr1.data(), r1);
-      vision::thresholdRowReference(row.data(), step, width, thr2.data(), r2);
-      for (int k = 0; k < (width + 63) / 64; ++k) {
-        ASSERT_EQ(c0[k], a[k]) << "width " << width << " step " << step;
-        ASSERT_EQ(c1[k], r1[k]) << "width " << width << " step " << step;
-        ASSERT_EQ(c2[k], r2[k]) << "width " << width << " step " << step;
-      }
-    }
-  }
-}
-
-TEST(Threshold, FastTileStatsMatchReferenceBitForBit) {
-  std::mt19937 rng(77);
-  std::printf("seed 77\n");
-  std::vector<uint8_t> a(2 * 1280 + 64), b(2 * 1280 + 64);
-  for (int iter = 0; iter < 300; ++iter) {
-    for (auto& v : a) v = uint8_t(rng());
-    for (auto& v : b) v = uint8_t(rng());
-    const int width = 1 + int(rng() % 1280);
-    for (int step : {1, 2}) {
-      uint8_t lo1[80], hi1[80], lo2[80], hi2[80];
-      for (int t = 0; t < 80; ++t) {
-        lo1[t] = lo2[t] = uint8_t(200 + t % 50);
-        hi1[t] = hi2[t] = uint8_t(t);
-      }
-      vision::tileStatsRowReference(a.data(), b.data(), step, width, lo1, hi1);
-      vision::tileStatsRowFast(a.data(), b.data(), step, width, lo2, hi2);
-      for (int t = 0; t < 80; ++t) {
-        ASSERT_EQ(lo1[t], lo2[t]) << "width " << width << " step " << step << " tile " << t;
-        ASSERT_EQ(hi1[t], hi2[t]) << "width " << width << " step " << step << " tile " << t;
-      }
-    }
-  }
-}
+// The kernels' bit equality with the scalar reference: pixel_kernels_test.cpp.
 
 TEST(Threshold, YuyvGivesTheSameMaskAsGrey) {
   auto g = std::make_unique<vision::ThresholdOutput>();

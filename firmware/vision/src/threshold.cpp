@@ -3,15 +3,13 @@
 #include <algorithm>
 #include <cstring>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include "vision/pixel_kernels.hpp"
 
 namespace arreg::vision {
 namespace {
 
 constexpr int kTile = limits::kThresholdTilePx;
-static_assert(kTile == 16, "the SSE2 row path compares one tile per 16-byte vector");
+static_assert(kTile == 16, "the vector tile statistics reduce one tile per 16-byte lane");
 constexpr uint16_t kFar = 0xFFFF;
 
 bool validInput(const ThresholdInput& in) {
@@ -19,16 +17,14 @@ bool validInput(const ThresholdInput& in) {
          in.image.height <= limits::kMaxFrameHeight && (in.image.stepBytes == 1 || in.image.stepBytes == 2);
 }
 
-/// Min and max of the 2x2 means of one row pair, per tile (see threshold.hpp).
+/// Min and max of the 2x2 means of one tile row's row pairs, per tile (see threshold.hpp).
 void tileRowStats(const LumaView& img, int ty, ThresholdOutput& out) {
   const int y0 = ty * kTile;
   const int y1 = std::min(y0 + kTile, img.height);
   uint8_t lo[limits::kMaxTilesX], hi[limits::kMaxTilesX];
   std::fill(lo, lo + out.tilesX, uint8_t(255));
   std::fill(hi, hi + out.tilesX, uint8_t(0));
-  for (int y = y0; y < y1; y += 2) {
-    tileStatsRowFast(img.row(y), img.row(std::min(y + 1, y1 - 1)), img.stepBytes, img.width, lo, hi);
-  }
+  pixelKernels().tileStatsBand(img.row(y0), img.strideBytes, y1 - y0, img.stepBytes, img.width, lo, hi);
   uint16_t* mn = out.tileMin4.data() + std::size_t(ty) * out.tilesX;
   uint16_t* mx = out.tileMax4.data() + std::size_t(ty) * out.tilesX;
   for (int tx = 0; tx < out.tilesX; ++tx) {
@@ -78,19 +74,39 @@ void setThresholds(ThresholdOutput& out, std::size_t k, int mid, int white, int 
   out.tileThresholdBlackCcc[k] = uint8_t(black);
 }
 
+/// The 3x3 neighbourhood extremes in two separable passes: this one takes each tile's row neighbours (tx - 1 ..
+/// tx + 1, clipped) into rowMin4 / rowMax4, the caller the column neighbours of those (the same min and max).
+void neighbourhoodRows(ThresholdOutput& out) {
+  const int nx = out.tilesX;
+  for (int ty = 0; ty < out.tilesY; ++ty) {
+    const std::size_t r = std::size_t(ty) * std::size_t(nx);
+    for (int tx = 0; tx < nx; ++tx) {
+      const std::size_t i0 = r + std::size_t(std::max(tx - 1, 0)), i1 = r + std::size_t(std::min(tx + 1, nx - 1));
+      uint16_t lo = out.tileMin4[i0], hi = out.tileMax4[i0];
+      for (std::size_t i = i0 + 1; i <= i1; ++i) {
+        lo = std::min(lo, out.tileMin4[i]);
+        hi = std::max(hi, out.tileMax4[i]);
+      }
+      out.rowMin4[r + std::size_t(tx)] = lo;
+      out.rowMax4[r + std::size_t(tx)] = hi;
+    }
+  }
+}
+
 bool neighbourhoodThresholds(ThresholdOutput& out, const Params& p) {
   bool any = false;
   out.noiseFloor = noiseFloor(out);
   const int minRange4 = 4 * std::max<int>(p.minTileContrast, p.noiseFloorFactor * out.noiseFloor);
   const int minPercent = p.minTileContrastPercent;
+  neighbourhoodRows(out);
+  const std::size_t nx = std::size_t(out.tilesX);
   for (int ty = 0; ty < out.tilesY; ++ty) {
+    const std::size_t j0 = std::size_t(std::max(ty - 1, 0)), j1 = std::size_t(std::min(ty + 1, out.tilesY - 1));
     for (int tx = 0; tx < out.tilesX; ++tx) {
       uint16_t lo = 0xFFFF, hi = 0;
-      for (int j = std::max(ty - 1, 0); j <= std::min(ty + 1, out.tilesY - 1); ++j) {
-        for (int i = std::max(tx - 1, 0); i <= std::min(tx + 1, out.tilesX - 1); ++i) {
-          lo = std::min(lo, out.tileMin4[std::size_t(j) * out.tilesX + i]);
-          hi = std::max(hi, out.tileMax4[std::size_t(j) * out.tilesX + i]);
-        }
+      for (std::size_t j = j0; j <= j1; ++j) {
+        lo = std::min(lo, out.rowMin4[j * nx + std::size_t(tx)]);
+        hi = std::max(hi, out.rowMax4[j * nx + std::size_t(tx)]);
       }
       const std::size_t k = std::size_t(ty) * out.tilesX + tx;
       const int range = int(hi) - int(lo);
@@ -154,184 +170,34 @@ void localTileThresholds(const LumaView& img, const Params& p, ThresholdOutput& 
 }  // namespace
 
 namespace {
-inline uint8_t mean2(int a, int b) { return uint8_t((a + b + 1) >> 1); }
-}  // namespace
 
-void tileStatsRowReference(const uint8_t* a, const uint8_t* b, int stepBytes, int width, uint8_t* lo,
-                           uint8_t* hi) {
-  for (int x = 0; x < width; x += 2) {
-    const int x1 = std::min(x + 1, width - 1);  // an odd last column pairs with itself
-    const uint8_t m = mean2(mean2(a[std::ptrdiff_t(x) * stepBytes], b[std::ptrdiff_t(x) * stepBytes]),
-                            mean2(a[std::ptrdiff_t(x1) * stepBytes], b[std::ptrdiff_t(x1) * stepBytes]));
-    uint8_t& l = lo[x / kTile];
-    uint8_t& h = hi[x / kTile];
-    l = std::min(l, m);
-    h = std::max(h, m);
+/// Per-pixel thresholds of one tile row (the tile's threshold repeated over its 16 columns), so the kernels
+/// compare each pixel with its own byte.
+void expandThresholds(const uint8_t* tileThresholds, int width, uint8_t* perPixel) {
+  for (int x = 0; x < width; x += kTile) {
+    std::memset(perPixel + x, tileThresholds[x / kTile], std::size_t(std::min(kTile, width - x)));
   }
 }
-
-#if defined(__SSE2__)
-namespace {
-/// The 16 luma bytes of tile `t` of a row: grey (stepBytes 1) as is, YUYV (stepBytes 2) with the chroma bytes
-/// dropped by masking each 16-bit pair to its low byte and packing.
-inline __m128i loadTileLuma(const uint8_t* row, int stepBytes, int t) {
-  if (stepBytes == 1) return _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + t * kTile));
-  const __m128i lowBytes = _mm_set1_epi16(0x00FF);
-  const uint8_t* p = row + 2 * t * kTile;
-  const __m128i a = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)), lowBytes);
-  const __m128i b = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16)), lowBytes);
-  return _mm_packus_epi16(a, b);
-}
-}  // namespace
-#endif
-
-void tileStatsRowFast(const uint8_t* a, const uint8_t* b, int stepBytes, int width, uint8_t* lo, uint8_t* hi) {
-#if defined(__SSE2__)
-  const int full = width / kTile;
-  const __m128i oddBytes = _mm_set1_epi16(int16_t(0xFF00));
-  for (int t = 0; t < full; ++t) {
-    const __m128i vert = _mm_avg_epu8(loadTileLuma(a, stepBytes, t), loadTileLuma(b, stepBytes, t));
-    // even lanes: the 2x2 mean of columns 2i, 2i+1 (avg rounds up, like mean2); odd lanes made neutral
-    const __m128i quad = _mm_avg_epu8(vert, _mm_srli_si128(vert, 1));
-    __m128i mn = _mm_or_si128(quad, oddBytes), mx = _mm_andnot_si128(oddBytes, quad);
-    mn = _mm_min_epu8(mn, _mm_srli_si128(mn, 8));
-    mx = _mm_max_epu8(mx, _mm_srli_si128(mx, 8));
-    mn = _mm_min_epu8(mn, _mm_srli_si128(mn, 4));
-    mx = _mm_max_epu8(mx, _mm_srli_si128(mx, 4));
-    mn = _mm_min_epu8(mn, _mm_srli_si128(mn, 2));
-    mx = _mm_max_epu8(mx, _mm_srli_si128(mx, 2));
-    lo[t] = std::min(lo[t], uint8_t(_mm_cvtsi128_si32(mn) & 0xFF));
-    hi[t] = std::max(hi[t], uint8_t(_mm_cvtsi128_si32(mx) & 0xFF));
-  }
-  const int done = full * kTile;
-  if (done < width) {
-    tileStatsRowReference(a + std::ptrdiff_t(done) * stepBytes, b + std::ptrdiff_t(done) * stepBytes, stepBytes,
-                          width - done, lo + full, hi + full);
-  }
-#else
-  tileStatsRowReference(a, b, stepBytes, width, lo, hi);
-#endif
-}
-
-void thresholdRowReference(const uint8_t* row, int stepBytes, int width, const uint8_t* tileThresholds,
-                           uint64_t* dst) {
-  const int words = (width + 63) / 64;
-  for (int k = 0; k < words; ++k) dst[k] = 0;
-  for (int x = 0; x < width; ++x) {
-    if (row[std::ptrdiff_t(x) * stepBytes] > tileThresholds[x / kTile]) dst[x >> 6] |= uint64_t(1) << (x & 63);
-  }
-}
-
-
-void thresholdRowFast(const uint8_t* row, int stepBytes, int width, const uint8_t* tileThresholds, uint64_t* dst) {
-#if defined(__SSE2__)
-  const int words = (width + 63) / 64;
-  for (int k = 0; k < words; ++k) dst[k] = 0;
-  const int full = width / kTile;
-  for (int t = 0; t < full; ++t) {
-    __m128i v = loadTileLuma(row, stepBytes, t);
-    // grey > t  <=>  saturating grey - t != 0
-    const __m128i diff = _mm_subs_epu8(v, _mm_set1_epi8(char(tileThresholds[t])));
-    const int zero = _mm_movemask_epi8(_mm_cmpeq_epi8(diff, _mm_setzero_si128()));
-    const uint64_t bits = uint64_t(~zero & 0xFFFF);
-    const int x = t * kTile;
-    dst[x >> 6] |= bits << (x & 63);
-  }
-  for (int x = full * kTile; x < width; ++x) {
-    if (row[std::ptrdiff_t(x) * stepBytes] > tileThresholds[x / kTile]) dst[x >> 6] |= uint64_t(1) << (x & 63);
-  }
-#else
-  thresholdRowReference(row, stepBytes, width, tileThresholds, dst);
-#endif
-}
-
-#if defined(__SSE2__)
-namespace {
-
-/// The three thresholds of a row's tiles as vectors of (threshold ^ 0x80), so that grey > threshold is one signed
-/// byte compare of (grey ^ 0x80); built once per tile row (16 pixel rows).
-struct TileVectors {
-  __m128i thr[3][limits::kMaxTilesX];
-  void set(const uint8_t* const tileThresholds[3], int tiles) {
-    for (int m = 0; m < 3; ++m) {
-      for (int t = 0; t < tiles; ++t) thr[m][t] = _mm_set1_epi8(char(tileThresholds[m][t] ^ 0x80));
-    }
-  }
-};
-
-void threeMasksRow(const uint8_t* row, int stepBytes, int width, const uint8_t* const tileThresholds[3],
-                   const TileVectors& tv, uint64_t* const dst[3]) {
-  const int full = width / kTile;
-  const __m128i sign = _mm_set1_epi8(char(0x80));
-  // four tiles make one word: build the three words in registers and store each once
-  uint64_t w0 = 0, w1 = 0, w2 = 0;
-  for (int t = 0; t < full; ++t) {
-    __m128i v = loadTileLuma(row, stepBytes, t);
-    v = _mm_xor_si128(v, sign);
-    const int shift = (t & 3) * kTile;
-    w0 |= uint64_t(uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(v, tv.thr[0][t])))) << shift;
-    w1 |= uint64_t(uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(v, tv.thr[1][t])))) << shift;
-    w2 |= uint64_t(uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(v, tv.thr[2][t])))) << shift;
-    if ((t & 3) == 3) {
-      dst[0][t >> 2] = w0;
-      dst[1][t >> 2] = w1;
-      dst[2][t >> 2] = w2;
-      w0 = w1 = w2 = 0;
-    }
-  }
-  // the partial last word: the full tiles' bits so far, then the remaining pixels one by one
-  for (int x = full * kTile; x < width; ++x) {
-    const uint8_t g = row[std::ptrdiff_t(x) * stepBytes];
-    const uint64_t bit = uint64_t(1) << (x & 63);
-    w0 |= g > tileThresholds[0][x / kTile] ? bit : 0;
-    w1 |= g > tileThresholds[1][x / kTile] ? bit : 0;
-    w2 |= g > tileThresholds[2][x / kTile] ? bit : 0;
-  }
-  if ((full & 3) != 0 || full * kTile < width) {
-    const int k = full >> 2;
-    dst[0][k] = w0;
-    dst[1][k] = w1;
-    dst[2][k] = w2;
-  }
-}
-
-}  // namespace
-#endif
-
-void thresholdRow3Fast(const uint8_t* row, int stepBytes, int width, const uint8_t* const tileThresholds[3],
-                       uint64_t* const dst[3]) {
-#if defined(__SSE2__)
-  TileVectors tv;
-  tv.set(tileThresholds, (width + kTile - 1) / kTile);
-  threeMasksRow(row, stepBytes, width, tileThresholds, tv, dst);
-#else
-  for (int m = 0; m < 3; ++m) thresholdRowReference(row, stepBytes, width, tileThresholds[m], dst[m]);
-#endif
-}
-
-namespace {
 
 /// The comparison pass: the mid-level mask, and the two kind-biased masks when asked for (one read of each pixel
 /// for all three).
 void compareRows(const LumaView& img, bool biased, ThresholdOutput& out) {
-#if defined(__SSE2__)
-  TileVectors tv;
-#endif
+  const PixelKernels& k = pixelKernels();
+  const int masks = biased ? 3 : 1;
+  const uint8_t* tiles[3] = {out.tileThreshold.data(), out.tileThresholdWhiteCcc.data(),
+                             out.tileThresholdBlackCcc.data()};
+  const uint8_t* thr[3] = {out.pixelThreshold[0].data(), out.pixelThreshold[1].data(), out.pixelThreshold[2].data()};
   for (int y = 0; y < img.height; ++y) {
-    const std::size_t t = std::size_t(y / kTile) * out.tilesX;
+    if (y % kTile == 0) {
+      const std::size_t t = std::size_t(y / kTile) * out.tilesX;
+      for (int m = 0; m < masks; ++m) expandThresholds(tiles[m] + t, img.width, out.pixelThreshold[m].data());
+    }
     if (!biased) {
-      thresholdRowFast(img.row(y), img.stepBytes, img.width, out.tileThreshold.data() + t, out.mask.row(y));
+      k.compareRow(img.row(y), img.stepBytes, img.width, thr[0], out.mask.row(y));
       continue;
     }
-    const uint8_t* thr[3] = {out.tileThreshold.data() + t, out.tileThresholdWhiteCcc.data() + t,
-                             out.tileThresholdBlackCcc.data() + t};
     uint64_t* dst[3] = {out.mask.row(y), out.whiteCccMask.row(y), out.blackCccMask.row(y)};
-#if defined(__SSE2__)
-    if (y % kTile == 0) tv.set(thr, out.tilesX);
-    threeMasksRow(img.row(y), img.stepBytes, img.width, thr, tv, dst);
-#else
-    thresholdRow3Fast(img.row(y), img.stepBytes, img.width, thr, dst);
-#endif
+    k.compareRow3(img.row(y), img.stepBytes, img.width, thr, dst);
   }
 }
 

@@ -9,7 +9,8 @@
 /// frame's noise floor (lower quartile of the single tiles' ranges) is 'no-edge' and takes the threshold of the nearest tile that has contrast (two
 /// raster passes over the tile grid), so large uniform areas keep the colour of their surroundings instead of
 /// turning into noise. If no tile has contrast the frame gets the mid-range of its extremes. Cost: one pass over the
-/// pixels for the tile statistics and one for the comparison; linear in pixel count.
+/// pixels for the tile statistics and one for the comparison; linear in pixel count. The pixel work is done by the
+/// kernels of pixel_kernels.hpp (scalar reference, SSE2/AVX2, NEON: identical bits).
 /// Kind-biased masks (kLocalTiles with Params::kindBiasedMasks): the same pass also writes two more masks with the
 /// edge tiles' thresholds at lo + whiteCccThresholdPercent % and lo + blackCccThresholdPercent % of the
 /// neighbourhood range instead of halfway. A small blurred white CCC's thin dark ring only darkens to ~40-60% of
@@ -55,30 +56,17 @@ struct ThresholdOutput {
   std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileMin4{};  ///< 4x grey
   std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileMax4{};
   std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileDistance{};
+  /// Min / max of each tile and its row neighbours (the first pass of the 3x3 neighbourhood), 4x grey.
+  std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> rowMin4{};
+  std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> rowMax4{};
   std::array<uint16_t, 256> rangeHistogram{};  ///< single-tile max - min, grey levels
+  /// The current tile row's thresholds per pixel, one row per mask (the kernels' input, pixel_kernels.hpp).
+  std::array<std::array<uint8_t, limits::kMaxFrameWidth>, 3> pixelThreshold{};
   uint16_t noiseFloor = 0;                     ///< lower quartile of the single-tile ranges, grey levels
 };
 
 /// Thresholds `in.image` into `out.mask`. Errors: kBadInput (empty image, too large, null params).
 /// Allowed in the frame loop; no allocation.
 Status<VisionError> run(const ThresholdInput& in, ThresholdOutput& out);
-
-/// The tile statistics of one row pair (rows a, b), scalar reference: for each even x, the 2x2 mean
-/// m = avg(avg(a[x], b[x]), avg(a[x+1], b[x+1])) with avg(p, q) = (p + q + 1) >> 1 (an odd last column pairs with
-/// itself) lowers lo[x / 16] and raises hi[x / 16]. Exposed so tests can check the fast path bit for bit.
-void tileStatsRowReference(const uint8_t* a, const uint8_t* b, int stepBytes, int width, uint8_t* lo, uint8_t* hi);
-/// The same with the fast path the stage uses (SSE2 where available).
-void tileStatsRowFast(const uint8_t* a, const uint8_t* b, int stepBytes, int width, uint8_t* lo, uint8_t* hi);
-
-/// The comparison step alone, on one row, scalar reference: bit x of `dst` = row[x] > threshold[x / 16].
-/// Exposed so tests can check the fast path against it bit for bit.
-void thresholdRowReference(const uint8_t* row, int stepBytes, int width, const uint8_t* tileThresholds,
-                           uint64_t* dst);
-/// The same with the fast path the stage uses (SSE2 where available, else the reference).
-void thresholdRowFast(const uint8_t* row, int stepBytes, int width, const uint8_t* tileThresholds, uint64_t* dst);
-/// Three comparisons of one row in one read of its pixels (the mid-level and the two kind-biased masks):
-/// dst[m] = thresholdRowReference(row, ..., tileThresholds[m]) for m = 0, 1, 2, bit for bit.
-void thresholdRow3Fast(const uint8_t* row, int stepBytes, int width, const uint8_t* const tileThresholds[3],
-                       uint64_t* const dst[3]);
 
 }  // namespace arreg::vision

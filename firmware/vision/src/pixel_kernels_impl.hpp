@@ -1,0 +1,24 @@
+#pragma once
+/// @file pixel_kernels_impl.hpp
+/// Internal to arreg_vision: the per-architecture kernel tables behind pixel_kernels.hpp, and the scalar pieces
+/// the vector kernels finish their partial tails with.
+#include "vision/pixel_kernels.hpp"
+
+namespace arreg::vision::detail {
+
+extern const PixelKernels kScalarKernels;
+#if defined(__x86_64__)
+extern const PixelKernels kSse2Kernels;
+extern const PixelKernels kAvx2Kernels;  ///< only to be called when the CPU has AVX2
+#endif
+#if defined(__aarch64__)
+extern const PixelKernels kNeonKernels;
+#endif
+
+/// Tile statistics of one row pair (a, b) of pixels [x0, width), scalar; x0 even.
+void tileStatsPairScalar(const uint8_t* a, const uint8_t* b, int stepBytes, int x0, int width, uint8_t* lo,
+                         uint8_t* hi);
+/// Bits [x0, width) of a compared row ORed into dst (their words must hold zero there), scalar.
+void compareTailScalar(const uint8_t* row, int stepBytes, int x0, int width, const uint8_t* thr, uint64_t* dst);
+
+}  // namespace arreg::vision::detail
