@@ -22,7 +22,7 @@ constexpr ColumnSums kColumnSums{};
 
 /// Adds run r to its provisional component. Runs reach a label in raster order, so the label's minY is its
 /// first run's (set when it opened) and its maxY is the current row.
-inline void addRun(Component& c, const Run& r, int width, int height) {
+inline void addRun(Component& c, const Run& r, int width, uint8_t edgeRow) {
   const int64_t a = r.x0, b = r.x1, y = r.y, n = b - a;
   const int64_t sx = kColumnSums.x[r.x1] - kColumnSums.x[r.x0];
   c.area += n;
@@ -35,7 +35,7 @@ inline void addRun(Component& c, const Run& r, int width, int height) {
   c.maxX = std::max<int16_t>(c.maxX, int16_t(b - 1));
   c.maxY = int16_t(y);
   // bitwise, not ||: one unpredictable branch per run less
-  c.touchesBorder |= uint8_t((a == 0) | (b == width) | (y == 0) | (y == height - 1));
+  c.touchesBorder |= uint8_t((a == 0) | (b == width) | edgeRow);
 }
 
 void mergeInto(Component& dst, const Component& src) {
@@ -73,7 +73,10 @@ class RowLabeller {
     }
     uint32_t label = kNoComponent;
     // 6-connectivity: the row above touches [x0, x1] (one pixel to the right included)
-    while (j_ < prevEnd && runs_[j_].x1 <= x0) ++j_;
+    // the row above (if any) ends with a run whose x1 is the width > x0, so this scan stops inside it
+    if (j_ < prevEnd) {
+      while (runs_[j_].x1 <= x0) ++j_;
+    }
     // colours alternate along a row, so the same-colour runs above are every other one from the first: no
     // per-run colour test (a branch the predictor missed on one run in three)
     uint32_t k = j_ < prevEnd ? j_ + uint32_t(runs_[j_].white ^ white) : prevEnd;
@@ -88,10 +91,13 @@ class RowLabeller {
     r.white = white;
     r.reserved = 0;
     r.label = label;
-    addRun(comps_[label], r, width_, height_);
+    addRun(comps_[label], r, width_, edgeRow_);
     return true;
   }
-  void startRow(uint32_t prevBegin) { j_ = prevBegin; }
+  void startRow(uint32_t prevBegin, int y) {
+    j_ = prevBegin;
+    edgeRow_ = uint8_t(y == 0 || y == height_ - 1);
+  }
   uint32_t runCount() const { return nRuns_; }
   VisionError overflow() const { return overflow_; }
   /// Sets the output's sizes (and, after an overflow, counts the refused element in its IVector).
@@ -142,6 +148,7 @@ class RowLabeller {
   uint32_t nRuns_ = 0, nComps_ = 0;
   int width_, height_;
   uint32_t j_ = 0;
+  uint8_t edgeRow_ = 0;  ///< the current row is the first or the last
   VisionError overflow_ = VisionError::kBadInput;
 };
 
@@ -194,7 +201,7 @@ Status<VisionError> run(const LabellingInput& in, LabellingOutput& out) {
     const uint64_t* w = m.row(y);
     const uint32_t rowBegin = labeller.runCount();
     rowStart[y] = rowBegin;
-    labeller.startRow(y > 0 ? rowStart[y - 1] : 0);
+    labeller.startRow(y > 0 ? rowStart[y - 1] : 0, y);
     uint8_t white = uint8_t(w[0] & 1u);
     int start = 0;
     uint64_t carry = w[0] & 1u;  // pixel "left of x = 0" equals pixel 0: no transition there
