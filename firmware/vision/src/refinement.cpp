@@ -120,9 +120,47 @@ struct Window {
   int x0 = 0, y0 = 0;  ///< integer origin of the plane coordinates (u, v)
 };
 
-/// Quadratic form of pixel (x, y) relative to the ellipse, px^4 Q24.
-inline int64_t form(const Ellipse& e, int64_t dxQ8, int64_t rowLin, int64_t rowConst) {
-  return e.cyy * dxQ8 * dxQ8 + rowLin * dxQ8 + rowConst;
+/// The quadratic form of the pixels of one row relative to the ellipse (px^4 Q24), stepped along x exactly:
+/// q(x) = cyy dx^2 + lin dx + c with dx = 256 x - mx, so q(x+1) - q(x) = cyy (512 dx + 65536) + 256 lin, whose own
+/// step is 2^17 cyy. Integer adds only: the same values as evaluating the form at each pixel.
+struct RowForm {
+  int64_t q, dq, ddq;
+  RowForm(const Ellipse& e, int y, int x) {
+    const int64_t dy = int64_t(y) * 256 - e.myQ8;
+    const int64_t lin = -2 * e.cxy * dy, dx = int64_t(x) * 256 - e.mxQ8;
+    q = e.cyy * dx * dx + lin * dx + e.cxx * dy * dy;
+    dq = e.cyy * (512 * dx + 65536) + 256 * lin;
+    ddq = e.cyy * 131072;
+  }
+  void step() {
+    q += dq;
+    dq += ddq;
+  }
+};
+
+/// The sums over u of one row's samples; v is constant along the row and folded in once by addRow (the same
+/// integer totals as PlaneSums::add per sample).
+struct RowSums {
+  int64_t n = 0, su = 0, suu = 0, si = 0, sui = 0;
+  void add(int64_t u, int64_t i) {
+    ++n;
+    su += u;
+    suu += u * u;
+    si += i;
+    sui += u * i;
+  }
+};
+
+void addRow(PlaneSums& p, const RowSums& r, int64_t v) {
+  p.n += r.n;
+  p.su += r.su;
+  p.sv += r.n * v;
+  p.suu += r.suu;
+  p.suv += r.su * v;
+  p.svv += r.n * v * v;
+  p.si += r.si;
+  p.sui += r.sui;
+  p.svi += r.si * v;
 }
 
 void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring) {
@@ -135,18 +173,20 @@ void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSum
   for (int y = ya; y <= yb; ++y) {
     int lo, hi;
     if (!rowSpan(e, y, w.z.surroundHi, img.width, lo, hi)) continue;
-    const int64_t dy = int64_t(y) * 256 - e.myQ8;
-    const int64_t rowLin = -2 * e.cxy * dy, rowConst = e.cxx * dy * dy;
     const uint8_t* row = img.row(y);
-    for (int x = lo; x <= hi; ++x) {
-      const int64_t q = form(e, int64_t(x) * 256 - e.mxQ8, rowLin, rowConst);
+    RowForm f(e, y, lo);
+    RowSums c, r;
+    for (int x = lo; x <= hi; ++x, f.step()) {
+      const int64_t q = f.q;
       const int64_t grey = row[std::ptrdiff_t(x) * img.stepBytes];
       if (q <= tCore || (q >= tSurLo && q <= tSurHi)) {
-        centre.add(x - w.x0, y - w.y0, grey);
+        c.add(x - w.x0, grey);
       } else if (q >= tRingLo && q <= tRingHi) {
-        ring.add(x - w.x0, y - w.y0, grey);
+        r.add(x - w.x0, grey);
       }
     }
+    addRow(centre, c, y - w.y0);
+    addRow(ring, r, y - w.y0);
   }
 }
 
@@ -165,6 +205,36 @@ int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16) {
   return (int64_t(1) << 36) / diffQ16;
 }
 
+/// One row of weightSums over [lo, hi]: the sums over u (v is folded in by the caller). cAt is C at (lo, v) in
+/// grey Q16, stepped by the plane's slope; the 1/(C - R) interpolation is stepped by invStepQ16 per pixel.
+struct WeightRow {
+  RowForm f;
+  int64_t cAt, cStep, invLo, invStepQ16;
+};
+
+void weightRow(const uint8_t* row, int stepBytes, int lo, int hi, int64_t u0, WeightRow r, int64_t tIn, int64_t tOut,
+               WeightSums& s) {
+  int64_t invAcc = 0;  // invStepQ16 (x - lo)
+  for (int x = lo; x <= hi; ++x, r.f.step(), r.cAt += r.cStep, invAcc += r.invStepQ16) {
+    const int64_t q = r.f.q;
+    if (q > tOut) continue;
+    const int64_t u = u0 + (x - lo);
+    const int64_t inv = r.invLo + (invAcc >> 16);
+    const int64_t num = (r.cAt - (int64_t(row[std::ptrdiff_t(x) * stepBytes]) << 16)) >> 8;  // Q8
+    // clamped to [0, 1]: in the flat parts (w ~ 0 or 1) that halves the noise variance and shifts their mean
+    // uniformly (no centroid bias); the blurred edges, where the signal is, stay inside (0, 1) and linear
+    const int64_t wr = std::clamp<int64_t>((num * inv) >> 16, 0, kOneQ12);  // Q12
+    s.ring += wr;
+    s.ringU += wr * u;
+    if (q <= tIn) {
+      ++s.inN;
+      s.inU += u;
+      s.inW += wr;
+      s.inWU += wr * u;
+    }
+  }
+}
+
 void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
                 WeightSums& s) {
   const Ellipse& e = w.e;
@@ -174,35 +244,23 @@ void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plan
   for (int y = ya; y <= yb; ++y) {
     int lo, hi;
     if (!rowSpan(e, y, w.z.outer, img.width, lo, hi)) continue;
-    const int64_t dy = int64_t(y) * 256 - e.myQ8;
-    const int64_t rowLin = -2 * e.cxy * dy, rowConst = e.cxx * dy * dy;
     const int64_t v = y - w.y0;
     // 1/(C - R) varies slowly (illumination): interpolate it linearly along the row between the span ends
     const int64_t invLo = inverseQ20(c.at(lo - w.x0, v) - r.at(lo - w.x0, v), minDiffQ16);
     const int64_t invHi = inverseQ20(c.at(hi - w.x0, v) - r.at(hi - w.x0, v), minDiffQ16);
     const int64_t invStepQ16 = hi > lo ? ((invHi - invLo) * 65536) / (hi - lo) : 0;
-    const uint8_t* row = img.row(y);
-    for (int x = lo; x <= hi; ++x) {
-      const int64_t q = form(e, int64_t(x) * 256 - e.mxQ8, rowLin, rowConst);
-      if (q > tOut) continue;
-      const int64_t u = x - w.x0;
-      const int64_t inv = invLo + ((invStepQ16 * (x - lo)) >> 16);
-      const int64_t num = (c.at(u, v) - (int64_t(row[std::ptrdiff_t(x) * img.stepBytes]) << 16)) >> 8;  // Q8
-      // clamped to [0, 1]: in the flat parts (w ~ 0 or 1) that halves the noise variance and shifts their mean
-      // uniformly (no centroid bias); the blurred edges, where the signal is, stay inside (0, 1) and linear
-      const int64_t wr = std::clamp<int64_t>((num * inv) >> 16, 0, kOneQ12);  // Q12
-      s.ring += wr;
-      s.ringU += wr * u;
-      s.ringV += wr * v;
-      if (q <= tIn) {
-        ++s.inN;
-        s.inU += u;
-        s.inV += v;
-        s.inW += wr;
-        s.inWU += wr * u;
-        s.inWV += wr * v;
-      }
-    }
+    WeightSums row;
+    weightRow(img.row(y), img.stepBytes, lo, hi, lo - w.x0,
+              WeightRow{RowForm(e, y, lo), c.at(lo - w.x0, v), c.b, invLo, invStepQ16}, tIn, tOut, row);
+    s.ring += row.ring;
+    s.ringU += row.ringU;
+    s.ringV += row.ring * v;
+    s.inN += row.inN;
+    s.inU += row.inU;
+    s.inV += row.inN * v;
+    s.inW += row.inW;
+    s.inWU += row.inWU;
+    s.inWV += row.inW * v;
   }
 }
 

@@ -174,9 +174,13 @@ namespace {
 /// Per-pixel thresholds of one tile row (the tile's threshold repeated over its 16 columns), so the kernels
 /// compare each pixel with its own byte.
 void expandThresholds(const uint8_t* tileThresholds, int width, uint8_t* perPixel) {
-  for (int x = 0; x < width; x += kTile) {
-    std::memset(perPixel + x, tileThresholds[x / kTile], std::size_t(std::min(kTile, width - x)));
+  const int full = width / kTile;
+  for (int t = 0; t < full; ++t) {  // two 8-byte stores per tile (a memset call per tile cost 3x more)
+    const uint64_t v = 0x0101010101010101ULL * tileThresholds[t];
+    std::memcpy(perPixel + t * kTile, &v, 8);
+    std::memcpy(perPixel + t * kTile + 8, &v, 8);
   }
+  if (full * kTile < width) std::memset(perPixel + full * kTile, tileThresholds[full], std::size_t(width - full * kTile));
 }
 
 /// The comparison pass: the mid-level mask, and the two kind-biased masks when asked for (one read of each pixel
