@@ -102,6 +102,28 @@ TEST(Fixed, SqrtOfPerfectSquaresIsExact) {
   EXPECT_EQ(sqrt(Q32::fromInt(1 << 20)), Q32::fromInt(1 << 10));
 }
 
+/// The integer square root rounded to nearest, against its definition: r = round(sqrt(v)) means
+/// (r - 1/2)^2 <= v < (r + 1/2)^2, i.e. r^2 - r < v + 1 and v < r^2 + r + 1 (the clz start must not change it).
+TEST(Fixed, IntegerSqrtRoundsToNearest) {
+  std::mt19937_64 rng(99);
+  std::printf("seed 99\n");
+  auto check = [](uint64_t v) {
+    const unsigned __int128 r = arreg::detail::isqrtRound<uint64_t>(v);
+    ASSERT_LE(r * r - r, (unsigned __int128)v) << v;  // r^2 - r <= v
+    ASSERT_LT((unsigned __int128)v, r * r + r + 1) << v;
+    const uint32_t v32 = uint32_t(v);
+    const uint64_t r32 = arreg::detail::isqrtRound<uint32_t>(v32);
+    ASSERT_LE(r32 * r32 - r32, uint64_t(v32)) << v32;
+    ASSERT_LT(uint64_t(v32), r32 * r32 + r32 + 1) << v32;
+  };
+  for (uint64_t v = 0; v < 70000; ++v) check(v);
+  for (int b = 0; b < 64; ++b) {
+    for (int64_t d = -2; d <= 2; ++d) check((uint64_t(1) << b) + uint64_t(d));
+  }
+  check(~uint64_t(0) >> 2);  // the largest value whose rounded root still fits the search's top bit
+  for (int i = 0; i < 200000; ++i) check(rng() >> (rng() % 3));
+}
+
 TEST(Fixed, IsConstexpr) {
   constexpr Q16 x = Q16::fromInt(3) * Q16::fromRatio(1, 2);
   static_assert(x.raw() == (3 << 15));

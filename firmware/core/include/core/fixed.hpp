@@ -79,6 +79,10 @@ template <typename U>
 constexpr U isqrtRound(U v) {
   U result = 0;
   U bit = U(1) << (sizeof(U) * 8 - 2);
+  if constexpr (sizeof(U) <= 8) {
+    // the highest power of 4 <= v straight from the leading-zero count (the loop below finds the same one)
+    bit = v == 0 ? U(0) : U(U(1) << ((63 - __builtin_clzll(uint64_t(v))) & ~1));
+  }
   while (bit > v) bit >>= 2;
   while (bit != 0) {
     if (v >= result + bit) {
