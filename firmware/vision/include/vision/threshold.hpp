@@ -18,8 +18,8 @@
 /// white-biased mask (60%) keeps the ring closed while the centre's peak (~75%) stays white. The black-biased mask
 /// (40%) does the same for a black CCC's thin white ring. Pairing takes only white CCCs from the first and only
 /// black ones from the second. Uniform tiles keep their one-colour threshold in all three masks. Cost: the three
-/// comparisons share one read of each pixel (~+30 us per 640x480 frame on the host); labelling the two extra
-/// masks costs more (~+130 us, FrontEnd).
+/// comparisons share one read of each pixel (~+14 us per 640x480 frame on the host, AVX2); labelling the two extra
+/// masks costs more (~+90 us, FrontEnd).
 /// kGlobalFixed: the paper's baseline, grey > Params::globalThreshold (no biased masks).
 #include <array>
 #include <cstdint>
