@@ -20,6 +20,8 @@ overlay::ObjectPose toOverlay(const track::PoseQ32& p) {
   return o;
 }
 
+vision::LumaView lumaOf(const hal::CameraFrame& frame);
+
 }  // namespace
 
 const char* statusName(TrackStatus s) {
@@ -37,6 +39,14 @@ const char* stageName(Stage s) {
   return kNames[idx(s)];
 }
 
+namespace {
+vision::LumaView lumaOf(const hal::CameraFrame& frame) {
+  if (frame.format == hal::PixelFormat::kYuyv)
+    return vision::LumaView{frame.pixels.data, frame.pixels.width, frame.pixels.height, frame.pixels.stride, 2};
+  return vision::LumaView::grey(frame.pixels);
+}
+}  // namespace
+
 FrameLoop::FrameLoop(const StageParams& params)
     : frontEnd_(nullptr), recogniser_(params.recogniser), estimator_(params.pose), raster_(params.raster) {}
 
@@ -53,6 +63,9 @@ Status<FrameLoopError> FrameLoop::init(hal::Platform& platform, const FrameLoopC
   }
   everRegistered_ = false;
   lastRegisteredNs_ = 0;
+  predictor_ = track::RoiPredictor(config.roi);
+  framesSinceFullSearch_ = 0;
+  record_.trackingHits = record_.trackingFallbacks = 0;
   if (!platform.display.open() || !platform.statusLed.open() || !platform.cameraTrigger.open() ||
       !platform.imu.open() || !platform.camera.start())
     return FrameLoopError::kDeviceOpen;
@@ -64,7 +77,7 @@ Status<FrameLoopError> FrameLoop::init(hal::Platform& platform, const FrameLoopC
 
 void FrameLoop::mark(Stage s, uint64_t& t) {
   const uint64_t now = profNow();
-  record_.stageUs[idx(s)] = uint32_t((now - t + 500) / 1000);
+  record_.stageUs[idx(s)] += uint32_t((now - t + 500) / 1000);
   t = now;
 }
 
@@ -75,6 +88,8 @@ Status<FrameLoopError> FrameLoop::step() {
   uint64_t t = start;
   record_.targetCount = 0;
   record_.stageUs = {};
+  record_.trackingAttempted = record_.tracked = false;
+  record_.roiWindows = record_.roiPixels = 0;
   (void)p.cameraTrigger.set(true);
   Result<hal::CameraFrame, hal::CameraError> frame = p.camera.nextFrame(config_.cameraTimeoutMs);
   (void)p.cameraTrigger.set(false);
@@ -84,15 +99,10 @@ Status<FrameLoopError> FrameLoop::step() {
   record_.captureNs = frame.value().captureNs;
   record_.displayNs = record_.captureNs + config_.displayLatencyNs;
   mark(Stage::kCapture, t);
-  detect(frame.value());
+  const bool hit = config_.roiTracking && trackStep(frame.value(), t);
+  if (!hit) fullStep(frame.value(), t);
   p.camera.release(frame.value());  // the pixels are not needed past the front end
-  mark(Stage::kFrontEnd, t);
-  const Status<target::TargetError> rec = recogniser_.run(cccs_, *config_.target, matches_);
-  (void)rec;  // kNoTarget is the normal "nothing in view"; kOutputFull still leaves the best matches
-  record_.matches = uint32_t(matches_.size());
-  mark(Stage::kTarget, t);
-  estimate();
-  mark(Stage::kPose, t);
+  observeTargets();
   track();
   updateStatus();
   mark(Stage::kTrack, t);
@@ -120,13 +130,76 @@ void FrameLoop::detect(const hal::CameraFrame& frame) {
   record_.cccs = uint32_t(cccs_.size());
 }
 
+bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
+  if (!predictor_.tracking()) return false;
+  if (config_.fullSearchPeriodFrames != 0 && ++framesSinceFullSearch_ >= config_.fullSearchPeriodFrames) return false;
+  const track::RoiPredictInput pin{record_.captureNs, frame.pixels.width, frame.pixels.height};
+  if (!predictor_.run(pin, prediction_)) return false;  // nothing to track, or the windows would not be bounded
+  record_.trackingAttempted = true;
+  const vision::Params params = vision::Params::forGeometry(config_.target->ccc, frontEnd_.params());
+  (void)roiFrontEnd_.run(track::RoiFrontEndInput{lumaOf(frame), &prediction_.windows, &params}, cccs_, roiStats_);
+  record_.cccs = uint32_t(cccs_.size());
+  record_.roiWindows = roiStats_.windows;
+  record_.roiPixels = roiStats_.pixels;
+  mark(Stage::kFrontEnd, t);
+  recognise();
+  mark(Stage::kTarget, t);
+  estimate();
+  mark(Stage::kPose, t);
+  bool all = true;
+  for (const uint8_t pattern : prediction_.patterns) {
+    bool found = false;
+    for (std::size_t i = 0; i < record_.targetCount; ++i) found = found || record_.targets[i].measured.patternIndex == pattern;
+    all = all && found;
+  }
+  record_.tracked = all;
+  if (all) {
+    ++record_.trackingHits;
+    return true;
+  }
+  ++record_.trackingFallbacks;
+  record_.targetCount = 0;
+  return false;
+}
+
+void FrameLoop::fullStep(const hal::CameraFrame& frame, uint64_t& t) {
+  framesSinceFullSearch_ = 0;
+  detect(frame);
+  mark(Stage::kFrontEnd, t);
+  recognise();
+  mark(Stage::kTarget, t);
+  estimate();
+  mark(Stage::kPose, t);
+}
+
+void FrameLoop::recognise() {
+  const Status<target::TargetError> rec = recogniser_.run(cccs_, *config_.target, matches_);
+  (void)rec;  // kNoTarget is the normal "nothing in view"; kOutputFull still leaves the best matches
+  record_.matches = uint32_t(matches_.size());
+}
+
+/// The predictor learns this frame's registered patterns (their five centres and radii from the matches).
+void FrameLoop::observeTargets() {
+  for (std::size_t i = 0; i < record_.targetCount; ++i) {
+    const target::TargetMatch& m = matches_[targetMatch_[i]];
+    track::PatternObservation o;
+    o.patternIndex = m.patternIndex;
+    o.captureNs = record_.captureNs;
+    o.pointsPx = m.pointsPx;
+    o.outerRadiusPx = m.outerRadiusPx;
+    predictor_.observe(o);
+  }
+  predictor_.endFrame(record_.captureNs);
+}
+
 void FrameLoop::estimate() {
   record_.poseFailures = 0;
-  for (const target::TargetMatch& m : matches_) {
+  for (std::size_t k = 0; k < matches_.size(); ++k) {
     if (record_.targetCount == record_.targets.size()) break;  // cannot happen: kMaxDrawnTargets >= kMaxTargets
     DrawnTarget& d = record_.targets[record_.targetCount];
     d.model = nullptr;
-    if (estimator_.run(m, *config_.target, config_.camera, d.measured)) {
+    if (estimator_.run(matches_[k], *config_.target, config_.camera, d.measured)) {
+      targetMatch_[record_.targetCount] = uint8_t(k);
       ++record_.targetCount;
     } else {
       ++record_.poseFailures;

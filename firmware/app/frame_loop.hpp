@@ -37,6 +37,8 @@
 #include "pose/pose_estimator.hpp"
 #include "target/recogniser.hpp"
 #include "track/pose_filter.hpp"
+#include "track/roi_front_end.hpp"
+#include "track/roi_predictor.hpp"
 
 namespace arreg::app {
 
@@ -81,7 +83,15 @@ struct FrameRecord {
   /// targets[0 .. targetCount): DrawnTarget holds fixed-capacity vectors and is not copied, so a plain array.
   std::array<DrawnTarget, limits::kMaxDrawnTargets> targets;
   std::size_t targetCount = 0;
-  std::array<uint32_t, kStageCount> stageUs{};  ///< profiling clock, microseconds per stage
+  std::array<uint32_t, kStageCount> stageUs{};  ///< profiling clock, microseconds per stage (a fallback frame
+                                                ///< adds the tracking attempt's and the full search's times)
+  /// ROI tracking: the frame was first processed in windows (trackingAttempted); its targets came from them
+  /// (tracked, a hit) or from the full-frame search that followed (a fallback).
+  bool trackingAttempted = false;
+  bool tracked = false;
+  uint32_t roiWindows = 0;  ///< windows of the attempt
+  uint32_t roiPixels = 0;   ///< pixels thresholded in them
+  uint32_t trackingHits = 0, trackingFallbacks = 0;  ///< since init
   uint32_t totalUs = 0;
   FrontEndStats frontEnd;
 };
@@ -96,6 +106,15 @@ struct FrameLoopConfig {
   uint64_t blinkHalfPeriodNs = 250000000;
   uint32_t cameraTimeoutMs = 200;
   track::PoseFilterParams filter;
+  /// ROI tracking mode (track/roi_predictor.hpp, roi_front_end.hpp): once a pattern is registered, the next frame
+  /// is searched only in windows around its predicted CCCs, and in full when that does not give every tracked
+  /// pattern a pose. The CCCs found in windows are bit-identical to the full-frame ones (under the condition in
+  /// roi_front_end.hpp); off: every frame is searched in full.
+  bool roiTracking = true;
+  /// While tracking, every this many frames the full frame is searched anyway, so that a pattern coming into
+  /// view next to a tracked one is found (0: never).
+  uint32_t fullSearchPeriodFrames = 30;
+  track::RoiPredictorParams roi;
 };
 
 /// Parameters of the stage objects, fixed at construction (the stages are built once and not reassigned).
@@ -124,6 +143,13 @@ class FrameLoop {
   uint64_t profNow() { return platform_->profilingClock.nowNs(); }
   void mark(Stage s, uint64_t& t);
   void detect(const hal::CameraFrame& frame);
+  /// One frame in tracking mode: windows predicted from the last poses -> windowed front end -> recognition ->
+  /// pose. True (a hit) when every tracked pattern got a pose; false leaves no targets (the caller searches the
+  /// full frame).
+  bool trackStep(const hal::CameraFrame& frame, uint64_t& t);
+  void fullStep(const hal::CameraFrame& frame, uint64_t& t);
+  void recognise();
+  void observeTargets();
   void estimate();
   void track();
   void draw();
@@ -138,6 +164,12 @@ class FrameLoop {
   overlay::ProjectStage project_;
   overlay::RasterStage raster_;
   std::array<track::PoseFilter, limits::kMaxPatterns> filters_;
+  track::RoiPredictor predictor_;
+  track::RoiPredictOutput prediction_;
+  track::RoiFrontEnd roiFrontEnd_;
+  track::RoiFrontEndStats roiStats_;
+  uint32_t framesSinceFullSearch_ = 0;
+  std::array<uint8_t, limits::kMaxDrawnTargets> targetMatch_{};  ///< record_.targets[i] came from matches_[..]
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs_;
   StaticVector<target::TargetMatch, limits::kMaxTargets> matches_;
   FrameRecord record_;

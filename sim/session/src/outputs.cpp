@@ -87,7 +87,8 @@ void OutputWriter::logLine(const app::FrameRecord& r, const FrameOutcome& fo, co
                   app::statusName(fo.status) + "\",\"led\":" + (r.ledHigh ? "1" : "0") + ",\"pattern\":" +
                   (fo.pattern.empty() ? "null" : "\"" + fo.pattern + "\"") + ",\"in_view\":" + strList(fo.inView) +
                   ",\"still\":" + (fo.still ? "true" : "false") + ",\"cccs\":" + std::to_string(r.cccs) +
-                  ",\"matches\":" + std::to_string(r.matches);
+                  ",\"matches\":" + std::to_string(r.matches) +
+                  ",\"tracked\":" + (r.tracked ? "true" : "false") + ",\"roi_windows\":" + std::to_string(r.roiWindows);
   int trueObject = -1;
   if (r.targetCount > 0) {
     const app::DrawnTarget& d = r.targets[0];

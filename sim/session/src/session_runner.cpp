@@ -39,6 +39,11 @@ FrameOutcome score(const app::FrameRecord& r, const sim::SessionModel& world, co
   fo.ledHigh = r.ledHigh;
   fo.stageUs = r.stageUs;
   fo.totalUs = r.totalUs;
+  fo.trackingAttempted = r.trackingAttempted;
+  fo.tracked = r.tracked;
+  fo.roiPixels = r.roiPixels;
+  fo.detectUs = r.stageUs[std::size_t(app::Stage::kFrontEnd)] + r.stageUs[std::size_t(app::Stage::kTarget)] +
+                r.stageUs[std::size_t(app::Stage::kPose)];
   for (std::size_t i = 0; i < truth.objects.size(); ++i)
     if (truth.objects[i].fullyInView) fo.inView.push_back(world.scenario().objects[i].patternId);
   const double displayS = double(r.displayNs) * 1e-9;
@@ -91,8 +96,11 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
   s.frames = int(frames.size());
   std::array<std::vector<double>, 2> still, motion;
   std::array<std::vector<double>, app::kStageCount> stage;
-  std::vector<double> total;
+  std::vector<double> total, trackedDetect, fullDetect;
   for (const FrameOutcome& f : frames) {
+    if (f.tracked) ++s.trackingHits;
+    if (f.trackingAttempted && !f.tracked) ++s.trackingFallbacks;
+    (f.tracked ? trackedDetect : fullDetect).push_back(f.detectUs);
     if (!f.inView.empty()) {
       ++s.fullyInViewFrames;
       if (f.status == app::TrackStatus::kRegistered) ++s.registeredWhenInView;
@@ -120,6 +128,8 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
   }
   for (std::size_t k = 0; k < app::kStageCount; ++k) s.stageUs[k] = distribution(stage[k]);
   s.totalUs = distribution(total);
+  s.trackedDetectUs = distribution(trackedDetect);
+  s.fullDetectUs = distribution(fullDetect);
   return s;
 }
 
@@ -129,6 +139,7 @@ bool runSession(const sim::Scenario& scenario, const SessionOptions& options, Se
   auto setup = std::make_unique<FirmwareSetup>();
   if (!buildFirmwareSetup(world.scenario(), *setup, error)) return false;
   if (!options.poseFilter) setup->loop.filter.gatePx = Q32();  // every measurement restarts the mean
+  setup->loop.roiTracking = options.roiTracking;
   sim::RenderPool pool(world, options.renderThreads, options.renderSlots);
   sim::ImuStreamGenerator imu(world.scenario().head, world.scenario().imu, world.scenario().seed + 17);
   hal::sim::SimWiring wiring;

@@ -133,6 +133,21 @@ inline constexpr std::size_t kXbusMaxFrameBytes = kXbusMaxPayloadBytes + 5;
 /// 100 ms loop stall is 10 messages; 32 leaves room for 1 kHz high-rate output at a 30 ms loop.
 inline constexpr std::size_t kMaxImuSamplesPerRead = 32;
 
+// ---- ROI tracking (firmware/track) ---------------------------------------------------------------------------
+/// Patterns tracked at once in the windows: the paper's scene shows at most two objects together (cover A and
+/// interior B, Fig. 3); more registered patterns than this are not tracked (counted) and the frame is searched in
+/// full, so many targets in view only cost the full-frame search, never more.
+inline constexpr std::size_t kMaxTrackedPatterns = 2;
+/// Windows per frame: one per tracked CCC before overlapping ones are merged, 2 patterns x 5 CCCs = 10.
+inline constexpr std::size_t kMaxRoiWindows = kMaxTrackedPatterns * 5;
+/// Largest window side, px (a multiple of kThresholdTilePx). A window is the predicted ring's extent (5/4 of its
+/// outer radius, for tilt and blur) plus the motion margin, rounded out to whole tiles: a ring of r2 = 20 px (the
+/// session's 17 px at 550 mm, nearer heads) moving 30 px per frame needs 2 x (25 + 4 + 30/4) = 74 px, rounded out
+/// to at most 96 px; 128 also takes two merged neighbours or r2 ~ 40 px. A larger (merged) window is not tracked:
+/// the frame is searched in full. The threshold statistics read one tile beyond each side (160 x 160 px), so the
+/// worst case of a tracked frame is kMaxRoiWindows x 160^2 = 256000 px, below one 640x480 frame (307200 px).
+inline constexpr int kMaxRoiWindowPx = 128;
+
 // ---- Frame loop (firmware/app) --------------------------------------------------------------------------------------
 /// Targets drawn per frame: every pose the pose stage can report (kMaxTargetPoses), so nothing recognised is
 /// dropped for want of space. Each costs two projected overlays (one per eye, ~20 KB each).

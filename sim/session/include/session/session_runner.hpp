@@ -22,6 +22,7 @@ struct SessionOptions {
   int renderThreads = 2;
   int renderSlots = 8;
   bool poseFilter = true;        ///< false: the still-frame averaging is off (gate 0), for comparison
+  bool roiTracking = true;       ///< false: FrameLoopConfig::roiTracking off, every frame searched in full
   /// Called on the loop's thread right before and after each FrameLoop::step() (allocation counting in tests).
   std::function<void()> beforeStep;
   std::function<void()> afterStep;
@@ -42,6 +43,11 @@ struct FrameOutcome {
   uint32_t totalUs = 0;
   uint32_t filterSamples = 0;
   bool ledHigh = false;
+  bool trackingAttempted = false;  ///< processed in ROI windows first (FrameRecord::trackingAttempted)
+  bool tracked = false;            ///< ... and its targets came from them (a tracking hit)
+  uint32_t roiPixels = 0;
+  /// Detection time: front end + target + pose stages, us (of the tracking attempt and any fallback).
+  uint32_t detectUs = 0;
 };
 
 struct Distribution {
@@ -66,6 +72,8 @@ struct SessionStats {
   int framesA = 0, framesB = 0;
   uint32_t ledChanges = 0, triggerChanges = 0;
   uint64_t imuBytes = 0;
+  int trackingHits = 0, trackingFallbacks = 0;  ///< frames tracked in windows / attempts that fell back
+  Distribution trackedDetectUs, fullDetectUs;   ///< detectUs of tracked frames / of fully searched frames
 };
 
 struct SessionResult {

@@ -1,0 +1,112 @@
+#pragma once
+/// @file roi_predictor.hpp
+/// ROI tracking, prediction stage: from the last one or two observations of each registered pattern (its five CCC
+/// centres and ring radii in the image), predict where its CCCs are in the next frame and cut the frame into
+/// windows around them.
+///
+/// Motion model: constant velocity of each CCC centre in the image. With two observations at t0 < t1 the centre
+/// at t is p1 + (p1 - p0) (t - t1) / (t1 - t0) (the time ratio clamped to [0, 4], so a dropped or duplicated frame
+/// is handled); with one it is p1. The ring radius is extrapolated the same way (never below the last one).
+/// Window of one CCC: predicted centre +- half, half = radiusFactor x r2 + marginPx + motionMarginRel x |p - p1|
+/// (+ firstMarginPx with a single observation), |.| the larger coordinate difference, rounded outwards to the
+/// threshold tile grid (limits::kThresholdTilePx) and clipped to the frame. Overlapping or touching windows are
+/// merged into their bounding rectangle until none overlap, so every pixel is processed once.
+///
+/// Capacities (limits.hpp): at most kMaxTrackedPatterns patterns, kMaxRoiWindows windows, each at most
+/// kMaxRoiWindowPx on a side. Beyond them the prediction fails with an error (counted); the caller then searches
+/// the full frame, so the windows never cost more than the derived worst case.
+/// Integer arithmetic only (centres in Q16 px). Lifecycle: construct once; observe() for each pattern registered
+/// in a frame, then endFrame(); run() predicts the next frame. All calls are frame-loop calls, no allocation.
+#include <array>
+#include <cstdint>
+
+#include "core/fixed.hpp"
+#include "core/geometry.hpp"
+#include "core/limits.hpp"
+#include "core/result.hpp"
+#include "core/static_vector.hpp"
+
+namespace arreg::track {
+
+enum class RoiError : uint8_t {
+  kNothingTracked,    ///< no pattern registered in the last frame: search the full frame
+  kTooManyPatterns,   ///< more registered patterns than kMaxTrackedPatterns (counted)
+  kOutOfFrame,        ///< a predicted CCC window lies outside the frame: the target is leaving the view
+  kWindowTooLarge,    ///< a (merged) window exceeds kMaxRoiWindowPx
+  kTooManyWindows,    ///< more than kMaxRoiWindows windows (cannot happen with the limits as derived)
+  kBadInput,          ///< frame size outside the limits
+};
+
+/// One observation of a registered pattern: its five CCC centres (P0..P4) and outer ring radii at capture time.
+struct PatternObservation {
+  uint8_t patternIndex = 0;  ///< index into TargetModel::patterns
+  uint64_t captureNs = 0;    ///< frame clock
+  std::array<Point2, 5> pointsPx{};   ///< px, Q32 (the recogniser's match)
+  std::array<Q16, 5> outerRadiusPx{};  ///< px
+};
+
+/// A frame rectangle [x0, x1) x [y0, y1), px; its edges on the threshold tile grid or on the frame edge.
+struct RoiWindow {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  uint8_t expectedCccs = 0;  ///< predicted CCCs inside (merged windows add up)
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+};
+
+struct RoiPredictorParams {
+  Q16 radiusFactor = Q16::fromRatio(5, 4);   ///< ring extent over the reported mean outer radius (tilt, blur)
+  Q16 marginPx = Q16::fromInt(4);            ///< prediction error of a steady motion (acceleration ~2 px/frame^2)
+  Q16 motionMarginRel = Q16::fromRatio(1, 4);  ///< extra margin per px of predicted displacement
+  Q16 firstMarginPx = Q16::fromInt(16);      ///< extra margin with one observation (velocity unknown)
+  uint64_t maxAgeNs = 100000000;             ///< an observation older than this (6 frames at 60 Hz) is not used
+};
+
+struct RoiPredictInput {
+  uint64_t captureNs = 0;  ///< the frame to predict
+  int frameWidth = 0, frameHeight = 0;
+};
+
+struct RoiPredictOutput {
+  StaticVector<RoiWindow, limits::kMaxRoiWindows> windows;
+  StaticVector<uint8_t, limits::kMaxTrackedPatterns> patterns;  ///< pattern indices the windows should show
+  /// Predicted centres (Q16 px) per tracked pattern, in the order of `patterns` (tests, debug).
+  std::array<std::array<Point2, 5>, limits::kMaxTrackedPatterns> predictedPx{};
+};
+
+/// Counters since construction, one per failure reason.
+struct RoiPredictorStats {
+  uint32_t tooManyPatterns = 0, outOfFrame = 0, windowTooLarge = 0, tooManyWindows = 0;
+};
+
+class RoiPredictor {
+ public:
+  explicit RoiPredictor(const RoiPredictorParams& params = {}) : params_(params) {}
+
+  /// Forgets every pattern (after init, or when tracking is switched off).
+  void reset();
+  /// Records pattern `o.patternIndex` as registered in the frame of `o.captureNs` (one call per pose).
+  void observe(const PatternObservation& o);
+  /// Ends the frame at `captureNs`: a pattern not observed in it loses its history (its track is lost).
+  void endFrame(uint64_t captureNs);
+  /// True when some pattern has an observation to predict from.
+  bool tracking() const;
+
+  /// Windows for the frame at `in.captureNs`. Errors: see RoiError (`out` then holds no windows).
+  Status<RoiError> run(const RoiPredictInput& in, RoiPredictOutput& out);
+  const RoiPredictorStats& stats() const { return stats_; }
+
+ private:
+  struct History {
+    uint8_t count = 0;  ///< 0, 1 or 2 observations
+    bool seen = false;  ///< observed in the current frame
+    PatternObservation last, prev;
+  };
+  bool predictPattern(const History& h, const RoiPredictInput& in, RoiPredictOutput& out, std::size_t slot);
+  static void mergeWindows(IVector<RoiWindow>& w);
+
+  RoiPredictorParams params_;
+  RoiPredictorStats stats_;
+  std::array<History, limits::kMaxPatterns> history_{};
+};
+
+}  // namespace arreg::track

@@ -1,0 +1,118 @@
+#include "track/roi_front_end.hpp"
+
+#include <algorithm>
+
+namespace arreg::track {
+namespace {
+
+constexpr int kTile = limits::kThresholdTilePx;
+
+bool morphologyOn(const vision::Params& p) { return p.openSize > 1 || p.closeSize > 1; }
+
+}  // namespace
+
+/// The ring's bounding box grown by one pixel (the pixels whose colour decides the ring component), clipped to
+/// the grown window S (sx0, sy0, sw, sh, frame px), must lie inside W, and every tile under it must be an edge
+/// tile (a no-edge tile's threshold comes from far away).
+bool RoiFrontEnd::exact(const vision::Component& ring, const RoiWindow& w, int sx0, int sy0, int sw, int sh) const {
+  const int x0 = std::max(ring.minX - 1, 0), y0 = std::max(ring.minY - 1, 0);
+  const int x1 = std::min(ring.maxX + 1, sw - 1), y1 = std::min(ring.maxY + 1, sh - 1);
+  if (x0 + sx0 < w.x0 || y0 + sy0 < w.y0 || x1 + sx0 >= w.x1 || y1 + sy0 >= w.y1) return false;
+  for (int ty = y0 / kTile; ty <= y1 / kTile; ++ty) {
+    for (int tx = x0 / kTile; tx <= x1 / kTile; ++tx) {
+      if (threshold_.tileDistance[std::size_t(ty) * threshold_.tilesX + tx] != 0) return false;
+    }
+  }
+  return true;
+}
+
+/// Labels and pairs one mask of the grown window and merges its candidates into windowMerge_ (window
+/// coordinates), each flagged exact or not; returns how many exact white ones it added. Inexact candidates stay in
+/// the merge list so that a later mask's duplicate of one is dropped, as the full frame drops it. `fatal`: a
+/// capacity was hit, the window is unusable.
+uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bool black, const RoiWindow& w,
+                                  int sx0, int sy0, RoiFrontEndStats& stats, bool& fatal) {
+  ++stats.masksLabelled;
+  fatal = !vision::run(vision::LabellingInput{&mask}, labelling_);
+  if (fatal) return 0;
+  fatal = !vision::run(vision::PairingInput{&labelling_.components, &mask, &windowParams_, white, black}, pairing_);
+  if (fatal) return 0;
+  const std::size_t before = windowMerge_.merged.size();
+  fatal = !vision::run(vision::CandidateMergeInput{&pairing_.candidates, &windowParams_}, windowMerge_);
+  if (fatal) return 0;
+  // the merge appended the non-duplicates in order: walk both lists (centre and ring indices identify a candidate
+  // of this mask) to flag each appended one; its ring component is valid until the next labelling
+  uint32_t whites = 0;
+  std::size_t j = before;
+  for (const vision::CccCandidate& c : pairing_.candidates) {
+    if (j == windowMerge_.merged.size()) break;
+    const vision::CccCandidate& m = windowMerge_.merged[j];
+    if (m.centre != c.centre || m.ring != c.ring) continue;  // a duplicate of an earlier mask's candidate
+    ++j;
+    const bool ok = exact(labelling_.components[c.ring], w, sx0, sy0, mask.width(), mask.height());
+    if (!ok) ++stats.inexactDropped;
+    (void)exact_.push_back(ok);  // same capacity as windowMerge_.merged
+    whites += ok && c.kind == vision::CccKind::kWhite ? 1u : 0u;
+  }
+  return whites;
+}
+
+/// One window: threshold on the grown window, mid-level mask, white-CCC mask when needed, candidates appended to
+/// all_ in frame coordinates. False when a capacity was hit (the window's results are dropped).
+bool RoiFrontEnd::runWindow(const vision::LumaView& frame, const RoiWindow& w, const vision::Params& full,
+                            RoiFrontEndStats& stats) {
+  const int sx0 = std::max(w.x0 - kTile, 0), sy0 = std::max(w.y0 - kTile, 0);
+  const int sx1 = std::min(w.x1 + kTile, frame.width), sy1 = std::min(w.y1 + kTile, frame.height);
+  const vision::LumaView sub{frame.row(sy0) + std::ptrdiff_t(sx0) * frame.stepBytes, sx1 - sx0, sy1 - sy0,
+                             frame.strideBytes, frame.stepBytes};
+  stats.pixels += uint32_t(sub.width * sub.height);
+  if (!vision::run(vision::ThresholdInput{sub, &windowParams_}, threshold_)) return false;
+  const vision::PackedMask* mid = &threshold_.mask;
+  if (morphologyOn(full)) {
+    if (!vision::run(vision::MorphologyInput{&threshold_.mask, &windowParams_}, morphology_)) return false;
+    mid = &morphology_.mask;
+  }
+  windowMerge_.clear();
+  exact_.clear();
+  bool fatal = false;
+  const uint32_t whites = pairAndKeep(*mid, true, true, w, sx0, sy0, stats, fatal);
+  if (fatal) return false;
+  if (threshold_.kindBiased && whites < w.expectedCccs) {
+    (void)pairAndKeep(threshold_.whiteCccMask, true, false, w, sx0, sy0, stats, fatal);
+    if (fatal) return false;
+  }
+  for (std::size_t i = 0; i < windowMerge_.merged.size(); ++i) {
+    if (!exact_[i]) continue;
+    vision::CccCandidate c = windowMerge_.merged[i];
+    // whole-pixel offsets: the centroid's rounding sees the same remainder, the covariance does not change
+    c.x = Q16::fromRaw(c.x.raw() + (int32_t(sx0) << 16));
+    c.y = Q16::fromRaw(c.y.raw() + (int32_t(sy0) << 16));
+    if (!all_.push_back(c)) return false;
+  }
+  return true;
+}
+
+Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Ccc>& out, RoiFrontEndStats& stats) {
+  stats = RoiFrontEndStats{};
+  out.clear();
+  all_.clear();
+  if (in.windows == nullptr || in.params == nullptr || in.frame.empty()) return RoiError::kBadInput;
+  windowParams_ = *in.params;
+  windowParams_.noiseFloorFactor = 0;  // the frame's noise floor is not known here: see the file comment
+  for (const RoiWindow& w : *in.windows) {
+    if (w.x0 < 0 || w.y0 < 0 || w.x1 > in.frame.width || w.y1 > in.frame.height || w.width() <= 0 ||
+        w.height() <= 0 || w.width() > limits::kMaxRoiWindowPx || w.height() > limits::kMaxRoiWindowPx)
+      return RoiError::kBadInput;
+    ++stats.windows;
+    if (!runWindow(in.frame, w, *in.params, stats)) ++stats.overflows;
+  }
+  stats.candidates = uint32_t(all_.size());
+  vision::RefinementOutput refined{&out, 0};
+  const auto r = vision::run(vision::RefinementInput{in.frame, &all_, in.params}, refined);
+  if (!r) ++stats.overflows;
+  stats.refinementRejects = refined.rejected;
+  stats.cccs = uint32_t(out.size());
+  return Status<RoiError>::ok();
+}
+
+}  // namespace arreg::track

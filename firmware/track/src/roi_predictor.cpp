@@ -1,0 +1,149 @@
+#include "track/roi_predictor.hpp"
+
+#include <algorithm>
+
+namespace arreg::track {
+namespace {
+
+constexpr int kTile = limits::kThresholdTilePx;
+
+/// Q32 px to Q16 px (raw int64), rounded to nearest.
+int64_t toQ16(Q32 v) { return int64_t(v.convert<16, int32_t>().raw()); }
+
+int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+/// Tile-aligned window of centre (cx, cy) +- half (Q16 px), clipped to the frame; false when nothing is left.
+bool windowAround(int64_t cx, int64_t cy, int64_t half, int width, int height, RoiWindow& w) {
+  const int64_t tileQ16 = int64_t(kTile) << 16;
+  w.x0 = int(std::max<int64_t>(0, floorDiv(cx - half, tileQ16) * kTile));
+  w.y0 = int(std::max<int64_t>(0, floorDiv(cy - half, tileQ16) * kTile));
+  w.x1 = int(std::min<int64_t>(width, (floorDiv(cx + half, tileQ16) + 1) * kTile));
+  w.y1 = int(std::min<int64_t>(height, (floorDiv(cy + half, tileQ16) + 1) * kTile));
+  w.expectedCccs = 1;
+  // the whole predicted extent must be inside the frame: a ring cut by the frame edge is never found
+  return cx - half >= 0 && cy - half >= 0 && cx + half < (int64_t(width - 1) << 16) &&
+         cy + half < (int64_t(height - 1) << 16);
+}
+
+bool overlapsOrTouches(const RoiWindow& a, const RoiWindow& b) {
+  return a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1;
+}
+
+}  // namespace
+
+void RoiPredictor::reset() { history_ = {}; }
+
+void RoiPredictor::observe(const PatternObservation& o) {
+  if (o.patternIndex >= history_.size()) return;
+  History& h = history_[o.patternIndex];
+  if (h.seen) return;  // one observation per pattern and frame (the recogniser reports each pattern once)
+  if (h.count > 0 && o.captureNs > h.last.captureNs) {
+    h.prev = h.last;
+    h.count = 2;
+  } else {
+    h.count = 1;
+  }
+  h.last = o;
+  h.seen = true;
+}
+
+void RoiPredictor::endFrame(uint64_t /*captureNs*/) {
+  for (History& h : history_) {
+    if (!h.seen) h.count = 0;
+    h.seen = false;
+  }
+}
+
+bool RoiPredictor::tracking() const {
+  return std::any_of(history_.begin(), history_.end(), [](const History& h) { return h.count > 0; });
+}
+
+/// Windows of one pattern's five CCCs appended to out.windows; its predicted centres into out.predictedPx[slot].
+bool RoiPredictor::predictPattern(const History& h, const RoiPredictInput& in, RoiPredictOutput& out,
+                                  std::size_t slot) {
+  const PatternObservation& a = h.last;
+  const bool two = h.count == 2 && a.captureNs > h.prev.captureNs;
+  // time ratio (t - t1) / (t1 - t0), Q16, clamped to [0, 4]
+  int64_t ratio = 0;
+  if (two && in.captureNs > a.captureNs) {
+    const uint64_t num = in.captureNs - a.captureNs, den = a.captureNs - h.prev.captureNs;
+    ratio = num >= 4 * den ? int64_t(4) << 16 : int64_t((num << 16) / den);
+  }
+  for (std::size_t i = 0; i < 5; ++i) {
+    const int64_t x1 = toQ16(a.pointsPx[i].x), y1 = toQ16(a.pointsPx[i].y);
+    int64_t dx = 0, dy = 0, dr = 0;
+    if (two) {
+      dx = ((x1 - toQ16(h.prev.pointsPx[i].x)) * ratio) >> 16;
+      dy = ((y1 - toQ16(h.prev.pointsPx[i].y)) * ratio) >> 16;
+      dr = std::max<int64_t>(0, ((int64_t(a.outerRadiusPx[i].raw()) - h.prev.outerRadiusPx[i].raw()) * ratio) >> 16);
+    }
+    const int64_t r2 = int64_t(a.outerRadiusPx[i].raw()) + dr;
+    int64_t half = ((r2 * params_.radiusFactor.raw()) >> 16) + params_.marginPx.raw() +
+                   ((std::max(std::abs(dx), std::abs(dy)) * params_.motionMarginRel.raw()) >> 16);
+    if (!two) half += params_.firstMarginPx.raw();
+    out.predictedPx[slot][i] = {Q32::fromRaw(int64_t(x1 + dx) << 16), Q32::fromRaw(int64_t(y1 + dy) << 16)};
+    RoiWindow w;
+    if (!windowAround(x1 + dx, y1 + dy, half, in.frameWidth, in.frameHeight, w)) {
+      ++stats_.outOfFrame;
+      return false;
+    }
+    if (!out.windows.push_back(w)) {
+      ++stats_.tooManyWindows;
+      return false;
+    }
+  }
+  return true;
+}
+
+/// Merges overlapping or touching windows into their bounding rectangles until no two overlap.
+void RoiPredictor::mergeWindows(IVector<RoiWindow>& w) {
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (std::size_t i = 0; i < w.size() && !merged; ++i) {
+      for (std::size_t j = i + 1; j < w.size() && !merged; ++j) {
+        if (!overlapsOrTouches(w[i], w[j])) continue;
+        w[i] = RoiWindow{std::min(w[i].x0, w[j].x0), std::min(w[i].y0, w[j].y0), std::max(w[i].x1, w[j].x1),
+                         std::max(w[i].y1, w[j].y1), uint8_t(w[i].expectedCccs + w[j].expectedCccs)};
+        w[j] = w[w.size() - 1];
+        w.pop_back();
+        merged = true;
+      }
+    }
+  }
+}
+
+Status<RoiError> RoiPredictor::run(const RoiPredictInput& in, RoiPredictOutput& out) {
+  out.windows.clear();
+  out.windows.resetOverflow();
+  out.patterns.clear();
+  if (in.frameWidth <= 0 || in.frameHeight <= 0 || in.frameWidth > limits::kMaxFrameWidth ||
+      in.frameHeight > limits::kMaxFrameHeight)
+    return RoiError::kBadInput;
+  for (std::size_t p = 0; p < history_.size(); ++p) {
+    const History& h = history_[p];
+    if (h.count == 0 || in.captureNs - h.last.captureNs > params_.maxAgeNs) continue;
+    if (!out.patterns.push_back(uint8_t(p))) {
+      ++stats_.tooManyPatterns;
+      out.windows.clear();
+      return RoiError::kTooManyPatterns;
+    }
+    if (!predictPattern(h, in, out, out.patterns.size() - 1)) {
+      const RoiError e = out.windows.overflowCount() != 0 ? RoiError::kTooManyWindows : RoiError::kOutOfFrame;
+      out.windows.clear();
+      return e;
+    }
+  }
+  if (out.patterns.empty()) return RoiError::kNothingTracked;
+  mergeWindows(out.windows);
+  for (const RoiWindow& w : out.windows) {
+    if (w.width() > limits::kMaxRoiWindowPx || w.height() > limits::kMaxRoiWindowPx) {
+      ++stats_.windowTooLarge;
+      out.windows.clear();
+      return RoiError::kWindowTooLarge;
+    }
+  }
+  return Status<RoiError>::ok();
+}
+
+}  // namespace arreg::track
