@@ -11,6 +11,16 @@ if(ARREG_BUILD_BENCH)
     add_executable(vision_bench vision_bench.cpp)
     target_link_libraries(vision_bench PRIVATE arreg_app arreg_sim arreg_test_support benchmark::benchmark)
   endif()
+  # tracking_bench: ROI tracking mode against the full-frame search on the session's frames (its own main: it
+  # reports per-frame distributions over a whole session rather than one repeated input).
+  if(TARGET arreg_session)
+    add_executable(tracking_bench tracking_bench.cpp)
+    target_include_directories(tracking_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+    target_link_libraries(tracking_bench PRIVATE arreg_session arreg_warnings)
+    target_compile_options(tracking_bench PRIVATE -fno-sanitize=vptr)  # hal/sim, firmware/: no RTTI
+    target_compile_definitions(tracking_bench PRIVATE
+                               ARREG_DEFAULT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_maintenance.json")
+  endif()
 endif()
 
 # AprilTag 3 comparison: optional, only when Debian's libapriltag-dev is installed (toolchain/setup.sh installs it

@@ -33,12 +33,15 @@ bool RoiFrontEnd::exact(const vision::Component& ring, const RoiWindow& w, int s
 uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bool black, const RoiWindow& w,
                                   int sx0, int sy0, RoiFrontEndStats& stats, bool& fatal) {
   ++stats.masksLabelled;
+  const uint64_t t0 = now();
   fatal = !vision::run(vision::LabellingInput{&mask}, labelling_);
+  const uint64_t t1 = now();
+  stats.labellingNs += t1 - t0;
   if (fatal) return 0;
   fatal = !vision::run(vision::PairingInput{&labelling_.components, &mask, &windowParams_, white, black}, pairing_);
-  if (fatal) return 0;
   const std::size_t before = windowMerge_.merged.size();
-  fatal = !vision::run(vision::CandidateMergeInput{&pairing_.candidates, &windowParams_}, windowMerge_);
+  fatal = fatal || !vision::run(vision::CandidateMergeInput{&pairing_.candidates, &windowParams_}, windowMerge_);
+  stats.pairingNs += now() - t1;
   if (fatal) return 0;
   // the merge appended the non-duplicates in order: walk both lists (centre and ring indices identify a candidate
   // of this mask) to flag each appended one; its ring component is valid until the next labelling
@@ -66,7 +69,10 @@ bool RoiFrontEnd::runWindow(const vision::LumaView& frame, const RoiWindow& w, c
   const vision::LumaView sub{frame.row(sy0) + std::ptrdiff_t(sx0) * frame.stepBytes, sx1 - sx0, sy1 - sy0,
                              frame.strideBytes, frame.stepBytes};
   stats.pixels += uint32_t(sub.width * sub.height);
-  if (!vision::run(vision::ThresholdInput{sub, &windowParams_}, threshold_)) return false;
+  const uint64_t t0 = now();
+  const bool thresholded = bool(vision::run(vision::ThresholdInput{sub, &windowParams_}, threshold_));
+  stats.thresholdNs += now() - t0;
+  if (!thresholded) return false;
   const vision::PackedMask* mid = &threshold_.mask;
   if (morphologyOn(full)) {
     if (!vision::run(vision::MorphologyInput{&threshold_.mask, &windowParams_}, morphology_)) return false;
@@ -97,6 +103,7 @@ Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Cc
   out.clear();
   all_.clear();
   if (in.windows == nullptr || in.params == nullptr || in.frame.empty()) return RoiError::kBadInput;
+  const uint64_t t0 = now();
   windowParams_ = *in.params;
   windowParams_.noiseFloorFactor = 0;  // the frame's noise floor is not known here: see the file comment
   for (const RoiWindow& w : *in.windows) {
@@ -108,7 +115,11 @@ Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Cc
   }
   stats.candidates = uint32_t(all_.size());
   vision::RefinementOutput refined{&out, 0};
+  const uint64_t t1 = now();
   const auto r = vision::run(vision::RefinementInput{in.frame, &all_, in.params}, refined);
+  const uint64_t t2 = now();
+  stats.refinementNs = t2 - t1;
+  stats.totalNs = t2 - t0;
   if (!r) ++stats.overflows;
   stats.refinementRejects = refined.rejected;
   stats.cccs = uint32_t(out.size());

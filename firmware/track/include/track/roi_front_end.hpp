@@ -33,6 +33,7 @@
 #include "core/geometry.hpp"
 #include "core/result.hpp"
 #include "core/static_vector.hpp"
+#include "hal/clock.hpp"
 #include "track/roi_predictor.hpp"
 #include "vision/candidate_merge.hpp"
 #include "vision/ccc.hpp"
@@ -52,8 +53,9 @@ struct RoiFrontEndInput {
   const vision::Params* params = nullptr;       ///< the full-frame front end's parameters (derived fields set)
 };
 
-/// What one run() did.
+/// What one run() did. Times are 0 without a clock; each adds up over the windows.
 struct RoiFrontEndStats {
+  uint64_t thresholdNs = 0, labellingNs = 0, pairingNs = 0, refinementNs = 0, totalNs = 0;
   uint32_t windows = 0;
   uint32_t pixels = 0;          ///< pixels thresholded (windows grown by a tile), the cost driver
   uint32_t masksLabelled = 0;   ///< mid-level plus white-CCC masks labelled over all windows
@@ -66,7 +68,8 @@ struct RoiFrontEndStats {
 
 class RoiFrontEnd {
  public:
-  RoiFrontEnd() = default;
+  /// `clock` (optional, not owned, must outlive the object) timestamps the stages.
+  explicit RoiFrontEnd(hal::Clock* clock = nullptr) : clock_(clock) {}
   RoiFrontEnd(const RoiFrontEnd&) = delete;
   RoiFrontEnd& operator=(const RoiFrontEnd&) = delete;
 
@@ -81,6 +84,9 @@ class RoiFrontEnd {
                        int sy0, RoiFrontEndStats& stats, bool& fatal);
   bool exact(const vision::Component& ring, const RoiWindow& w, int sx0, int sy0, int sw, int sh) const;
 
+  uint64_t now() const { return clock_ != nullptr ? clock_->nowNs() : 0; }
+
+  hal::Clock* clock_;
   vision::Params windowParams_{};
   vision::ThresholdOutput threshold_;
   vision::MorphologyOutput morphology_;

@@ -1,0 +1,140 @@
+#pragma once
+/// The detect part of the frame loop (FrameLoop::trackStep / fullStep) without a platform, for the ROI tracking
+/// tests and tracking_bench: full-frame search (front end -> recognition -> pose) or tracking mode (prediction ->
+/// windowed front end -> recognition -> pose), with the predictor fed from the poses as the frame loop feeds it.
+/// Optionally times each stage with steady_clock. Host test code (heap, chrono): never on the frame path.
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+
+#include "app/front_end.hpp"
+#include "core/geometry.hpp"
+#include "core/limits.hpp"
+#include "core/static_vector.hpp"
+#include "pose/pose_estimator.hpp"
+#include "target/recogniser.hpp"
+#include "track/roi_front_end.hpp"
+#include "track/roi_predictor.hpp"
+#include "vision/luma.hpp"
+
+namespace arreg::test {
+
+/// std::chrono::steady_clock behind the HAL clock interface (host tests and benchmarks).
+class SteadyClock : public hal::Clock {
+ public:
+  uint64_t nowNs() override {
+    return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        std::chrono::steady_clock::now().time_since_epoch())
+                        .count());
+  }
+};
+
+/// Stage times of one detect, ns (0 when not timed).
+struct DetectTimes {
+  int64_t predict = 0, frontEnd = 0, target = 0, pose = 0;
+  int64_t total() const { return predict + frontEnd + target + pose; }
+};
+
+class TrackingHarness {
+ public:
+  TrackingHarness(const TargetModel& target, const CameraIntrinsics& camera, const track::RoiPredictorParams& roi = {})
+      : target_(&target), camera_(camera), predictor_(roi) {
+    params_ = vision::Params::forGeometry(target.ccc, frontEnd_.params());
+  }
+
+  /// Full-frame search. Returns the number of poses.
+  std::size_t full(const vision::LumaView& frame, DetectTimes& t) {
+    auto t0 = now();
+    (void)frontEnd_.run(ConstGreyView{frame.data, frame.width, frame.height, frame.strideBytes}, target_->ccc, cccs_,
+                        feStats_);
+    t.frontEnd = now() - t0;
+    return recogniseAndPose(t);
+  }
+
+  /// Tracking mode at captureNs. True when every tracked pattern got a pose (a hit); false also when nothing is
+  /// tracked or the prediction failed (attempted() says whether windows were processed).
+  bool tracked(const vision::LumaView& frame, uint64_t captureNs, DetectTimes& t) {
+    attempted_ = false;
+    poseCount_ = 0;
+    if (!predictor_.tracking()) return false;
+    auto t0 = now();
+    const bool predicted = bool(predictor_.run(track::RoiPredictInput{captureNs, frame.width, frame.height}, prediction_));
+    t.predict = now() - t0;
+    if (!predicted) return false;
+    attempted_ = true;
+    t0 = now();
+    (void)roi_.run(track::RoiFrontEndInput{frame, &prediction_.windows, &params_}, cccs_, roiStats_);
+    t.frontEnd = now() - t0;
+    recogniseAndPose(t);
+    for (const uint8_t p : prediction_.patterns) {
+      bool found = false;
+      for (std::size_t i = 0; i < poseCount_; ++i) found = found || poses_[i].patternIndex == p;
+      if (!found) return false;
+    }
+    return true;
+  }
+
+  /// Feeds this frame's poses to the predictor (call once per frame, after the detect that counts).
+  void observe(uint64_t captureNs) {
+    for (std::size_t i = 0; i < poseCount_; ++i) {
+      const target::TargetMatch& m = matches_[poseMatch_[i]];
+      track::PatternObservation o;
+      o.patternIndex = m.patternIndex;
+      o.captureNs = captureNs;
+      o.pointsPx = m.pointsPx;
+      o.outerRadiusPx = m.outerRadiusPx;
+      predictor_.observe(o);
+    }
+    predictor_.endFrame(captureNs);
+  }
+
+  bool attempted() const { return attempted_; }
+  const IVector<vision::Ccc>& cccs() const { return cccs_; }
+  std::size_t poseCount() const { return poseCount_; }
+  const pose::TargetPose& pose(std::size_t i) const { return poses_[i]; }
+  const track::RoiPredictOutput& prediction() const { return prediction_; }
+  const track::RoiFrontEndStats& roiStats() const { return roiStats_; }
+  track::RoiPredictor& predictor() { return predictor_; }
+  bool timed = true;
+
+ private:
+  int64_t now() const {
+    if (!timed) return 0;
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+  std::size_t recogniseAndPose(DetectTimes& t) {
+    auto t0 = now();
+    (void)recogniser_.run(cccs_, *target_, matches_);
+    t.target = now() - t0;
+    t0 = now();
+    poseCount_ = 0;
+    for (std::size_t k = 0; k < matches_.size(); ++k) {
+      if (estimator_.run(matches_[k], *target_, camera_, poses_[poseCount_])) poseMatch_[poseCount_++] = uint8_t(k);
+    }
+    t.pose = now() - t0;
+    return poseCount_;
+  }
+
+  const TargetModel* target_;
+  CameraIntrinsics camera_;
+  vision::Params params_;
+  app::FrontEnd frontEnd_;
+  app::FrontEndStats feStats_;
+  track::RoiPredictor predictor_;
+  track::RoiPredictOutput prediction_;
+  SteadyClock clock_;
+  track::RoiFrontEnd roi_{&clock_};
+  track::RoiFrontEndStats roiStats_;
+  target::Recogniser recogniser_;
+  pose::PoseEstimator estimator_;
+  StaticVector<vision::Ccc, limits::kMaxCccs> cccs_;
+  StaticVector<target::TargetMatch, limits::kMaxTargets> matches_;
+  std::array<pose::TargetPose, limits::kMaxTargets> poses_{};
+  std::array<uint8_t, limits::kMaxTargets> poseMatch_{};
+  std::size_t poseCount_ = 0;
+  bool attempted_ = false;
+};
+
+}  // namespace arreg::test
