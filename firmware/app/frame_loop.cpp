@@ -159,6 +159,7 @@ bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
   }
   ++record_.trackingFallbacks;
   record_.targetCount = 0;
+  predictor_.forgetMotion();
   return false;
 }
 

@@ -30,6 +30,11 @@ if(TARGET arreg_session)
                              ARREG_SHORT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json"
                              ARREG_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/session_runs")
   add_dependencies(session_determinism_test arreg-session)
+  arreg_add_gtest(roi_tracking_test LABEL golden SOURCES roi_tracking_test.cpp LIBS arreg_session)
+  target_compile_options(roi_tracking_test PRIVATE -fno-sanitize=vptr)  # hal/sim, firmware/: no RTTI
+  target_compile_definitions(roi_tracking_test PRIVATE
+                             ARREG_SHORT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json")
+  set_tests_properties(${roi_tracking_test_TESTS} PROPERTIES TIMEOUT 300)
 endif()
 # Golden tests on rendered frames: need sim/ (ARREG_BUILD_SIM).
 if(TARGET arreg_sim)

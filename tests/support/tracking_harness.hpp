@@ -70,7 +70,10 @@ class TrackingHarness {
     for (const uint8_t p : prediction_.patterns) {
       bool found = false;
       for (std::size_t i = 0; i < poseCount_; ++i) found = found || poses_[i].patternIndex == p;
-      if (!found) return false;
+      if (!found) {
+        predictor_.forgetMotion();  // as the frame loop does on a fallback
+        return false;
+      }
     }
     return true;
   }

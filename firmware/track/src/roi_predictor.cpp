@@ -37,7 +37,7 @@ void RoiPredictor::observe(const PatternObservation& o) {
   if (o.patternIndex >= history_.size()) return;
   History& h = history_[o.patternIndex];
   if (h.seen) return;  // one observation per pattern and frame (the recogniser reports each pattern once)
-  if (h.count > 0 && o.captureNs > h.last.captureNs) {
+  if (h.count > 0 && !h.restart && o.captureNs > h.last.captureNs) {
     h.prev = h.last;
     h.count = 2;
   } else {
@@ -45,6 +45,11 @@ void RoiPredictor::observe(const PatternObservation& o) {
   }
   h.last = o;
   h.seen = true;
+  h.restart = false;
+}
+
+void RoiPredictor::forgetMotion() {
+  for (History& h : history_) h.restart = true;
 }
 
 void RoiPredictor::endFrame(uint64_t /*captureNs*/) {

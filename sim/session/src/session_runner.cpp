@@ -140,6 +140,7 @@ bool runSession(const sim::Scenario& scenario, const SessionOptions& options, Se
   if (!buildFirmwareSetup(world.scenario(), *setup, error)) return false;
   if (!options.poseFilter) setup->loop.filter.gatePx = Q32();  // every measurement restarts the mean
   setup->loop.roiTracking = options.roiTracking;
+  if (options.fullSearchPeriodFrames >= 0) setup->loop.fullSearchPeriodFrames = uint32_t(options.fullSearchPeriodFrames);
   sim::RenderPool pool(world, options.renderThreads, options.renderSlots);
   sim::ImuStreamGenerator imu(world.scenario().head, world.scenario().imu, world.scenario().seed + 17);
   hal::sim::SimWiring wiring;

@@ -86,6 +86,9 @@ class RoiPredictor {
   void reset();
   /// Records pattern `o.patternIndex` as registered in the frame of `o.captureNs` (one call per pose).
   void observe(const PatternObservation& o);
+  /// After a failed tracking attempt: the next observation of each pattern starts its motion afresh (a velocity
+  /// across the jump that defeated the windows would send the next windows further off).
+  void forgetMotion();
   /// Ends the frame at `captureNs`: a pattern not observed in it loses its history (its track is lost).
   void endFrame(uint64_t captureNs);
   /// True when some pattern has an observation to predict from.
@@ -99,6 +102,7 @@ class RoiPredictor {
   struct History {
     uint8_t count = 0;  ///< 0, 1 or 2 observations
     bool seen = false;  ///< observed in the current frame
+    bool restart = false;  ///< the next observation replaces the history (forgetMotion)
     PatternObservation last, prev;
   };
   bool predictPattern(const History& h, const RoiPredictInput& in, RoiPredictOutput& out, std::size_t slot);

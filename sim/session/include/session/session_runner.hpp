@@ -23,6 +23,7 @@ struct SessionOptions {
   int renderSlots = 8;
   bool poseFilter = true;        ///< false: the still-frame averaging is off (gate 0), for comparison
   bool roiTracking = true;       ///< false: FrameLoopConfig::roiTracking off, every frame searched in full
+  int fullSearchPeriodFrames = -1;  ///< FrameLoopConfig::fullSearchPeriodFrames; -1 keeps the firmware default
   /// Called on the loop's thread right before and after each FrameLoop::step() (allocation counting in tests).
   std::function<void()> beforeStep;
   std::function<void()> afterStep;
