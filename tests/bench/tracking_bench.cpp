@@ -113,11 +113,14 @@ int main(int argc, char** argv) {
     bool hit = false;
     DetectTimes tt;
     if (harness->predictor().tracking()) {
-      tt = fastest(reps, [&](DetectTimes& t) { hit = harness->tracked(luma, ns, t); });
+      arreg::track::RoiFrontEndStats rs;  // of the fastest run
+      tt = fastest(reps, [&](DetectTimes& t) {
+        hit = harness->tracked(luma, ns, t);
+        if (rs.totalNs == 0 || harness->roiStats().totalNs < rs.totalNs) rs = harness->roiStats();
+      });
       if (harness->attempted()) {
-        roiPixels.push_back(harness->roiStats().pixels);
-        windows.push_back(harness->roiStats().windows);
-        const auto& rs = harness->roiStats();
+        roiPixels.push_back(rs.pixels);
+        windows.push_back(rs.windows);
         roiThr.push_back(double(rs.thresholdNs) * 1e-3);
         roiLab.push_back(double(rs.labellingNs) * 1e-3);
         roiPair.push_back(double(rs.pairingNs) * 1e-3);
@@ -156,9 +159,9 @@ int main(int argc, char** argv) {
   const Dist f = dist(full.total), t = dist(tracked.total), s = dist(perFrame);
   std::printf("tracking hits %d, fallbacks %d, full-frame only %zu\n", hits, fallbacks,
               images.size() - std::size_t(hits) - std::size_t(fallbacks));
-  std::printf("windows per tracked frame p50 %.0f, pixels thresholded p50 %.0f (p95 %.0f) of %d\n", dist(windows).p50,
+  std::printf("windows per tracked frame p50 %.0f, window pixels p50 %.0f (p95 %.0f) of %d\n", dist(windows).p50,
               dist(roiPixels).p50, dist(roiPixels).p95, images.empty() ? 0 : images[0].width * images[0].height);
-  std::printf("windowed front end p50 per stage (last of the runs): threshold %.2f, labelling %.2f, pairing+merge "
+  std::printf("windowed front end p50 per stage (fastest run): threshold %.2f, labelling %.2f, pairing+merge "
               "%.2f, refinement %.2f us\n", dist(roiThr).p50, dist(roiLab).p50, dist(roiPair).p50, dist(roiRef).p50);
   std::printf("speed-up, median full frame / median tracking mode: %.1fx\n", t.p50 > 0 ? f.p50 / t.p50 : 0.0);
   std::printf("session detect per frame as the frame loop runs it: mean %.1f us (full frame: mean %.1f us), %.1fx\n",

@@ -7,20 +7,25 @@ namespace {
 
 constexpr int kTile = limits::kThresholdTilePx;
 
-bool morphologyOn(const vision::Params& p) { return p.openSize > 1 || p.closeSize > 1; }
+/// Inside the frame, on the tile grid (or ending at the frame edge), at most kMaxRoiWindowPx on a side.
+bool valid(const RoiWindow& w, const vision::LumaView& f) {
+  const bool inside = w.x0 >= 0 && w.y0 >= 0 && w.x1 <= f.width && w.y1 <= f.height && w.width() > 0 && w.height() > 0;
+  const bool aligned = w.x0 % kTile == 0 && w.y0 % kTile == 0 && (w.x1 % kTile == 0 || w.x1 == f.width) &&
+                       (w.y1 % kTile == 0 || w.y1 == f.height);
+  return inside && aligned && w.width() <= limits::kMaxRoiWindowPx && w.height() <= limits::kMaxRoiWindowPx;
+}
 
 }  // namespace
 
-/// The ring's bounding box grown by one pixel (the pixels whose colour decides the ring component), clipped to
-/// the grown window S (sx0, sy0, sw, sh, frame px), must lie inside W, and every tile under it must be an edge
-/// tile (a no-edge tile's threshold comes from far away).
-bool RoiFrontEnd::exact(const vision::Component& ring, const RoiWindow& w, int sx0, int sy0, int sw, int sh) const {
+/// The ring's bounding box grown by one pixel (the pixels whose colour decides the ring component; the ring does
+/// not touch the window's edge, pairing checks that) must lie on edge tiles only: a no-edge tile's threshold comes
+/// from far away.
+bool RoiFrontEnd::exact(const vision::Component& ring, int w, int h) const {
   const int x0 = std::max(ring.minX - 1, 0), y0 = std::max(ring.minY - 1, 0);
-  const int x1 = std::min(ring.maxX + 1, sw - 1), y1 = std::min(ring.maxY + 1, sh - 1);
-  if (x0 + sx0 < w.x0 || y0 + sy0 < w.y0 || x1 + sx0 >= w.x1 || y1 + sy0 >= w.y1) return false;
+  const int x1 = std::min(ring.maxX + 1, w - 1), y1 = std::min(ring.maxY + 1, h - 1);
   for (int ty = y0 / kTile; ty <= y1 / kTile; ++ty) {
     for (int tx = x0 / kTile; tx <= x1 / kTile; ++tx) {
-      if (threshold_.tileDistance[std::size_t(ty) * threshold_.tilesX + tx] != 0) return false;
+      if (!threshold_.edge(tx, ty)) return false;
     }
   }
   return true;
@@ -30,8 +35,8 @@ bool RoiFrontEnd::exact(const vision::Component& ring, const RoiWindow& w, int s
 /// coordinates), each flagged exact or not; returns how many exact white ones it added. Inexact candidates stay in
 /// the merge list so that a later mask's duplicate of one is dropped, as the full frame drops it. `fatal`: a
 /// capacity was hit, the window is unusable.
-uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bool black, const RoiWindow& w,
-                                  int sx0, int sy0, RoiFrontEndStats& stats, bool& fatal) {
+uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bool black, RoiFrontEndStats& stats,
+                                  bool& fatal) {
   ++stats.masksLabelled;
   const uint64_t t0 = now();
   fatal = !vision::run(vision::LabellingInput{&mask}, labelling_);
@@ -52,7 +57,7 @@ uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bo
     const vision::CccCandidate& m = windowMerge_.merged[j];
     if (m.centre != c.centre || m.ring != c.ring) continue;  // a duplicate of an earlier mask's candidate
     ++j;
-    const bool ok = exact(labelling_.components[c.ring], w, sx0, sy0, mask.width(), mask.height());
+    const bool ok = exact(labelling_.components[c.ring], mask.width(), mask.height());
     if (!ok) ++stats.inexactDropped;
     (void)exact_.push_back(ok);  // same capacity as windowMerge_.merged
     whites += ok && c.kind == vision::CccKind::kWhite ? 1u : 0u;
@@ -60,39 +65,33 @@ uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bo
   return whites;
 }
 
-/// One window: threshold on the grown window, mid-level mask, white-CCC mask when needed, candidates appended to
-/// all_ in frame coordinates. False when a capacity was hit (the window's results are dropped).
-bool RoiFrontEnd::runWindow(const vision::LumaView& frame, const RoiWindow& w, const vision::Params& full,
-                            RoiFrontEndStats& stats) {
-  const int sx0 = std::max(w.x0 - kTile, 0), sy0 = std::max(w.y0 - kTile, 0);
-  const int sx1 = std::min(w.x1 + kTile, frame.width), sy1 = std::min(w.y1 + kTile, frame.height);
-  const vision::LumaView sub{frame.row(sy0) + std::ptrdiff_t(sx0) * frame.stepBytes, sx1 - sx0, sy1 - sy0,
-                             frame.strideBytes, frame.stepBytes};
-  stats.pixels += uint32_t(sub.width * sub.height);
+/// One window: its thresholds, the mid-level mask, the white-CCC mask when needed, candidates appended to all_ in
+/// frame coordinates. False when a capacity was hit (the window's results are dropped).
+bool RoiFrontEnd::runWindow(const vision::LumaView& frame, const RoiWindow& w, RoiFrontEndStats& stats) {
   const uint64_t t0 = now();
-  const bool thresholded = bool(vision::run(vision::ThresholdInput{sub, &windowParams_}, threshold_));
-  stats.thresholdNs += now() - t0;
-  if (!thresholded) return false;
-  const vision::PackedMask* mid = &threshold_.mask;
-  if (morphologyOn(full)) {
-    if (!vision::run(vision::MorphologyInput{&threshold_.mask, &windowParams_}, morphology_)) return false;
-    mid = &morphology_.mask;
-  }
+  threshold_.prepare(frame, w.x0, w.y0, w.x1, w.y1, windowParams_);
+  const vision::PackedMask& mid = threshold_.mask();
+  stats.pixels += uint32_t(w.width() * w.height());
+  uint64_t t1 = now();
+  stats.thresholdNs += t1 - t0;
   windowMerge_.clear();
   exact_.clear();
   bool fatal = false;
-  const uint32_t whites = pairAndKeep(*mid, true, true, w, sx0, sy0, stats, fatal);
+  const uint32_t whites = pairAndKeep(mid, true, true, stats, fatal);
   if (fatal) return false;
-  if (threshold_.kindBiased && whites < w.expectedCccs) {
-    (void)pairAndKeep(threshold_.whiteCccMask, true, false, w, sx0, sy0, stats, fatal);
+  if (threshold_.kindBiased() && whites < w.expectedCccs) {
+    t1 = now();
+    const vision::PackedMask& white = threshold_.whiteMask();
+    stats.thresholdNs += now() - t1;
+    (void)pairAndKeep(white, true, false, stats, fatal);
     if (fatal) return false;
   }
   for (std::size_t i = 0; i < windowMerge_.merged.size(); ++i) {
     if (!exact_[i]) continue;
     vision::CccCandidate c = windowMerge_.merged[i];
     // whole-pixel offsets: the centroid's rounding sees the same remainder, the covariance does not change
-    c.x = Q16::fromRaw(c.x.raw() + (int32_t(sx0) << 16));
-    c.y = Q16::fromRaw(c.y.raw() + (int32_t(sy0) << 16));
+    c.x = Q16::fromRaw(c.x.raw() + (int32_t(w.x0) << 16));
+    c.y = Q16::fromRaw(c.y.raw() + (int32_t(w.y0) << 16));
     if (!all_.push_back(c)) return false;
   }
   return true;
@@ -103,15 +102,16 @@ Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Cc
   out.clear();
   all_.clear();
   if (in.windows == nullptr || in.params == nullptr || in.frame.empty()) return RoiError::kBadInput;
+  // morphology near a window's edge sees outside pixels as neutral, unlike the full frame: not tracked
+  if (in.params->openSize > 1 || in.params->closeSize > 1) return RoiError::kUnsupported;
   const uint64_t t0 = now();
   windowParams_ = *in.params;
   windowParams_.noiseFloorFactor = 0;  // the frame's noise floor is not known here: see the file comment
+  for (const RoiWindow& w : *in.windows)
+    if (!valid(w, in.frame)) return RoiError::kBadInput;
   for (const RoiWindow& w : *in.windows) {
-    if (w.x0 < 0 || w.y0 < 0 || w.x1 > in.frame.width || w.y1 > in.frame.height || w.width() <= 0 ||
-        w.height() <= 0 || w.width() > limits::kMaxRoiWindowPx || w.height() > limits::kMaxRoiWindowPx)
-      return RoiError::kBadInput;
     ++stats.windows;
-    if (!runWindow(in.frame, w, *in.params, stats)) ++stats.overflows;
+    if (!runWindow(in.frame, w, stats)) ++stats.overflows;
   }
   stats.candidates = uint32_t(all_.size());
   vision::RefinementOutput refined{&out, 0};

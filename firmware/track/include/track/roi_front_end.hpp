@@ -4,17 +4,17 @@
 /// built from the vision stages, with results bit-identical to the full-frame front end (app::FrontEnd) for every
 /// CCC it reports.
 ///
-/// Per window W (tile-aligned): the threshold stage runs on W grown by one tile on each side (S, clipped to the
-/// frame), so that every tile of W sees its whole 3x3 tile neighbourhood, exactly as in the full frame. Then
-/// morphology, labelling and pairing of the mid-level mask and, only when it did not give as many white CCCs as
-/// the window expects, of the white-CCC mask (the full frame keeps a mid-level candidate over a white-mask
+/// Per window W (tile-aligned): thresholds from the tile statistics of W grown by one tile on each side (clipped to
+/// the frame), so that every tile of W sees its whole 3x3 tile neighbourhood, exactly as in the full frame
+/// (window_threshold.hpp); W-sized masks. Then labelling and pairing of the mid-level mask and, only when it did
+/// not give as many white CCCs as the window expects, of the white-CCC mask (the full frame keeps a mid-level candidate over a white-mask
 /// duplicate, so skipping the second mask only drops candidates). The black-CCC mask is not labelled: the
 /// tracked patterns are white CCCs. Candidates are offset to frame coordinates (centroids by whole pixels,
 /// moments are translation invariant, so exactly) and refined on the full frame, which makes the grey refinement
 /// identical too.
 ///
-/// Exactness: a candidate is kept only when its ring's bounding box grown by one pixel lies inside W and every
-/// tile it touches is an edge tile. Its mask pixels then equal the full frame's, so its ring and centre are the
+/// Exactness: a candidate is kept only when its ring does not touch W's edge (pairing's border test) and every tile
+/// under its bounding box grown by one pixel is an edge tile. Its mask pixels then equal the full frame's, so its ring and centre are the
 /// same components with the same moments, and it is the same candidate, refined to the same bits. The threshold
 /// has two rules that are not local, and what is done about them:
 /// - no-edge tiles take the threshold of the nearest edge tile, however far: candidates touching one are dropped;
@@ -24,9 +24,10 @@
 ///   noise floor is at most minTileContrast / noiseFloorFactor (8 grey levels with the defaults). Above that the
 ///   windows may find a CCC the full frame does not, or differ from it: FrameLoopConfig::roiTracking switches the
 ///   mode off for byte-exact comparisons of noisy recordings.
-/// Windows may drop CCCs the full frame finds (a ring cut by the window), never add or change one.
+/// Windows may drop CCCs the full frame finds (a ring cut by the window), never add or change one. Morphology
+/// (Params::openSize / closeSize, off by default) is not supported: run() then fails with kUnsupported.
 ///
-/// Lifecycle: construct once (~3.4 MB of workspace, sized from limits.hpp: make it static); run() once per frame.
+/// Lifecycle: construct once (~2.9 MB of workspace, sized from limits.hpp: make it static); run() once per frame.
 /// Frame-loop call; no allocation.
 #include <cstdint>
 
@@ -35,15 +36,14 @@
 #include "core/static_vector.hpp"
 #include "hal/clock.hpp"
 #include "track/roi_predictor.hpp"
+#include "track/window_threshold.hpp"
 #include "vision/candidate_merge.hpp"
 #include "vision/ccc.hpp"
 #include "vision/labelling.hpp"
 #include "vision/luma.hpp"
-#include "vision/morphology.hpp"
 #include "vision/pairing.hpp"
 #include "vision/params.hpp"
 #include "vision/refinement.hpp"
-#include "vision/threshold.hpp"
 
 namespace arreg::track {
 
@@ -57,7 +57,7 @@ struct RoiFrontEndInput {
 struct RoiFrontEndStats {
   uint64_t thresholdNs = 0, labellingNs = 0, pairingNs = 0, refinementNs = 0, totalNs = 0;
   uint32_t windows = 0;
-  uint32_t pixels = 0;          ///< pixels thresholded (windows grown by a tile), the cost driver
+  uint32_t pixels = 0;          ///< pixels of the windows (the cost driver)
   uint32_t masksLabelled = 0;   ///< mid-level plus white-CCC masks labelled over all windows
   uint32_t candidates = 0;      ///< kept candidates (after the exactness filter)
   uint32_t inexactDropped = 0;  ///< candidates dropped by the exactness filter
@@ -74,22 +74,20 @@ class RoiFrontEnd {
   RoiFrontEnd& operator=(const RoiFrontEnd&) = delete;
 
   /// CCCs inside the windows into `out` (cleared first), in frame coordinates. Errors: kBadInput (null input,
-  /// empty frame, a window outside it or larger than kMaxRoiWindowPx).
+  /// empty frame, a window outside it, not tile-aligned or larger than kMaxRoiWindowPx), kUnsupported
+  /// (morphology on).
   Status<RoiError> run(const RoiFrontEndInput& in, IVector<vision::Ccc>& out, RoiFrontEndStats& stats);
 
  private:
-  bool runWindow(const vision::LumaView& frame, const RoiWindow& w, const vision::Params& full,
-                 RoiFrontEndStats& stats);
-  uint32_t pairAndKeep(const vision::PackedMask& mask, bool white, bool black, const RoiWindow& w, int sx0,
-                       int sy0, RoiFrontEndStats& stats, bool& fatal);
-  bool exact(const vision::Component& ring, const RoiWindow& w, int sx0, int sy0, int sw, int sh) const;
+  bool runWindow(const vision::LumaView& frame, const RoiWindow& w, RoiFrontEndStats& stats);
+  uint32_t pairAndKeep(const vision::PackedMask& mask, bool white, bool black, RoiFrontEndStats& stats, bool& fatal);
+  bool exact(const vision::Component& ring, int w, int h) const;
 
   uint64_t now() const { return clock_ != nullptr ? clock_->nowNs() : 0; }
 
   hal::Clock* clock_;
   vision::Params windowParams_{};
-  vision::ThresholdOutput threshold_;
-  vision::MorphologyOutput morphology_;
+  WindowThreshold threshold_;
   vision::LabellingOutput labelling_;
   vision::PairingOutput pairing_;
   vision::CandidateMergeOutput windowMerge_;  ///< one window's candidates (window coordinates)

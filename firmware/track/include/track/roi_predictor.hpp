@@ -34,7 +34,8 @@ enum class RoiError : uint8_t {
   kOutOfFrame,        ///< a predicted CCC window lies outside the frame: the target is leaving the view
   kWindowTooLarge,    ///< a (merged) window exceeds kMaxRoiWindowPx
   kTooManyWindows,    ///< more than kMaxRoiWindows windows (cannot happen with the limits as derived)
-  kBadInput,          ///< frame size outside the limits
+  kBadInput,          ///< frame size outside the limits, a window not on the tile grid
+  kUnsupported,       ///< the front end's parameters are not supported in windows (morphology on)
 };
 
 /// One observation of a registered pattern: its five CCC centres (P0..P4) and outer ring radii at capture time.

@@ -1,0 +1,57 @@
+#pragma once
+/// @file window_threshold.hpp
+/// The threshold stage (vision/threshold.hpp, kLocalTiles) for one tile-aligned window W of a frame, writing
+/// W-sized masks: tile statistics over W grown by one tile (the 3x3 neighbourhoods of W's tiles, clipped to the
+/// frame as the full frame clips them), the mid-level and white-CCC thresholds of W's tiles by the same rules, and
+/// each mask only when asked for. Built on the vision stage's public row kernels (tileStatsRowFast,
+/// thresholdRowFast), so a pixel of an edge tile gets the full frame's bit.
+///
+/// What is not the full frame's: a no-edge tile (flagged, `edge(t) == false`: its threshold comes from the nearest
+/// edge tile anywhere in the frame), and the edge decision's noise-floor term (noiseFloorFactor x the frame's noise
+/// floor), which needs every tile of the frame; the window uses minTileContrast alone (see roi_front_end.hpp).
+/// kGlobalFixed: every tile is an edge tile with the global threshold (exact), no white-CCC mask.
+/// Cost: the statistics of (W + 2 tiles)^2 pixels, one comparison pass over W per mask. Frame-loop call, no
+/// allocation; workspace ~330 KB (two masks): keep it static.
+#include <array>
+#include <cstdint>
+
+#include "core/limits.hpp"
+#include "vision/luma.hpp"
+#include "vision/mask.hpp"
+#include "vision/params.hpp"
+
+namespace arreg::track {
+
+class WindowThreshold {
+ public:
+  /// Tiles per side of the largest window (kMaxRoiWindowPx) and of its grown statistics region.
+  static constexpr int kMaxTiles = limits::kMaxRoiWindowPx / limits::kThresholdTilePx;
+  static constexpr int kMaxStatTiles = kMaxTiles + 2;
+
+  /// Statistics and thresholds of window [x0, x1) x [y0, y1) of `frame` (x0, y0 multiples of kThresholdTilePx,
+  /// at most kMaxRoiWindowPx on a side; checked by the caller). Then mask() / whiteMask() write the masks.
+  void prepare(const vision::LumaView& frame, int x0, int y0, int x1, int y1, const vision::Params& params);
+  /// The mid-level mask of the window (W-sized, window coordinates).
+  const vision::PackedMask& mask();
+  /// The white-CCC biased mask; valid when kindBiased().
+  const vision::PackedMask& whiteMask();
+  bool kindBiased() const { return kindBiased_; }
+  /// Tile (tx, ty) of the window (window tile coordinates) is an edge tile: its threshold is the full frame's.
+  bool edge(int tx, int ty) const { return edge_[std::size_t(ty) * kMaxTiles + tx] != 0; }
+
+ private:
+  void tileStats(int sx0, int sy0, int sx1, int sy1);
+  void tileThresholds(const vision::Params& p);
+  void compare(const std::array<uint8_t, kMaxTiles * kMaxTiles>& thr, vision::PackedMask& out) const;
+
+  vision::LumaView frame_{};
+  int x0_ = 0, y0_ = 0, w_ = 0, h_ = 0, tilesX_ = 0, tilesY_ = 0;
+  int statX_ = 0, statY_ = 0, statTilesX_ = 0, statTilesY_ = 0;  ///< window tile (0, 0) in the statistics grid
+  bool kindBiased_ = false;
+  bool maskDone_ = false, whiteDone_ = false;
+  std::array<uint16_t, kMaxStatTiles * kMaxStatTiles> min4_{}, max4_{};  ///< 4x grey, statistics grid
+  std::array<uint8_t, kMaxTiles * kMaxTiles> mid_{}, white_{}, edge_{};  ///< window grid, row stride kMaxTiles
+  vision::PackedMask mask_, whiteMask_;
+};
+
+}  // namespace arreg::track

@@ -1,0 +1,121 @@
+#include "track/window_threshold.hpp"
+
+#include <algorithm>
+
+#include "vision/threshold.hpp"
+
+namespace arreg::track {
+namespace {
+
+constexpr int kTile = limits::kThresholdTilePx;
+
+// The tile rules of vision/threshold.cpp (kLocalTiles), on 4x grey levels; tests/golden/roi_tracking_test.cpp
+// checks the windows' CCCs against the full frame bit for bit, which catches any drift between the two.
+
+/// Threshold of an edge tile with own range [ownLo, ownHi] and neighbourhood [lo, hi]: the mid-range, or for a
+/// tile that is uniform itself the one-colour threshold on the far side of the neighbourhood.
+int edgeThreshold(int ownLo, int ownHi, int lo, int hi, int minRange4) {
+  const int mid = (lo + hi) / 2;
+  if (ownHi - ownLo < minRange4) return (ownLo + ownHi) / 2 >= mid ? (lo + ownLo) / 8 : (ownHi + hi) / 8;
+  return mid / 4;
+}
+
+/// The kind-biased threshold: lo + percent of the range; a tile uniform itself keeps `mid`.
+int biasedThreshold(int ownLo, int ownHi, int lo, int hi, int minRange4, int percent, int mid) {
+  if (ownHi - ownLo < minRange4) return mid;
+  return (lo * 100 + (hi - lo) * percent) / 400;
+}
+
+}  // namespace
+
+void WindowThreshold::prepare(const vision::LumaView& frame, int x0, int y0, int x1, int y1,
+                              const vision::Params& params) {
+  frame_ = frame;
+  x0_ = x0;
+  y0_ = y0;
+  w_ = x1 - x0;
+  h_ = y1 - y0;
+  tilesX_ = (w_ + kTile - 1) / kTile;
+  tilesY_ = (h_ + kTile - 1) / kTile;
+  maskDone_ = whiteDone_ = false;
+  const bool local = params.thresholdMode == vision::ThresholdMode::kLocalTiles;
+  kindBiased_ = local && params.kindBiasedMasks;
+  if (!local) {
+    mid_.fill(params.globalThreshold);
+    edge_.fill(1);
+    return;
+  }
+  const int sx0 = std::max(x0 - kTile, 0), sy0 = std::max(y0 - kTile, 0);
+  statX_ = (x0 - sx0) / kTile;
+  statY_ = (y0 - sy0) / kTile;
+  tileStats(sx0, sy0, std::min(x1 + kTile, frame.width), std::min(y1 + kTile, frame.height));
+  tileThresholds(params);
+}
+
+/// Min and max (4x grey) of the 2x2 means of each tile of the statistics region, as the full frame computes them.
+void WindowThreshold::tileStats(int sx0, int sy0, int sx1, int sy1) {
+  statTilesX_ = (sx1 - sx0 + kTile - 1) / kTile;
+  statTilesY_ = (sy1 - sy0 + kTile - 1) / kTile;
+  const std::ptrdiff_t off = std::ptrdiff_t(sx0) * frame_.stepBytes;
+  for (int ty = 0; ty < statTilesY_; ++ty) {
+    const int ya = sy0 + ty * kTile, yb = std::min(ya + kTile, sy1);
+    uint8_t lo[kMaxStatTiles], hi[kMaxStatTiles];
+    std::fill(lo, lo + statTilesX_, uint8_t(255));
+    std::fill(hi, hi + statTilesX_, uint8_t(0));
+    for (int y = ya; y < yb; y += 2) {
+      vision::tileStatsRowFast(frame_.row(y) + off, frame_.row(std::min(y + 1, yb - 1)) + off, frame_.stepBytes,
+                               sx1 - sx0, lo, hi);
+    }
+    for (int tx = 0; tx < statTilesX_; ++tx) {
+      min4_[std::size_t(ty) * kMaxStatTiles + tx] = uint16_t(4 * lo[tx]);
+      max4_[std::size_t(ty) * kMaxStatTiles + tx] = uint16_t(4 * hi[tx]);
+    }
+  }
+}
+
+/// Mid-level and white-CCC thresholds of the window's tiles from their 3x3 neighbourhoods; no-edge tiles flagged.
+void WindowThreshold::tileThresholds(const vision::Params& p) {
+  const int minRange4 = 4 * int(p.minTileContrast);
+  for (int ty = 0; ty < tilesY_; ++ty) {
+    for (int tx = 0; tx < tilesX_; ++tx) {
+      const int sx = statX_ + tx, sy = statY_ + ty;
+      int lo = 0xFFFF, hi = 0;
+      for (int j = std::max(sy - 1, 0); j <= std::min(sy + 1, statTilesY_ - 1); ++j) {
+        for (int i = std::max(sx - 1, 0); i <= std::min(sx + 1, statTilesX_ - 1); ++i) {
+          lo = std::min<int>(lo, min4_[std::size_t(j) * kMaxStatTiles + i]);
+          hi = std::max<int>(hi, max4_[std::size_t(j) * kMaxStatTiles + i]);
+        }
+      }
+      const int ownLo = min4_[std::size_t(sy) * kMaxStatTiles + sx], ownHi = max4_[std::size_t(sy) * kMaxStatTiles + sx];
+      const std::size_t k = std::size_t(ty) * kMaxTiles + tx;
+      const bool edge = hi - lo >= minRange4 && (hi - lo) * 100 >= hi * int(p.minTileContrastPercent);
+      const int mid = edge ? edgeThreshold(ownLo, ownHi, lo, hi, minRange4) : (lo + hi) / 8;
+      mid_[k] = uint8_t(mid);
+      white_[k] = uint8_t(edge ? biasedThreshold(ownLo, ownHi, lo, hi, minRange4, p.whiteCccThresholdPercent, mid) : mid);
+      edge_[k] = edge ? 1 : 0;
+    }
+  }
+}
+
+void WindowThreshold::compare(const std::array<uint8_t, kMaxTiles * kMaxTiles>& thr, vision::PackedMask& out) const {
+  (void)out.reshape(w_, h_);  // w_, h_ <= kMaxRoiWindowPx: always fits
+  const std::ptrdiff_t off = std::ptrdiff_t(x0_) * frame_.stepBytes;
+  for (int y = 0; y < h_; ++y) {
+    vision::thresholdRowFast(frame_.row(y0_ + y) + off, frame_.stepBytes, w_, thr.data() + std::size_t(y / kTile) * kMaxTiles,
+                             out.row(y));
+  }
+}
+
+const vision::PackedMask& WindowThreshold::mask() {
+  if (!maskDone_) compare(mid_, mask_);
+  maskDone_ = true;
+  return mask_;
+}
+
+const vision::PackedMask& WindowThreshold::whiteMask() {
+  if (!whiteDone_) compare(white_, whiteMask_);
+  whiteDone_ = true;
+  return whiteMask_;
+}
+
+}  // namespace arreg::track
