@@ -4,6 +4,11 @@
 ///   capture -> front end -> target recognition -> pose -> track (still-frame averaging) -> overlay (project and
 ///   rasterise both eyes) -> present,
 /// with a profiling-clock timestamp per stage, the IMU link drained, and the registration status on the status LED.
+/// ROI tracking (FrameLoopConfig::roiTracking, on by default): while a pattern is registered, trackStep() runs the
+/// front end only in windows around its predicted CCCs (track/roi_predictor.hpp, roi_front_end.hpp), then
+/// recognition and pose; when that does not give every tracked pattern a pose, fullStep() searches the whole frame
+/// (a fallback; FrameRecord counts both). The window CCCs are bit-identical to the full frame's, so the poses do not
+/// depend on whether a frame was tracked (see roi_front_end.hpp for the one condition).
 /// It talks only to hal/include (hal::Platform); it does not know which backend is linked.
 ///
 /// Status (per frame; LED levels are what statusLed is set to):

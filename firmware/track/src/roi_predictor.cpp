@@ -86,7 +86,7 @@ bool RoiPredictor::predictPattern(const History& h, const RoiPredictInput& in, R
     int64_t half = ((r2 * params_.radiusFactor.raw()) >> 16) + params_.marginPx.raw() +
                    ((std::max(std::abs(dx), std::abs(dy)) * params_.motionMarginRel.raw()) >> 16);
     if (!two) half += params_.firstMarginPx.raw();
-    out.predictedPx[slot][i] = {Q32::fromRaw(int64_t(x1 + dx) << 16), Q32::fromRaw(int64_t(y1 + dy) << 16)};
+    out.predictedPx[slot][i] = {Q32::fromRaw((x1 + dx) * 65536), Q32::fromRaw((y1 + dy) * 65536)};
     RoiWindow w;
     if (!windowAround(x1 + dx, y1 + dy, half, in.frameWidth, in.frameHeight, w)) {
       ++stats_.outOfFrame;
