@@ -154,8 +154,7 @@ TEST_F(RoiTrackingSession, WindowCccsAreBitIdenticalToFullFrame) {
 }
 
 TEST_F(RoiTrackingSession, NoiseFloorInsideTheExactnessCondition) {
-  const vision::Params p;
-  EXPECT_LE(counts_.maxNoiseFloor * p.noiseFloorFactor, int(p.minTileContrast));
+  EXPECT_LE(counts_.maxNoiseFloor, track::WindowThreshold::kMaxNoiseFloor);
 }
 
 TEST_F(RoiTrackingSession, PredictedWindowsHoldTheTrueCccs) {

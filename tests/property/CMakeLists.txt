@@ -15,3 +15,6 @@ arreg_add_gtest(recogniser_property_test LABEL property
 arreg_add_gtest(pipeline_property_test LABEL property
   SOURCES pipeline_property_test.cpp
   LIBS arreg_app)
+arreg_add_gtest(roi_exactness_property_test LABEL property
+  SOURCES roi_exactness_property_test.cpp
+  LIBS arreg_app arreg_track)

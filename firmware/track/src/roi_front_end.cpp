@@ -106,7 +106,6 @@ Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Cc
   if (in.params->openSize > 1 || in.params->closeSize > 1) return RoiError::kUnsupported;
   const uint64_t t0 = now();
   windowParams_ = *in.params;
-  windowParams_.noiseFloorFactor = 0;  // the frame's noise floor is not known here: see the file comment
   for (const RoiWindow& w : *in.windows)
     if (!valid(w, in.frame)) return RoiError::kBadInput;
   for (const RoiWindow& w : *in.windows) {

@@ -73,9 +73,31 @@ void WindowThreshold::tileStats(int sx0, int sy0, int sx1, int sy1) {
   }
 }
 
-/// Mid-level and white-CCC thresholds of the window's tiles from their 3x3 neighbourhoods; no-edge tiles flagged.
+/// True when no pixel of window tile (tx, ty) lies in (min(a, b), max(a, b)]: thresholds a and b give it the
+/// same bits.
+bool WindowThreshold::sameBits(int tx, int ty, int a, int b) const {
+  if (a == b) return true;
+  const int lo = std::min(a, b), hi = std::max(a, b);
+  const int xa = x0_ + tx * kTile, xb = std::min(xa + kTile, x0_ + w_);
+  const int ya = y0_ + ty * kTile, yb = std::min(ya + kTile, y0_ + h_);
+  for (int y = ya; y < yb; ++y) {
+    const uint8_t* row = frame_.row(y);
+    for (int x = xa; x < xb; ++x) {
+      const int g = row[std::ptrdiff_t(x) * frame_.stepBytes];
+      if (g > lo && g <= hi) return false;
+    }
+  }
+  return true;
+}
+
+/// Mid-level and white-CCC thresholds of the window's tiles from their 3x3 neighbourhoods. The full frame's edge
+/// criterion minRange4 = 4 max(minTileContrast, noiseFloorFactor x noise floor) is known only to lie in
+/// [minLo4, minHi4] (noise floor <= kMaxNoiseFloor): a tile is flagged exact when it is an edge tile for every value
+/// there and its pixels get the same bits under the thresholds of both ends (the own-range rule is a step in
+/// minRange4, so the two ends are the only outcomes).
 void WindowThreshold::tileThresholds(const vision::Params& p) {
-  const int minRange4 = 4 * int(p.minTileContrast);
+  const int minLo4 = 4 * int(p.minTileContrast);
+  const int minHi4 = 4 * std::max(int(p.minTileContrast), int(p.noiseFloorFactor) * kMaxNoiseFloor);
   for (int ty = 0; ty < tilesY_; ++ty) {
     for (int tx = 0; tx < tilesX_; ++tx) {
       const int sx = statX_ + tx, sy = statY_ + ty;
@@ -88,11 +110,19 @@ void WindowThreshold::tileThresholds(const vision::Params& p) {
       }
       const int ownLo = min4_[std::size_t(sy) * kMaxStatTiles + sx], ownHi = max4_[std::size_t(sy) * kMaxStatTiles + sx];
       const std::size_t k = std::size_t(ty) * kMaxTiles + tx;
-      const bool edge = hi - lo >= minRange4 && (hi - lo) * 100 >= hi * int(p.minTileContrastPercent);
-      const int mid = edge ? edgeThreshold(ownLo, ownHi, lo, hi, minRange4) : (lo + hi) / 8;
-      mid_[k] = uint8_t(mid);
-      white_[k] = uint8_t(edge ? biasedThreshold(ownLo, ownHi, lo, hi, minRange4, p.whiteCccThresholdPercent, mid) : mid);
-      edge_[k] = edge ? 1 : 0;
+      const bool edge = hi - lo >= minHi4 && (hi - lo) * 100 >= hi * int(p.minTileContrastPercent);
+      if (!edge) {  // no edge, or not for every noise floor: the full frame's threshold may come from elsewhere
+        mid_[k] = white_[k] = uint8_t((lo + hi) / 8);
+        edge_[k] = 0;
+        continue;
+      }
+      const int midA = edgeThreshold(ownLo, ownHi, lo, hi, minLo4), midB = edgeThreshold(ownLo, ownHi, lo, hi, minHi4);
+      const int pw = p.whiteCccThresholdPercent;
+      const int whiteA = biasedThreshold(ownLo, ownHi, lo, hi, minLo4, pw, midA);
+      const int whiteB = biasedThreshold(ownLo, ownHi, lo, hi, minHi4, pw, midB);
+      mid_[k] = uint8_t(midA);
+      white_[k] = uint8_t(whiteA);
+      edge_[k] = sameBits(tx, ty, midA, midB) && (!kindBiased_ || sameBits(tx, ty, whiteA, whiteB)) ? 1 : 0;
     }
   }
 }

@@ -20,10 +20,10 @@
 /// - no-edge tiles take the threshold of the nearest edge tile, however far: candidates touching one are dropped;
 /// - a tile is an edge tile only if its range is at least noiseFloorFactor times the frame's noise floor (lower
 ///   quartile of all the frame's tile ranges), which a window cannot know without reading every tile of the frame.
-///   The windows use minTileContrast alone (noiseFloorFactor 0), which is the full-frame rule whenever the frame's
-///   noise floor is at most minTileContrast / noiseFloorFactor (8 grey levels with the defaults). Above that the
-///   windows may find a CCC the full frame does not, or differ from it: FrameLoopConfig::roiTracking switches the
-///   mode off for byte-exact comparisons of noisy recordings.
+///   A tile counts as exact only when it is an edge tile and its pixels get the same bits for every noise floor up
+///   to WindowThreshold::kMaxNoiseFloor (12 grey levels, sensor noise of sigma ~5); candidates on other tiles are
+///   dropped. So the windows are exact whenever the frame's noise floor is at most 12; above that they may differ
+///   from the full frame, and FrameLoopConfig::roiTracking switches the mode off for byte-exact comparisons.
 /// Windows may drop CCCs the full frame finds (a ring cut by the window), never add or change one. Morphology
 /// (Params::openSize / closeSize, off by default) is not supported: run() then fails with kUnsupported.
 ///

@@ -6,9 +6,10 @@
 /// each mask only when asked for. Built on the vision stage's public row kernels (tileStatsRowFast,
 /// thresholdRowFast), so a pixel of an edge tile gets the full frame's bit.
 ///
-/// What is not the full frame's: a no-edge tile (flagged, `edge(t) == false`: its threshold comes from the nearest
-/// edge tile anywhere in the frame), and the edge decision's noise-floor term (noiseFloorFactor x the frame's noise
-/// floor), which needs every tile of the frame; the window uses minTileContrast alone (see roi_front_end.hpp).
+/// What is not the full frame's, flagged (`edge(t) == false`): a no-edge tile (its threshold comes from the nearest
+/// edge tile anywhere in the frame), and any tile whose decision depends on the edge criterion's noise-floor term
+/// (noiseFloorFactor x the frame's noise floor, which needs every tile of the frame): a tile is exact when it is an
+/// edge tile and has the same bits for every noise floor up to kMaxNoiseFloor.
 /// kGlobalFixed: every tile is an edge tile with the global threshold (exact), no white-CCC mask.
 /// Cost: the statistics of (W + 2 tiles)^2 pixels, one comparison pass over W per mask. Frame-loop call, no
 /// allocation; workspace ~330 KB (two masks): keep it static.
@@ -27,6 +28,12 @@ class WindowThreshold {
   /// Tiles per side of the largest window (kMaxRoiWindowPx) and of its grown statistics region.
   static constexpr int kMaxTiles = limits::kMaxRoiWindowPx / limits::kThresholdTilePx;
   static constexpr int kMaxStatTiles = kMaxTiles + 2;
+  /// Largest frame noise floor (grey levels, vision/threshold.hpp) under which the window thresholds are the full
+  /// frame's: the range of a uniform tile's 64 2x2 means is ~4.9 x sigma / 2, so 12 is sensor noise of sigma ~5
+  /// (the golden frames' noise of sigma <= 6 gave at most 12; the session's sigma 2 gives 5). With the default
+  /// factor 3 the full frame's edge criterion then lies between 24 and 36 grey levels. A larger bound widens the
+  /// band of tiles whose bits depend on it and drops more CCCs: 20 lost two thirds of the short session's hits.
+  static constexpr int kMaxNoiseFloor = 12;
 
   /// Statistics and thresholds of window [x0, x1) x [y0, y1) of `frame` (x0, y0 multiples of kThresholdTilePx,
   /// at most kMaxRoiWindowPx on a side; checked by the caller). Then mask() / whiteMask() write the masks.
@@ -37,11 +44,13 @@ class WindowThreshold {
   const vision::PackedMask& whiteMask();
   bool kindBiased() const { return kindBiased_; }
   /// Tile (tx, ty) of the window (window tile coordinates) is an edge tile: its threshold is the full frame's.
+  /// (Named for the common case; false also for an edge tile whose bits depend on the frame's noise floor.)
   bool edge(int tx, int ty) const { return edge_[std::size_t(ty) * kMaxTiles + tx] != 0; }
 
  private:
   void tileStats(int sx0, int sy0, int sx1, int sy1);
   void tileThresholds(const vision::Params& p);
+  bool sameBits(int tx, int ty, int a, int b) const;
   void compare(const std::array<uint8_t, kMaxTiles * kMaxTiles>& thr, vision::PackedMask& out) const;
 
   vision::LumaView frame_{};

@@ -1,0 +1,190 @@
+// ROI tracking exactness on painted frames (seeds printed; runs on the board under qemu too, unlike the session
+// test): five white CCCs of random size and place, black CCCs and clutter discs, noise and an illumination
+// gradient (noise sigma up to 6, as in the golden frames). The painted centres seed the window predictor (with a
+// position error), and
+// - every CCC the windowed front end reports is bit-identical to a full-frame one, and it finds the five;
+// - every window tile the windowed threshold calls an edge tile has the full frame's mid-level and white-CCC
+//   thresholds (the tile rules of track/window_threshold.cpp against vision/threshold.cpp).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "app/front_end.hpp"
+#include "ccc_painter.hpp"
+#include "track/roi_front_end.hpp"
+#include "track/roi_predictor.hpp"
+#include "track/window_threshold.hpp"
+#include "vision/threshold.hpp"
+
+namespace arreg {
+namespace {
+
+constexpr int kW = 640, kH = 480;
+
+struct Scene {
+  test::TestImage image{1, 1};
+  std::vector<std::array<double, 3>> whites;  ///< x, y, r2 of the five white CCCs
+};
+
+/// Five white CCCs on a loose grid (so they never overlap), two black CCCs and three discs in the gaps.
+Scene makeScene(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scene s;
+  std::vector<test::AlbedoFn> shapes;
+  const int cols = 4, rows = 3;
+  std::vector<int> cells(cols * rows);
+  for (int i = 0; i < cols * rows; ++i) cells[std::size_t(i)] = i;
+  std::shuffle(cells.begin(), cells.end(), rng);
+  for (std::size_t k = 0; k < 10; ++k) {
+    const int c = cells[k] % cols, r = cells[k] / cols;
+    const double r2 = 6.0 + 14.0 * u(rng);
+    const double x = (c + 0.5) * kW / cols + (u(rng) - 0.5) * 40.0, y = (r + 0.5) * kH / rows + (u(rng) - 0.5) * 40.0;
+    if (k < 5) {
+      shapes.push_back(test::cccShape(x, y, r2 / 2, r2, true, 0.7 + 0.3 * u(rng), 3.0 * u(rng)));
+      s.whites.push_back({x, y, r2});
+    } else if (k < 7) {
+      shapes.push_back(test::cccShape(x, y, r2 / 2, r2, false));
+    } else {
+      shapes.push_back(test::discShape(x, y, r2, 0.1));
+    }
+  }
+  test::PaintOptions o;
+#ifdef ARREG_UNDER_EMULATOR
+  o.supersample = 1;
+#else
+  o.supersample = 2;
+#endif
+  o.noiseSigma = 6.0 * u(rng);
+  o.gradientX = 0.3 * (u(rng) - 0.5);
+  o.gradientY = 0.3 * (u(rng) - 0.5);
+  o.seed = uint32_t(rng());
+  s.image = test::paint(kW, kH, shapes, o);
+  return s;
+}
+
+bool same(const vision::Ccc& a, const vision::Ccc& b) {
+  return a.x == b.x && a.y == b.y && a.outerRadiusPx == b.outerRadiusPx && a.innerRadiusPx == b.innerRadiusPx &&
+         a.kind == b.kind && a.contrast == b.contrast;
+}
+
+class RoiExactness : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    seed_ = 20261214u;
+    if (const char* s = std::getenv("ARREG_SEED")) seed_ = uint32_t(std::strtoul(s, nullptr, 10));
+    std::printf("seed %u (rerun with ARREG_SEED=%u)\n", seed_, seed_);
+  }
+#ifdef ARREG_UNDER_EMULATOR
+  static constexpr int kScenes = 2;  // painting is the slow part under qemu
+#else
+  static constexpr int kScenes = 16;
+#endif
+  uint32_t seed_ = 0;
+};
+
+TEST_F(RoiExactness, WindowCccsAreTheFullFrameOnes) {
+  std::mt19937 rng(seed_);
+  auto fe = std::make_unique<app::FrontEnd>();
+  auto roi = std::make_unique<track::RoiFrontEnd>();
+  auto thr = std::make_unique<vision::ThresholdOutput>();
+  const CccGeometry geometry;
+  const vision::Params params = vision::Params::forGeometry(geometry);
+  StaticVector<vision::Ccc, limits::kMaxCccs> full, win;
+  int windowCccs = 0, found = 0, expected = 0, maxNoiseFloor = 0;
+  for (int n = 0; n < kScenes; ++n) {
+    const Scene s = makeScene(rng);
+    const ConstGreyView view{s.image.pixels.data(), kW, kH, kW};
+    app::FrontEndStats stats;
+    (void)fe->run(view, geometry, full, stats);
+    (void)vision::run(vision::ThresholdInput{vision::LumaView::grey(view), &params}, *thr);
+    maxNoiseFloor = std::max<int>(maxNoiseFloor, thr->noiseFloor);
+    // the five as a pattern observation, 3 px off in x and y (the predictor's margin must absorb it)
+    track::PatternObservation o;
+    for (std::size_t i = 0; i < 5; ++i) {
+      o.pointsPx[i] = {Q32::fromRaw(int64_t((s.whites[i][0] + 3.0) * 4294967296.0)),
+                       Q32::fromRaw(int64_t((s.whites[i][1] - 3.0) * 4294967296.0))};
+      o.outerRadiusPx[i] = Q16::fromRaw(int32_t(s.whites[i][2] * 65536.0));
+    }
+    track::RoiPredictor predictor;  // two observations at rest: windows of the ring plus the steady margin
+    o.captureNs = 0;
+    predictor.observe(o);
+    predictor.endFrame(0);
+    o.captureNs = 1000;
+    predictor.observe(o);
+    predictor.endFrame(1000);
+    track::RoiPredictOutput pred;
+    ASSERT_TRUE(predictor.run(track::RoiPredictInput{2000, kW, kH}, pred)) << "scene " << n;
+    track::RoiFrontEndStats rs;
+    ASSERT_TRUE(roi->run(track::RoiFrontEndInput{vision::LumaView::grey(view), &pred.windows, &params}, win, rs));
+    for (const vision::Ccc& c : win) {
+      ++windowCccs;
+      bool match = false;
+      for (const vision::Ccc& f : full) match = match || same(c, f);
+      EXPECT_TRUE(match) << "scene " << n << ": window CCC at " << c.x.raw() / 65536.0 << ", " << c.y.raw() / 65536.0
+                         << " is not a full-frame CCC";
+    }
+    // each painted white CCC the full frame found, the windows found too
+    for (const auto& w : s.whites) {
+      bool inFull = false, inWin = false;
+      for (const vision::Ccc& f : full)
+        inFull = inFull || (f.kind == vision::CccKind::kWhite && std::hypot(f.x.raw() / 65536.0 - w[0], f.y.raw() / 65536.0 - w[1]) < 1.0);
+      for (const vision::Ccc& c : win)
+        inWin = inWin || (c.kind == vision::CccKind::kWhite && std::hypot(c.x.raw() / 65536.0 - w[0], c.y.raw() / 65536.0 - w[1]) < 1.0);
+      expected += inFull ? 1 : 0;
+      found += inFull && inWin ? 1 : 0;
+    }
+  }
+  std::printf("%d scenes: window CCCs %d, painted white CCCs found by the full frame %d, by the windows %d; max noise "
+              "floor %d\n", kScenes, windowCccs, expected, found, maxNoiseFloor);
+  ASSERT_GT(windowCccs, 0);
+  // misses: a ring on a tile whose bits depend on the noise floor (or cut by its window) is dropped, and the frame
+  // loop then falls back to the full frame; measured 77 of 80 over the 16 scenes of seed 20261214
+  EXPECT_GE(found * 100, expected * 90) << "the windows find at least 90 % of what the full frame finds";
+  EXPECT_LE(maxNoiseFloor, track::WindowThreshold::kMaxNoiseFloor) << "inside the exactness condition";
+}
+
+TEST_F(RoiExactness, WindowEdgeTilesHaveTheFullFrameThresholds) {
+  std::mt19937 rng(seed_ + 1);
+  auto thr = std::make_unique<vision::ThresholdOutput>();
+  auto wt = std::make_unique<track::WindowThreshold>();
+  vision::Params params = vision::Params::forGeometry(CccGeometry{});
+  std::uniform_int_distribution<int> tile(0, 100);
+  int edgeTiles = 0, maxNoiseFloor = 0;
+  for (int n = 0; n < kScenes; ++n) {
+    const Scene s = makeScene(rng);
+    const vision::LumaView luma = vision::LumaView::grey(ConstGreyView{s.image.pixels.data(), kW, kH, kW});
+    ASSERT_TRUE(vision::run(vision::ThresholdInput{luma, &params}, *thr));
+    maxNoiseFloor = std::max<int>(maxNoiseFloor, thr->noiseFloor);
+    // windows of 1..8 tiles anywhere, frame edges included
+    for (int k = 0; k < 8; ++k) {
+      const int tx0 = tile(rng) % thr->tilesX, ty0 = tile(rng) % thr->tilesY;
+      const int tx1 = std::min(thr->tilesX, tx0 + 1 + tile(rng) % 8), ty1 = std::min(thr->tilesY, ty0 + 1 + tile(rng) % 8);
+      wt->prepare(luma, tx0 * 16, ty0 * 16, std::min(kW, tx1 * 16), std::min(kH, ty1 * 16), params);
+      const vision::PackedMask& m = wt->mask();
+      const vision::PackedMask& wm = wt->whiteMask();
+      for (int ty = ty0; ty < ty1; ++ty) {
+        for (int tx = tx0; tx < tx1; ++tx) {
+          if (!wt->edge(tx - tx0, ty - ty0)) continue;
+          ++edgeTiles;
+          EXPECT_EQ(thr->tileDistance[std::size_t(ty) * thr->tilesX + tx], 0) << "an edge tile here is one in the frame";
+          // every pixel of the tile has the full frame's bit in both masks
+          for (int y = ty * 16; y < std::min(kH, ty * 16 + 16); ++y) {
+            for (int x = tx * 16; x < std::min(kW, tx * 16 + 16); ++x) {
+              ASSERT_EQ(m.get(x - tx0 * 16, y - ty0 * 16), thr->mask.get(x, y)) << "scene " << n << " " << x << "," << y;
+              ASSERT_EQ(wm.get(x - tx0 * 16, y - ty0 * 16), thr->whiteCccMask.get(x, y)) << "scene " << n;
+            }
+          }
+        }
+      }
+    }
+  }
+  std::printf("exact tiles compared %d, max noise floor %d\n", edgeTiles, maxNoiseFloor);
+  EXPECT_GT(edgeTiles, 0);
+}
+
+}  // namespace
+}  // namespace arreg
