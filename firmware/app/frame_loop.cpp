@@ -20,7 +20,12 @@ overlay::ObjectPose toOverlay(const track::PoseQ32& p) {
   return o;
 }
 
-vision::LumaView lumaOf(const hal::CameraFrame& frame);
+/// The frame's luma as the vision stages read it (grey, or the even bytes of YUYV).
+vision::LumaView lumaOf(const hal::CameraFrame& frame) {
+  if (frame.format == hal::PixelFormat::kYuyv)
+    return vision::LumaView{frame.pixels.data, frame.pixels.width, frame.pixels.height, frame.pixels.stride, 2};
+  return vision::LumaView::grey(frame.pixels);
+}
 
 }  // namespace
 
@@ -38,14 +43,6 @@ const char* stageName(Stage s) {
                                                       "track",   "overlay",   "present"};
   return kNames[idx(s)];
 }
-
-namespace {
-vision::LumaView lumaOf(const hal::CameraFrame& frame) {
-  if (frame.format == hal::PixelFormat::kYuyv)
-    return vision::LumaView{frame.pixels.data, frame.pixels.width, frame.pixels.height, frame.pixels.stride, 2};
-  return vision::LumaView::grey(frame.pixels);
-}
-}  // namespace
 
 FrameLoop::FrameLoop(const StageParams& params)
     : frontEnd_(nullptr), recogniser_(params.recogniser), estimator_(params.pose), raster_(params.raster) {}

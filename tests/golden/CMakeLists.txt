@@ -30,11 +30,14 @@ if(TARGET arreg_session)
                              ARREG_SHORT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json"
                              ARREG_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/session_runs")
   add_dependencies(session_determinism_test arreg-session)
-  arreg_add_gtest(roi_tracking_test LABEL golden SOURCES roi_tracking_test.cpp LIBS arreg_session)
+  # ROI tracking over the short session; one ctest entry, like session.golden (its suite renders the session once).
+  add_executable(roi_tracking_test roi_tracking_test.cpp)
+  target_link_libraries(roi_tracking_test PRIVATE arreg_test_support arreg_session)
   target_compile_options(roi_tracking_test PRIVATE -fno-sanitize=vptr)  # hal/sim, firmware/: no RTTI
   target_compile_definitions(roi_tracking_test PRIVATE
                              ARREG_SHORT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json")
-  set_tests_properties(${roi_tracking_test_TESTS} PROPERTIES TIMEOUT 300)
+  add_test(NAME session.roi_tracking COMMAND roi_tracking_test)
+  set_tests_properties(session.roi_tracking PROPERTIES LABELS golden TIMEOUT 600)
 endif()
 # Golden tests on rendered frames: need sim/ (ARREG_BUILD_SIM).
 if(TARGET arreg_sim)
