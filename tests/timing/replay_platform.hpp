@@ -74,7 +74,8 @@ class SteppedClock : public hal::Clock {
 
 struct ReplayLoop {
   /// `profiling` (not owned) is the frame loop's stage clock.
-  explicit ReplayLoop(hal::Clock& profiling) : platform{camera, imu, led, trigger, display, clock, profiling} {
+  explicit ReplayLoop(hal::Clock& profiling, bool tracking = false)
+      : platform{camera, imu, led, trigger, display, clock, profiling} {
     test::fillDefaultModel(model);
     (void)overlay::buildPcMaintenanceLibrary(overlays);
     app::FrameLoopConfig c;
@@ -82,6 +83,9 @@ struct ReplayLoop {
     c.target = &model;
     c.overlays = &overlays;
     c.stereo = overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
+    // every frame searched in full: the scenarios count the full-frame stages (a repeated frame would be tracked,
+    // and a fallback reads the stage clock three more times); the tracking scenario turns it on
+    c.roiTracking = tracking;
     if (!loop.init(platform, c)) {
       std::fprintf(stderr, "replay platform: FrameLoop::init failed\n");
       std::abort();
