@@ -10,6 +10,9 @@ if(ARREG_BUILD_BENCH)
   if(TARGET arreg_sim)
     add_executable(vision_bench vision_bench.cpp)
     target_link_libraries(vision_bench PRIVATE arreg_app arreg_sim arreg_test_support benchmark::benchmark)
+    # detect + pose per frame over rendered frames, median and p95 per stage (plain program, see its comment)
+    add_executable(detect_bench detect_bench.cpp)
+    target_link_libraries(detect_bench PRIVATE arreg_app arreg_hal_linux arreg_sim arreg_test_support arreg_warnings)
   endif()
   # tracking_bench: ROI tracking mode against the full-frame search on the session's frames (its own main: it
   # reports per-frame distributions over a whole session rather than one repeated input).
