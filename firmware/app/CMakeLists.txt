@@ -6,9 +6,10 @@ add_library(arreg_app STATIC
   detection_json.cpp
   debug_panels.cpp
   detect_pipeline_impl.cpp
-  frame_loop.cpp)
+  frame_loop.cpp
+  pose_line.cpp)
 target_include_directories(arreg_app PUBLIC ${PROJECT_SOURCE_DIR}/firmware)
-target_link_libraries(arreg_app PUBLIC arreg_core arreg_vision arreg_target arreg_pose arreg_overlay arreg_track
+target_link_libraries(arreg_app PUBLIC arreg_core arreg_vision arreg_target arreg_pose arreg_overlay arreg_track arreg_imu
                       arreg_hal_interface
                       PRIVATE arreg_firmware_flags)
 
@@ -16,3 +17,8 @@ target_link_libraries(arreg_app PUBLIC arreg_core arreg_vision arreg_target arre
 add_executable(arreg arreg_main.cpp)
 target_compile_definitions(arreg PRIVATE ARREG_VERSION="${PROJECT_VERSION}")
 target_link_libraries(arreg PRIVATE arreg_app arreg_hal_files arreg_hal_linux arreg_firmware_flags)
+
+# The board program `arreg-fw` (arreg_fw_main.cpp is its wiring file): the frame loop on arreg_hal_linux.
+add_executable(arreg-fw arreg_fw_main.cpp)
+target_compile_definitions(arreg-fw PRIVATE ARREG_VERSION="${PROJECT_VERSION}")
+target_link_libraries(arreg-fw PRIVATE arreg_app arreg_hal_files arreg_hal_linux arreg_firmware_flags)

@@ -2,7 +2,9 @@
 // backends are chosen by the libraries linked (hal_linux: the clock; hal_files: frames and config files).
 //
 //   arreg detect --camera CAMERA.json --target TARGET.json [--debug DIR] FRAME...
+//   arreg poses --camera CAMERA.json --target TARGET.json FRAME...
 //
+// `poses` prints the board program's pose line (app/pose_line.hpp) per frame, the host reference for arreg-fw.
 // One JSON line per frame on stdout (app/detection_json.hpp); messages on stderr, each naming the file. A bad frame
 // gets an error status and the next frame is still processed. Exit: 0 all frames ok, 1 some frame failed (or a
 // debug image or stdout could not be written), 2 usage or config error (nothing processed).
@@ -15,6 +17,7 @@
 #include "app/detect_pipeline.hpp"
 #include "app/detection_json.hpp"
 #include "app/detect_pipeline_impl.hpp"
+#include "app/pose_line.hpp"
 #include "hal/files/config_files.hpp"
 #include "hal/files/file_util.hpp"
 #include "hal/files/image_file.hpp"
@@ -31,6 +34,7 @@ constexpr int kExitUsage = 2;
 
 constexpr const char kUsage[] =
     "usage: arreg detect --camera CAMERA.json --target TARGET.json [--debug DIR] FRAME...\n"
+    "       arreg poses --camera CAMERA.json --target TARGET.json FRAME...\n"
     "       arreg --help | --version\n"
     "\n"
     "Detects Concentric Contrasting Circle fiducials in each FRAME (8-bit PGM P5 or PNG) and prints one JSON line\n"
@@ -38,6 +42,9 @@ constexpr const char kUsage[] =
     "  --camera FILE  camera intrinsics (JSON: width, height, fx, fy, cx, cy, optional k1 k2 p1 p2 k3)\n"
     "  --target FILE  target model (JSON: ccc radii, 5-point patterns, optional black fiducials)\n"
     "  --debug DIR    write <stem>_a_original.png, _b_threshold.png, _c_filtered.png, _d_detected.png per frame\n"
+    "poses: one pose line per frame, as arreg-fw prints for the same pixels:\n"
+    "  {\"frame_hash\":\"<FNV-1a 64 of the luma>\",\"cccs\":N,\"targets\":[{\"pattern\",\"R\",\"t\"}]}\n"
+    "  (a frame that cannot be read gets a message on stderr and no line).\n"
     "Exit status: 0 all frames ok, 1 some frame failed, 2 usage or configuration error.\n";
 
 struct Options {
@@ -59,6 +66,7 @@ struct State {
   StaticVector<vision::Ccc, limits::kMaxReportedCccs> cccs;
   StaticVector<TargetJson, limits::kMaxReportedTargets> targets;
   std::array<char, kFrameLineBytes> line{};
+  StaticVector<PoseLineTarget, limits::kMaxReportedTargets> poseTargets;
   std::array<char, limits::kMaxPathBytes + 64> debugPath{};
 };
 State state;
@@ -226,7 +234,45 @@ bool processFrame(const Options& opt, const char* path) {
   return ok;
 }
 
-int detect(const Options& opt) {
+/// Reads and detects one frame and prints its pose line; false when the frame failed (message on stderr).
+bool processPoses(const char* path) {
+  files::ErrorText msg;
+  if (const auto s = files::readGreyImage(path, state.frame, msg); !s) {
+    std::fprintf(stderr, "arreg: %s\n", msg.c_str());
+    return false;
+  }
+  if (state.frame.width() != state.camera.width || state.frame.height() != state.camera.height) {
+    std::fprintf(stderr, "arreg: %s: frame is %dx%d but the camera file is for %dx%d\n", path, state.frame.width(),
+                 state.frame.height(), state.camera.width, state.camera.height);
+    return false;
+  }
+  const ConstGreyView pixels = asConst(state.frame.view());
+  if (const auto run = pipeline.run(pixels, state.cccs, state.targets); !run) {
+    std::fprintf(stderr, "arreg: %s: detection failed: %s\n", path, pipelineErrorName(run.error()));
+    return false;
+  }
+  if (const char* warning = pipelineInstance.warning()) std::fprintf(stderr, "arreg: %s: warning: %s\n", path, warning);
+  state.poseTargets.clear();
+  for (const TargetJson& t : state.targets) {
+    PoseLineTarget p;
+    p.pattern = t.pattern;
+    p.R = t.rotation;
+    p.tMm = t.translationMm;
+    (void)state.poseTargets.push_back(p);  // same capacity as state.targets
+  }
+  std::size_t length = 0;
+  if (!formatPoseLine(lumaHash(pixels, 1), uint32_t(state.cccs.size()), state.poseTargets, state.line.data(),
+                      state.line.size(), length)) {
+    std::fprintf(stderr, "arreg: %s: pose line does not fit %zu bytes\n", path, state.line.size());
+    return false;
+  }
+  std::fwrite(state.line.data(), 1, length, stdout);
+  std::fputc('\n', stdout);
+  std::fflush(stdout);
+  return true;
+}
+
+int detect(const Options& opt, bool poses) {
   files::ErrorText msg;
   if (const auto s = files::readCameraFile(opt.camera, state.camera, state.scratch, msg); !s) {
     std::fprintf(stderr, "arreg: camera file: %s\n", msg.c_str());
@@ -250,7 +296,7 @@ int detect(const Options& opt) {
   int failed = 0;
   // Stop early when nobody reads the report any more (closed pipe): the rest would be lost too.
   for (int i = 0; i < opt.frameCount && !std::ferror(stdout); ++i)
-    if (!processFrame(opt, opt.frames[i])) ++failed;
+    if (!(poses ? processPoses(opt.frames[i]) : processFrame(opt, opt.frames[i]))) ++failed;
   if (std::ferror(stdout) || std::fflush(stdout) != 0) {
     std::fprintf(stderr, "arreg: error writing the report to stdout\n");
     return kExitFrameFailed;
@@ -276,7 +322,8 @@ int runMain(int argc, char** argv) {
     std::printf("arreg %s\n", ARREG_VERSION);
     return kExitOk;
   }
-  if (std::strcmp(command, "detect") != 0) {
+  const bool poses = std::strcmp(command, "poses") == 0;
+  if (std::strcmp(command, "detect") != 0 && !poses) {
     std::fprintf(stderr, "arreg: unknown command '%s' (try arreg --help)\n", command);
     return kExitUsage;
   }
@@ -286,7 +333,11 @@ int runMain(int argc, char** argv) {
     case Parse::kError: std::fputs("try arreg --help\n", stderr); return kExitUsage;
     case Parse::kRun: break;
   }
-  return detect(opt);
+  if (poses && opt.debugDir != nullptr) {
+    std::fputs("arreg: poses takes no --debug\n", stderr);
+    return kExitUsage;
+  }
+  return detect(opt, poses);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "app/frame_loop.hpp"
 
+#include "app/pose_line.hpp"
+
 namespace arreg::app {
 namespace {
 
@@ -63,6 +65,8 @@ Status<FrameLoopError> FrameLoop::init(hal::Platform& platform, const FrameLoopC
   predictor_ = track::RoiPredictor(config.roi);
   framesSinceFullSearch_ = 0;
   record_.trackingHits = record_.trackingFallbacks = 0;
+  if (!imuParser_.init(config.imu)) return FrameLoopError::kBadConfig;
+  imuOverruns_ = 0;
   if (!platform.display.open() || !platform.statusLed.open() || !platform.cameraTrigger.open() ||
       !platform.imu.open() || !platform.camera.start())
     return FrameLoopError::kDeviceOpen;
@@ -98,6 +102,8 @@ Status<FrameLoopError> FrameLoop::step() {
   mark(Stage::kCapture, t);
   const bool hit = config_.roiTracking && trackStep(frame.value(), t);
   if (!hit) fullStep(frame.value(), t);
+  if (config_.hashFrames)
+    record_.frameHash = lumaHash(frame.value().pixels, frame.value().format == hal::PixelFormat::kYuyv ? 2 : 1);
   p.camera.release(frame.value());  // the pixels are not needed past the front end
   observeTargets();
   track();
@@ -249,13 +255,20 @@ void FrameLoop::draw() {
 
 void FrameLoop::drainImu() {
   record_.imuBytes = 0;
+  imuSamples_.clear();
   for (;;) {
     uint64_t arrivalNs = 0;
     const Result<std::size_t, hal::ImuLinkError> n = platform_->imu.read(imuBuffer_.data(), imuBuffer_.size(), arrivalNs);
+    // Lost bytes (ring or UART overrun) break the message in progress: tell the parser before the bytes after them.
+    const uint32_t overruns = platform_->imu.stats().overruns;
+    if (overruns != imuOverruns_) imuParser_.notifyGap();
+    imuOverruns_ = overruns;
     if (!n || n.value() == 0) break;
-    // The protocol parser (firmware/imu) is a later issue; the bytes are counted and dropped for now.
     record_.imuBytes += uint32_t(n.value());
+    // kOutputFull: the samples past kMaxImuSamplesPerRead are counted in samplesDropped (no fusion uses them yet).
+    (void)imuParser_.feed(imuBuffer_.data(), n.value(), arrivalNs, imuSamples_);
   }
+  record_.imuSamples = uint32_t(imuSamples_.size());
 }
 
 void FrameLoop::shutdown() {

@@ -35,6 +35,7 @@
 #include "core/result.hpp"
 #include "core/static_vector.hpp"
 #include "hal/platform.hpp"
+#include "imu/imu_parser.hpp"
 #include "overlay/eye.hpp"
 #include "overlay/pc_models.hpp"
 #include "overlay/project_stage.hpp"
@@ -85,6 +86,8 @@ struct FrameRecord {
   uint32_t matches = 0;
   uint32_t poseFailures = 0;
   uint32_t imuBytes = 0;
+  uint32_t imuSamples = 0;  ///< Xbus MTData2 samples decoded this frame (FrameLoop::imuSamples())
+  uint64_t frameHash = 0;   ///< FNV-1a 64 of the frame's luma (app/pose_line.hpp), when FrameLoopConfig::hashFrames
   /// targets[0 .. targetCount): DrawnTarget holds fixed-capacity vectors and is not copied, so a plain array.
   std::array<DrawnTarget, limits::kMaxDrawnTargets> targets;
   std::size_t targetCount = 0;
@@ -120,6 +123,10 @@ struct FrameLoopConfig {
   /// view next to a tracked one is found (0: never).
   uint32_t fullSearchPeriodFrames = 30;
   track::RoiPredictorParams roi;
+  /// What the IMU sends (Xsens MTData2 items); the parser's length table is built from it at init.
+  imu::XbusOutputConfig imu;
+  /// Hash each frame's luma into FrameRecord::frameHash (the board program's pose line; ~1 ns per pixel).
+  bool hashFrames = false;
 };
 
 /// Parameters of the stage objects, fixed at construction (the stages are built once and not reassigned).
@@ -141,6 +148,10 @@ class FrameLoop {
   /// can continue). Frame-loop call: no allocation.
   Status<FrameLoopError> step();
   const FrameRecord& last() const { return record_; }
+  /// The IMU parser's counters since init (packets accepted, rejections per reason).
+  const imu::ImuParserStats& imuStats() const { return imuParser_.stats(); }
+  /// The samples decoded during the last step().
+  const IVector<imu::ImuSample>& imuSamples() const { return imuSamples_; }
   /// Stops the camera and closes the devices.
   void shutdown();
 
@@ -181,6 +192,9 @@ class FrameLoop {
   bool everRegistered_ = false;
   uint64_t lastRegisteredNs_ = 0;
   std::array<uint8_t, limits::kImuReadChunkBytes> imuBuffer_{};
+  imu::ImuParser imuParser_;
+  StaticVector<imu::ImuSample, limits::kMaxImuSamplesPerRead> imuSamples_;
+  uint32_t imuOverruns_ = 0;  ///< the link's overrun count at the last drain: a change means bytes were lost
 };
 
 }  // namespace arreg::app

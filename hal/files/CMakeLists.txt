@@ -6,6 +6,7 @@ add_library(arreg_hal_files STATIC
   image_file.cpp
   json_number.cpp
   json_reader.cpp
-  config_files.cpp)
+  config_files.cpp
+  fw_config.cpp)
 target_include_directories(arreg_hal_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(arreg_hal_files PUBLIC arreg_hal_interface PRIVATE PNG::PNG arreg_firmware_flags)

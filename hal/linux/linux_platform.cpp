@@ -189,6 +189,10 @@ class LinuxBoard final : public Board {
     return s;
   }
   void sleepMs(uint32_t ms) override { sysSleepMs(ms); }
+  const char* cameraProblem(char* buf, std::size_t capacity) const override {
+    (void)snprintf(buf, capacity, "%s: %s", camera_.lastStep(), errnoText(camera_.lastErrno()));
+    return buf;
+  }
 
  private:
   void serviceInput();

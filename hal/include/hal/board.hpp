@@ -22,6 +22,11 @@ inline constexpr std::size_t kGpioNameBytes = 64;
 /// Capture buffers the V4L2 driver may be given (REQBUFS count); 2..kMaxCameraBuffers.
 inline constexpr int kMaxCameraBuffers = 8;
 
+/// The serial rates the IMU link accepts: the termios standard rates a UART driver maps (9600 .. 4000000 baud).
+inline constexpr std::array<uint32_t, 15> kSerialBauds = {9600,   19200,  38400,   57600,   115200,
+                                                          230400, 460800, 500000,  576000,  921600,
+                                                          1000000, 1500000, 2000000, 3000000, 4000000};
+
 enum class CameraFormatChoice : uint8_t { kAuto, kGrey, kYuyv };
 
 struct CameraSpec {
@@ -38,7 +43,7 @@ struct CameraSpec {
 struct ImuSpec {
   bool used = false;
   std::array<char, kDevicePathBytes> port{};     ///< e.g. "/dev/ttyS1"
-  uint32_t baud = 115200;                        ///< one of the termios standard rates (9600 .. 4000000)
+  uint32_t baud = 115200;                        ///< one of kSerialBauds
 };
 
 /// A GPIO line by chip and offset, or by line name (looked up over all chips).
@@ -89,6 +94,8 @@ class Board {
   /// Retries absent optional devices whose retry period has passed and drains the input line's edge events.
   virtual void service() = 0;
   virtual BoardStats stats() const = 0;
+  /// Why the camera's last start() failed, e.g. "open: No such file or directory" (into buf, NUL-terminated).
+  virtual const char* cameraProblem(char* buf, std::size_t capacity) const = 0;
   /// Sleeps (start-up retries), returning early when a signal arrives.
   virtual void sleepMs(uint32_t ms) = 0;
 
