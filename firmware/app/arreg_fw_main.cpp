@@ -256,7 +256,11 @@ void afterFrame(hal::Board& board, const FrameRecord& r, Counters& n) {
 int run(const Options& opt) {
   installSignals();
   hal::Board& board = hal::configureBoard(state.config.board, logLine);
-  if (!startCamera(board)) return gStop != 0 ? kExitOk : kExitNoCamera;
+  if (!startCamera(board)) {
+    if (gStop == 0) return kExitNoCamera;
+    logStats(board, Counters{}, "final");  // stopped while waiting for the camera: still a clean stop
+    return kExitOk;
+  }
   if (const auto s = frameLoop.init(board.platform(), state.loop); !s) {
     logf(hal::LogLevel::kError, "frame loop init failed (%s)",
          s.error() == FrameLoopError::kBadConfig ? "configuration" : "device open");

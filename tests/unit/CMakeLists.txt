@@ -23,7 +23,7 @@ arreg_add_gtest(config_files_test LABEL unit
   LIBS arreg_hal_files)
 target_compile_definitions(config_files_test PRIVATE ARREG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 arreg_add_gtest(hal_linux_test LABEL unit
-  SOURCES monotonic_clock_test.cpp
+  SOURCES monotonic_clock_test.cpp hal_linux_test.cpp
   LIBS arreg_hal_linux)
 arreg_add_gtest(app_test LABEL unit
   SOURCES detection_json_test.cpp
