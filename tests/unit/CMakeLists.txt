@@ -19,14 +19,14 @@ arreg_add_gtest(hal_files_test LABEL unit
   SOURCES image_file_test.cpp json_reader_test.cpp
   LIBS arreg_hal_files PNG::PNG)
 arreg_add_gtest(config_files_test LABEL unit
-  SOURCES config_files_test.cpp
+  SOURCES config_files_test.cpp fw_config_test.cpp
   LIBS arreg_hal_files)
 target_compile_definitions(config_files_test PRIVATE ARREG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 arreg_add_gtest(hal_linux_test LABEL unit
   SOURCES monotonic_clock_test.cpp hal_linux_test.cpp
   LIBS arreg_hal_linux)
 arreg_add_gtest(app_test LABEL unit
-  SOURCES detection_json_test.cpp
+  SOURCES detection_json_test.cpp pose_line_test.cpp
   LIBS arreg_app)
 # The program end to end, as a process (posix_spawn).
 arreg_add_gtest(cli_test LABEL unit
