@@ -67,3 +67,12 @@ if(TARGET arreg_sim)
   arreg_add_gtest(sim_session_model_test LABEL unit SOURCES sim_session_model_test.cpp LIBS arreg_sim)
   target_compile_definitions(sim_session_model_test PRIVATE ARREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim/scenarios")
 endif()
+
+# arreg-fw as a process (posix_spawn; under the emulator for the board build).
+if(TARGET arreg-fw)
+  arreg_add_gtest(fw_cli_test LABEL unit SOURCES fw_cli_test.cpp LIBS)
+  target_compile_definitions(fw_cli_test PRIVATE ARREG_FW_EXE="$<TARGET_FILE:arreg-fw>"
+                                                 ARREG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+                                                 ARREG_EMULATOR="${arreg_emulator}")
+  add_dependencies(fw_cli_test arreg-fw)
+endif()
