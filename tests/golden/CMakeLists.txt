@@ -7,6 +7,12 @@ if(TARGET arreg AND NOT CMAKE_CROSSCOMPILING AND TARGET arreg-render)
                    ${CMAKE_CURRENT_BINARY_DIR}/frames ${data} ${CMAKE_CURRENT_SOURCE_DIR}/expected/detect.txt)
   set_tests_properties(golden.detect_frames PROPERTIES LABELS golden)
 endif()
+if(TARGET arreg AND NOT CMAKE_CROSSCOMPILING AND TARGET arreg-render)
+  add_test(NAME golden.poses_frames
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/poses_frames.sh ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_CURRENT_BINARY_DIR}/poses ${data})
+  set_tests_properties(golden.poses_frames PROPERTIES LABELS golden)
+endif()
 if(TARGET arreg AND CMAKE_CROSSCOMPILING)
   add_test(NAME golden.aarch64_identity
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_identity.sh ${ARREG_HOST_BIN_DIR}
@@ -44,6 +50,8 @@ if(TARGET arreg_sim)
   arreg_add_gtest(ccc_accuracy_test LABEL golden SOURCES ccc_accuracy_test.cpp LIBS arreg_app arreg_sim)
   set_tests_properties(${ccc_accuracy_test_TESTS} PROPERTIES TIMEOUT 300)
   arreg_add_gtest(pose_accuracy_test LABEL golden SOURCES pose_accuracy_test.cpp LIBS arreg_app arreg_sim)
+  # arreg-fw's frame loop prints what `arreg poses` prints, for GREY and YUYV capture.
+  arreg_add_gtest(fw_parity_test LABEL golden SOURCES fw_parity_test.cpp LIBS arreg_app arreg_sim)
   set_tests_properties(${pose_accuracy_test_TESTS} PROPERTIES TIMEOUT 300)
 endif()
 # Host tool: which golden CCCs are missed and why (see the file comment).
