@@ -32,6 +32,8 @@ target_link_libraries(arreg_firmware_flags INTERFACE arreg_warnings)
 
 add_subdirectory(firmware)
 add_subdirectory(hal)
+# The board's Debian package (arreg-fw, unit, config, models): `--target package`.
+add_subdirectory(packaging)
 if(ARREG_BUILD_SIM)
   add_subdirectory(sim)
 endif()

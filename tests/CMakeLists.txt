@@ -38,3 +38,10 @@ endforeach()
 if(ARREG_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# The board's Debian package: built here with CPack, then its contents checked (board builds only).
+if(CMAKE_CROSSCOMPILING AND TARGET arreg-fw)
+  add_test(NAME package.contents
+           COMMAND bash -c "cd '${CMAKE_BINARY_DIR}' && '${CMAKE_CPACK_COMMAND}' --config CPackConfig.cmake >/dev/null && bash '${CMAKE_CURRENT_SOURCE_DIR}/package/check_deb.sh' '${CMAKE_BINARY_DIR}/arreg-fw_${PROJECT_VERSION}_${arreg_deb_arch}.deb' ${arreg_deb_arch} ${ARREG_HOST_BIN_DIR}/arreg-fw")
+  set_tests_properties(package.contents PROPERTIES LABELS unit TIMEOUT 300)
+endif()

@@ -22,3 +22,6 @@ target_link_libraries(arreg PRIVATE arreg_app arreg_hal_files arreg_hal_linux ar
 add_executable(arreg-fw arreg_fw_main.cpp)
 target_compile_definitions(arreg-fw PRIVATE ARREG_VERSION="${PROJECT_VERSION}")
 target_link_libraries(arreg-fw PRIVATE arreg_app arreg_hal_files arreg_hal_linux arreg_firmware_flags)
+# Only the shared libraries it calls are NEEDED (hal/files' libpng is for frame files, which arreg-fw never reads):
+# the package's Depends list is exactly these.
+target_link_options(arreg-fw PRIVATE -Wl,--as-needed)

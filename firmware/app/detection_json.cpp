@@ -8,7 +8,7 @@ namespace arreg::app {
 
 namespace {
 
-using U128 = unsigned __int128;
+using U128 = UInt128;
 
 constexpr std::array<uint64_t, 10> kPow10 = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000,
                                              1000000000};

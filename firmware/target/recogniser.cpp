@@ -5,7 +5,7 @@
 namespace arreg::target {
 namespace {
 
-using I128 = __int128;
+using I128 = Int128;
 constexpr int kMaxCoordinatePx = 4096;
 
 // Exact integer geometry on the Q16 raw centres (|raw| <= 2^28 for centres within kMaxCoordinatePx, so

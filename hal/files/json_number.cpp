@@ -5,7 +5,7 @@ namespace arreg::hal::files {
 
 namespace {
 
-using U128 = unsigned __int128;
+using U128 = UInt128;
 
 bool isDigit(char c) { return c >= '0' && c <= '9'; }
 

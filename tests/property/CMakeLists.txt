@@ -18,3 +18,5 @@ arreg_add_gtest(pipeline_property_test LABEL property
 arreg_add_gtest(roi_exactness_property_test LABEL property
   SOURCES roi_exactness_property_test.cpp
   LIBS arreg_app arreg_track)
+# The 32-bit targets' software 128-bit integer against the builtin (only where the builtin exists to compare with).
+arreg_add_gtest(int128_property_test LABEL property SOURCES int128_property_test.cpp LIBS arreg_core)

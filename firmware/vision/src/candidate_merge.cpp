@@ -6,10 +6,10 @@ namespace {
 /// |a - b|^2 <= tol^2 r2^2 with r2^2 = area(b) / pi (pi ~ 355/113): in integers, px Q16 centroids.
 bool sameCcc(const CccCandidate& a, const CccCandidate& b, Q16 tolRel) {
   if (a.kind != b.kind) return false;
-  const __int128 dx = int64_t(a.x.raw()) - b.x.raw(), dy = int64_t(a.y.raw()) - b.y.raw();
-  const __int128 d2 = dx * dx + dy * dy;                 // px^2 Q32
-  const __int128 t = tolRel.raw();                       // Q16
-  const __int128 area = b.centreArea + b.ringArea;       // px^2
+  const Int128 dx = int64_t(a.x.raw()) - b.x.raw(), dy = int64_t(a.y.raw()) - b.y.raw();
+  const Int128 d2 = dx * dx + dy * dy;                 // px^2 Q32
+  const Int128 t = tolRel.raw();                       // Q16
+  const Int128 area = b.centreArea + b.ringArea;       // px^2
   return d2 * 355 <= t * t * area * 113;
 }
 

@@ -16,8 +16,8 @@ Moments sum(const Moments& p, const Moments& q) {
 
 /// Central second moment (n*s_uv - s_u*s_v) / n^2 in px^2 Q8, rounded to nearest.
 int64_t centralQ8(int64_t n, int64_t suv, int64_t su, int64_t sv) {
-  const __int128 num = (__int128(n) * suv - __int128(su) * sv) * 256;
-  const __int128 den = __int128(n) * n;
+  const Int128 num = (Int128(n) * suv - Int128(su) * sv) * 256;
+  const Int128 den = Int128(n) * n;
   return int64_t(num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den));
 }
 
@@ -83,8 +83,8 @@ bool shapeOk(const Params& p, const Shape& c, const Shape& f, Q16 r1) {
   const int64_t t = f.cxx + f.cyy;
   const int64_t d = f.cxx - f.cyy;
   const int64_t disc = int64_t(detail::isqrtRound<uint64_t>(uint64_t(d * d + 4 * f.cxy * f.cxy)));
-  const __int128 lmax = t + disc, lmin = t - disc;
-  const __int128 r = p.minAxisRatio.raw();
+  const Int128 lmax = t + disc, lmin = t - disc;
+  const Int128 r = p.minAxisRatio.raw();
   return lmin * 65536 * 65536 >= r * r * lmax;
 }
 
@@ -93,9 +93,9 @@ bool ellipseFillOk(const Params& p, int64_t area, const Shape& f) {
   const int64_t det = f.cxx * f.cyy - f.cxy * f.cxy;  // px^4 Q16
   if (det <= 0) return false;
   const int64_t sqrtDet = int64_t(detail::isqrtRound<uint64_t>(uint64_t(det)));  // px^2 Q8
-  const __int128 lhs = __int128(area) * 256 * 113 * 65536;  // area * 113 in px^2 Q8, scaled by 2^16
-  const __int128 ell = __int128(sqrtDet) * 4 * 355;         // ellipse area * 113, px^2 Q8
-  const __int128 tol = p.ellipseFillTol.raw();
+  const Int128 lhs = Int128(area) * 256 * 113 * 65536;  // area * 113 in px^2 Q8, scaled by 2^16
+  const Int128 ell = Int128(sqrtDet) * 4 * 355;         // ellipse area * 113, px^2 Q8
+  const Int128 tol = p.ellipseFillTol.raw();
   return lhs >= ell * (65536 - tol) && lhs <= ell * (65536 + tol);
 }
 

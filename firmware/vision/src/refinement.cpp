@@ -24,12 +24,12 @@ struct Ellipse {
 bool finishEllipse(Ellipse& e) {
   e.det = e.cxx * e.cyy - e.cxy * e.cxy;
   if (e.det <= 0 || e.cyy <= 0) return false;
-  e.spanQ24 = int64_t((__int128(e.det) << 24) / (__int128(e.cyy) * e.cyy));
+  e.spanQ24 = int64_t((Int128(e.det) << 24) / (Int128(e.cyy) * e.cyy));
   return true;
 }
 
 /// Threshold on the quadratic form (px^4 Q24) for normalised radius^2 s2 (Q16).
-int64_t formThreshold(const Ellipse& e, int64_t s2Q16) { return int64_t((__int128(4 * s2Q16) * e.det) >> 8); }
+int64_t formThreshold(const Ellipse& e, int64_t s2Q16) { return int64_t((Int128(4 * s2Q16) * e.det) >> 8); }
 
 /// Rows [y0, y1] the ellipse of normalised radius^2 s2 can reach, clipped to the frame.
 bool rowRange(const Ellipse& e, int64_t s2Q16, int height, int& y0, int& y1) {
@@ -46,7 +46,7 @@ bool rowSpan(const Ellipse& e, int y, int64_t s2Q16, int width, int& lo, int& hi
   const int64_t dy = int64_t(y) * 256 - e.myQ8;
   const int64_t rem = ((4 * s2Q16 * e.cyy) >> 8) - dy * dy;  // px^2 Q16
   if (rem < 0) return false;
-  const int64_t hw2 = int64_t((__int128(rem) * e.spanQ24) >> 24);  // px^2 Q16
+  const int64_t hw2 = int64_t((Int128(rem) * e.spanQ24) >> 24);  // px^2 Q16
   // the span is one pixel generous and the per-pixel test decides, so a quarter-pixel root is enough: sqrt of
   // px^2 Q4 is px Q2 (a short loop), shifted back to Q8
   const int64_t hw = int64_t(detail::isqrtRound<uint64_t>(uint64_t(hw2 >> 12)) + 1) << 6;
@@ -81,7 +81,7 @@ struct Plane {
 /// or the samples are too few for a slope to mean anything.
 bool solvePlane(const PlaneSums& s, Plane& p) {
   if (s.n == 0) return false;
-  using W = __int128;
+  using W = Int128;
   const W m00 = s.n, m01 = s.su, m02 = s.sv, m11 = s.suu, m12 = s.suv, m22 = s.svv;
   const W r0 = s.si, r1 = s.sui, r2 = s.svi;
   const W c00 = m11 * m22 - m12 * m12, c01 = m01 * m22 - m12 * m02, c02 = m01 * m12 - m11 * m02;
@@ -241,15 +241,15 @@ int64_t centroidQ16(int64_t origin, int64_t weightedSum, int64_t weight) {
 /// [contrastScaleMin, contrastScaleMax]; an 'O' glyph or a ring of another ratio does not.
 bool calibrateContrast(const Params& p, WeightSums& s, int64_t& muQ16) {
   const int64_t q = p.areaRatio.raw(), oneMinusQ = 65536 - q;
-  const __int128 den = __int128(oneMinusQ) * s.inW + __int128(q) * s.ring;
+  const Int128 den = Int128(oneMinusQ) * s.inW + Int128(q) * s.ring;
   if (s.ring <= 0 || s.inN <= 0 || den <= 0) return false;
-  muQ16 = int64_t(__int128(oneMinusQ) * s.inN * kOneQ12 * 65536 / den);
+  muQ16 = int64_t(Int128(oneMinusQ) * s.inN * kOneQ12 * 65536 / den);
   if (muQ16 < p.contrastScaleMin.raw() || muQ16 > p.contrastScaleMax.raw()) return false;
   s.centre = s.inN * kOneQ12 - ((muQ16 * s.inW) >> 16);
-  s.centreU = s.inU * kOneQ12 - int64_t((__int128(muQ16) * s.inWU) >> 16);
-  s.centreV = s.inV * kOneQ12 - int64_t((__int128(muQ16) * s.inWV) >> 16);
-  s.ringU = int64_t((__int128(muQ16) * s.ringU) >> 16);  // the ring sums with the true contrast
-  s.ringV = int64_t((__int128(muQ16) * s.ringV) >> 16);
+  s.centreU = s.inU * kOneQ12 - int64_t((Int128(muQ16) * s.inWU) >> 16);
+  s.centreV = s.inV * kOneQ12 - int64_t((Int128(muQ16) * s.inWV) >> 16);
+  s.ringU = int64_t((Int128(muQ16) * s.ringU) >> 16);  // the ring sums with the true contrast
+  s.ringV = int64_t((Int128(muQ16) * s.ringV) >> 16);
   s.ring = (muQ16 * s.ring) >> 16;
   return s.centre > 0 && s.ring > 0;
 }
@@ -292,15 +292,15 @@ void rescaleWindow(Window& w, const PassResult& r) {
   w.e.myQ8 = (r.py + 128) >> 8;
   const int64_t sqrtDetQ8 = int64_t(detail::isqrtRound<uint64_t>(uint64_t(w.e.det)));
   // ellipse area = 4 pi sqrt(det) px^2; grey area = (centre + ring) / 4096 px^2; pi ~ 355/113
-  const __int128 num = __int128(r.s.centre + r.s.ring) * 256 * 113;
-  __int128 den = __int128(sqrtDetQ8) * 4096 * 4 * 355;
+  const Int128 num = Int128(r.s.centre + r.s.ring) * 256 * 113;
+  Int128 den = Int128(sqrtDetQ8) * 4096 * 4 * 355;
   if (den <= 0) return;
   // keep the scale within [1/2, 2]: anything further off is not a ring the mask saw correctly
   if (num > 2 * den) den = num / 2;
   if (2 * num < den) den = 2 * num;
-  w.e.cxx = int64_t(__int128(w.e.cxx) * num / den);
-  w.e.cxy = int64_t(__int128(w.e.cxy) * num / den);
-  w.e.cyy = int64_t(__int128(w.e.cyy) * num / den);
+  w.e.cxx = int64_t(Int128(w.e.cxx) * num / den);
+  w.e.cxy = int64_t(Int128(w.e.cxy) * num / den);
+  w.e.cyy = int64_t(Int128(w.e.cyy) * num / den);
   if (!finishEllipse(w.e)) w.e.det = 0;
 }
 

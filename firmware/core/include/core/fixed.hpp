@@ -23,6 +23,8 @@
 #include <limits>
 #include <type_traits>
 
+#include "core/int128.hpp"
+
 namespace arreg {
 
 namespace detail {
@@ -35,8 +37,8 @@ struct FixedWide<int32_t> {
 };
 template <>
 struct FixedWide<int64_t> {
-  using type = __int128;
-  using utype = unsigned __int128;
+  using type = Int128;
+  using utype = UInt128;
 };
 
 /// Narrow a wide value to Rep modulo 2^bits (well-defined conversion since C++20).
@@ -46,8 +48,8 @@ struct MakeUnsigned {
   using type = std::make_unsigned_t<T>;
 };
 template <>
-struct MakeUnsigned<__int128> {
-  using type = unsigned __int128;
+struct MakeUnsigned<Int128> {
+  using type = UInt128;
 };
 
 template <typename Rep, typename Wide>

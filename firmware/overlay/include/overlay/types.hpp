@@ -84,8 +84,8 @@ using ObjectPose = RigidTransform;
 /// overflow Q32 (e.g. 1e5 px * 1e5 px) does not. Requires c != 0 (programmer error), |a * b| < 2^62 (the product of
 /// the raws then fits __int128) and a quotient that fits Q32.
 constexpr Q32 mulDiv(Q32 a, Q32 b, Q32 c) {
-  const __int128 num = __int128(a.raw()) * __int128(b.raw());
-  return Q32::fromRaw(int64_t(detail::divRound<__int128>(num, __int128(c.raw()))));
+  const Int128 num = Int128(a.raw()) * Int128(b.raw());
+  return Q32::fromRaw(int64_t(detail::divRound<Int128>(num, Int128(c.raw()))));
 }
 
 }  // namespace arreg::overlay
