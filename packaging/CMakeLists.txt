@@ -3,7 +3,7 @@
 # `cmake --build <dir> --target package` (or `cpack --config <dir>/CPackConfig.cmake`) writes
 # <dir>/arreg-fw_<version>_<arch>.deb.
 install(TARGETS arreg-fw RUNTIME DESTINATION bin COMPONENT fw)
-install(FILES arreg-fw.service DESTINATION lib/systemd/system COMPONENT fw)
+install(FILES arreg-fw.service DESTINATION /lib/systemd/system COMPONENT fw)
 install(FILES arreg-fw.json DESTINATION /etc/arreg COMPONENT fw)
 install(FILES ${PROJECT_SOURCE_DIR}/tests/data/camera_default.json DESTINATION share/arreg RENAME camera.json COMPONENT fw)
 install(FILES ${PROJECT_SOURCE_DIR}/tests/data/target_default.json DESTINATION share/arreg RENAME target.json COMPONENT fw)

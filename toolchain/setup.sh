@@ -14,6 +14,8 @@ ARREG_PACKAGES_BOARD=(g++-aarch64-linux-gnu qemu-user libgpiod-dev:arm64 libpng-
 # Benchmark-only and optional: the build and the tests do not need them (CMake skips what uses them when absent).
 # libapriltag-dev: tests/bench/apriltag_compare, arreg against AprilTag 3 on frames of the same scene.
 ARREG_PACKAGES_BENCH=(libapriltag-dev)
+# The armhf Debian package (preset board-armhf): the 32-bit Arm cross compiler and :armhf libraries.
+ARREG_PACKAGES_ARMHF=(g++-arm-linux-gnueabihf libgpiod-dev:armhf libpng-dev:armhf zlib1g-dev:armhf)
 
 log() { printf '[arreg] %s\n' "$*" >&2; }
 
@@ -35,11 +37,15 @@ install_packages() {
     want+=("${ARREG_PACKAGES_BOARD[@]}")
     dpkg --print-foreign-architectures | grep -qx arm64 || as_root dpkg --add-architecture arm64
   fi
+  if [[ " ${ARREG_PRESETS:-host} " == *" board-armhf "* ]]; then
+    want+=("${ARREG_PACKAGES_ARMHF[@]}")
+    dpkg --print-foreign-architectures | grep -qx armhf || as_root dpkg --add-architecture armhf
+  fi
   mapfile -t missing < <(missing_packages "${want[@]}")
   if [ "${#missing[@]}" -eq 0 ]; then log "Debian packages: all present"; return 0; fi
   log "installing Debian packages: ${missing[*]}"
   as_root apt-get update -qq
-  # --no-remove: the arm64 libraries pull libc6:arm64, which upgrades amd64 libc6 in lockstep; never remove anything.
+  # --no-remove: the arm64 (and armhf) libraries pull libc6:arm64, which upgrades amd64 libc6 in lockstep; never remove anything.
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-remove "${missing[@]}"
 }
 

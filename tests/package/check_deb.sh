@@ -11,8 +11,11 @@ field() { dpkg-deb -f "$deb" "$1"; }
 [ "$(field Package)" = arreg-fw ] || fail "Package is '$(field Package)'"
 [ "$(field Architecture)" = "$arch" ] || fail "Architecture is '$(field Architecture)', want $arch"
 depends=$(field Depends)
+# The package names in Depends, versions stripped.
+mapfile -t depnames < <(tr ',' '\n' <<<"$depends" | sed -E 's/^ *([^ (]+).*/\1/')
+has_dep() { local d; for d in "${depnames[@]}"; do [ "$d" = "$1" ] && return 0; done; return 1; }
 for d in libc6 libstdc++6 libgpiod2; do
-  grep -Eq "(^|, )$d( |,|$)" <<<"$depends" || fail "Depends ($depends) lacks $d"
+  has_dep "$d" || fail "Depends ($depends) lacks $d"
 done
 dpkg-deb --info "$deb" conffiles | grep -qx /etc/arreg/arreg-fw.json || fail "the config is not a conffile"
 contents=$(dpkg-deb -c "$deb" | awk '{print $NF}')
@@ -45,7 +48,7 @@ for lib in $needed; do
     libgpiod.so.2) pkg=libgpiod2 ;;
     *) fail "binary needs $lib, which no Depends entry provides" ;;
   esac
-  grep -Eq "(^|, )$pkg( |,|$)" <<<"$depends" || fail "binary needs $lib but Depends lacks $pkg"
+  has_dep "$pkg" || fail "binary needs $lib but Depends lacks $pkg"
 done
 if [ -n "$hostfw" ] && [ ! -x "$hostfw" ]; then
   echo "check_deb: note: $hostfw not built, packaged config not validated" >&2
