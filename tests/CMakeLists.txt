@@ -34,6 +34,9 @@ foreach(dir unit property golden timing hil fuzz)
   endif()
 endforeach()
 
+# hal/linux against real drivers, a guest-side program for the VMs (not a ctest here: exits 77 without devices).
+add_subdirectory(device)
+
 # Benchmarks (Google Benchmark), only with ARREG_BUILD_BENCH.
 if(ARREG_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

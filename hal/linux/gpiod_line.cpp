@@ -71,6 +71,13 @@ Status<GpioError> GpiodOutput::set(bool high) {
   return Status<GpioError>::ok();
 }
 
+Result<bool, GpioError> GpiodOutput::readBack() {
+  if (line_ == nullptr) return GpioError::kNotOpen;
+  const int v = gpiod_line_get_value(line_);
+  if (v < 0) return failIo(errno).error();
+  return v != 0;
+}
+
 Result<bool, GpioError> GpiodInput::get() {
   if (line_ == nullptr) return GpioError::kNotOpen;
   const int v = gpiod_line_get_value(line_);

@@ -44,6 +44,16 @@ class FbDisplay final : public Display {
   const char* lastStep() const { return lastStep_; }
   /// Whether device i pans between two pages (after open()).
   bool pans(int i) const { return devices_[std::size_t(i)].pan; }
+  /// Device i's geometry after open(): visible size, bytes per pixel and per line, the page shown (0 or 1).
+  struct Geometry {
+    int xres = 0, yres = 0, bytesPerPixel = 0, page = 0;
+    std::size_t lineLength = 0;
+    uint32_t white = 0;  ///< the pixel value of intensity 255
+  };
+  Geometry geometry(int i) const {
+    const Device& d = devices_[std::size_t(i)];
+    return Geometry{d.xres, d.yres, d.bytesPerPixel, d.page, d.lineLength, d.lut[255]};
+  }
 
  private:
   struct Device {

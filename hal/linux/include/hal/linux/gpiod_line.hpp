@@ -47,6 +47,8 @@ class GpiodOutput final : public GpioOutput, public GpiodLine {
   ~GpiodOutput() override { close(); }
   Status<GpioError> open() override { return request(Direction::kOutput); }
   Status<GpioError> set(bool high) override;
+  /// The line's value as the chip reports it (an output reads back what was set). Not a frame-loop call.
+  Result<bool, GpioError> readBack();
   void close() override { releaseLine(); }
 };
 

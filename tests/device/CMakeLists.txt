@@ -1,0 +1,4 @@
+# Device tests: hal_linux_device_test is a guest-side program for the VMs (it is not run on the build host:
+# the host has no vivid, GPIO chip or framebuffer). It exits 77 when none of its devices exists.
+add_executable(hal_linux_device_test hal_linux_device_test.cpp)
+target_link_libraries(hal_linux_device_test PRIVATE arreg_hal_linux GTest::gtest arreg_warnings arreg_test_support)
