@@ -204,7 +204,20 @@ struct Counters {
   uint64_t registered = 0;
   uint64_t imuBytes = 0;
   int led = -1;
+  bool stalled = false;  ///< a "no frames" episode has been reported
+  uint32_t timeoutsAtFrame = 0;  ///< the camera's timeout count at the last frame
 };
+
+/// A step without a frame (timeout or a lost device the camera itself reports): a stall is reported once per
+/// episode, and its end when frames come again.
+void noFrame(hal::Board& board, Counters& n) {
+  if (n.stalled) return;
+  const hal::CameraStats st = board.platform().camera.stats();
+  if (st.timeouts == n.timeoutsAtFrame) return;  // no poll timeout: a lost device, which the camera has logged
+  n.stalled = true;
+  logf(hal::LogLevel::kWarn, "camera %s: no frame within %u ms (stream stalled), waiting",
+       state.config.board.camera.device.data(), unsigned(state.loop.cameraTimeoutMs));
+}
 
 void logStats(hal::Board& board, const Counters& n, const char* kind) {
   hal::Platform& p = board.platform();
@@ -241,6 +254,9 @@ void printPoseLine(const FrameRecord& r) {
 }
 
 void afterFrame(hal::Board& board, const FrameRecord& r, Counters& n) {
+  if (n.stalled) logf(hal::LogLevel::kInfo, "camera %s: frames again", state.config.board.camera.device.data());
+  n.stalled = false;
+  n.timeoutsAtFrame = board.platform().camera.stats().timeouts;
   ++n.captured;
   n.imuBytes += r.imuBytes;
   if (r.targetCount > 0) ++n.registered;
@@ -277,7 +293,9 @@ int run(const Options& opt) {
       afterFrame(board, frameLoop.last(), n);
     } else if (s.error() == FrameLoopError::kEndOfStream) {
       break;
-    }  // kCamera: timeout or a lost device; the camera reports and reopens itself
+    } else if (gStop == 0) {
+      noFrame(board, n);  // kCamera: a timeout, or a lost device that the camera reports and reopens itself
+    }
   }
   logStats(board, n, "final");
   frameLoop.shutdown();
