@@ -259,14 +259,17 @@ void FrameLoop::drainImu() {
   for (;;) {
     uint64_t arrivalNs = 0;
     const Result<std::size_t, hal::ImuLinkError> n = platform_->imu.read(imuBuffer_.data(), imuBuffer_.size(), arrivalNs);
-    // Lost bytes (ring or UART overrun) break the message in progress: tell the parser before the bytes after them.
+    if (n && n.value() > 0) {
+      record_.imuBytes += uint32_t(n.value());
+      // kOutputFull: samples past kMaxImuSamplesPerRead are counted in samplesDropped (no fusion uses them yet).
+      (void)imuParser_.feed(imuBuffer_.data(), n.value(), arrivalNs, imuSamples_);
+    }
+    // The link counts lost bytes once it has handed out everything before them (hal/imu_link.hpp): the message in
+    // progress cannot be completed.
     const uint32_t overruns = platform_->imu.stats().overruns;
     if (overruns != imuOverruns_) imuParser_.notifyGap();
     imuOverruns_ = overruns;
     if (!n || n.value() == 0) break;
-    record_.imuBytes += uint32_t(n.value());
-    // kOutputFull: the samples past kMaxImuSamplesPerRead are counted in samplesDropped (no fusion uses them yet).
-    (void)imuParser_.feed(imuBuffer_.data(), n.value(), arrivalNs, imuSamples_);
   }
   record_.imuSamples = uint32_t(imuSamples_.size());
 }

@@ -96,6 +96,7 @@ void SerialLink::close() {
   wanted_ = false;
   sysClose(fd_);
   ring_.clear();
+  gapBytes_ = 0;
 }
 
 Status<ImuLinkError> SerialLink::lose(int err) {
@@ -125,8 +126,11 @@ Status<ImuLinkError> SerialLink::pump() {
     if (n == -EAGAIN || n == 0) break;
     if (n < 0) return isLost(int(-n)) ? lose(int(-n)) : Status<ImuLinkError>(ImuLinkError::kIo);
     stats_.bytesRead += uint64_t(n);
-    for (long i = 0; i < n; ++i)
-      if (!ring_.push(chunk[std::size_t(i)])) ++stats_.overruns;
+    for (long i = 0; i < n; ++i) {
+      if (ring_.push(chunk[std::size_t(i)])) continue;
+      if (gapBytes_ == 0) gapAt_ = ring_.size();
+      ++gapBytes_;
+    }
     if (std::size_t(n) < chunk.size()) break;
   }
   readIcount();
@@ -141,8 +145,16 @@ Result<std::size_t, ImuLinkError> SerialLink::read(uint8_t* dst, std::size_t cap
   }
   if (const auto s = pump(); !s) return s.error();
   arrivalNs = monotonicNs();
+  const std::size_t limit = gapBytes_ > 0 && gapAt_ < capacity ? gapAt_ : capacity;
   std::size_t n = 0;
-  while (n < capacity && ring_.pop(dst[n])) ++n;
+  while (n < limit && ring_.pop(dst[n])) ++n;
+  if (gapBytes_ > 0) {
+    gapAt_ -= n;
+    if (gapAt_ == 0) {  // everything before the gap is out: report it now
+      stats_.overruns += gapBytes_;
+      gapBytes_ = 0;
+    }
+  }
   return n;
 }
 

@@ -55,6 +55,7 @@ target_link_options(vision_alloc_test PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--
 target_compile_options(vision_alloc_test PRIVATE -Wno-mismatched-new-delete)
 
 arreg_add_gtest(front_end_test LABEL unit SOURCES front_end_test.cpp LIBS arreg_app)
+arreg_add_gtest(frame_loop_imu_test LABEL unit SOURCES frame_loop_imu_test.cpp LIBS arreg_app)
 arreg_add_gtest(recogniser_test LABEL unit
   SOURCES recogniser_test.cpp
   LIBS arreg_target)

@@ -103,10 +103,20 @@ TEST(SerialLink, RingOverrunIsCountedWhenTheProducerOutrunsTheReader) {
   }
   ASSERT_EQ(link.stats().bytesRead, sent.size());
   EXPECT_EQ(link.buffered(), kSerialRingBytes);
+  // The gap is reported only once the bytes before it are out, and read() stops at it.
+  EXPECT_EQ(link.stats().overruns, 0u);
+  std::vector<uint8_t> kept(kSerialRingBytes + 100);
+  uint64_t at = 0;
+  const auto r = link.read(kept.data(), kept.size(), at);
+  ASSERT_TRUE(r.isOk());
+  ASSERT_EQ(r.value(), kSerialRingBytes);
+  kept.resize(r.value());
   EXPECT_EQ(link.stats().overruns, sent.size() - kSerialRingBytes);
   // The oldest bytes are the ones kept, in order.
-  const std::vector<uint8_t> kept = readAll(link, kSerialRingBytes);
   EXPECT_EQ(kept, std::vector<uint8_t>(sent.begin(), sent.begin() + long(kSerialRingBytes)));
+  // After the gap the stream continues with what arrives next.
+  pty.send({9, 8, 7});
+  EXPECT_EQ(readAll(link, 3), (std::vector<uint8_t>{9, 8, 7}));
 }
 
 TEST(SerialLink, ReopensAfterTheFarEndClosesAndThePortReturns) {

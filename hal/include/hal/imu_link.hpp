@@ -10,7 +10,10 @@ namespace arreg::hal {
 
 struct ImuLinkStats {
   uint64_t bytesRead = 0;
-  uint32_t overruns = 0;  ///< bytes lost because the receive ring was full (or the driver reported an overrun)
+  /// Bytes lost because the receive ring was full (or the driver reported an overrun). A gap in the stream is
+  /// counted when every byte before it has been returned by read(), so a change after a read() means the lost
+  /// bytes came after the bytes that read() returned.
+  uint32_t overruns = 0;
 };
 
 enum class ImuLinkError : uint8_t { kNotOpen, kIo, kDeviceLost };

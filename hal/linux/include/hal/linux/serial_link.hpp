@@ -8,9 +8,12 @@
 /// A hung-up or vanished port (POLLHUP/POLLERR, EIO, ENODEV) is closed and reported as kDeviceLost once; later
 /// read() calls reopen it every retryPeriodMs. read() and pump() never block and never allocate.
 ///
-/// Overruns: bytes that arrive while the ring is full are read from the port and discarded, one overrun counted per
-/// byte (the oldest bytes are kept: the parser is mid-message on them); where the driver supports TIOCGICOUNT its
-/// hardware and buffer overrun counts are added as well.
+/// Overruns: bytes that arrive while the ring is full are read from the port and discarded (the oldest bytes are
+/// kept: the parser is mid-message on them). The gap is placed in the stream: read() stops at it, and the discarded
+/// bytes are added to stats().overruns once every byte before the gap has been handed out, so a caller that checks
+/// the counter after each read() knows the gap follows the bytes it just got (the frame loop then tells the parser).
+/// One gap is placed at a time; drops while one is pending join it. Where the driver supports TIOCGICOUNT its
+/// hardware and buffer overrun counts are added as well (their position in the stream is not known).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -58,6 +61,8 @@ class SerialLink final : public ImuLink {
   bool wanted_ = false;  ///< open() was called and close() was not: a lost port is reopened
   uint64_t retryAtNs_ = 0;
   RingBuffer<uint8_t, kSerialRingBytes> ring_;
+  std::size_t gapAt_ = 0;         ///< ring bytes before the pending gap (valid when gapBytes_ > 0)
+  uint32_t gapBytes_ = 0;         ///< bytes discarded at the pending gap, not yet in stats_.overruns
   ImuLinkStats stats_{};
   uint32_t reopens_ = 0;
   bool haveIcount_ = false;
