@@ -23,4 +23,15 @@ log "package: armhf (arreg-fw .deb built with CPack, contents checked)"
 { cpack --preset board-armhf >/dev/null &&
   bash tests/package/check_deb.sh "build/board-armhf/arreg-fw_$(sed -n 's/^project(arreg VERSION \([0-9.]*\).*/\1/p' CMakeLists.txt)_armhf.deb" \
     armhf "$ARREG_ROOT/build/host/bin/arreg-fw"; } || status=1
+# The 32-bit build computes with the software 128-bit integer: its poses must be the host's, byte for byte.
+log "armhf identity: arreg poses under qemu-arm on the golden frames"
+poses=build/host/tests/golden/poses
+if [ -f "$poses/poses.jsonl" ] && [ -x build/board-armhf/bin/arreg ]; then
+  mapfile -t frames < <(find "$poses/frames" -name '*.pgm' | sort)
+  qemu-arm -L /usr/arm-linux-gnueabihf build/board-armhf/bin/arreg poses --camera tests/data/camera_default.json \
+    --target tests/data/target_default.json "${frames[@]}" > build/board-armhf/poses.jsonl &&
+    cmp build/board-armhf/poses.jsonl "$poses/poses.jsonl" || { log "armhf poses differ from the host's"; status=1; }
+else
+  log "armhf identity: golden poses or the armhf arreg missing"; status=1
+fi
 exit $status
