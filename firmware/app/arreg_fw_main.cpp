@@ -165,6 +165,9 @@ int loadConfig(const char* path) {
   loop.target = &state.target;
   loop.overlays = &state.overlays;
   loop.hashFrames = true;
+  // Every frame searched in full: the pose line (cccs, targets) must be what `arreg poses` finds in the whole frame;
+  // ROI tracking finds only the CCCs inside its windows.
+  loop.roiTracking = false;
   loop.displayLatencyNs = 1000000000ull / uint64_t(c.board.camera.fps);
   return buildStereo(c, path, loop.stereo) ? kExitOk : kExitUsage;
 }

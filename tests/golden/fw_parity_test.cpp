@@ -128,6 +128,7 @@ TEST(FwParity, FrameLoopPoseLinesEqualTheHostReferenceForGreyAndYuyv) {
     cfg.target = &model;
     cfg.overlays = &overlays;
     cfg.hashFrames = true;
+    cfg.roiTracking = false;  // as arreg-fw runs it
     cfg.stereo = overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
     ASSERT_TRUE(gLoop.init(platform, cfg).isOk());
     for (std::size_t i = 0; i < grey.size(); ++i) {
