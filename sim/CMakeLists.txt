@@ -22,6 +22,7 @@ add_library(arreg_sim STATIC
   src/image_io.cpp
   src/xbus_encoder.cpp
   src/imu_model.cpp
+  src/imu_session.cpp
   src/json.cpp
   src/trajectory.cpp
   src/scenario.cpp

@@ -47,15 +47,16 @@ unpack() {  # unpack DIR PKG...: dpkg-deb -x each package's deb into DIR
 }
 
 fetch "linux-image-$KV-amd64" || skip "cannot download linux-image-$KV-amd64"
-fetch "linux-headers-$KV-amd64" "linux-headers-$KV-common" "linux-kbuild-$KMAJ" "linux-source-$KMAJ"
+fetch "linux-headers-$KV-amd64" "linux-headers-$KV-common" "linux-kbuild-$KMAJ" "linux-source-$KMAJ" gpiod
 HAVE_ARM=0
 if dpkg --print-foreign-architectures | grep -qx arm64 && command -v qemu-system-aarch64 >/dev/null; then
   fetch "linux-image-$KV-arm64:arm64" "linux-headers-$KV-arm64:arm64" "busybox-static:arm64" "gpiod:arm64" && HAVE_ARM=1
 fi
 
 log "unpacking kernels"
-rm -rf "$CACHE/k-amd64" "$CACHE/k-arm64" "$CACHE/src" "$CACHE/bb-arm64"
+rm -rf "$CACHE/k-amd64" "$CACHE/k-arm64" "$CACHE/src" "$CACHE/bb-arm64" "$CACHE/gpiod-amd64"
 unpack "$CACHE/k-amd64" "linux-image-$KV-amd64"
+unpack "$CACHE/gpiod-amd64" gpiod    # the libgpiod 1.6 tools for the x86 guest (libgpiod2 comes from the host)
 busybox depmod -b "$CACHE/k-amd64" "$KV-amd64"
 if [ $HAVE_ARM = 1 ]; then
   unpack "$CACHE/k-arm64" "linux-image-$KV-arm64:arm64"

@@ -3,20 +3,22 @@
 /// loopback copies into its capture node, where the program under test captures them through hal/linux.
 ///
 ///   vivid_feed --frames FILE --width W --height H [--format grey|yuyv] [--out /dev/video1] [--cap /dev/video0]
-///              [--repeat K] [--fps F] [--pause-at N --pause-ms MS] [--skip N]... [--setup-only]
+///              [--repeat K] [--fps F] [--pause-at N --pause-ms MS] [--skip N]... [--hold-ms MS] [--setup-only]
+///   vivid_feed --set-ctrl ID=VALUE... [--cap /dev/video0]     (fault injection, see main())
 ///
 /// FILE holds W*H bytes per frame, frames back to back (the session's luma, row by row). Each frame is queued K
 /// times in a row (default 3): vivid's output side consumes one buffer per output frame period and the capture
 /// side copies whichever output buffer is current, so a frame shown for K output periods is captured at least
 /// once even when the capture runs at the same rate. YUYV frames get chroma 128.
 ///
-/// Set-up (the recipe of shared/hil/NOTES.md A): capture input 3 (HDMI 0), output 1 (HDMI 0), loop_video=1 and
+/// Set-up (--setup-only, before the capture side streams; the recipe of shared/hil/NOTES.md A): capture input 3 (HDMI 0), output 1 (HDMI 0), loop_video=1 and
 /// osd_text_mode=2 (no text over the frame) on the capture node, the same format on both nodes with
 /// bytesperline/sizeimage cleared first (vivid keeps a stale larger stride otherwise), S_PARM on both.
 /// Faults: --pause-at N --pause-ms MS stops queueing before frame N for MS ms; --skip N never queues frame N.
 /// Prints `vivid_feed: fed=<frames> queued=<buffers> skipped=<n>` on stdout at the end. Exit 0 on success,
 /// 77 when the devices are absent, 1 on any other error (each message names the device and the errno text).
 #include <fcntl.h>
+#include <linux/v4l2-dv-timings.h>
 #include <linux/videodev2.h>
 #include <poll.h>
 #include <sys/ioctl.h>
@@ -43,8 +45,9 @@ constexpr unsigned kBuffers = 4;
 struct Args {
   std::string frames, out = "/dev/video1", cap = "/dev/video0", format = "grey";
   unsigned width = 640, height = 480, repeat = 3, fps = 30;
-  long pauseAt = -1, pauseMs = 0;
+  long pauseAt = -1, pauseMs = 0, holdMs = 0;
   std::set<long> skip;
+  std::vector<std::pair<std::uint32_t, int>> ctrls;  ///< --set-ctrl ID=VALUE on the capture node, then exit
   bool setupOnly = false;
 };
 
@@ -76,11 +79,14 @@ bool parseArgs(int argc, char** argv, Args& a) {
     else if (k == "--pause-at") a.pauseAt = std::stol(v);
     else if (k == "--pause-ms") a.pauseMs = std::stol(v);
     else if (k == "--skip") a.skip.insert(std::stol(v));
+    else if (k == "--hold-ms") a.holdMs = std::stol(v);
+    else if (k == "--set-ctrl" && v.find('=') != std::string::npos)
+      a.ctrls.emplace_back(std::uint32_t(std::stoul(v.substr(0, v.find('=')), nullptr, 0)), std::stoi(v.substr(v.find('=') + 1)));
     else { std::fprintf(stderr, "vivid_feed: unknown option %s\n", k.c_str()); return false; }
   }
   if (a.format != "grey" && a.format != "yuyv") { std::fprintf(stderr, "vivid_feed: format grey|yuyv\n"); return false; }
   if (a.repeat == 0) a.repeat = 1;
-  return a.setupOnly || !a.frames.empty();
+  return a.setupOnly || !a.frames.empty() || !a.ctrls.empty();
 }
 
 std::uint32_t fourcc(const Args& a) { return a.format == "grey" ? V4L2_PIX_FMT_GREY : V4L2_PIX_FMT_YUYV; }
@@ -113,11 +119,19 @@ bool setCtrl(int fd, std::uint32_t id, int value, const std::string& dev) {
   return xioctl(fd, VIDIOC_S_CTRL, &c) == 0 || fail("S_CTRL", dev);
 }
 
+/// 1280x720p30 on an HDMI node: the HDMI input's frame rate comes from its timings (S_PARM does not apply), and
+/// vivid's default 720p60 asks a TCG guest for 60 captures a second.
+bool setTimings(int fd, bool output, const std::string& dev) {
+  v4l2_dv_timings t = V4L2_DV_BT_CEA_1280X720P30;
+  (void)output;
+  return xioctl(fd, VIDIOC_S_DV_TIMINGS, &t) == 0 || fail("S_DV_TIMINGS 720p30", dev);
+}
+
 bool setupCapture(const Args& a) {
   int fd = open(a.cap.c_str(), O_RDWR);
   if (fd < 0) return fail("open", a.cap);
   int input = 3;  // HDMI 0: the webcam input cannot loop
-  bool ok = (xioctl(fd, VIDIOC_S_INPUT, &input) == 0 || fail("S_INPUT 3", a.cap)) &&
+  bool ok = (xioctl(fd, VIDIOC_S_INPUT, &input) == 0 || fail("S_INPUT 3", a.cap)) && setTimings(fd, false, a.cap) &&
             setCtrl(fd, kCidLoopVideo, 1, a.cap) && setCtrl(fd, kCidOsdTextMode, 2, a.cap) &&
             setFormat(fd, V4L2_BUF_TYPE_VIDEO_CAPTURE, a, a.cap);
   close(fd);
@@ -135,7 +149,7 @@ bool openOutput(const Args& a, Out& o) {
   if (o.fd < 0) return fail("open", a.out);
   int output = 1;
   if (xioctl(o.fd, VIDIOC_S_OUTPUT, &output) < 0) return fail("S_OUTPUT 1", a.out);
-  if (!setFormat(o.fd, V4L2_BUF_TYPE_VIDEO_OUTPUT, a, a.out)) return false;
+  if (!setTimings(o.fd, true, a.out) || !setFormat(o.fd, V4L2_BUF_TYPE_VIDEO_OUTPUT, a, a.out)) return false;
   v4l2_requestbuffers rb{};
   rb.count = kBuffers;
   rb.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
@@ -226,8 +240,12 @@ int play(const Args& a) {
     }
     ++fed;
   }
-  // Let the last frame be shown for its periods before the output stops (the capture side lags 3-5 buffers).
-  for (unsigned i = 0; streaming && i < o.mem.size(); ++i) {
+  // Keep showing the last frame (the capture side lags 3-5 buffers; --hold-ms lets the host take a screen dump
+  // while the firmware still sees the last scene).
+  std::printf("vivid_feed: holding fed=%u\n", fed);
+  std::fflush(stdout);
+  const auto holdEnd = std::chrono::steady_clock::now() + std::chrono::milliseconds(a.holdMs);
+  for (unsigned i = 0; streaming && (i < o.mem.size() || std::chrono::steady_clock::now() < holdEnd); ++i) {
     unsigned index = 0;
     if (!freeBuffer(a, o, queued, index) || !queue(a, o, index, data.data() + (count - 1) * frame)) return 1;
   }
@@ -251,6 +269,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vivid_feed: %s or %s absent (vivid not loaded?)\n", a.cap.c_str(), a.out.c_str());
     return 77;
   }
-  if (!setupCapture(a)) return 1;
-  return a.setupOnly ? 0 : play(a);
+  if (!a.ctrls.empty()) {
+    // Fault injection through vivid's own controls, e.g. 0x00f0f040 "Percentage of Dropped Buffers" (100 stops
+    // the capture stream, buffers are never returned, sequence numbers still advance) and 0x00f0f041
+    // "Disconnect" (the nodes unregister: the open file gets ENODEV, as a USB camera pulled out).
+    int fd = open(a.cap.c_str(), O_RDWR);
+    if (fd < 0) return fail("open", a.cap), 1;
+    for (const auto& [id, value] : a.ctrls)
+      if (!setCtrl(fd, id, value, a.cap)) return 1;
+    close(fd);
+    return 0;
+  }
+  // The capture node is set up once, before the program under test opens it (S_INPUT and S_FMT are refused while
+  // it streams); playing only touches the output node.
+  if (a.setupOnly) return setupCapture(a) ? 0 : 1;
+  return play(a);
 }

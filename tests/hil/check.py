@@ -1,0 +1,183 @@
+#!/usr/bin/env python3
+"""Checks one HIL VM run against the host side (tests/hil/run_test.sh calls it). Prints every check, exit 1 on a
+failed one.
+
+  check.py --kind session|faults --mode fw|standin --arch x86|arm64 --session DIR --vm DIR --imu FILE
+
+fw mode (arreg-fw in the guest): every fed frame captured at least once; for each captured frame whose
+frame_hash is a session frame, the pose line equals the host reference (`arreg poses`) byte for byte; stats
+counters (dropped=0, imu_bytes = bytes sent, imu_packets = packets sent, imu_rejected = 0 for the clean stream;
+for the faulty stream rejections > 0 and every intact packet parsed); LED line sampled from the sim side follows
+the logged LED transitions; input edges counted; the screen dump shows overlay pixels in both eye areas.
+standin mode (v4l2_grab + busybox): the same capture completeness and frame counters, the IMU bytes arrive intact
+(size and md5), the GPIO output and edges are seen from the other side, the screen dump shows what was written.
+"""
+import argparse
+import hashlib
+import json
+import os
+import re
+import sys
+
+failures = []
+
+
+def check(ok, what):
+    print(("PASS " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def read(path, default=""):
+    try:
+        with open(path, errors="replace") as f:
+            return f.read()
+    except OSError:
+        return default
+
+
+def stats_line(log, word="final"):
+    for line in reversed(log.splitlines()):
+        if line.startswith(f"arreg-fw: info {word} "):
+            return dict(kv.split("=", 1) for kv in line.split()[3:] if "=" in kv)
+    return None
+
+
+def ppm_regions(path):
+    """Non-black pixel counts of the left and right halves of the top 480 rows of a P6 screen dump."""
+    data = open(path, "rb").read()
+    m = re.match(rb"P6\s+(\d+)\s+(\d+)\s+(\d+)\s", data)
+    w, h = int(m.group(1)), int(m.group(2))
+    px = data[m.end():]
+    left = right = 0
+    for y in range(0, min(h, 480), 2):
+        row = px[3 * w * y:3 * w * (y + 1)]
+        for x in range(0, w, 2):
+            if row[3 * x] | row[3 * x + 1] | row[3 * x + 2]:
+                if x < w // 2:
+                    left += 1
+                else:
+                    right += 1
+    return w, h, left, right
+
+
+def compress(values):
+    out = []
+    for v in values:
+        if not out or out[-1] != v:
+            out.append(v)
+    return out
+
+
+def main():
+    p = argparse.ArgumentParser()
+    for k in ("kind", "mode", "arch", "session", "vm", "imu"):
+        p.add_argument("--" + k, required=True)
+    a = p.parse_args()
+    out = os.path.join(a.vm, "out")
+    result = json.loads(read(os.path.join(a.vm, "result.json"), "{}") or "{}")
+    summary = json.loads(read(os.path.join(a.session, "summary.json")))
+    frames = [line.split() for line in read(os.path.join(a.session, "frames.txt")).splitlines()]
+    ref_hashes = [f[2] for f in frames]
+    imu = open(a.imu, "rb").read()
+    faults = a.kind == "faults"
+    skipped = {90} if faults else set()
+    check(result.get("exit") == 0, f"guest script exit code 0 (got {result.get('exit')}, wall {result.get('wall_s')} s, "
+          f"boot to init {result.get('host_s', {}).get('init')} s host)")
+    # ---- camera ----
+    lines = [l for l in read(os.path.join(out, "poses.jsonl")).splitlines() if l.startswith("{")]
+    captured = {}
+    for l in lines:
+        h = json.loads(l).get("frame_hash")
+        captured.setdefault(h, []).append(l)
+    fed = [h for i, h in enumerate(ref_hashes) if i not in skipped]
+    missing = [i for i, h in enumerate(ref_hashes) if i not in skipped and h not in captured]
+    foreign = sum(len(v) for h, v in captured.items() if h not in set(ref_hashes))
+    print(f"INFO frames fed {len(fed)}, captured lines {len(lines)}, distinct session frames captured "
+          f"{len(fed) - len(missing)}, other frames (vivid test pattern) {foreign}")
+    check(not missing, f"every fed frame captured at least once (missing indices {missing[:10]})")
+    if skipped:
+        check(all(ref_hashes[i] not in captured for i in skipped), "the frame the feeder skipped was never captured")
+    log = read(os.path.join(out, "fw.log"))
+    if a.mode == "fw":
+        ref = {}
+        for l in read(os.path.join(a.session, "reference.jsonl")).splitlines():
+            if l.startswith("{"):
+                ref[json.loads(l)["frame_hash"]] = l
+        bad = [h for h, v in captured.items() if h in ref and any(x != ref[h] for x in v)]
+        check(not bad, f"pose lines equal the host reference byte for byte ({len(captured)} distinct, {len(bad)} differ)")
+        registered = sum(1 for h in ref if '"targets":[]' not in ref[h])
+        print(f"INFO host reference: {registered} of {len(ref)} frames registered")
+        st = stats_line(log)
+        check(st is not None, "a final stats line")
+        st = st or {}
+        dropped = int(st.get("dropped", -1))
+        check(int(st.get("imu_bytes", -1)) == len(imu), f"imu_bytes {st.get('imu_bytes')} = bytes sent {len(imu)}")
+        if faults:
+            check(dropped > 0, f"dropped {dropped} > 0 after the stalled capture")
+            check(int(st.get("timeouts", 0)) > 0, f"timeouts {st.get('timeouts')} > 0 while the stream stopped")
+            check(int(st.get("reopens", 0)) > 0, f"reopens {st.get('reopens')} > 0 after the device vanished")
+            check("device lost" in log or "No such device" in log, "the lost camera reported")
+            check(int(st.get("imu_rejected", 0)) > 0, f"imu_rejected {st.get('imu_rejected')} > 0 on garbage")
+            check(int(st.get("imu_packets", -1)) == summary["faulty_intact_packets"],
+                  f"imu_packets {st.get('imu_packets')} = intact packets {summary['faulty_intact_packets']}")
+            absent = read(os.path.join(out, "absent.log"))
+            if a.arch == "x86":
+                check("gpiochip9" in absent and "/dev/fb9" in absent and "rc=0" in absent,
+                      "absent GPIO chip and display reported, run completed (exit 0)")
+        else:
+            check(dropped == 0, f"dropped {dropped} = 0")
+            check(int(st.get("imu_packets", -1)) == summary["imu_packets"],
+                  f"imu_packets {st.get('imu_packets')} = packets sent {summary['imu_packets']}")
+            check(int(st.get("imu_rejected", -1)) == 0, f"imu_rejected {st.get('imu_rejected')} = 0")
+        check(int(st.get("gpio_edges", 0)) >= 4, f"gpio_edges {st.get('gpio_edges')} >= 4 input edges driven")
+        led_log = [int(m.group(1)) for m in re.finditer(r"arreg-fw: info led ([01])", log)]
+        if a.arch == "x86":
+            sampled = [int(l.split()[1]) for l in read(os.path.join(out, "led.txt")).splitlines() if len(l.split()) == 2]
+            check(bool(led_log) and bool(sampled) and sampled[-1] == led_log[-1]
+                  and abs(len(compress(sampled)) - len(compress(led_log))) <= 2,
+                  f"LED line (sim side) follows the logged status: {len(compress(sampled))} vs "
+                  f"{len(compress(led_log))} transitions")
+        else:
+            check(bool(led_log), "LED transitions logged")
+    else:
+        m = re.search(r"v4l2_grab: frames=(\d+) dropped=(\d+) timeouts=(\d+)", log)
+        check(m is not None, "v4l2_grab stats line")
+        if m and not faults:
+            # Host load decides this in the stand-in run (TCG guest, 30 fps capture, on 2 shared cores): at most
+            # 5 % lost; ARREG_HIL_MAX_DROPPED overrides (0 on a quiet machine).
+            limit = int(os.environ.get("ARREG_HIL_MAX_DROPPED", int(m.group(1)) // 20))
+            check(int(m.group(2)) <= limit, f"dropped {m.group(2)} <= {limit} (frames {m.group(1)})")
+        got = read(os.path.join(out, "imu_bytes.txt")).split()
+        check(len(got) >= 2 and int(got[0]) == len(imu) and got[1] == hashlib.md5(imu).hexdigest(),
+              f"IMU bytes received intact over the UART: {got[:1]} of {len(imu)}")
+        if faults:
+            fl = read(os.path.join(out, "faults.txt"))
+            check("vivid reloaded" in fl, "vivid removed and loaded again")
+            after = [l for l in read(os.path.join(out, "after_reload.jsonl")).splitlines() if l.startswith("{")]
+            check(len(after) >= 10, f"frames captured after the device returned: {len(after)}")
+        if a.arch == "x86":
+            sampled = [l.split()[1] for l in read(os.path.join(out, "led.txt")).splitlines() if len(l.split()) == 2]
+            check("1" in sampled, "GPIO output line 1 reads 1 from the sim side")
+            edges = read(os.path.join(out, "edges.txt"))
+            check(edges.count("EDGE") >= 4, f"{edges.count('EDGE')} input edges seen (4 driven)")
+        else:
+            dbg = read(os.path.join(out, "debug_gpio.txt"))
+            check("gpiochip0" in read(os.path.join(out, "gpiodetect.txt")), "PL061 gpiochip0 present")
+    dump = os.path.join(a.vm, "registered.ppm")
+    if os.path.exists(dump):
+        w, h, left, right = ppm_regions(dump)
+        check(left > 50 and right > 50, f"screen dump {w}x{h}: non-black samples in both eye areas ({left}, {right})")
+    else:
+        check(a.arch == "arm64", "screen dump taken")
+    if "uart" in result:
+        u = result["uart"]
+        print(f"INFO IMU feed: {u['sent']} of {u['bytes_total']} bytes in {u['send_s']} s, error {u['error']}")
+        check(u["sent"] == len(imu) and not u["error"], "the host sent every IMU byte")
+    print(f"INFO boot: {result.get('host_s')} (host s), guest uptime {result.get('uptime')}")
+    print(("FAILED: " + "; ".join(failures)) if failures else "ALL PASSED")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
