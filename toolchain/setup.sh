@@ -9,7 +9,8 @@ export ARREG_ROOT
 # Everything the scripts, the build and the tests use. amd64 unless suffixed; :arm64 through Debian multiarch.
 ARREG_PACKAGES_HOST=(build-essential cmake ninja-build pkg-config python3 ca-certificates
   libeigen3-dev libgpiod-dev libpng-dev zlib1g-dev googletest libgtest-dev libbenchmark-dev
-  libgif-dev valgrind)
+  libgif-dev valgrind
+  qemu-system-x86 qemu-system-arm busybox-static)   # HIL tests (tests/hil): TCG VMs; busybox for guests + depmod
 ARREG_PACKAGES_BOARD=(g++-aarch64-linux-gnu qemu-user libgpiod-dev:arm64 libpng-dev:arm64 zlib1g-dev:arm64)
 # Benchmark-only and optional: the build and the tests do not need them (CMake skips what uses them when absent).
 # libapriltag-dev: tests/bench/apriltag_compare, arreg against AprilTag 3 on frames of the same scene.

@@ -151,6 +151,10 @@ def main():
         got = read(os.path.join(out, "imu_bytes.txt")).split()
         check(len(got) >= 2 and int(got[0]) == len(imu) and got[1] == hashlib.md5(imu).hexdigest(),
               f"IMU bytes received intact over the UART: {got[:1]} of {len(imu)}")
+        if faults and m:
+            check(int(m.group(3)) > 0, f"timeouts {m.group(3)} > 0 while vivid dropped every buffer")
+            check(int(m.group(2)) > 0, f"dropped {m.group(2)} > 0: the sequence gap after the stream resumed")
+            check("No such device" in log, "the vanished device seen as ENODEV")
         if faults:
             fl = read(os.path.join(out, "faults.txt"))
             check("vivid reloaded" in fl, "vivid removed and loaded again")

@@ -1,4 +1,4 @@
-# Faults on the camera (run by session.sh with $1 = results folder, $FW = the program's pid, $MODE):
+# Faults on the camera (sourced by session.sh, so no `exit`; with $1 = results folder, $FW = the program's pid, $MODE):
 # 1. the stream stops: vivid drops 100 % of its capture buffers for 2 s (poll timeouts), then resumes;
 #    the sequence numbers advance meanwhile, so the resumed stream shows a gap (dropped frames);
 # 2. the device vanishes (vivid's Disconnect control: ENODEV on the open file), the module is removed and loaded

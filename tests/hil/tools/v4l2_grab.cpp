@@ -99,24 +99,29 @@ int main(int argc, char** argv) {
   if (xioctl(fd, VIDIOC_STREAMON, &type) < 0) return fail(dev, "STREAMON");
   long got = 0, dropped = 0, timeouts = 0;
   long long lastSeq = -1;
+  int rc = 0;
   while (!gStop && (frames == 0 || got < frames)) {
     pollfd p{fd, POLLIN, 0};
     int r = poll(&p, 1, 1000);
     if (r == 0) { ++timeouts; continue; }
-    if (r < 0) { if (errno == EINTR) continue; return fail(dev, "poll"); }
+    if (r < 0) { if (errno == EINTR) continue; rc = fail(dev, "poll"); break; }
     v4l2_buffer b{};
     b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     b.memory = V4L2_MEMORY_MMAP;
-    if (xioctl(fd, VIDIOC_DQBUF, &b) < 0) { if (errno == EAGAIN) continue; return fail(dev, "DQBUF"); }
+    if (xioctl(fd, VIDIOC_DQBUF, &b) < 0) {
+      if (errno == EAGAIN) continue;
+      rc = fail(dev, "DQBUF");  // ENODEV when the device vanished: the stats below still show what came before
+      break;
+    }
     if (lastSeq >= 0 && b.sequence > lastSeq + 1) dropped += b.sequence - lastSeq - 1;
     lastSeq = b.sequence;
     std::printf("{\"frame_hash\":\"%016llx\",\"seq\":%u}\n",
                 static_cast<unsigned long long>(lumaHash(mem[b.index], width, height, bpl, yuyv)), b.sequence);
     ++got;
-    if (xioctl(fd, VIDIOC_QBUF, &b) < 0) return fail(dev, "QBUF");
+    if (xioctl(fd, VIDIOC_QBUF, &b) < 0) { rc = fail(dev, "QBUF"); break; }
   }
   std::fflush(stdout);
   xioctl(fd, VIDIOC_STREAMOFF, &type);
   std::fprintf(stderr, "v4l2_grab: frames=%ld dropped=%ld timeouts=%ld\n", got, dropped, timeouts);
-  return 0;
+  return rc;
 }
