@@ -62,7 +62,14 @@ vm_test() {  # vm_test ARCH KIND(session|faults)
     [ "$HIL_HAVE_ARM64" = 1 ] || { log "SKIP: no arm64 kernel or qemu-system-aarch64"; exit 77; }
     kdir=$HIL_KDIR_ARM64; kernel=$HIL_KERNEL_ARM64; busybox=$HIL_BUSYBOX_ARM64; arch_deb=arm64; gsim=""
     tools=$BIN/arm64; uart_dev=/dev/hvc0
-    local deb; deb=$(ls -t "$ARREG_HIL_BOARD_DIR"/arreg-fw_*_arm64.deb 2>/dev/null | head -1 || true)
+    # The arm64 package of the board build: made here with CPack when the board build has arreg-fw but the
+    # package test (board ctest, after this one in test.sh) has not written it yet.
+    local bd=$ARREG_HIL_BOARD_DIR
+    if [ -x "$bd/bin/arreg-fw" ] && [ -f "$bd/CPackConfig.cmake" ] && \
+       [ -z "$(find "$bd" -maxdepth 1 -name 'arreg-fw_*_arm64.deb' -newer "$bd/bin/arreg-fw" 2>/dev/null)" ]; then
+      (cd "$bd" && cpack --config CPackConfig.cmake >/dev/null) || log "cpack in $bd failed"
+    fi
+    local deb; deb=$(ls -t "$bd"/arreg-fw_*_arm64.deb 2>/dev/null | head -1 || true)
     if [ -n "$deb" ]; then mode=fw; dpkg-deb -x "$deb" "$d/pkg"; tree=$d/pkg; log "arm64 package: $deb"; fi
   fi
   [ -f "$SESSION/reference.jsonl" ] || [ $mode = standin ] || { log "arreg-fw present but no host reference"; exit 1; }
@@ -105,7 +112,7 @@ ENV
   log "mode $mode, IMU $(stat -c %s "$imu") bytes ($imu_s s at $BAUD_BPS B/s)"
   local rc=0
   python3 "$HERE/vm.py" --arch "${ARCH/amd64/x86}" --kernel "$kernel" --initrd "$d/initrd.gz" --workdir "$d/vm" \
-    --fb --timeout 150 --uart-file "$imu" --uart-rate $BAUD_BPS || rc=$?
+    --fb --timeout 240 ${ARREG_HIL_ICOUNT:+--icount $ARREG_HIL_ICOUNT} --uart-file "$imu" --uart-rate $BAUD_BPS || rc=$?
   python3 "$HERE/check.py" --kind "$kind" --mode $mode --arch "$ARCH" --session "$SESSION" --vm "$d/vm" \
     --imu "$imu" || rc=1
   [ $rc = 0 ] || log "FAILED: logs in $d/vm (console.log, out/, result.json)"

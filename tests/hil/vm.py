@@ -27,16 +27,27 @@ import time
 ROOT_ARGS = "quiet loglevel=3 panic=-1 vt.global_cursor_default=0"
 
 
+def accel(a):
+    """TCG; with --icount SHIFT the guest's clock advances 2^SHIFT ns per instruction while it runs (single-threaded
+    TCG), so its frame rate slows with the host instead of the firmware falling behind the camera on a loaded
+    machine: what the guest sees no longer depends on the host's load (sleep=on: idle time still passes in real
+    time, so the host's paced UART and the guest agree on seconds while the guest idles). Measured: with shift=0
+    the x86 guest did not reach /init in 240 s, so the tests do not use it (ARREG_HIL_ICOUNT=N to try)."""
+    if a.icount is None:
+        return ["-accel", "tcg,thread=multi"]
+    return ["-accel", "tcg,thread=single", "-icount", f"shift={a.icount},sleep=on,align=off"]
+
+
 def qemu_command(a, mon, uart):
     """The one place with the qemu command lines (measured recipes: shared/hil/NOTES.md A, B, C1, FB)."""
     if a.arch == "x86":
-        cmd = ["qemu-system-x86_64", "-accel", "tcg,thread=multi", "-cpu", "max", "-smp", "2", "-m", "1024",
+        cmd = ["qemu-system-x86_64"] + accel(a) + ["-cpu", "max", "-smp", "2", "-m", "1024",
                "-kernel", a.kernel, "-initrd", a.initrd, "-append", "console=ttyS0 " + ROOT_ARGS,
                "-serial", "stdio", "-chardev", f"socket,id=uart1,path={uart},server=on,wait=off",
                "-serial", "chardev:uart1"]
         cmd += ["-vga", "std", "-display", "none"] if a.fb else ["-vga", "none", "-display", "none"]
     else:
-        cmd = ["qemu-system-aarch64", "-M", "virt,acpi=off", "-cpu", "cortex-a72", "-accel", "tcg,thread=multi",
+        cmd = ["qemu-system-aarch64", "-M", "virt,acpi=off", "-cpu", "cortex-a72"] + accel(a) + [
                "-smp", "2", "-m", "1024", "-kernel", a.kernel, "-initrd", a.initrd,
                "-append", "console=ttyAMA0 " + ROOT_ARGS, "-display", "none", "-serial", "stdio",
                "-device", "virtio-serial-device",
@@ -139,6 +150,7 @@ def main():
     p.add_argument("--workdir", required=True)
     p.add_argument("--timeout", type=float, default=120)
     p.add_argument("--fb", action="store_true")
+    p.add_argument("--icount", type=int, default=None, help="instruction-counted guest clock, 2^N ns each")
     p.add_argument("--uart-file")
     p.add_argument("--uart-rate", type=float, default=11520)
     p.add_argument("--uart-gap", action="append")

@@ -38,7 +38,7 @@ if [ "$ARCH" = x86 ]; then sample_line $LED $R/led.txt 0.05 & SAMPLER=$!; fi
 echo "HIL-UPTIME session_start $(uptime_s)"
 echo READY >&3
 T0=$(cut -d. -f1 /proc/uptime)
-vivid_feed --frames /hil/frames.raw --format $FMT --repeat 3 --hold-ms 2500 $FEED_ARGS >$R/feed.txt 2>&1 &
+vivid_feed --frames /hil/frames.raw --format $FMT --repeat 3 --hold-ms 2500 --wait-captured $R/poses.jsonl $FEED_ARGS >$R/feed.txt 2>&1 &
 FEED=$!
 # Input edges: the test drives the input line (gpio-sim pull on x86, PL061 line 3 via system_powerdown on arm64).
 sleep 1

@@ -4,12 +4,15 @@
 ///
 ///   vivid_feed --frames FILE --width W --height H [--format grey|yuyv] [--out /dev/video1] [--cap /dev/video0]
 ///              [--repeat K] [--fps F] [--pause-at N --pause-ms MS] [--skip N]... [--hold-ms MS] [--setup-only]
+///              [--wait-captured FILE [--wait-ms MS]]
 ///   vivid_feed --set-ctrl ID=VALUE... [--cap /dev/video0]     (fault injection, see main())
 ///
 /// FILE holds W*H bytes per frame, frames back to back (the session's luma, row by row). Each frame is queued K
 /// times in a row (default 3): vivid's output side consumes one buffer per output frame period and the capture
 /// side copies whichever output buffer is current, so a frame shown for K output periods is captured at least
-/// once even when the capture runs at the same rate. YUYV frames get chroma 128.
+/// once even when the capture runs at the same rate. YUYV frames get chroma 128. --wait-captured FILE closes the
+/// loop: a frame stays on until the program under test has printed its frame_hash into FILE (its stdout), at most
+/// MS ms (default 10000), so a slow guest still sees every frame.
 ///
 /// Set-up (--setup-only, before the capture side streams; the recipe of shared/hil/NOTES.md A): capture input 3 (HDMI 0), output 1 (HDMI 0), loop_video=1 and
 /// osd_text_mode=2 (no text over the frame) on the capture node, the same format on both nodes with
@@ -43,7 +46,8 @@ constexpr std::uint32_t kCidOsdTextMode = 0x00f0f001;  // vivid "OSD Text Mode";
 constexpr unsigned kBuffers = 4;
 
 struct Args {
-  std::string frames, out = "/dev/video1", cap = "/dev/video0", format = "grey";
+  std::string frames, out = "/dev/video1", cap = "/dev/video0", format = "grey", waitFile;
+  long waitMs = 10000;
   unsigned width = 640, height = 480, repeat = 3, fps = 30;
   long pauseAt = -1, pauseMs = 0, holdMs = 0;
   std::set<long> skip;
@@ -80,6 +84,8 @@ bool parseArgs(int argc, char** argv, Args& a) {
     else if (k == "--pause-ms") a.pauseMs = std::stol(v);
     else if (k == "--skip") a.skip.insert(std::stol(v));
     else if (k == "--hold-ms") a.holdMs = std::stol(v);
+    else if (k == "--wait-captured") a.waitFile = v;
+    else if (k == "--wait-ms") a.waitMs = std::stol(v);
     else if (k == "--set-ctrl" && v.find('=') != std::string::npos)
       a.ctrls.emplace_back(std::uint32_t(std::stoul(v.substr(0, v.find('=')), nullptr, 0)), std::stoi(v.substr(v.find('=') + 1)));
     else { std::fprintf(stderr, "vivid_feed: unknown option %s\n", k.c_str()); return false; }
@@ -119,11 +125,12 @@ bool setCtrl(int fd, std::uint32_t id, int value, const std::string& dev) {
   return xioctl(fd, VIDIOC_S_CTRL, &c) == 0 || fail("S_CTRL", dev);
 }
 
-/// 1280x720p30 on an HDMI node: the HDMI input's frame rate comes from its timings (S_PARM does not apply), and
-/// vivid's default 720p60 asks a TCG guest for 60 captures a second.
-bool setTimings(int fd, bool output, const std::string& dev) {
+/// The HDMI input's frame rate comes from its DV timings (S_PARM does not apply to it), and vivid's default 720p60
+/// asks a TCG guest for 60 captures a second. CEA 1280x720p30 halves that. Measured: a CVT reduced-blanking 720p
+/// timing at 5-20 fps is refused (EINVAL), and with CEA 1080p24 the 640x480 formats no longer loop (the capture
+/// shows the test pattern); 720p30 loops every frame pixel for pixel. Both nodes get the same timings.
+bool setTimings(int fd, const std::string& dev) {
   v4l2_dv_timings t = V4L2_DV_BT_CEA_1280X720P30;
-  (void)output;
   return xioctl(fd, VIDIOC_S_DV_TIMINGS, &t) == 0 || fail("S_DV_TIMINGS 720p30", dev);
 }
 
@@ -131,7 +138,7 @@ bool setupCapture(const Args& a) {
   int fd = open(a.cap.c_str(), O_RDWR);
   if (fd < 0) return fail("open", a.cap);
   int input = 3;  // HDMI 0: the webcam input cannot loop
-  bool ok = (xioctl(fd, VIDIOC_S_INPUT, &input) == 0 || fail("S_INPUT 3", a.cap)) && setTimings(fd, false, a.cap) &&
+  bool ok = (xioctl(fd, VIDIOC_S_INPUT, &input) == 0 || fail("S_INPUT 3", a.cap)) && setTimings(fd, a.cap) &&
             setCtrl(fd, kCidLoopVideo, 1, a.cap) && setCtrl(fd, kCidOsdTextMode, 2, a.cap) &&
             setFormat(fd, V4L2_BUF_TYPE_VIDEO_CAPTURE, a, a.cap);
   close(fd);
@@ -149,7 +156,7 @@ bool openOutput(const Args& a, Out& o) {
   if (o.fd < 0) return fail("open", a.out);
   int output = 1;
   if (xioctl(o.fd, VIDIOC_S_OUTPUT, &output) < 0) return fail("S_OUTPUT 1", a.out);
-  if (!setTimings(o.fd, true, a.out) || !setFormat(o.fd, V4L2_BUF_TYPE_VIDEO_OUTPUT, a, a.out)) return false;
+  if (!setTimings(o.fd, a.out) || !setFormat(o.fd, V4L2_BUF_TYPE_VIDEO_OUTPUT, a, a.out)) return false;
   v4l2_requestbuffers rb{};
   rb.count = kBuffers;
   rb.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
@@ -201,6 +208,40 @@ bool queue(const Args& a, Out& o, unsigned index, const std::uint8_t* luma) {
   return xioctl(o.fd, VIDIOC_QBUF, &b) == 0 || fail("QBUF", a.out);
 }
 
+std::uint64_t fnv1a64(const std::uint8_t* p, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+  return h;
+}
+
+/// The frame hashes the program under test has printed so far (`"frame_hash":"<16 hex>"` in its stdout file),
+/// read incrementally.
+struct CapturedLog {
+  std::string path;
+  long offset = 0;
+  std::string tail;
+  std::set<std::uint64_t> seen;
+
+  void poll() {
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return;
+    std::fseek(f, offset, SEEK_SET);
+    char buf[8192];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) {
+      tail.append(buf, n);
+      offset += long(n);
+    }
+    std::fclose(f);
+    static const std::string key = "\"frame_hash\":\"";
+    std::size_t at = 0;
+    for (std::size_t k; (k = tail.find(key, at)) != std::string::npos && k + key.size() + 16 <= tail.size();) {
+      seen.insert(std::strtoull(tail.substr(k + key.size(), 16).c_str(), nullptr, 16));
+      at = k + key.size() + 16;
+    }
+    tail.erase(0, at);
+  }
+};
+
 std::vector<std::uint8_t> readFrames(const Args& a, std::size_t& count) {
   std::vector<std::uint8_t> data;
   FILE* f = std::fopen(a.frames.c_str(), "rb");
@@ -225,12 +266,27 @@ int play(const Args& a) {
   unsigned queued = 0, buffers = 0, fed = 0, skipped = 0;
   bool streaming = false;
   const std::size_t frame = std::size_t(a.width) * a.height;
+  CapturedLog captured;
+  captured.path = a.waitFile;
+  unsigned waited = 0, notSeen = 0;
   for (std::size_t k = 0; k < count; ++k) {
     if (a.skip.count(long(k))) { ++skipped; continue; }
     if (long(k) == a.pauseAt) std::this_thread::sleep_for(std::chrono::milliseconds(a.pauseMs));
-    for (unsigned r = 0; r < a.repeat; ++r) {
+    const std::uint8_t* luma = data.data() + k * frame;
+    const std::uint64_t hash = fnv1a64(luma, frame);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(a.waitMs);
+    // Closed loop (--wait-captured): keep showing frame k until the program has printed its hash, so every frame
+    // is captured whatever the guest's speed; without it, exactly `repeat` output periods.
+    for (unsigned r = 0;; ++r) {
+      if (r >= a.repeat) {
+        if (a.waitFile.empty()) break;
+        captured.poll();
+        if (captured.seen.count(hash)) break;
+        if (std::chrono::steady_clock::now() > deadline) { ++notSeen; break; }
+        if (r == a.repeat) ++waited;
+      }
       unsigned index = 0;
-      if (!freeBuffer(a, o, queued, index) || !queue(a, o, index, data.data() + k * frame)) return 1;
+      if (!freeBuffer(a, o, queued, index) || !queue(a, o, index, luma)) return 1;
       ++buffers;
       int type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
       if (!streaming && queued == o.mem.size()) {
@@ -240,6 +296,9 @@ int play(const Args& a) {
     }
     ++fed;
   }
+  if (!a.waitFile.empty())
+    std::printf("vivid_feed: closed loop: %u frames needed more than %u periods, %u never seen in %ld ms\n", waited,
+                a.repeat, notSeen, a.waitMs);
   // Keep showing the last frame (the capture side lags 3-5 buffers; --hold-ms lets the host take a screen dump
   // while the firmware still sees the last scene).
   std::printf("vivid_feed: holding fed=%u\n", fed);
