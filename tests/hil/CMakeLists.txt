@@ -48,6 +48,6 @@ set_tests_properties(hil.prepare PROPERTIES LABELS hil FIXTURES_SETUP hil TIMEOU
 foreach(t x86_session arm64_session x86_faults arm64_faults)
   add_test(NAME hil.${t} COMMAND ${CMAKE_COMMAND} -E env ${env} bash ${run} ${t})
   # RESOURCE_LOCK: one VM at a time (2 cores: two TCG guests would starve each other and the paced feeders).
-  set_tests_properties(hil.${t} PROPERTIES LABELS hil FIXTURES_REQUIRED hil TIMEOUT 300 SKIP_RETURN_CODE 77
+  set_tests_properties(hil.${t} PROPERTIES LABELS hil FIXTURES_REQUIRED hil TIMEOUT 330 SKIP_RETURN_CODE 77
                        RESOURCE_LOCK hil_vm RUN_SERIAL TRUE)
 endforeach()

@@ -81,7 +81,8 @@ def main():
     ref_hashes = [f[2] for f in frames]
     imu = open(a.imu, "rb").read()
     faults = a.kind == "faults"
-    skipped = {90} if faults else set()
+    # The fault run feeds frames 0-99 and skips frame 90 (run_test.sh's FEED_ARGS).
+    skipped = ({90} | set(range(100, len(ref_hashes)))) if faults else set()
     check(result.get("exit") == 0, f"guest script exit code 0 (got {result.get('exit')}, wall {result.get('wall_s')} s, "
           f"boot to init {result.get('host_s', {}).get('init')} s host)")
     # ---- camera ----
@@ -97,7 +98,7 @@ def main():
           f"{len(fed) - len(missing)}, other frames (vivid test pattern) {foreign}")
     check(not missing, f"every fed frame captured at least once (missing indices {missing[:10]})")
     if skipped:
-        check(all(ref_hashes[i] not in captured for i in skipped), "the frame the feeder skipped was never captured")
+        check(ref_hashes[90] not in captured, "the frame the feeder skipped was never captured")
     log = read(os.path.join(out, "fw.log"))
     if a.mode == "fw":
         ref = {}
@@ -138,7 +139,7 @@ def main():
             else:
                 check(0 < packets <= intact, f"imu_packets {packets} <= intact packets {intact} (overruns)")
             absent = read(os.path.join(out, "absent.log"))
-            if a.arch == "x86":
+            if True:
                 check("gpiochip9" in absent and "/dev/fb9" in absent and "rc=0" in absent,
                       "absent GPIO chip and display reported, run completed (exit 0)")
         else:
@@ -151,15 +152,13 @@ def main():
                 check(0 < packets <= summary["imu_packets"], f"imu_packets {packets} <= packets sent (overruns)")
         check(int(st.get("gpio_edges", 0)) >= 4, f"gpio_edges {st.get('gpio_edges')} >= 4 input edges driven")
         led_log = [int(m.group(1)) for m in re.finditer(r"arreg-fw: info led ([01])", log)]
-        if a.arch == "x86":
+        if a.mode == "fw":  # x86: gpio-sim's sim side; arm64: the PL061 output as debugfs shows it
             sampled = [int(l.split()[1]) for l in read(os.path.join(out, "led.txt")).splitlines() if len(l.split()) == 2]
             # The sampler (busybox, 50 ms period, TCG guest) may miss short blink phases, never invent one.
             check(bool(led_log) and bool(sampled) and sampled[-1] == led_log[-1]
                   and 2 <= len(compress(sampled)) <= len(compress(led_log)) + 1,
                   f"LED line (sim side) follows the logged status: {len(compress(sampled))} vs "
                   f"{len(compress(led_log))} transitions")
-        else:
-            check(bool(led_log), "LED transitions logged")
     else:
         m = re.search(r"v4l2_grab: frames=(\d+) dropped=(\d+) timeouts=(\d+)", log)
         check(m is not None, "v4l2_grab stats line")

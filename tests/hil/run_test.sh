@@ -36,7 +36,7 @@ fw_config() {
   local uart=/dev/ttyS1; [ "$ARCH" = arm64 ] && uart=/dev/hvc0
   cat >"$1" <<JSON
 {
-  "camera": {"device": "/dev/video0", "input": 3, "format": "$FMT", "width": 640, "height": 480, "fps": 60, "buffers": 4},
+  "camera": {"device": "/dev/video0", "input": 3, "format": "$FMT", "width": 640, "height": 480, "fps": 60, "buffers": 2},
   "intrinsics": "camera.json",
   "target": "target.json",
   "imu": {"port": "$uart", "baud": 115200, "protocol": "xbus"},
@@ -77,11 +77,11 @@ vm_test() {  # vm_test ARCH KIND(session|faults)
   local imu_s; imu_s=$(( $(stat -c %s "$imu") / BAUD_BPS + 1 ))
   local gpiochip=gpiochip0
   fw_config "$d/guest/arreg-fw.json" $gpiochip
-  local feed_args="" faults=""
+  local feed_args="" faults="" post_faults=""
   if [ "$kind" = faults ]; then
-    feed_args="--pause-at 60 --pause-ms 2500 --skip 90"
-    faults="vivid_reload gpio_absent"
-    [ "$ARCH" = arm64 ] && faults="vivid_reload"
+    feed_args="--count 100 --pause-at 60 --pause-ms 2500 --skip 90"
+    faults="vivid_reload"
+    post_faults="gpio_absent"
   fi
   cat >"$d/guest/env" <<ENV
 ARCH=$ARCH
@@ -91,6 +91,7 @@ FMT=$FMT
 IMU_S=$imu_s
 FEED_ARGS="$feed_args"
 FAULTS="$faults"
+POST_FAULTS="$post_faults"
 ENV
   local args=(--arch "$arch_deb" --kdir "$kdir" --kver "$HIL_KV-$arch_deb" --busybox "$busybox"
     --out "$d/initrd.gz" --module configfs --module vivid --module bochs
@@ -112,7 +113,7 @@ ENV
   log "mode $mode, IMU $(stat -c %s "$imu") bytes ($imu_s s at $BAUD_BPS B/s)"
   local rc=0
   python3 "$HERE/vm.py" --arch "${ARCH/amd64/x86}" --kernel "$kernel" --initrd "$d/initrd.gz" --workdir "$d/vm" \
-    --fb --timeout 240 ${ARREG_HIL_ICOUNT:+--icount $ARREG_HIL_ICOUNT} --uart-file "$imu" --uart-rate $BAUD_BPS || rc=$?
+    --fb --timeout 280 ${ARREG_HIL_ICOUNT:+--icount $ARREG_HIL_ICOUNT} --uart-file "$imu" --uart-rate $BAUD_BPS || rc=$?
   python3 "$HERE/check.py" --kind "$kind" --mode $mode --arch "$ARCH" --session "$SESSION" --vm "$d/vm" \
     --imu "$imu" || rc=1
   [ $rc = 0 ] || log "FAILED: logs in $d/vm (console.log, out/, result.json)"

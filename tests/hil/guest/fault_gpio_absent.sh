@@ -1,5 +1,5 @@
 # The GPIO chip named in the config is absent and the display cannot be opened: arreg-fw reports both and runs
-# (a second, short run after the first one's session; the camera shows vivid's test pattern by now).
+# (a second, short run after the first one stopped; the camera shows vivid's test pattern by now).
 # Sourced by session.sh ($1 = results folder): no `exit` here.
 if [ "$MODE" = fw ]; then
   sed -e 's/"chip": "gpiochip0"/"chip": "gpiochip9"/g' -e 's#/dev/fb0#/dev/fb9#' /hil/arreg-fw.json >/hil/absent.json

@@ -19,3 +19,15 @@ sample_line() {
     sleep "$3"
   done
 }
+# sample_pl061_line OFFSET OUT PERIOD_S: as sample_line, for a PL061 line that the program holds as an output
+# (the host cannot read PL061 outputs and libgpiod refuses a second request, so debugfs's "out hi|lo" is read).
+sample_pl061_line() {
+  local base last=x v
+  base=$(sed -n 's/.*GPIOs \([0-9]*\)-.*pl061.*/\1/p' /sys/kernel/debug/gpio | head -1)
+  while :; do
+    v=$(grep "gpio-$((base + $1)) " /sys/kernel/debug/gpio | sed -n 's/.* out \(hi\|lo\).*/\1/p')
+    case $v in hi) v=1;; lo) v=0;; *) v=;; esac
+    [ -n "$v" ] && [ "$v" != "$last" ] && { echo "$(uptime_s) $v" >>"$2"; last=$v; }
+    sleep "$3"
+  done
+}

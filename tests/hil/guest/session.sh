@@ -1,7 +1,8 @@
 # Guest side of the HIL session and fault tests (busybox sh), run by /init. /hil/env sets:
 #   ARCH x86|arm64   MODE fw (arreg-fw) | standin (v4l2_grab + busybox, until arreg-fw is in the initramfs)
 #   UART /dev/ttyS1|/dev/hvc0   FMT grey|yuyv   IMU_S seconds the host needs to send the IMU bytes
-#   FEED_ARGS extra vivid_feed options (faults)   FAULTS list of guest-side faults to run after the session
+#   FEED_ARGS extra vivid_feed options (faults)   FAULTS guest-side faults run after the session, while the
+#   program runs; POST_FAULTS after it stopped (a second run with a changed config)
 . /hil/lib.sh
 . /hil/env
 dmesg -n 1
@@ -34,11 +35,12 @@ else
 fi
 sleep 1
 # ---- LED line, sampled from the other side ----
-if [ "$ARCH" = x86 ]; then sample_line $LED $R/led.txt 0.05 & SAMPLER=$!; fi
+if [ "$ARCH" = x86 ]; then sample_line $LED $R/led.txt 0.05 & SAMPLER=$!
+else sample_pl061_line 1 $R/led.txt 0.05 & SAMPLER=$!; fi
 echo "HIL-UPTIME session_start $(uptime_s)"
 echo READY >&3
 T0=$(cut -d. -f1 /proc/uptime)
-vivid_feed --frames /hil/frames.raw --format $FMT --repeat 3 --hold-ms 2500 --wait-captured $R/poses.jsonl $FEED_ARGS >$R/feed.txt 2>&1 &
+vivid_feed --frames /hil/frames.raw --format $FMT --repeat 1 --hold-ms 2500 --wait-captured $R/poses.jsonl $FEED_ARGS >$R/feed.txt 2>&1 &
 FEED=$!
 # Input edges: the test drives the input line (gpio-sim pull on x86, PL061 line 3 via system_powerdown on arm64).
 sleep 1
@@ -58,8 +60,10 @@ echo "HIL-UPTIME feed_done $(uptime_s)"
 while [ $(( $(cut -d. -f1 /proc/uptime) - T0 )) -lt $((IMU_S + 1)) ]; do sleep 0.5; done
 export FW MODE FMT
 for f in $FAULTS; do . /hil/fault_$f.sh $R; done
-kill -TERM $FW; wait $FW; echo "fw_rc=$?" >>$R/fw.log
+# The sampler stops first: when the program exits, gpio-sim's line falls back to its pull.
 [ -n "$SAMPLER" ] && kill $SAMPLER
+kill -TERM $FW; wait $FW; echo "fw_rc=$?" >>$R/fw.log
+for f in $POST_FAULTS; do . /hil/fault_$f.sh $R; done
 [ -n "$IMUCAT" ] && { kill $IMUCAT; wc -c <$R/imu.bin >$R/imu_bytes.txt; md5sum $R/imu.bin >>$R/imu_bytes.txt; }
 [ -n "$GPIOSET" ] && kill $GPIOSET
 [ -e /sys/kernel/debug/gpio ] && cat /sys/kernel/debug/gpio >$R/debug_gpio.txt

@@ -4,7 +4,7 @@
 ///
 ///   vivid_feed --frames FILE --width W --height H [--format grey|yuyv] [--out /dev/video1] [--cap /dev/video0]
 ///              [--repeat K] [--fps F] [--pause-at N --pause-ms MS] [--skip N]... [--hold-ms MS] [--setup-only]
-///              [--wait-captured FILE [--wait-ms MS]]
+///              [--wait-captured FILE [--wait-ms MS]] [--count N]
 ///   vivid_feed --set-ctrl ID=VALUE... [--cap /dev/video0]     (fault injection, see main())
 ///
 /// FILE holds W*H bytes per frame, frames back to back (the session's luma, row by row). Each frame is queued K
@@ -48,6 +48,7 @@ constexpr unsigned kBuffers = 4;
 struct Args {
   std::string frames, out = "/dev/video1", cap = "/dev/video0", format = "grey", waitFile;
   long waitMs = 10000;
+  long count = -1;  ///< --count N: only the first N frames of the file
   unsigned width = 640, height = 480, repeat = 3, fps = 30;
   long pauseAt = -1, pauseMs = 0, holdMs = 0;
   std::set<long> skip;
@@ -86,6 +87,7 @@ bool parseArgs(int argc, char** argv, Args& a) {
     else if (k == "--hold-ms") a.holdMs = std::stol(v);
     else if (k == "--wait-captured") a.waitFile = v;
     else if (k == "--wait-ms") a.waitMs = std::stol(v);
+    else if (k == "--count") a.count = std::stol(v);
     else if (k == "--set-ctrl" && v.find('=') != std::string::npos)
       a.ctrls.emplace_back(std::uint32_t(std::stoul(v.substr(0, v.find('=')), nullptr, 0)), std::stoi(v.substr(v.find('=') + 1)));
     else { std::fprintf(stderr, "vivid_feed: unknown option %s\n", k.c_str()); return false; }
@@ -260,6 +262,7 @@ std::vector<std::uint8_t> readFrames(const Args& a, std::size_t& count) {
 int play(const Args& a) {
   std::size_t count = 0;
   std::vector<std::uint8_t> data = readFrames(a, count);
+  if (a.count >= 0 && std::size_t(a.count) < count) count = std::size_t(a.count);
   if (count == 0) return 1;
   Out o;
   if (!openOutput(a, o)) return 1;
