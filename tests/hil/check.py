@@ -155,7 +155,9 @@ def main():
         if a.mode == "fw":  # x86: gpio-sim's sim side; arm64: the PL061 output as debugfs shows it
             sampled = [int(l.split()[1]) for l in read(os.path.join(out, "led.txt")).splitlines() if len(l.split()) == 2]
             # The sampler (busybox, 50 ms period, TCG guest) may miss short blink phases, never invent one.
-            check(bool(led_log) and bool(sampled) and sampled[-1] == led_log[-1]
+            # The fault run ends searching (vivid's test pattern after the reload: blinking), where the last value
+            # depends on when the sampler stopped; the session run ends registered, LED steady on.
+            check(bool(led_log) and bool(sampled) and (faults or sampled[-1] == led_log[-1] == 1)
                   and 2 <= len(compress(sampled)) <= len(compress(led_log)) + 1,
                   f"LED line (sim side) follows the logged status: {len(compress(sampled))} vs "
                   f"{len(compress(led_log))} transitions")
@@ -187,9 +189,20 @@ def main():
             dbg = read(os.path.join(out, "debug_gpio.txt"))
             check("gpiochip0" in read(os.path.join(out, "gpiodetect.txt")), "PL061 gpiochip0 present")
     dump = os.path.join(a.vm, "registered.ppm")
+    last = max(i for i in range(len(ref_hashes)) if i not in skipped)
+    last_registered = True
+    if a.mode == "fw":
+        last_ref = [l for l in read(os.path.join(a.session, "reference.jsonl")).splitlines()
+                    if ref_hashes[last] in l]
+        last_registered = bool(last_ref) and '"targets":[]' not in last_ref[0]
     if os.path.exists(dump):
+        # Taken while the last fed frame is held: overlays in both eyes when it is registered, none when not.
         w, h, left, right = ppm_regions(dump)
-        check(left > 50 and right > 50, f"screen dump {w}x{h}: non-black samples in both eye areas ({left}, {right})")
+        if last_registered:
+            check(left > 50 and right > 50, f"screen dump {w}x{h}: non-black samples in both eye areas ({left}, {right})")
+        else:
+            check(left == 0 and right == 0, f"screen dump {w}x{h}: no overlay while frame {last} has no target "
+                  f"({left}, {right})")
     else:
         check(a.arch == "arm64", "screen dump taken")
     if "uart" in result:
