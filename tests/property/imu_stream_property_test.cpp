@@ -263,6 +263,70 @@ TEST(ImuStreamProperty, RecoversAfterCorruptionAndLosesNoIntactPacketFloat32With
   runCorruptedStream(Format::kFloat32, true, true, "f32+lim");
 }
 
+/// Every single-byte fault at every position of the middle packet of three: each of the 255 other values in
+/// place of the byte, the byte deleted, and each of 0x00 0xFA 0xFF 0x36 0xAA inserted before it. Whatever the
+/// fault, the packets before and after are decoded exactly (recovery within one packet, no intact packet lost) and
+/// the damaged one is never accepted (a one-byte change always breaks the checksum, or the framing); a stray byte
+/// that leaves the packet whole (before its preamble, or a second preamble) costs nothing.
+TEST(ImuStreamProperty, AnySingleCorruptedByteLosesOnlyItsOwnPacket) {
+  std::vector<std::vector<std::uint8_t>> pkt;
+  for (int i = 0; i < 3; ++i) {
+    sim::xbus::MtData2Content c;
+    c.packetCounter = std::uint16_t(40 + i);
+    c.sampleTimeFine = std::uint32_t(1000 * (i + 1));
+    for (int k = 0; k < 3; ++k) {
+      c.accelerationMps2[std::size_t(k)] = 1.5 * (k + 1) - i;
+      c.rateRadPerS[std::size_t(k)] = 0.25 * (k - 1) + 0.1 * i;
+    }
+    pkt.push_back(sim::xbus::mtData2(c));
+  }
+  sim::Rng rng(seed());
+  int cases = 0, failures = 0;
+  auto run = [&](const std::vector<std::uint8_t>& middle, const char* what, std::size_t pos, int value) {
+    std::vector<std::uint8_t> bytes = pkt[0];
+    bytes.insert(bytes.end(), middle.begin(), middle.end());
+    bytes.insert(bytes.end(), pkt[2].begin(), pkt[2].end());
+    const Outcome o = parseInChunks(bytes, XbusOutputConfig{}, rng);
+    // An insertion before the preamble, or of a second preamble after it, leaves the packet whole behind a stray
+    // byte: then it must be decoded too, exactly.
+    const bool stillWhole = std::search(middle.begin(), middle.end(), pkt[1].begin(), pkt[1].end()) != middle.end();
+    bool first = false, last = false, middleAccepted = false, middleExact = false;
+    for (const ImuSample& x : o.samples) {
+      first |= x.packetCounter == 40 && x.sampleTimeFine == 1000;
+      last |= x.packetCounter == 42 && x.sampleTimeFine == 3000;
+      middleAccepted |= x.packetCounter != 40 && x.packetCounter != 42;
+      middleExact |= x.packetCounter == 41 && x.sampleTimeFine == 2000;
+    }
+    ++cases;
+    const bool middleOk = stillWhole ? middleExact && o.samples.size() == 3 : !middleAccepted && o.samples.size() == 2;
+    if (!first || !last || !middleOk) {
+      if (++failures <= 10)
+        ADD_FAILURE() << what << " at byte " << pos << " (value " << value << "): first " << first << " last " << last
+                      << " middle accepted " << middleAccepted << ", " << o.samples.size() << " samples";
+    }
+  };
+  const std::vector<std::uint8_t>& b = pkt[1];
+  for (std::size_t j = 0; j < b.size(); ++j) {
+    for (int v = 0; v < 256; ++v) {
+      if (v == b[j]) continue;
+      std::vector<std::uint8_t> m = b;
+      m[j] = std::uint8_t(v);
+      run(m, "substituted", j, v);
+    }
+    std::vector<std::uint8_t> d = b;
+    d.erase(d.begin() + std::ptrdiff_t(j));
+    run(d, "deleted", j, -1);
+    for (int v : {0x00, 0xFA, 0xFF, 0x36, 0xAA}) {
+      std::vector<std::uint8_t> m = b;
+      m.insert(m.begin() + std::ptrdiff_t(j), std::uint8_t(v));
+      run(m, "inserted", j, v);
+    }
+  }
+  std::printf("[ one byte ] %d single-byte faults over the %zu bytes of a packet, %d lost a neighbour or were accepted\n",
+              cases, b.size(), failures);
+  EXPECT_EQ(failures, 0);
+}
+
 TEST(ImuStreamProperty, PureGarbageYieldsNoPackets) {
   sim::Rng rng(seed());
   const std::vector<std::uint8_t> garbage = randomBytes(rng, 4 << 20);  // 4 MiB
