@@ -156,8 +156,9 @@ def main():
             sampled = [int(l.split()[1]) for l in read(os.path.join(out, "led.txt")).splitlines() if len(l.split()) == 2]
             # The sampler (busybox, 50 ms period, TCG guest) may miss short blink phases, never invent one.
             # The fault run ends searching (vivid's test pattern after the reload: blinking), where the last value
-            # depends on when the sampler stopped; the session run ends registered, LED steady on.
-            check(bool(led_log) and bool(sampled) and (faults or sampled[-1] == led_log[-1] == 1)
+            # depends on when the sampler stopped; the session run ends registered, LED steady on (arreg-fw turns
+            # it off, and logs that, as it exits, after the sampler stopped).
+            check(bool(led_log) and bool(sampled) and (faults or (sampled[-1] == 1 and 1 in led_log))
                   and 2 <= len(compress(sampled)) <= len(compress(led_log)) + 1,
                   f"LED line (sim side) follows the logged status: {len(compress(sampled))} vs "
                   f"{len(compress(led_log))} transitions")

@@ -38,7 +38,7 @@ string(REPLACE ";" "|" arreg_emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
 target_compile_definitions(cli_test PRIVATE ARREG_EMULATOR="${arreg_emulator}")
 add_dependencies(cli_test arreg)
 if(TARGET arreg_hal_sim)
-  arreg_add_gtest(hal_sim_test LABEL unit SOURCES hal_sim_test.cpp LIBS arreg_hal_sim)
+  arreg_add_gtest(hal_sim_test LABEL unit SOURCES hal_sim_test.cpp LIBS arreg_hal_sim arreg_imu)
   # hal/sim is built without RTTI; UBSan's vptr check (sanitizer builds) needs its typeinfo.
   target_compile_options(hal_sim_test PRIVATE -fno-sanitize=vptr)
 endif()

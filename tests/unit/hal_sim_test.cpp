@@ -1,11 +1,13 @@
 // Unit tests of the simulation backend (hal/sim) and the sim/ models behind it: virtual clock, camera timestamps
-// and sequence (grey and YUYV), GPIO level history, display double buffering, the IMU byte stream, and the
+// and sequence (grey and YUYV), GPIO level history, display double buffering, the IMU's Xbus byte stream read by the firmware's parser, and the
 // render-ahead pool's bit-identity with the plain renderer.
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <vector>
 
 #include "hal/sim/sim_platform.hpp"
+#include "imu/imu_parser.hpp"
 #include "sim/imu_stream.hpp"
 #include "sim/json.hpp"
 #include "sim/render_pool.hpp"
@@ -180,7 +182,7 @@ TEST(SimDisplay, DoubleBuffersAndKeepsThePresentedFrame) {
   EXPECT_FALSE(d.configure(limits::kMaxDisplayWidth + 1, 4));
 }
 
-TEST(SimImuLink, BytesArriveWithTheVirtualClockInValidMessages) {
+TEST(SimImuLink, BytesArriveWithTheVirtualClockAsXbusMessages) {
   Rig rig(smallScenario());
   ImuLink& link = rig.platform->imu;
   uint8_t buf[1024];
@@ -189,41 +191,42 @@ TEST(SimImuLink, BytesArriveWithTheVirtualClockInValidMessages) {
   ASSERT_TRUE(link.open().isOk());
   auto n0 = link.read(buf, sizeof buf, arrival);
   ASSERT_TRUE(n0.isOk());
-  EXPECT_EQ(n0.value(), arreg::sim::kImuMessageBytes) << "at t = 0 only sample 0 exists";
-  // Advance the clock by 100 ms: samples 1..20 at 200 Hz, delivered in pieces of 7 bytes.
+  // At t = 0 only sample 0 exists: one MTData2 message, PRE BID MID LEN ... CS.
+  ASSERT_GE(n0.value(), 5u);
+  EXPECT_EQ(buf[0], 0xFA);
+  EXPECT_EQ(buf[1], 0xFF);
+  EXPECT_EQ(buf[2], 0x36);
+  EXPECT_EQ(n0.value(), std::size_t(buf[3]) + 5) << "exactly one message at t = 0";
+  // Advance the clock by 100 ms: samples 1..20 at 200 Hz, delivered in pieces of 7 bytes, fed to the firmware's
+  // parser as the board's frame loop does.
   simDevices().clock.advanceTo(100000000);
-  std::vector<uint8_t> all;
+  arreg::imu::ImuParser parser;
+  ASSERT_TRUE(parser.init(arreg::imu::XbusOutputConfig{}).isOk());
+  std::vector<arreg::imu::ImuSample> samples;
+  StaticVector<arreg::imu::ImuSample, limits::kMaxImuSamplesPerRead> out;
   for (;;) {
     auto n = link.read(buf, 7, arrival);
     ASSERT_TRUE(n.isOk());
     if (n.value() == 0) break;
-    all.insert(all.end(), buf, buf + n.value());
+    out.clear();
+    ASSERT_TRUE(parser.feed(buf, n.value(), arrival, out).isOk());
+    samples.insert(samples.end(), out.begin(), out.end());
   }
   EXPECT_EQ(arrival, 100000000u);
-  ASSERT_EQ(all.size(), 20 * arreg::sim::kImuMessageBytes);
+  EXPECT_EQ(parser.stats().messagesAccepted, 20u);
+  EXPECT_EQ(parser.stats().bytesRejected, 0u);
+  ASSERT_EQ(samples.size(), 20u);
   for (std::size_t m = 0; m < 20; ++m) {
-    const uint8_t* p = all.data() + m * arreg::sim::kImuMessageBytes;
-    ASSERT_EQ(p[0], 0xA5);
-    ASSERT_EQ(p[1], 0x5A);
-    ASSERT_EQ(p[2], 0x01);
-    ASSERT_EQ(p[3], 20);
-    const uint32_t index = uint32_t(p[4]) | uint32_t(p[5]) << 8 | uint32_t(p[6]) << 16 | uint32_t(p[7]) << 24;
-    EXPECT_EQ(index, m + 1);
-    const uint32_t tUs = uint32_t(p[8]) | uint32_t(p[9]) << 8 | uint32_t(p[10]) << 16 | uint32_t(p[11]) << 24;
-    EXPECT_EQ(tUs, (m + 1) * 5000);
-    const uint16_t crc = uint16_t(p[24] | p[25] << 8);
-    EXPECT_EQ(crc, arreg::sim::crc16CcittFalse(p + 2, 22));
-    // Head still before 0.1 s: gravity reads 1 g up (-y), about -2048 LSB; gyro near 0 (noise 0.05 deg/s = 3 LSB).
-    const int16_t ay = int16_t(p[20] | p[21] << 8);
-    EXPECT_NEAR(ay, -2048, 20);
-    const int16_t gx = int16_t(p[12] | p[13] << 8);
-    EXPECT_NEAR(gx, 0, 20);
+    const arreg::imu::ImuSample& x = samples[m];
+    EXPECT_EQ(x.packetCounter, m + 1);
+    EXPECT_EQ(x.sampleTimeFine, (m + 1) * 50) << "10 kHz ticks: 5 ms per sample";
+    // Head still before 0.1 s: the sensor (camera frame, y down) reads 1 g up, i.e. -9.81 m/s^2 on y, within the
+    // drawn bias (5 mg) and noise; the gyro reads its bias (0.1 deg/s sigma) and noise, well under 1 deg/s.
+    const double ay = double(x.specificForceMps2[1].raw()) / 4294967296.0;
+    EXPECT_NEAR(ay, -9.80665, 0.3);
+    const double gx = double(x.rateRadPerS[0].raw()) / 4294967296.0;
+    EXPECT_NEAR(gx, 0.0, 0.02);
   }
-}
-
-TEST(ImuStream, CrcKnownAnswer) {
-  const uint8_t text[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
-  EXPECT_EQ(arreg::sim::crc16CcittFalse(text, 9), 0x29B1);  // the CRC catalogue's check value
 }
 
 }  // namespace

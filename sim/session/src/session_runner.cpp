@@ -142,7 +142,8 @@ bool runSession(const sim::Scenario& scenario, const SessionOptions& options, Se
   setup->loop.roiTracking = options.roiTracking;
   if (options.fullSearchPeriodFrames >= 0) setup->loop.fullSearchPeriodFrames = uint32_t(options.fullSearchPeriodFrames);
   sim::RenderPool pool(world, options.renderThreads, options.renderSlots);
-  sim::ImuStreamGenerator imu(world.scenario().head, world.scenario().imu, world.scenario().seed + 17);
+  sim::ImuStreamGenerator imu(world.scenario().head, world.scenario().imu, world.scenario().seed + 17,
+                             world.scenario().durationS + 1.0);
   hal::sim::SimWiring wiring;
   wiring.frames = &pool;
   wiring.scenario = &world.scenario();
