@@ -1,5 +1,7 @@
 #include "app/frame_loop.hpp"
 
+#include "app/pose_line.hpp"
+
 namespace arreg::app {
 namespace {
 
@@ -18,6 +20,13 @@ overlay::ObjectPose toOverlay(const track::PoseQ32& p) {
     for (int c = 0; c < 3; ++c) o.r.at(r, c) = p.R[std::size_t(r)][std::size_t(c)];
   o.tMm = {p.tMm[0], p.tMm[1], p.tMm[2]};
   return o;
+}
+
+/// The frame's luma as the vision stages read it (grey, or the even bytes of YUYV).
+vision::LumaView lumaOf(const hal::CameraFrame& frame) {
+  if (frame.format == hal::PixelFormat::kYuyv)
+    return vision::LumaView{frame.pixels.data, frame.pixels.width, frame.pixels.height, frame.pixels.stride, 2};
+  return vision::LumaView::grey(frame.pixels);
 }
 
 }  // namespace
@@ -53,6 +62,11 @@ Status<FrameLoopError> FrameLoop::init(hal::Platform& platform, const FrameLoopC
   }
   everRegistered_ = false;
   lastRegisteredNs_ = 0;
+  predictor_ = track::RoiPredictor(config.roi);
+  framesSinceFullSearch_ = 0;
+  record_.trackingHits = record_.trackingFallbacks = 0;
+  if (!imuParser_.init(config.imu)) return FrameLoopError::kBadConfig;
+  imuOverruns_ = 0;
   if (!platform.display.open() || !platform.statusLed.open() || !platform.cameraTrigger.open() ||
       !platform.imu.open() || !platform.camera.start())
     return FrameLoopError::kDeviceOpen;
@@ -64,7 +78,7 @@ Status<FrameLoopError> FrameLoop::init(hal::Platform& platform, const FrameLoopC
 
 void FrameLoop::mark(Stage s, uint64_t& t) {
   const uint64_t now = profNow();
-  record_.stageUs[idx(s)] = uint32_t((now - t + 500) / 1000);
+  record_.stageUs[idx(s)] += uint32_t((now - t + 500) / 1000);
   t = now;
 }
 
@@ -75,6 +89,8 @@ Status<FrameLoopError> FrameLoop::step() {
   uint64_t t = start;
   record_.targetCount = 0;
   record_.stageUs = {};
+  record_.trackingAttempted = record_.tracked = false;
+  record_.roiWindows = record_.roiPixels = 0;
   (void)p.cameraTrigger.set(true);
   Result<hal::CameraFrame, hal::CameraError> frame = p.camera.nextFrame(config_.cameraTimeoutMs);
   (void)p.cameraTrigger.set(false);
@@ -84,15 +100,12 @@ Status<FrameLoopError> FrameLoop::step() {
   record_.captureNs = frame.value().captureNs;
   record_.displayNs = record_.captureNs + config_.displayLatencyNs;
   mark(Stage::kCapture, t);
-  detect(frame.value());
+  const bool hit = config_.roiTracking && trackStep(frame.value(), t);
+  if (!hit) fullStep(frame.value(), t);
+  if (config_.hashFrames)
+    record_.frameHash = lumaHash(frame.value().pixels, frame.value().format == hal::PixelFormat::kYuyv ? 2 : 1);
   p.camera.release(frame.value());  // the pixels are not needed past the front end
-  mark(Stage::kFrontEnd, t);
-  const Status<target::TargetError> rec = recogniser_.run(cccs_, *config_.target, matches_);
-  (void)rec;  // kNoTarget is the normal "nothing in view"; kOutputFull still leaves the best matches
-  record_.matches = uint32_t(matches_.size());
-  mark(Stage::kTarget, t);
-  estimate();
-  mark(Stage::kPose, t);
+  observeTargets();
   track();
   updateStatus();
   mark(Stage::kTrack, t);
@@ -120,17 +133,81 @@ void FrameLoop::detect(const hal::CameraFrame& frame) {
   record_.cccs = uint32_t(cccs_.size());
 }
 
+bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
+  if (!predictor_.tracking()) return false;
+  if (config_.fullSearchPeriodFrames != 0 && ++framesSinceFullSearch_ >= config_.fullSearchPeriodFrames) return false;
+  const track::RoiPredictInput pin{record_.captureNs, frame.pixels.width, frame.pixels.height};
+  if (!predictor_.run(pin, prediction_)) return false;  // nothing to track, or the windows would not be bounded
+  record_.trackingAttempted = true;
+  const vision::Params params = vision::Params::forGeometry(config_.target->ccc, frontEnd_.params());
+  (void)roiFrontEnd_.run(track::RoiFrontEndInput{lumaOf(frame), &prediction_.windows, &params}, cccs_, roiStats_);
+  record_.cccs = uint32_t(cccs_.size());
+  record_.roiWindows = roiStats_.windows;
+  record_.roiPixels = roiStats_.pixels;
+  mark(Stage::kFrontEnd, t);
+  recognise();
+  mark(Stage::kTarget, t);
+  estimate();
+  mark(Stage::kPose, t);
+  bool all = true;
+  for (const uint8_t pattern : prediction_.patterns) {
+    bool found = false;
+    for (std::size_t i = 0; i < record_.targetCount; ++i) found = found || record_.targets[i].measured.patternIndex == pattern;
+    all = all && found;
+  }
+  record_.tracked = all;
+  if (all) {
+    ++record_.trackingHits;
+    return true;
+  }
+  ++record_.trackingFallbacks;
+  record_.targetCount = 0;
+  predictor_.forgetMotion();
+  return false;
+}
+
+void FrameLoop::fullStep(const hal::CameraFrame& frame, uint64_t& t) {
+  framesSinceFullSearch_ = 0;
+  detect(frame);
+  mark(Stage::kFrontEnd, t);
+  recognise();
+  mark(Stage::kTarget, t);
+  estimate();
+  mark(Stage::kPose, t);
+}
+
+void FrameLoop::recognise() {
+  const Status<target::TargetError> rec = recogniser_.run(cccs_, *config_.target, matches_);
+  (void)rec;  // kNoTarget is the normal "nothing in view"; kOutputFull still leaves the best matches
+  record_.matches = uint32_t(matches_.size());
+}
+
+/// The predictor learns this frame's registered patterns (their five centres and radii from the matches).
+void FrameLoop::observeTargets() {
+  for (std::size_t i = 0; i < record_.targetCount; ++i) {
+    const target::TargetMatch& m = matches_[targetMatch_[i]];
+    track::PatternObservation o;
+    o.patternIndex = m.patternIndex;
+    o.captureNs = record_.captureNs;
+    o.pointsPx = m.pointsPx;
+    o.outerRadiusPx = m.outerRadiusPx;
+    predictor_.observe(o);
+  }
+  predictor_.endFrame(record_.captureNs);
+}
+
 void FrameLoop::estimate() {
   record_.poseFailures = 0;
   record_.targetsDropped = 0;
-  for (const target::TargetMatch& m : matches_) {
+  for (std::size_t k = 0; k < matches_.size(); ++k) {
     if (record_.targetCount == record_.targets.size()) {  // kMaxDrawnTargets (4) < kMaxTargets (8): not posed
       ++record_.targetsDropped;
       continue;
     }
     DrawnTarget& d = record_.targets[record_.targetCount];
     d.model = nullptr;
-    if (estimator_.run(m, *config_.target, config_.camera, d.measured)) {
+    if (estimator_.run(matches_[k], *config_.target, config_.camera, d.measured)) {
+      targetMatch_[record_.targetCount] = uint8_t(k);
       ++record_.targetCount;
     } else {
       ++record_.poseFailures;
@@ -185,13 +262,23 @@ void FrameLoop::draw() {
 
 void FrameLoop::drainImu() {
   record_.imuBytes = 0;
+  imuSamples_.clear();
   for (;;) {
     uint64_t arrivalNs = 0;
     const Result<std::size_t, hal::ImuLinkError> n = platform_->imu.read(imuBuffer_.data(), imuBuffer_.size(), arrivalNs);
+    if (n && n.value() > 0) {
+      record_.imuBytes += uint32_t(n.value());
+      // kOutputFull: samples past kMaxImuSamplesPerRead are counted in samplesDropped (no fusion uses them yet).
+      (void)imuParser_.feed(imuBuffer_.data(), n.value(), arrivalNs, imuSamples_);
+    }
+    // The link counts lost bytes once it has handed out everything before them (hal/imu_link.hpp): the message in
+    // progress cannot be completed.
+    const uint32_t overruns = platform_->imu.stats().overruns;
+    if (overruns != imuOverruns_) imuParser_.notifyGap();
+    imuOverruns_ = overruns;
     if (!n || n.value() == 0) break;
-    // The protocol parser (firmware/imu) is a later issue; the bytes are counted and dropped for now.
-    record_.imuBytes += uint32_t(n.value());
   }
+  record_.imuSamples = uint32_t(imuSamples_.size());
 }
 
 void FrameLoop::shutdown() {

@@ -4,6 +4,11 @@
 ///   capture -> front end -> target recognition -> pose -> track (still-frame averaging) -> overlay (project and
 ///   rasterise both eyes) -> present,
 /// with a profiling-clock timestamp per stage, the IMU link drained, and the registration status on the status LED.
+/// ROI tracking (FrameLoopConfig::roiTracking, on by default): while a pattern is registered, trackStep() runs the
+/// front end only in windows around its predicted CCCs (track/roi_predictor.hpp, roi_front_end.hpp), then
+/// recognition and pose; when that does not give every tracked pattern a pose, fullStep() searches the whole frame
+/// (a fallback; FrameRecord counts both). The window CCCs are bit-identical to the full frame's, so the poses do not
+/// depend on whether a frame was tracked (see roi_front_end.hpp for the one condition).
 /// It talks only to hal/include (hal::Platform); it does not know which backend is linked.
 ///
 /// Status (per frame; LED levels are what statusLed is set to):
@@ -30,6 +35,7 @@
 #include "core/result.hpp"
 #include "core/static_vector.hpp"
 #include "hal/platform.hpp"
+#include "imu/imu_parser.hpp"
 #include "overlay/eye.hpp"
 #include "overlay/pc_models.hpp"
 #include "overlay/project_stage.hpp"
@@ -37,6 +43,8 @@
 #include "pose/pose_estimator.hpp"
 #include "target/recogniser.hpp"
 #include "track/pose_filter.hpp"
+#include "track/roi_front_end.hpp"
+#include "track/roi_predictor.hpp"
 
 namespace arreg::app {
 
@@ -77,13 +85,23 @@ struct FrameRecord {
   uint32_t cccs = 0;
   uint32_t matches = 0;
   uint32_t poseFailures = 0;
-  uint32_t targetsDropped = 0;
-  uint32_t overlayCappedSegments = 0;  ///< segments not drawn: limits::kMaxRasterColumnsPerEye spent (both eyes)  ///< recognised beyond limits::kMaxDrawnTargets: not posed nor drawn this frame
+  uint32_t targetsDropped = 0;  ///< recognised beyond limits::kMaxDrawnTargets: not posed nor drawn this frame
+  uint32_t overlayCappedSegments = 0;  ///< segments not drawn: limits::kMaxRasterColumnsPerEye spent (both eyes)
   uint32_t imuBytes = 0;
+  uint32_t imuSamples = 0;  ///< Xbus MTData2 samples decoded this frame (FrameLoop::imuSamples())
+  uint64_t frameHash = 0;   ///< FNV-1a 64 of the frame's luma (app/pose_line.hpp), when FrameLoopConfig::hashFrames
   /// targets[0 .. targetCount): DrawnTarget holds fixed-capacity vectors and is not copied, so a plain array.
   std::array<DrawnTarget, limits::kMaxDrawnTargets> targets;
   std::size_t targetCount = 0;
-  std::array<uint32_t, kStageCount> stageUs{};  ///< profiling clock, microseconds per stage
+  std::array<uint32_t, kStageCount> stageUs{};  ///< profiling clock, microseconds per stage (a fallback frame
+                                                ///< adds the tracking attempt's and the full search's times)
+  /// ROI tracking: the frame was first processed in windows (trackingAttempted); its targets came from them
+  /// (tracked, a hit) or from the full-frame search that followed (a fallback).
+  bool trackingAttempted = false;
+  bool tracked = false;
+  uint32_t roiWindows = 0;  ///< windows of the attempt
+  uint32_t roiPixels = 0;   ///< pixels thresholded in them
+  uint32_t trackingHits = 0, trackingFallbacks = 0;  ///< since init
   uint32_t totalUs = 0;
   FrontEndStats frontEnd;
 };
@@ -98,6 +116,19 @@ struct FrameLoopConfig {
   uint64_t blinkHalfPeriodNs = 250000000;
   uint32_t cameraTimeoutMs = 200;
   track::PoseFilterParams filter;
+  /// ROI tracking mode (track/roi_predictor.hpp, roi_front_end.hpp): once a pattern is registered, the next frame
+  /// is searched only in windows around its predicted CCCs, and in full when that does not give every tracked
+  /// pattern a pose. The CCCs found in windows are bit-identical to the full-frame ones (under the condition in
+  /// roi_front_end.hpp); off: every frame is searched in full.
+  bool roiTracking = true;
+  /// While tracking, every this many frames the full frame is searched anyway, so that a pattern coming into
+  /// view next to a tracked one is found (0: never).
+  uint32_t fullSearchPeriodFrames = 30;
+  track::RoiPredictorParams roi;
+  /// What the IMU sends (Xsens MTData2 items); the parser's length table is built from it at init.
+  imu::XbusOutputConfig imu;
+  /// Hash each frame's luma into FrameRecord::frameHash (the board program's pose line; ~1 ns per pixel).
+  bool hashFrames = false;
 };
 
 /// Parameters of the stage objects, fixed at construction (the stages are built once and not reassigned).
@@ -119,6 +150,10 @@ class FrameLoop {
   /// can continue). Frame-loop call: no allocation.
   Status<FrameLoopError> step();
   const FrameRecord& last() const { return record_; }
+  /// The IMU parser's counters since init (packets accepted, rejections per reason).
+  const imu::ImuParserStats& imuStats() const { return imuParser_.stats(); }
+  /// The samples decoded during the last step().
+  const IVector<imu::ImuSample>& imuSamples() const { return imuSamples_; }
   /// Stops the camera and closes the devices.
   void shutdown();
 
@@ -126,6 +161,13 @@ class FrameLoop {
   uint64_t profNow() { return platform_->profilingClock.nowNs(); }
   void mark(Stage s, uint64_t& t);
   void detect(const hal::CameraFrame& frame);
+  /// One frame in tracking mode: windows predicted from the last poses -> windowed front end -> recognition ->
+  /// pose. True (a hit) when every tracked pattern got a pose; false leaves no targets (the caller searches the
+  /// full frame).
+  bool trackStep(const hal::CameraFrame& frame, uint64_t& t);
+  void fullStep(const hal::CameraFrame& frame, uint64_t& t);
+  void recognise();
+  void observeTargets();
   void estimate();
   void track();
   void draw();
@@ -140,12 +182,21 @@ class FrameLoop {
   overlay::ProjectStage project_;
   overlay::RasterStage raster_;
   std::array<track::PoseFilter, limits::kMaxPatterns> filters_;
+  track::RoiPredictor predictor_;
+  track::RoiPredictOutput prediction_;
+  track::RoiFrontEnd roiFrontEnd_;
+  track::RoiFrontEndStats roiStats_;
+  uint32_t framesSinceFullSearch_ = 0;
+  std::array<uint8_t, limits::kMaxDrawnTargets> targetMatch_{};  ///< record_.targets[i] came from matches_[..]
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs_;
   StaticVector<target::TargetMatch, limits::kMaxTargets> matches_;
   FrameRecord record_;
   bool everRegistered_ = false;
   uint64_t lastRegisteredNs_ = 0;
   std::array<uint8_t, limits::kImuReadChunkBytes> imuBuffer_{};
+  imu::ImuParser imuParser_;
+  StaticVector<imu::ImuSample, limits::kMaxImuSamplesPerRead> imuSamples_;
+  uint32_t imuOverruns_ = 0;  ///< the link's overrun count at the last drain: a change means bytes were lost
 };
 
 }  // namespace arreg::app

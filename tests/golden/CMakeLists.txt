@@ -7,6 +7,12 @@ if(TARGET arreg AND NOT CMAKE_CROSSCOMPILING AND TARGET arreg-render)
                    ${CMAKE_CURRENT_BINARY_DIR}/frames ${data} ${CMAKE_CURRENT_SOURCE_DIR}/expected/detect.txt)
   set_tests_properties(golden.detect_frames PROPERTIES LABELS golden)
 endif()
+if(TARGET arreg AND NOT CMAKE_CROSSCOMPILING AND TARGET arreg-render)
+  add_test(NAME golden.poses_frames
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/poses_frames.sh ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_CURRENT_BINARY_DIR}/poses ${data})
+  set_tests_properties(golden.poses_frames PROPERTIES LABELS golden)
+endif()
 if(TARGET arreg AND CMAKE_CROSSCOMPILING)
   add_test(NAME golden.aarch64_identity
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_identity.sh ${ARREG_HOST_BIN_DIR}
@@ -30,12 +36,22 @@ if(TARGET arreg_session)
                              ARREG_SHORT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json"
                              ARREG_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/session_runs")
   add_dependencies(session_determinism_test arreg-session)
+  # ROI tracking over the short session; one ctest entry, like session.golden (its suite renders the session once).
+  add_executable(roi_tracking_test roi_tracking_test.cpp)
+  target_link_libraries(roi_tracking_test PRIVATE arreg_test_support arreg_session)
+  target_compile_options(roi_tracking_test PRIVATE -fno-sanitize=vptr)  # hal/sim, firmware/: no RTTI
+  target_compile_definitions(roi_tracking_test PRIVATE
+                             ARREG_SHORT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json")
+  add_test(NAME session.roi_tracking COMMAND roi_tracking_test)
+  set_tests_properties(session.roi_tracking PROPERTIES LABELS golden TIMEOUT 600)
 endif()
 # Golden tests on rendered frames: need sim/ (ARREG_BUILD_SIM).
 if(TARGET arreg_sim)
   arreg_add_gtest(ccc_accuracy_test LABEL golden SOURCES ccc_accuracy_test.cpp LIBS arreg_app arreg_sim)
   set_tests_properties(${ccc_accuracy_test_TESTS} PROPERTIES TIMEOUT 300)
   arreg_add_gtest(pose_accuracy_test LABEL golden SOURCES pose_accuracy_test.cpp LIBS arreg_app arreg_sim)
+  # arreg-fw's frame loop prints what `arreg poses` prints, for GREY and YUYV capture.
+  arreg_add_gtest(fw_parity_test LABEL golden SOURCES fw_parity_test.cpp LIBS arreg_app arreg_sim)
   set_tests_properties(${pose_accuracy_test_TESTS} PROPERTIES TIMEOUT 300)
 endif()
 # Host tool: which golden CCCs are missed and why (see the file comment).

@@ -19,14 +19,14 @@ arreg_add_gtest(hal_files_test LABEL unit
   SOURCES image_file_test.cpp json_reader_test.cpp
   LIBS arreg_hal_files PNG::PNG)
 arreg_add_gtest(config_files_test LABEL unit
-  SOURCES config_files_test.cpp
+  SOURCES config_files_test.cpp fw_config_test.cpp
   LIBS arreg_hal_files)
 target_compile_definitions(config_files_test PRIVATE ARREG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 arreg_add_gtest(hal_linux_test LABEL unit
-  SOURCES monotonic_clock_test.cpp
+  SOURCES monotonic_clock_test.cpp hal_linux_test.cpp
   LIBS arreg_hal_linux)
 arreg_add_gtest(app_test LABEL unit
-  SOURCES detection_json_test.cpp
+  SOURCES detection_json_test.cpp pose_line_test.cpp
   LIBS arreg_app)
 # The program end to end, as a process (posix_spawn).
 arreg_add_gtest(cli_test LABEL unit
@@ -38,11 +38,11 @@ string(REPLACE ";" "|" arreg_emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
 target_compile_definitions(cli_test PRIVATE ARREG_EMULATOR="${arreg_emulator}")
 add_dependencies(cli_test arreg)
 if(TARGET arreg_hal_sim)
-  arreg_add_gtest(hal_sim_test LABEL unit SOURCES hal_sim_test.cpp LIBS arreg_hal_sim)
+  arreg_add_gtest(hal_sim_test LABEL unit SOURCES hal_sim_test.cpp LIBS arreg_hal_sim arreg_imu)
   # hal/sim is built without RTTI; UBSan's vptr check (sanitizer builds) needs its typeinfo.
   target_compile_options(hal_sim_test PRIVATE -fno-sanitize=vptr)
 endif()
-arreg_add_gtest(track_test LABEL unit SOURCES track_test.cpp LIBS arreg_track)
+arreg_add_gtest(track_test LABEL unit SOURCES track_test.cpp roi_predictor_test.cpp LIBS arreg_track)
 if(TARGET arreg_session)
   arreg_add_gtest(registration_test LABEL unit SOURCES registration_test.cpp LIBS arreg_session)
   target_compile_options(registration_test PRIVATE -fno-sanitize=vptr)
@@ -55,6 +55,7 @@ target_link_options(vision_alloc_test PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--
 target_compile_options(vision_alloc_test PRIVATE -Wno-mismatched-new-delete)
 
 arreg_add_gtest(front_end_test LABEL unit SOURCES front_end_test.cpp LIBS arreg_app)
+arreg_add_gtest(frame_loop_imu_test LABEL unit SOURCES frame_loop_imu_test.cpp LIBS arreg_app)
 arreg_add_gtest(recogniser_test LABEL unit
   SOURCES recogniser_test.cpp
   LIBS arreg_target)
@@ -66,4 +67,13 @@ target_compile_options(hal_linux_test PRIVATE -fno-sanitize=vptr)
 if(TARGET arreg_sim)
   arreg_add_gtest(sim_session_model_test LABEL unit SOURCES sim_session_model_test.cpp LIBS arreg_sim)
   target_compile_definitions(sim_session_model_test PRIVATE ARREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim/scenarios")
+endif()
+
+# arreg-fw as a process (posix_spawn; under the emulator for the board build).
+if(TARGET arreg-fw)
+  arreg_add_gtest(fw_cli_test LABEL unit SOURCES fw_cli_test.cpp LIBS)
+  target_compile_definitions(fw_cli_test PRIVATE ARREG_FW_EXE="$<TARGET_FILE:arreg-fw>"
+                                                 ARREG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+                                                 ARREG_EMULATOR="${arreg_emulator}")
+  add_dependencies(fw_cli_test arreg-fw)
 endif()

@@ -1,0 +1,128 @@
+#include "track/roi_front_end.hpp"
+
+#include <algorithm>
+
+namespace arreg::track {
+namespace {
+
+constexpr int kTile = limits::kThresholdTilePx;
+
+/// Inside the frame, on the tile grid (or ending at the frame edge), at most kMaxRoiWindowPx on a side.
+bool valid(const RoiWindow& w, const vision::LumaView& f) {
+  const bool inside = w.x0 >= 0 && w.y0 >= 0 && w.x1 <= f.width && w.y1 <= f.height && w.width() > 0 && w.height() > 0;
+  const bool aligned = w.x0 % kTile == 0 && w.y0 % kTile == 0 && (w.x1 % kTile == 0 || w.x1 == f.width) &&
+                       (w.y1 % kTile == 0 || w.y1 == f.height);
+  return inside && aligned && w.width() <= limits::kMaxRoiWindowPx && w.height() <= limits::kMaxRoiWindowPx;
+}
+
+}  // namespace
+
+/// The ring's bounding box grown by one pixel (the pixels whose colour decides the ring component; the ring does
+/// not touch the window's edge, pairing checks that) must lie on edge tiles only: a no-edge tile's threshold comes
+/// from far away.
+bool RoiFrontEnd::exact(const vision::Component& ring, int w, int h) const {
+  const int x0 = std::max(ring.minX - 1, 0), y0 = std::max(ring.minY - 1, 0);
+  const int x1 = std::min(ring.maxX + 1, w - 1), y1 = std::min(ring.maxY + 1, h - 1);
+  for (int ty = y0 / kTile; ty <= y1 / kTile; ++ty) {
+    for (int tx = x0 / kTile; tx <= x1 / kTile; ++tx) {
+      if (!threshold_.edge(tx, ty)) return false;
+    }
+  }
+  return true;
+}
+
+/// Labels and pairs one mask of the grown window and merges its candidates into windowMerge_ (window
+/// coordinates), each flagged exact or not; returns how many exact white ones it added. Inexact candidates stay in
+/// the merge list so that a later mask's duplicate of one is dropped, as the full frame drops it. `fatal`: a
+/// capacity was hit, the window is unusable.
+uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bool black, RoiFrontEndStats& stats,
+                                  bool& fatal) {
+  ++stats.masksLabelled;
+  const uint64_t t0 = now();
+  fatal = !vision::run(vision::LabellingInput{&mask}, labelling_);
+  const uint64_t t1 = now();
+  stats.labellingNs += t1 - t0;
+  if (fatal) return 0;
+  fatal = !vision::run(vision::PairingInput{&labelling_.components, &mask, &windowParams_, white, black}, pairing_);
+  const std::size_t before = windowMerge_.merged.size();
+  fatal = fatal || !vision::run(vision::CandidateMergeInput{&pairing_.candidates, &windowParams_}, windowMerge_);
+  stats.pairingNs += now() - t1;
+  if (fatal) return 0;
+  // the merge appended the non-duplicates in order: walk both lists (centre and ring indices identify a candidate
+  // of this mask) to flag each appended one; its ring component is valid until the next labelling
+  uint32_t whites = 0;
+  std::size_t j = before;
+  for (const vision::CccCandidate& c : pairing_.candidates) {
+    if (j == windowMerge_.merged.size()) break;
+    const vision::CccCandidate& m = windowMerge_.merged[j];
+    if (m.centre != c.centre || m.ring != c.ring) continue;  // a duplicate of an earlier mask's candidate
+    ++j;
+    const bool ok = exact(labelling_.components[c.ring], mask.width(), mask.height());
+    if (!ok) ++stats.inexactDropped;
+    (void)exact_.push_back(ok);  // same capacity as windowMerge_.merged
+    whites += ok && c.kind == vision::CccKind::kWhite ? 1u : 0u;
+  }
+  return whites;
+}
+
+/// One window: its thresholds, the mid-level mask, the white-CCC mask when needed, candidates appended to all_ in
+/// frame coordinates. False when a capacity was hit (the window's results are dropped).
+bool RoiFrontEnd::runWindow(const vision::LumaView& frame, const RoiWindow& w, RoiFrontEndStats& stats) {
+  const uint64_t t0 = now();
+  threshold_.prepare(frame, w.x0, w.y0, w.x1, w.y1, windowParams_);
+  const vision::PackedMask& mid = threshold_.mask();
+  stats.pixels += uint32_t(w.width() * w.height());
+  uint64_t t1 = now();
+  stats.thresholdNs += t1 - t0;
+  windowMerge_.clear();
+  exact_.clear();
+  bool fatal = false;
+  const uint32_t whites = pairAndKeep(mid, true, true, stats, fatal);
+  if (fatal) return false;
+  if (threshold_.kindBiased() && whites < w.expectedCccs) {
+    t1 = now();
+    const vision::PackedMask& white = threshold_.whiteMask();
+    stats.thresholdNs += now() - t1;
+    (void)pairAndKeep(white, true, false, stats, fatal);
+    if (fatal) return false;
+  }
+  for (std::size_t i = 0; i < windowMerge_.merged.size(); ++i) {
+    if (!exact_[i]) continue;
+    vision::CccCandidate c = windowMerge_.merged[i];
+    // whole-pixel offsets: the centroid's rounding sees the same remainder, the covariance does not change
+    c.x = Q16::fromRaw(c.x.raw() + (int32_t(w.x0) << 16));
+    c.y = Q16::fromRaw(c.y.raw() + (int32_t(w.y0) << 16));
+    if (!all_.push_back(c)) return false;
+  }
+  return true;
+}
+
+Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Ccc>& out, RoiFrontEndStats& stats) {
+  stats = RoiFrontEndStats{};
+  out.clear();
+  all_.clear();
+  if (in.windows == nullptr || in.params == nullptr || in.frame.empty()) return RoiError::kBadInput;
+  // morphology near a window's edge sees outside pixels as neutral, unlike the full frame: not tracked
+  if (in.params->openSize > 1 || in.params->closeSize > 1) return RoiError::kUnsupported;
+  const uint64_t t0 = now();
+  windowParams_ = *in.params;
+  for (const RoiWindow& w : *in.windows)
+    if (!valid(w, in.frame)) return RoiError::kBadInput;
+  for (const RoiWindow& w : *in.windows) {
+    ++stats.windows;
+    if (!runWindow(in.frame, w, stats)) ++stats.overflows;
+  }
+  stats.candidates = uint32_t(all_.size());
+  vision::RefinementOutput refined{&out, 0};
+  const uint64_t t1 = now();
+  const auto r = vision::run(vision::RefinementInput{in.frame, &all_, in.params}, refined);
+  const uint64_t t2 = now();
+  stats.refinementNs = t2 - t1;
+  stats.totalNs = t2 - t0;
+  if (!r) ++stats.overflows;
+  stats.refinementRejects = refined.rejected;
+  stats.cccs = uint32_t(out.size());
+  return Status<RoiError>::ok();
+}
+
+}  // namespace arreg::track
