@@ -87,7 +87,7 @@ inline constexpr std::size_t kMaxColinearTriples = 16;
 /// Each costs ~0.8 k instructions when P4's place rejects it, ~1.4 k when the radii are checked too (square-to-quad
 /// homography, P4 mapped back). A single target needs one (golden frames), but every side meets the other
 /// target's rings and clutter as plausible corners: two targets and 6 clutter rings need up to ~240 before both
-/// are found (recogniser_property_test: 99 % at 256, 86 % at 160, 50 % at 96). 256 cost up to ~360 k
+/// are found (recogniser_property_test: 96 % at 256, 86 % at 160, 50 % at 96; it asks 95 %). 256 cost up to ~360 k
 /// (lattice frame), over the target stage's 200 k design budget: see docs/timing_budget.md. Beyond it the search stops and
 /// the cap is reported (RecogniserStats::quadCapHit).
 inline constexpr std::size_t kMaxQuadTests = 256;
