@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "vision/pixel_kernels.hpp"
 #include "vision/threshold.hpp"
 
 namespace arreg::track {
@@ -62,10 +63,8 @@ void WindowThreshold::tileStats(int sx0, int sy0, int sx1, int sy1) {
     uint8_t lo[kMaxStatTiles], hi[kMaxStatTiles];
     std::fill(lo, lo + statTilesX_, uint8_t(255));
     std::fill(hi, hi + statTilesX_, uint8_t(0));
-    for (int y = ya; y < yb; y += 2) {
-      vision::tileStatsRowFast(frame_.row(y) + off, frame_.row(std::min(y + 1, yb - 1)) + off, frame_.stepBytes,
-                               sx1 - sx0, lo, hi);
-    }
+    vision::pixelKernels().tileStatsBand(frame_.row(ya) + off, frame_.strideBytes, yb - ya,
+                                         frame_.stepBytes, sx1 - sx0, lo, hi);
     for (int tx = 0; tx < statTilesX_; ++tx) {
       min4_[std::size_t(ty) * kMaxStatTiles + tx] = uint16_t(4 * lo[tx]);
       max4_[std::size_t(ty) * kMaxStatTiles + tx] = uint16_t(4 * hi[tx]);
@@ -130,9 +129,14 @@ void WindowThreshold::tileThresholds(const vision::Params& p) {
 void WindowThreshold::compare(const std::array<uint8_t, kMaxTiles * kMaxTiles>& thr, vision::PackedMask& out) const {
   (void)out.reshape(w_, h_);  // w_, h_ <= kMaxRoiWindowPx: always fits
   const std::ptrdiff_t off = std::ptrdiff_t(x0_) * frame_.stepBytes;
+  const vision::CompareRowFn compareRow = vision::pixelKernels().compareRow;
+  std::array<uint8_t, kMaxTiles * kTile> pixelThr;  // the tile thresholds of one tile row, one per pixel
   for (int y = 0; y < h_; ++y) {
-    vision::thresholdRowFast(frame_.row(y0_ + y) + off, frame_.stepBytes, w_, thr.data() + std::size_t(y / kTile) * kMaxTiles,
-                             out.row(y));
+    if (y % kTile == 0) {
+      const uint8_t* tileThr = thr.data() + std::size_t(y / kTile) * kMaxTiles;
+      for (int x = 0; x < w_; ++x) pixelThr[std::size_t(x)] = tileThr[x / kTile];
+    }
+    compareRow(frame_.row(y0_ + y) + off, frame_.stepBytes, w_, pixelThr.data(), out.row(y));
   }
 }
 
