@@ -117,16 +117,16 @@ def main():
         packets, rejected = int(st.get("imu_packets", -1)), int(st.get("imu_rejected", -1))
         # Every byte sent is either read or counted as an overrun: nothing vanishes unaccounted, whatever the load.
         check(imu_bytes + overruns == len(imu), f"imu_bytes {imu_bytes} + imu_overruns {overruns} = bytes sent {len(imu)}")
-        # A TCG guest on a busy 2-core host can be descheduled long enough for vivid (30 fps at the lowest looping
-        # HDMI timing) to drop frames and for the 4 KiB receive ring to overflow. Those are counted, not lost by the
-        # harness; ARREG_HIL_STRICT=1 (a quiet machine) asserts there are none.
+        # The 32 KiB receive ring holds 2.8 s of the 115200-baud stream, far beyond any guest stall seen (the worst
+        # measured loss with the old 4 KiB ring was 6.9 KB on a host at load 9): no IMU byte may be lost.
+        # vivid's capture runs at 30 fps (the lowest HDMI timing that loops) while the feeder holds each session frame
+        # until arreg-fw has printed its hash (closed loop), so the sequence gaps a slow TCG guest shows are repeats
+        # of the held frame, never a session frame: those are counted (dropped=) and every fed frame is checked
+        # above. ARREG_HIL_STRICT=1 (a quiet machine) also asserts dropped=0.
         strict = os.environ.get("ARREG_HIL_STRICT") == "1"
-        keeping_up = overruns == 0 and (dropped == 0 or faults)
-        if not keeping_up:
-            print(f"INFO the guest fell behind: dropped={dropped} imu_overruns={overruns} "
-                  f"(frames={st.get('frames')}); strict={strict}")
-        if strict:
-            check(overruns == 0, f"imu_overruns {overruns} = 0")
+        if dropped != 0 and not faults:
+            print(f"INFO repeats of held frames skipped by the slow guest: dropped={dropped} (frames={st.get('frames')})")
+        check(overruns == 0, f"imu_overruns {overruns} = 0")
         if faults:
             check(dropped > 0, f"dropped {dropped} > 0 after the stalled capture")
             check(int(st.get("timeouts", 0)) > 0, f"timeouts {st.get('timeouts')} > 0 while the stream stopped")

@@ -92,13 +92,15 @@ TEST(SerialLink, RingOverrunIsCountedWhenTheProducerOutrunsTheReader) {
   SerialLink link;
   link.configure(pty.slavePath.c_str(), 115200, 1000);
   ASSERT_TRUE(link.open().isOk());
-  const std::vector<uint8_t> sent = pattern(3 * 3000, 2);
-  // Three bursts of 3000 with the ring (4096) never drained: 9000 - 4096 bytes do not fit.
-  for (int burst = 0; burst < 3; ++burst) {
-    pty.send(std::vector<uint8_t>(sent.begin() + burst * 3000, sent.begin() + (burst + 1) * 3000));
-    for (int tries = 0; link.stats().bytesRead < uint64_t(burst + 1) * 3000 && tries < 2000; ++tries) {
+  constexpr long kBurst = 3000;
+  constexpr int kBursts = int(kSerialRingBytes / kBurst) + 2;
+  const std::vector<uint8_t> sent = pattern(std::size_t(kBursts * kBurst), 2);
+  // Bursts of 3000 with the ring never drained: everything past kSerialRingBytes does not fit.
+  for (int burst = 0; burst < kBursts; ++burst) {
+    pty.send(std::vector<uint8_t>(sent.begin() + burst * kBurst, sent.begin() + (burst + 1) * kBurst));
+    for (int tries = 0; link.stats().bytesRead < uint64_t(burst + 1) * kBurst && tries < 2000; ++tries) {
       ASSERT_TRUE(link.pump().isOk());
-      if (link.stats().bytesRead < uint64_t(burst + 1) * 3000) ::usleep(1000);
+      if (link.stats().bytesRead < uint64_t(burst + 1) * kBurst) ::usleep(1000);
     }
   }
   ASSERT_EQ(link.stats().bytesRead, sent.size());

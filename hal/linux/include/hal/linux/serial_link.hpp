@@ -24,8 +24,9 @@
 
 namespace arreg::hal::linux_backend {
 
-/// Receive ring: 4 KiB is 350 ms at 115200 baud (11.5 bytes/ms), far above a frame period.
-inline constexpr std::size_t kSerialRingBytes = 4096;
+/// Receive ring: 32 KiB is 2.8 s at 115200 baud (11.5 bytes/ms): the frame loop drains it every frame, so only a
+/// stall of the whole program that long loses bytes (4 KiB, 350 ms, lost bytes in TCG guests on a loaded host).
+inline constexpr std::size_t kSerialRingBytes = 32768;
 
 /// True when `baud` maps to a termios Bxxx constant here (9600 .. 4000000, the standard rates).
 bool serialBaudSupported(uint32_t baud);
