@@ -2,3 +2,4 @@
 # the host has no vivid, GPIO chip or framebuffer). It exits 77 when none of its devices exists.
 add_executable(hal_linux_device_test hal_linux_device_test.cpp)
 target_link_libraries(hal_linux_device_test PRIVATE arreg_hal_linux GTest::gtest arreg_warnings arreg_test_support)
+target_compile_options(hal_linux_device_test PRIVATE -fno-sanitize=vptr)  # hal/linux: no RTTI

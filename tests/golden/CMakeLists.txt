@@ -52,6 +52,7 @@ if(TARGET arreg_sim)
   arreg_add_gtest(pose_accuracy_test LABEL golden SOURCES pose_accuracy_test.cpp LIBS arreg_app arreg_sim)
   # arreg-fw's frame loop prints what `arreg poses` prints, for GREY and YUYV capture.
   arreg_add_gtest(fw_parity_test LABEL golden SOURCES fw_parity_test.cpp LIBS arreg_app arreg_sim)
+  target_compile_options(fw_parity_test PRIVATE -fno-sanitize=vptr)  # firmware/: no RTTI
   set_tests_properties(${pose_accuracy_test_TESTS} PROPERTIES TIMEOUT 300)
 endif()
 # Host tool: which golden CCCs are missed and why (see the file comment).
