@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/frame_loop.hpp"
+#include "loop_test_devices.hpp"
 #include "overlay/pc_models.hpp"
 #include "synth_target.hpp"
 #include "xbus_test_frames.hpp"
@@ -55,23 +56,9 @@ struct ScriptedImu final : hal::ImuLink {
   void close() override {}
   hal::ImuLinkStats stats() const override { return st; }
 };
-struct NullOutput final : hal::GpioOutput {
-  Status<hal::GpioError> open() override { return Status<hal::GpioError>::ok(); }
-  Status<hal::GpioError> set(bool) override { return Status<hal::GpioError>::ok(); }
-  void close() override {}
-};
-struct BufferDisplay final : hal::Display {
-  std::vector<uint8_t> eyes[2] = {std::vector<uint8_t>(640 * 480), std::vector<uint8_t>(640 * 480)};
-  Status<hal::DisplayError> open() override { return Status<hal::DisplayError>::ok(); }
-  hal::DisplayInfo info() const override { return {640, 480}; }
-  GreyView backBuffer(hal::Eye e) override { return GreyView{eyes[int(e)].data(), 640, 480, 640}; }
-  Status<hal::DisplayError> present() override { return Status<hal::DisplayError>::ok(); }
-  void close() override {}
-};
-struct StepClock final : hal::Clock {
-  uint64_t t = 0;
-  uint64_t nowNs() override { return t += 1000; }
-};
+using test::BufferDisplay;
+using test::NullOutput;
+using test::StepClock;
 
 app::FrameLoop gLoop;
 
