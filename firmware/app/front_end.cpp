@@ -58,9 +58,10 @@ void FrontEnd::publishCounters(FrontEndStats& stats) const {
 }
 
 /// Labelling, pairing and merging of one mask; the labelling failures end the frame (`fatal`), candidate and
-/// merge overflows only count. Stage times add up over the masks.
+/// merge overflows only count. Stage times add up over the masks. A window of a biased mask (bias_windows.hpp)
+/// passes its origin: its candidates are moved to frame coordinates before the merge (whole pixels: exact).
 Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool white, bool black,
-                                         FrontEndStats& stats, uint64_t& t, bool& fatal) {
+                                         FrontEndStats& stats, uint64_t& t, bool& fatal, int x0, int y0) {
   fatal = false;
   const auto labelled = vision::run(vision::LabellingInput{&mask}, labelling_);
   const uint64_t t1 = now();
@@ -75,12 +76,45 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
   const auto paired =
       vision::run(vision::PairingInput{&labelling_.components, &mask, &params_, white, black}, pairing_);
   addRejects(stats.pairingRejects, pairing_.rejects);
+  for (vision::CccCandidate& c : pairing_.candidates) {
+    c.x = Q16::fromRaw(c.x.raw() + (int32_t(x0) << 16));
+    c.y = Q16::fromRaw(c.y.raw() + (int32_t(y0) << 16));
+  }
   const auto merged = vision::run(vision::CandidateMergeInput{&pairing_.candidates, &params_}, merge_);
   t = now();
   stats.pairingNs += t - t1;
   if (!paired) return toFrontEnd(paired.error());
   if (!merged) return toFrontEnd(merged.error());
   return Status<FrontEndError>::ok();
+}
+
+/// The kind-biased masks: over the whole frame, or (Params::biasWindows) only in the windows around the mid-level
+/// mask's suspects (bias_windows.hpp; labelling_ and pairing_ still hold the mid-level mask's results). White-CCC
+/// windows first, as the whole masks. A window whose labelling overflows is dropped and counted, not fatal.
+Status<FrontEndError> FrontEnd::pairBiased(int width, int height, FrontEndStats& stats, uint64_t& t, bool& fatal) {
+  if (!params_.biasWindows) {
+    const auto w = pairMask(threshold_.whiteCccMask, true, false, stats, t, fatal);
+    if (fatal) return w;
+    const auto b = pairMask(threshold_.blackCccMask, false, true, stats, t, fatal);
+    return !w ? w : b;
+  }
+  vision::run(vision::BiasWindowInput{&labelling_.components, &pairing_.candidates, width, height, &params_},
+              biasWindows_);
+  stats.biasWindows = uint32_t(biasWindows_.windows.size());
+  stats.biasWindowPixels = biasWindows_.pixels;
+  stats.biasSuspectsDropped = biasWindows_.dropped;
+  Status<FrontEndError> result = Status<FrontEndError>::ok();
+  for (const uint8_t white : {1, 0}) {
+    for (const vision::BiasWindow& w : biasWindows_.windows) {
+      if (w.white != white) continue;
+      (void)vision::extractWindow(white ? threshold_.whiteCccMask : threshold_.blackCccMask, w, windowMask_);
+      const auto s = pairMask(windowMask_, white != 0, white == 0, stats, t, fatal, w.x0, w.y0);
+      if (fatal) ++stats.biasWindowOverflows;
+      else if (result && !s) result = s;
+      fatal = false;
+    }
+  }
+  return result;
 }
 
 Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const CccGeometry& geometry,
@@ -103,11 +137,7 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   bool fatal = false;
   Status<FrontEndError> paired = pairMask(morphology_.mask, true, true, stats, t, fatal);
   if (!fatal && threshold_.kindBiased) {
-    const auto w = pairMask(threshold_.whiteCccMask, true, false, stats, t, fatal);
-    if (paired && !w) paired = w;
-  }
-  if (!fatal && threshold_.kindBiased) {
-    const auto b = pairMask(threshold_.blackCccMask, false, true, stats, t, fatal);
+    const auto b = pairBiased(frame.width, frame.height, stats, t, fatal);
     if (paired && !b) paired = b;
   }
   if (fatal) return failWith(paired.error(), stats);

@@ -2,9 +2,11 @@
 /// @file front_end.hpp
 /// The CCC front end: sequences the vision stages (threshold -> morphology -> labelling -> pairing -> merge ->
 /// refinement) over one workspace, timestamps each stage and counts what happened. With Params::kindBiasedMasks
-/// (the default) labelling and pairing run three times, reusing one labelling and one pairing workspace: on the
-/// filtered mid-level mask (both kinds), then on the threshold's white-CCC mask (white CCCs only) and black-CCC
-/// mask (black CCCs only), which morphology does not filter; the merge stage drops the candidates found twice.
+/// (the default) labelling and pairing run on the filtered mid-level mask (both kinds), then on the threshold's
+/// white-CCC mask (white CCCs only) and black-CCC mask (black CCCs only), which morphology does not filter; the
+/// merge stage drops the candidates found twice. With Params::biasWindows (the default) the biased masks are
+/// labelled only in the windows around the mid-level mask's suspects (vision/bias_windows.hpp), one labelling per
+/// window, reusing one labelling and one pairing workspace throughout.
 ///
 /// Lifecycle: construct once (the object holds every buffer, ~4.9 MB, sized from limits.hpp; make it static, e.g.
 /// `static FrontEnd frontEnd;`), optionally `setParams`, then call `run` once per frame from the frame loop. `run`
@@ -17,6 +19,7 @@
 #include "core/result.hpp"
 #include "core/static_vector.hpp"
 #include "hal/clock.hpp"
+#include "vision/bias_windows.hpp"
 #include "vision/candidate_merge.hpp"
 #include "vision/ccc.hpp"
 #include "vision/labelling.hpp"
@@ -38,16 +41,20 @@ enum class FrontEndError : uint8_t {
 };
 
 /// What one `run` did. Times are 0 when no clock was given; labelling and pairing (with the merge) add up over the
-/// masks labelled (three with Params::kindBiasedMasks: mid-level, white-CCC, black-CCC).
+/// masks and bias windows labelled.
 struct FrontEndStats {
   uint64_t thresholdNs = 0, morphologyNs = 0, labellingNs = 0, pairingNs = 0, refinementNs = 0, totalNs = 0;
-  uint32_t runs = 0;             ///< runs in the labelled masks (filtered + kind-biased), both colours
+  uint32_t runs = 0;             ///< runs in the labelled masks and windows, both colours
   uint32_t components = 0;       ///< connected components of the labelled masks, both colours
   uint32_t candidates = 0;       ///< centre/ring pairs that passed the mask tests, duplicates merged
   uint32_t duplicateCandidates = 0;  ///< candidates a kind-biased mask found again (merged away)
   uint32_t cccs = 0;             ///< CCCs reported
   uint32_t refinementRejects = 0;
   uint32_t noEdgeTiles = 0;      ///< threshold tiles without contrast (took a neighbour's threshold)
+  uint32_t biasWindows = 0;      ///< windows the kind-biased masks were labelled in (Params::biasWindows)
+  uint32_t biasWindowPixels = 0;
+  uint32_t biasSuspectsDropped = 0;  ///< suspects left out: the window capacities were full
+  uint32_t biasWindowOverflows = 0;  ///< windows whose labelling hit a capacity (dropped)
   vision::PairingRejects pairingRejects;
   /// Overflow counters since construction (or resetCounters), one per capacity: frames that hit it.
   uint32_t runOverflows = 0, componentOverflows = 0, candidateOverflows = 0, outputOverflows = 0;
@@ -102,7 +109,8 @@ class FrontEnd {
   Status<FrontEndError> runLuma(const vision::LumaView& frame, const CccGeometry& geometry,
                                 IVector<vision::Ccc>& out, FrontEndStats& stats);
   Status<FrontEndError> pairMask(const vision::PackedMask& mask, bool white, bool black, FrontEndStats& stats,
-                                 uint64_t& t, bool& fatal);
+                                 uint64_t& t, bool& fatal, int x0 = 0, int y0 = 0);
+  Status<FrontEndError> pairBiased(int width, int height, FrontEndStats& stats, uint64_t& t, bool& fatal);
   Status<FrontEndError> fail(vision::VisionError e, FrontEndStats& stats);
   Status<FrontEndError> failWith(FrontEndError e, FrontEndStats& stats);
   void publishCounters(FrontEndStats& stats) const;
@@ -118,6 +126,8 @@ class FrontEnd {
   vision::LabellingOutput labelling_;
   vision::PairingOutput pairing_;
   vision::CandidateMergeOutput merge_;
+  vision::BiasWindowOutput biasWindows_;
+  vision::PackedMask windowMask_;  ///< one bias window of a kind-biased mask
 };
 
 }  // namespace arreg::app

@@ -106,6 +106,7 @@ struct Bench {
   std::vector<double> perStage[kStages];  ///< per-frame medians, us
   Fnv digest;
   uint64_t cccTotal = 0, targetTotal = 0;
+  std::vector<double> runs, windows, windowPixels;  ///< per frame: runs labelled, bias windows and their pixels
 
   /// Runs one frame `repeat` times; keeps each stage's median over the repeats.
   void frame(const sim::Image& img, int repeat) {
@@ -123,6 +124,10 @@ struct Bench {
     }
     for (int k = 0; k < kStages; ++k) perStage[k].push_back(percentile(t[k], 0.5));
     digestFrame(digest, cccs, targets);
+    const app::FrontEndStats& fs = pipeline->frontEndStats();
+    runs.push_back(double(fs.runs));
+    windows.push_back(double(fs.biasWindows));
+    windowPixels.push_back(double(fs.biasWindowPixels));
     cccTotal += cccs.size();
     targetTotal += targets.size();
   }
@@ -162,6 +167,11 @@ int main(int argc, char** argv) {
     std::printf("%-22s %10.1f %10.1f\n", kStageNames[k], percentile(b.perStage[k], 0.5),
                 percentile(b.perStage[k], 0.95));
   }
+  std::printf("%-22s %10s %10s\n", "work per frame", "median", "p95");
+  std::printf("%-22s %10.0f %10.0f\n", "runs labelled", percentile(b.runs, 0.5), percentile(b.runs, 0.95));
+  std::printf("%-22s %10.0f %10.0f\n", "bias windows", percentile(b.windows, 0.5), percentile(b.windows, 0.95));
+  std::printf("%-22s %10.0f %10.0f\n", "bias window pixels", percentile(b.windowPixels, 0.5),
+              percentile(b.windowPixels, 0.95));
   if (o.digest) std::printf("digest %016llx\n", static_cast<unsigned long long>(b.digest.h));
   return 0;
 }

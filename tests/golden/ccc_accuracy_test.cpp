@@ -2,7 +2,8 @@
 // five white CCCs) with three black CCC fiducials, 300..1500 mm, tilt up to 65 deg, any roll, noise sigma up to 6,
 // blur sigma up to 1.5 px, illumination gradient and vignetting, exposure gain 0.45..1.25, with and without clutter.
 // Asserts: >= 99% of target CCCs with outer radius >= 5 px found within 1 px (same kind), centre error RMS
-// <= 0.05 px, clutter-only frames give at most one false CCC per 50 frames. Prints recall by ring size.
+// <= 0.05 px, clutter-only frames give at most one false CCC per 50 frames. Prints recall by ring size. The bias
+// windows (vision/bias_windows.hpp) against the whole kind-biased masks.
 // Also compares with the paper's single global threshold on gradient / low-contrast frames.
 #include <gtest/gtest.h>
 
@@ -146,6 +147,79 @@ TEST_F(CccAccuracy, LocalThresholdBeatsTheGlobalBaseline) {
   EXPECT_GT(local.recall(), paper.recall() + 0.2);
   EXPECT_GT(local.recall(), perFrame.recall() + 0.05);
   EXPECT_GE(local.recall(), 0.9);
+}
+
+bool sameCcc(const vision::Ccc& a, const vision::Ccc& b) {
+  return a.x == b.x && a.y == b.y && a.innerRadiusPx == b.innerRadiusPx && a.outerRadiusPx == b.outerRadiusPx &&
+         a.kind == b.kind && a.contrast == b.contrast;
+}
+
+// Golden frame 26: two small black CCCs (r2 ~ 5 px, blur 1.35 px) whose mid-grey white rings fall below the mid
+// level, so the mid-level mask holds one black blob there; its bias window's black-CCC mask gives both back.
+TEST_F(CccAccuracy, BiasWindowsRecoverSwallowedRings) {
+  const auto f = test::renderGoldenFrame(kSeed, 26, true);
+  ASSERT_TRUE(f.has_value());
+  auto out = std::make_unique<CccList>();
+  auto midOnly = std::make_unique<app::FrontEnd>();
+  vision::Params p;
+  p.kindBiasedMasks = false;
+  midOnly->setParams(p);
+  auto near = [&](double x, double y) {
+    int n = 0;
+    for (const vision::Ccc& c : *out) {
+      n += c.kind == vision::CccKind::kBlack && std::hypot(test::toDouble(c.x) - x, test::toDouble(c.y) - y) < 1.0;
+    }
+    return n;
+  };
+  ASSERT_TRUE(run(*midOnly, f->render.image, *out));
+  EXPECT_EQ(near(103.4, 213.0) + near(89.4, 203.5), 0);
+  app::FrontEndStats stats;
+  const sim::Image& img = f->render.image;
+  ASSERT_TRUE(fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out,
+                       stats).isOk());
+  EXPECT_EQ(near(103.4, 213.0) + near(89.4, 203.5), 2);
+  EXPECT_GT(stats.biasWindows, 0u);
+}
+
+// The biased masks labelled only in the bias windows (the default) against the whole biased masks, on 120 target
+// frames of another seed: every CCC the windows give is one of the whole masks' CCCs, bit for bit, and they lose at
+// most 0.5 % of those (none on the 320 frames above when this was written), in less than a third of the pixels.
+TEST_F(CccAccuracy, BiasWindowsFindWhatTheWholeBiasedMasksFind) {
+  auto windowed = std::make_unique<CccList>(), whole = std::make_unique<CccList>();
+  auto wholeMasks = std::make_unique<app::FrontEnd>();
+  vision::Params p;
+  p.biasWindows = false;
+  wholeMasks->setParams(p);
+  int total = 0, lost = 0, frames = 0;
+  uint64_t windowPixels = 0, framePixels = 0;
+  for (int i = 0; i < 120; ++i) {
+    const auto f = test::renderGoldenFrame(kSeed + 3, i, true);
+    if (!f) continue;
+    ++frames;
+    const sim::Image& img = f->render.image;
+    app::FrontEndStats stats;
+    ASSERT_TRUE(fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{},
+                         *windowed, stats).isOk());
+    windowPixels += stats.biasWindowPixels;
+    framePixels += uint64_t(img.width) * uint64_t(img.height);
+    ASSERT_TRUE(run(*wholeMasks, img, *whole));
+    for (const vision::Ccc& c : *windowed) {
+      bool inWhole = false;
+      for (const vision::Ccc& w : *whole) inWhole = inWhole || sameCcc(c, w);
+      EXPECT_TRUE(inWhole) << "frame " << i << ": a CCC the whole masks do not give";
+    }
+    for (const vision::Ccc& w : *whole) {
+      bool inWindowed = false;
+      for (const vision::Ccc& c : *windowed) inWindowed = inWindowed || sameCcc(c, w);
+      lost += inWindowed ? 0 : 1;
+    }
+    total += int(whole->size());
+  }
+  std::printf("bias windows, %d frames: %d of %d CCCs of the whole biased masks lost, windows %.1f %% of the pixels\n",
+              frames, lost, total, 100.0 * double(windowPixels) / double(framePixels));
+  EXPECT_GT(total, 500);
+  EXPECT_LE(lost * 200, total);
+  EXPECT_LT(3 * windowPixels, framePixels);
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // ccc_accuracy_test, with the scene knobs and the stage that lost them (no candidate within 2 px: "mask"; else
 // "refinement"), then the recall and RMS over r2 >= 5 px. Usage: ccc_miss_report [frames]. Environment:
 // DUMP=<frame> prints the mask (MASK=0 mid-level, 1 white-CCC, 2 black-CCC) and grey levels around each miss;
-// WPCT, BPCT, AXIS, RTOLPX (percent), BIASED=0/1 override Params; CLUTTER=1 also counts false CCCs on the 100
+// WPCT, BPCT, AXIS, RTOLPX (percent), BIASED=0/1, WINDOWS=0/1 override Params; CLUTTER=1 also counts false CCCs on the 100
 // clutter-only frames.
 #include <cmath>
 #include <cstdio>
@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   if (const char* e = std::getenv("AXIS")) params.minAxisRatio = Q16::fromRatio(std::atoi(e), 100);
   if (const char* e = std::getenv("RTOLPX")) params.radiusRatioTolPx = Q16::fromRatio(std::atoi(e), 100);
   if (const char* e = std::getenv("BIASED")) params.kindBiasedMasks = std::atoi(e) != 0;
+  if (const char* e = std::getenv("WINDOWS")) params.biasWindows = std::atoi(e) != 0;
   fe->setParams(params);
   int truths = 0, found5 = 0, falses = 0;
   double sq = 0;

@@ -10,7 +10,7 @@ arreg_add_gtest(overlay_test LABEL unit
   LIBS arreg_overlay)
 arreg_add_gtest(vision_test LABEL unit
   SOURCES threshold_test.cpp pixel_kernels_test.cpp morphology_test.cpp labelling_test.cpp pairing_test.cpp refinement_test.cpp
-          candidate_merge_test.cpp
+          candidate_merge_test.cpp bias_windows_test.cpp
   LIBS arreg_vision Eigen3::Eigen)
 arreg_add_gtest(pose_math_test LABEL unit
   SOURCES pose_math_test.cpp

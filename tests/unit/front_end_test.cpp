@@ -30,6 +30,9 @@ test::TestImage twoCccs() {
 TEST(FrontEnd, FindsBothKindsAndFillsStats) {
   StepClock clock;
   auto fe = std::make_unique<app::FrontEnd>(&clock);
+  vision::Params wholeMasks;
+  wholeMasks.biasWindows = false;
+  fe->setParams(wholeMasks);
   auto out = std::make_unique<CccList>();
   const auto img = twoCccs();
   app::FrontEndStats stats;
@@ -55,6 +58,22 @@ TEST(FrontEnd, FindsBothKindsAndFillsStats) {
   EXPECT_EQ(stats.totalNs, 9000u);
   EXPECT_EQ(stats.duplicateCandidates, 2u);  // each CCC found again on its kind's biased mask
   EXPECT_EQ(stats.runOverflows + stats.componentOverflows + stats.candidateOverflows + stats.outputOverflows, 0u);
+}
+
+TEST(FrontEnd, BiasWindowsLabelTheBiasedMasksOnlyAroundSuspects) {
+  StepClock clock;
+  auto fe = std::make_unique<app::FrontEnd>(&clock);
+  auto out = std::make_unique<CccList>();
+  const auto img = twoCccs();
+  app::FrontEndStats stats;
+  ASSERT_TRUE(fe->run(img.cview(), CccGeometry{}, *out, stats).isOk());
+  EXPECT_EQ(out->size(), 2u);
+  // both CCCs paired on the mid-level mask, so their rings and centres are no suspects; the black CCC's black
+  // surround is a blob: one window of the black-CCC mask, which finds that CCC again (a duplicate)
+  EXPECT_EQ(stats.biasWindows, 1u);
+  EXPECT_LE(stats.biasWindowPixels, 52u * 52u);  // its box (48 px) grown by 2 px
+  EXPECT_EQ(stats.labellingNs, 2000u);
+  EXPECT_EQ(stats.duplicateCandidates, 1u);
 }
 
 TEST(FrontEnd, WithoutKindBiasedMasksOneMaskIsLabelled) {

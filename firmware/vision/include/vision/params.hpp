@@ -91,6 +91,19 @@ struct Params {
   /// major one. 0.2 (cos 78 deg); 0.3 lost every CCC of a golden frame seen at 74 deg.
   Q16 minAxisRatio = Q16::fromRatio(2, 10);
 
+  /// Label the kind-biased masks only in windows around the mid-level mask's suspects (bias_windows.hpp), not over
+  /// the whole frame: the same candidates for every ring the windows cover, at about a third of the labelling.
+  bool biasWindows = true;
+  /// Suspects of bias_windows.hpp: mid-level components of at least this many pixels ...
+  int32_t minSuspectAreaPx = 3;
+  /// ... as arcs (rings or broken rings of the other kind) up to this longer side, px: the rings that the mid-level
+  /// threshold breaks are small (r2 <= ~6 px, blur sigma >= 1). 16: 12 lost one golden CCC, 24 found none more.
+  int32_t maxArcSidePx = 16;
+  /// ... and as blobs (regions that swallowed a CCC's ring) with a longer side in this range, px: a CCC of r2 >= 5 px
+  /// with its surround spans >= 12 px; 48 holds two neighbouring small CCCs merged (golden frame 26).
+  int32_t minBlobSidePx = 12;
+  int32_t maxBlobSidePx = 48;
+
   /// Candidates of one kind from different masks whose centroids lie within mergeTolRel * r2 are one CCC
   /// (candidate_merge.hpp): distinct ones are >= 2 r2 apart, one CCC's centroids on two masks ~1 px.
   Q16 mergeTolRel = Q16::fromRatio(1, 2);

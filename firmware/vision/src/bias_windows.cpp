@@ -1,0 +1,119 @@
+#include "vision/bias_windows.hpp"
+
+#include <algorithm>
+
+namespace arreg::vision {
+namespace {
+
+/// The suspect's window for the mask of `white` CCCs: its box grown by `grow` px, clipped to the frame.
+BiasWindow windowOf(const Component& c, int grow, bool white, int width, int height) {
+  BiasWindow w;
+  w.x0 = int16_t(std::max(c.minX - grow, 0));
+  w.y0 = int16_t(std::max(c.minY - grow, 0));
+  w.x1 = int16_t(std::min(c.maxX + 1 + grow, width));
+  w.y1 = int16_t(std::min(c.maxY + 1 + grow, height));
+  w.white = white ? 1 : 0;
+  return w;
+}
+
+bool overlap(const BiasWindow& a, const BiasWindow& b) {
+  return a.white == b.white && a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
+
+BiasWindow unite(const BiasWindow& a, const BiasWindow& b) {
+  BiasWindow u = a;
+  u.x0 = std::min(a.x0, b.x0);
+  u.y0 = std::min(a.y0, b.y0);
+  u.x1 = std::max(a.x1, b.x1);
+  u.y1 = std::max(a.y1, b.y1);
+  return u;
+}
+
+/// Adds w, merged with every window of its mask it overlaps (repeatedly: a union can reach further ones). False
+/// when it does not fit the capacities (nothing is changed then).
+bool addWindow(BiasWindow w, BiasWindowOutput& out) {
+  uint32_t pixels = out.pixels;
+  IVector<BiasWindow>& ws = out.windows;
+  std::size_t n = ws.size();
+  bool merged = true;
+  std::size_t taken = 0;  // windows of ws merged into w so far are moved to the end, past n
+  while (merged) {
+    merged = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!overlap(ws[i], w)) continue;
+      w = unite(w, ws[i]);
+      pixels -= ws[i].pixels();
+      std::swap(ws[i], ws[n - 1]);
+      --n;
+      ++taken;
+      merged = true;
+      break;
+    }
+  }
+  pixels += w.pixels();
+  if (pixels > limits::kMaxBiasWindowPixels || (taken == 0 && ws.full())) {
+    return false;  // the merged-away windows are still in ws past n, unchanged apart from their order
+  }
+  ws.truncate(n);
+  (void)ws.push_back(w);
+  out.pixels = pixels;
+  return true;
+}
+
+/// Flags the rings and centres of the mid-level candidates: their CCCs are found already.
+void markFound(const BiasWindowInput& in, BiasWindowOutput& out) {
+  const std::size_t n = std::min(in.components->size(), out.found.capacity());
+  out.found.commitSize(n);
+  std::fill(out.found.begin(), out.found.end(), uint8_t(0));
+  if (in.found == nullptr) return;
+  for (const CccCandidate& c : *in.found) {
+    if (c.ring < n) out.found[c.ring] = 1;
+    if (c.centre < n) out.found[c.centre] = 1;
+  }
+}
+
+}  // namespace
+
+void run(const BiasWindowInput& in, BiasWindowOutput& out) {
+  out.windows.clear();
+  out.suspects = out.pixels = out.dropped = 0;
+  if (in.components == nullptr || in.params == nullptr || in.width <= 0 || in.height <= 0) return;
+  markFound(in, out);
+  const Params& p = *in.params;
+  const IVector<Component>& comps = *in.components;
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    const Component& c = comps[i];
+    if (out.found[i] != 0 || c.touchesBorder || c.area < p.minSuspectAreaPx) continue;
+    const int side = std::max(c.maxX - c.minX, c.maxY - c.minY) + 1;
+    const bool arc = side <= p.maxArcSidePx, blob = side >= p.minBlobSidePx && side <= p.maxBlobSidePx;
+    if (!arc && !blob) continue;
+    ++out.suspects;
+    // a ring or an arc of one, of the other kind's CCC: the ring holds the arc, which spans half of it or more
+    if (arc && !addWindow(windowOf(c, side / 2 + 2, c.white == 0, in.width, in.height), out)) ++out.dropped;
+    // a region of its own kind that swallowed a CCC's ring (the ring's level fell on its side of the mid level)
+    if (blob && !addWindow(windowOf(c, 2, c.white != 0, in.width, in.height), out)) ++out.dropped;
+  }
+}
+
+bool extractWindow(const PackedMask& src, const BiasWindow& w, PackedMask& dst) {
+  if (w.x0 < 0 || w.y0 < 0 || w.x1 > src.width() || w.y1 > src.height() || !dst.reshape(w.width(), w.height())) {
+    return false;
+  }
+  const int words = dst.wordsPerRow();
+  const int shift = w.x0 % 64;
+  const uint64_t last = dst.lastWordMask();
+  for (int y = 0; y < w.height(); ++y) {
+    const uint64_t* s = src.row(w.y0 + y) + w.x0 / 64;
+    const int srcWords = src.wordsPerRow() - w.x0 / 64;
+    uint64_t* d = dst.row(y);
+    for (int k = 0; k < words; ++k) {
+      uint64_t v = s[k] >> shift;
+      if (shift != 0 && k + 1 < srcWords) v |= s[k + 1] << (64 - shift);
+      d[k] = v;
+    }
+    d[words - 1] &= last;
+  }
+  return true;
+}
+
+}  // namespace arreg::vision
