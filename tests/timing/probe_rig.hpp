@@ -1,7 +1,8 @@
 #pragma once
 /// The timing probe's two harnesses over the firmware:
 /// - StageRig sequences the stage APIs itself (vision::run(...) per stage, as app::FrontEnd does: threshold,
-///   morphology, then labelling and pairing+merge on the mid-level mask and on both kind-biased masks,
+///   morphology, then labelling and pairing+merge on the mid-level mask, the bias windows
+///   (vision/bias_windows.hpp) and the labelling, pairing and merge of each window of a kind-biased mask,
 ///   refinement; then target::Recogniser and pose::PoseEstimator), one named section per stage;
 /// - LoopRig runs the real app::FrameLoop::step() on a replay platform (the camera hands out a prepared frame the
 ///   way a V4L2 mmap buffer is handed out, the display holds two static eye buffers), counted per frame-loop stage
@@ -29,6 +30,8 @@ struct StageRig {
   vision::LabellingOutput labelling;
   vision::PairingOutput pairing;
   vision::CandidateMergeOutput merge;
+  vision::BiasWindowOutput biasWindows;
+  vision::PackedMask windowMask;
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
   TargetModel model;
   CameraIntrinsics camera = test::DCamera{}.toFixed();
@@ -39,8 +42,12 @@ struct StageRig {
 
   StageRig() { test::fillDefaultModel(model); }
 
-  /// The front-end stages on `img`, one section each ("<frame>:threshold", "<frame>:labelling.mid", ...).
+  /// The front-end stages on `img`, one section each ("<frame>:threshold", "<frame>:labelling.mid", ...). The bias
+  /// windows' labelling, pairing and merge are one section, "labelling.windows", with the windows' choice in
+  /// "pairing.windows".
   void vision(Marks& marks, const std::string& frame, const test::TestImage& img);
+  /// Labels, pairs and merges every bias window (as app::FrontEnd does); false when a labelling failed.
+  void labelWindows(std::size_t& maxRuns, long long& overflows);
   /// Recognition on `cccs` ("<frame>:target") and the pose of every match ("<frame>:pose", all in one section).
   void targetAndPose(Marks& marks, const std::string& frame);
 };

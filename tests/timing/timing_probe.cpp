@@ -18,31 +18,33 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   marks.section(frame + ":morphology",
                 [&] { (void)vision::run(vision::MorphologyInput{&threshold.mask, &params}, morphology); });
   merge.clear();
-  struct MaskPass { const char* name; const vision::PackedMask* mask; bool white, black; };
-  const MaskPass passes[3] = {{"mid", &morphology.mask, true, true},
-                              {"white", &threshold.whiteCccMask, true, false},
-                              {"black", &threshold.blackCccMask, false, true}};
   std::size_t maxRuns = 0, maxComponents = 0, maxCandidates = 0;
   long long runOverflow = 0, componentOverflow = 0, candidateOverflow = 0, labelFailures = 0;
-  for (int k = 0; k < (threshold.kindBiased ? 3 : 1); ++k) {
-    const MaskPass& p = passes[k];
-    bool labelled = false;
-    marks.section(frame + ":labelling." + p.name,
-                  [&] { labelled = vision::run(vision::LabellingInput{p.mask}, labelling).isOk(); });
-    maxRuns = std::max(maxRuns, labelling.runs.size());
-    maxComponents = std::max(maxComponents, labelling.components.size());
-    runOverflow += labelling.runs.overflowCount();
-    componentOverflow += labelling.components.overflowCount();
-    if (!labelled) {  // the front end ends the frame here: the labelling output is unusable
-      ++labelFailures;
-      break;
-    }
-    marks.section(frame + ":pairing." + p.name, [&] {
-      (void)vision::run(vision::PairingInput{&labelling.components, p.mask, &params, p.white, p.black}, pairing);
+  bool labelled = false;
+  marks.section(frame + ":labelling.mid",
+                [&] { labelled = vision::run(vision::LabellingInput{&morphology.mask}, labelling).isOk(); });
+  maxRuns = labelling.runs.size();
+  maxComponents = labelling.components.size();
+  runOverflow += labelling.runs.overflowCount();
+  componentOverflow += labelling.components.overflowCount();
+  labelFailures += labelled ? 0 : 1;  // the front end ends the frame here: the labelling output is unusable
+  if (labelled) {
+    marks.section(frame + ":pairing.mid", [&] {
+      (void)vision::run(vision::PairingInput{&labelling.components, &morphology.mask, &params, true, true}, pairing);
       (void)vision::run(vision::CandidateMergeInput{&pairing.candidates, &params}, merge);
     });
-    maxCandidates = std::max(maxCandidates, pairing.candidates.size());
+    maxCandidates = pairing.candidates.size();
     candidateOverflow += pairing.candidates.overflowCount();
+  }
+  if (labelled && threshold.kindBiased) {
+    marks.section(frame + ":pairing.windows", [&] {
+      vision::run(vision::BiasWindowInput{&labelling.components, &pairing.candidates, img.width, img.height, &params},
+                  biasWindows);
+    });
+    fact(frame, "bias_windows", (long long)biasWindows.windows.size());
+    fact(frame, "bias_window_pixels", (long long)biasWindows.pixels);
+    fact(frame, "bias_suspects_dropped", (long long)biasWindows.dropped);
+    marks.section(frame + ":labelling.windows", [&] { labelWindows(maxRuns, runOverflow); });
   }
   cccs.clear();
   if (labelFailures == 0) {
@@ -59,6 +61,23 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   fact(frame, "candidate_overflow", candidateOverflow + merge.merged.overflowCount());
   fact(frame, "merged", (long long)merge.merged.size());
   fact(frame, "cccs", (long long)cccs.size());
+}
+
+void StageRig::labelWindows(std::size_t& maxRuns, long long& overflows) {
+  for (const vision::BiasWindow& w : biasWindows.windows) {
+    (void)vision::extractWindow(w.white ? threshold.whiteCccMask : threshold.blackCccMask, w, windowMask);
+    const bool ok = vision::run(vision::LabellingInput{&windowMask}, labelling).isOk();
+    maxRuns = std::max(maxRuns, labelling.runs.size());
+    overflows += ok ? 0 : 1;
+    if (!ok) continue;
+    (void)vision::run(vision::PairingInput{&labelling.components, &windowMask, &params, w.white != 0, w.white == 0},
+                      pairing);
+    for (vision::CccCandidate& c : pairing.candidates) {
+      c.x = Q16::fromRaw(c.x.raw() + (int32_t(w.x0) << 16));
+      c.y = Q16::fromRaw(c.y.raw() + (int32_t(w.y0) << 16));
+    }
+    (void)vision::run(vision::CandidateMergeInput{&pairing.candidates, &params}, merge);
+  }
 }
 
 void StageRig::targetAndPose(Marks& marks, const std::string& frame) {

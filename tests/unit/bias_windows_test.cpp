@@ -124,6 +124,18 @@ TEST(BiasWindows, CapacitiesDropAndCountSuspects) {
   EXPECT_LE(r.out->pixels, limits::kMaxBiasWindowPixels);
 }
 
+TEST(BiasWindows, SuspectCapacityBoundsTheWork) {
+  Rig r;
+  // 1 px apart in x so that all merge into few windows: only the first kMaxBiasSuspects are looked at
+  for (int i = 0; i < int(limits::kMaxBiasSuspects) + 5; ++i) {
+    const int x = 10 + i % 200, y = 10 + 20 * (i / 200);
+    (void)r.comps.push_back(box(x, y, x + 3, y + 3, false));
+  }
+  r.run(1280, 1024);
+  EXPECT_EQ(r.out->suspects, limits::kMaxBiasSuspects + 5);
+  EXPECT_EQ(r.out->dropped, 5u);
+}
+
 TEST(BiasWindows, PixelCapacityBoundsTheWindows) {
   Rig r;
   r.params.maxBlobSidePx = 200;

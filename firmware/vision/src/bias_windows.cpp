@@ -87,7 +87,10 @@ void run(const BiasWindowInput& in, BiasWindowOutput& out) {
     const int side = std::max(c.maxX - c.minX, c.maxY - c.minY) + 1;
     const bool arc = side <= p.maxArcSidePx, blob = side >= p.minBlobSidePx && side <= p.maxBlobSidePx;
     if (!arc && !blob) continue;
-    ++out.suspects;
+    if (++out.suspects > limits::kMaxBiasSuspects) {
+      ++out.dropped;
+      continue;
+    }
     // a ring or an arc of one, of the other kind's CCC: the ring holds the arc, which spans half of it or more
     if (arc && !addWindow(windowOf(c, side / 2 + 2, c.white == 0, in.width, in.height), out)) ++out.dropped;
     // a region of its own kind that swallowed a CCC's ring (the ring's level fell on its side of the mid level)

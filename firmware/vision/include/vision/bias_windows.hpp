@@ -22,8 +22,9 @@
 /// by the window origin. On the golden frames (tests/golden/ccc_accuracy_test.cpp) the windows find every CCC
 /// the whole biased masks found, in 9 % of the frame's pixels (median).
 ///
-/// Bounded: at most limits::kMaxBiasWindows windows and limits::kMaxBiasWindowPixels pixels per frame; suspects
-/// beyond that are counted in `dropped`. Cost: linear in the components, plus windows^2 for the merge.
+/// Bounded: at most limits::kMaxBiasSuspects suspects (in raster order), limits::kMaxBiasWindows windows and
+/// limits::kMaxBiasWindowPixels pixels per frame; suspects beyond that are counted in `dropped`. Cost: linear in
+/// the components, plus suspects x windows for the merge.
 /// No allocation; allowed in the frame loop.
 #include <cstdint>
 
@@ -54,7 +55,7 @@ struct BiasWindowInput {
 
 struct BiasWindowOutput {
   StaticVector<BiasWindow, limits::kMaxBiasWindows> windows;
-  uint32_t suspects = 0;  ///< components that qualified
+  uint32_t suspects = 0;  ///< components that qualified (also those beyond kMaxBiasSuspects)
   uint32_t pixels = 0;    ///< pixels of the windows
   uint32_t dropped = 0;   ///< suspects whose window did not fit the window or pixel capacity
   StaticVector<uint8_t, limits::kMaxComponents> found;  ///< workspace: per component, a found candidate's part

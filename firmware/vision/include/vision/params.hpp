@@ -94,8 +94,9 @@ struct Params {
   /// Label the kind-biased masks only in windows around the mid-level mask's suspects (bias_windows.hpp), not over
   /// the whole frame: the same candidates for every ring the windows cover, at about a third of the labelling.
   bool biasWindows = true;
-  /// Suspects of bias_windows.hpp: mid-level components of at least this many pixels ...
-  int32_t minSuspectAreaPx = 3;
+  /// Suspects of bias_windows.hpp: mid-level components of at least this many pixels (noise specks are not: 6 is
+  /// below half the arc of the smallest ring, r2 = 5 px; 10 lost a golden CCC, 3 found none more) ...
+  int32_t minSuspectAreaPx = 6;
   /// ... as arcs (rings or broken rings of the other kind) up to this longer side, px: the rings that the mid-level
   /// threshold breaks are small (r2 <= ~6 px, blur sigma >= 1). 16: 12 lost one golden CCC, 24 found none more.
   int32_t maxArcSidePx = 16;
