@@ -1,5 +1,7 @@
 #include "front_end.hpp"
 
+#include <algorithm>
+
 namespace arreg::app {
 namespace {
 
@@ -73,8 +75,9 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
     fatal = true;
     return toFrontEnd(labelled.error());
   }
-  const auto paired =
-      vision::run(vision::PairingInput{&labelling_.components, &mask, &params_, white, black}, pairing_);
+  const auto paired = vision::run(
+      vision::PairingInput{&labelling_.components, &mask, &params_, white, black, shapeTestsLeft_}, pairing_);
+  shapeTestsLeft_ -= std::min(shapeTestsLeft_, pairing_.shapeTests);
   addRejects(stats.pairingRejects, pairing_.rejects);
   for (vision::CccCandidate& c : pairing_.candidates) {
     c.x = Q16::fromRaw(c.x.raw() + (int32_t(x0) << 16));
@@ -107,6 +110,10 @@ Status<FrontEndError> FrontEnd::pairBiased(int width, int height, FrontEndStats&
   for (const uint8_t white : {1, 0}) {
     for (const vision::BiasWindow& w : biasWindows_.windows) {
       if (w.white != white) continue;
+      if (shapeTestsLeft_ == 0) {  // the frame's pairing budget is spent: the rest would be cut short anyway
+        ++stats.biasWindowsSkipped;
+        continue;
+      }
       (void)vision::extractWindow(white ? threshold_.whiteCccMask : threshold_.blackCccMask, w, windowMask_);
       const auto s = pairMask(windowMask_, white != 0, white == 0, stats, t, fatal, w.x0, w.y0);
       if (fatal) ++stats.biasWindowOverflows;
@@ -133,6 +140,7 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   stats.thresholdNs = t1 - t0;
   stats.morphologyNs = t - t1;
   merge_.clear();
+  shapeTestsLeft_ = limits::kMaxPairingShapeTests;
   // the mid-level mask first (its candidates are kept over duplicates), then each kind from its biased mask
   bool fatal = false;
   Status<FrontEndError> paired = pairMask(morphology_.mask, true, true, stats, t, fatal);

@@ -55,6 +55,7 @@ struct FrontEndStats {
   uint32_t biasWindowPixels = 0;
   uint32_t biasSuspectsDropped = 0;  ///< suspects left out: the window capacities were full
   uint32_t biasWindowOverflows = 0;  ///< windows whose labelling hit a capacity (dropped)
+  uint32_t biasWindowsSkipped = 0;   ///< windows not labelled: the frame's pairing budget was spent
   vision::PairingRejects pairingRejects;
   /// Overflow counters since construction (or resetCounters), one per capacity: frames that hit it.
   uint32_t runOverflows = 0, componentOverflows = 0, candidateOverflows = 0, outputOverflows = 0;
@@ -128,6 +129,7 @@ class FrontEnd {
   vision::CandidateMergeOutput merge_;
   vision::BiasWindowOutput biasWindows_;
   vision::PackedMask windowMask_;  ///< one bias window of a kind-biased mask
+  uint32_t shapeTestsLeft_ = 0;    ///< this frame's pairing budget (limits::kMaxPairingShapeTests) still unused
 };
 
 }  // namespace arreg::app

@@ -155,11 +155,15 @@ bool Recogniser::radiiAlike(int i, int j) const {
 /// Pairwise tables of one run, O(n^2) once instead of per triple: squared distances and the radii-alike bits.
 void Recogniser::preparePairTables() {
   const int n = int(cccs_.size());
+  for (int i = 0; i < n; ++i) alike_[i] = 0;
   for (int i = 0; i < n; ++i) {
-    alike_[i] = 0;
-    for (int j = 0; j < n; ++j) {
-      dist2_[i][j] = dist2(ipt(cccs_[i]), ipt(cccs_[j]));
-      if (j != i && radiiAlike(i, j)) alike_[i] |= 1u << j;
+    dist2_[i][i] = 0;
+    for (int j = i + 1; j < n; ++j) {  // both tables are symmetric
+      dist2_[i][j] = dist2_[j][i] = dist2(ipt(cccs_[i]), ipt(cccs_[j]));
+      if (radiiAlike(i, j)) {
+        alike_[i] |= 1u << j;
+        alike_[j] |= 1u << i;
+      }
     }
   }
 }

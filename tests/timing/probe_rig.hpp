@@ -32,6 +32,7 @@ struct StageRig {
   vision::CandidateMergeOutput merge;
   vision::BiasWindowOutput biasWindows;
   vision::PackedMask windowMask;
+  uint32_t shapeTestsLeft = 0;  ///< the frame's pairing budget, as app::FrontEnd keeps it
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
   TargetModel model;
   CameraIntrinsics camera = test::DCamera{}.toFixed();

@@ -31,10 +31,13 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   if (labelled) {
     marks.section(frame + ":pairing.mid", [&] {
       (void)vision::run(vision::PairingInput{&labelling.components, &morphology.mask, &params, true, true}, pairing);
+      shapeTestsLeft = limits::kMaxPairingShapeTests - pairing.shapeTests;
       (void)vision::run(vision::CandidateMergeInput{&pairing.candidates, &params}, merge);
     });
     maxCandidates = pairing.candidates.size();
     candidateOverflow += pairing.candidates.overflowCount();
+    fact(frame, "shape_tests_mid", pairing.shapeTests);
+    fact(frame, "shape_test_cap_hit", pairing.shapeTestCapHit ? 1 : 0);
   }
   if (labelled && threshold.kindBiased) {
     marks.section(frame + ":pairing.windows", [&] {
@@ -70,8 +73,11 @@ void StageRig::labelWindows(std::size_t& maxRuns, long long& overflows) {
     maxRuns = std::max(maxRuns, labelling.runs.size());
     overflows += ok ? 0 : 1;
     if (!ok) continue;
-    (void)vision::run(vision::PairingInput{&labelling.components, &windowMask, &params, w.white != 0, w.white == 0},
+    if (shapeTestsLeft == 0) continue;
+    (void)vision::run(vision::PairingInput{&labelling.components, &windowMask, &params, w.white != 0, w.white == 0,
+                                           shapeTestsLeft},
                       pairing);
+    shapeTestsLeft -= std::min(shapeTestsLeft, pairing.shapeTests);
     for (vision::CccCandidate& c : pairing.candidates) {
       c.x = Q16::fromRaw(c.x.raw() + (int32_t(w.x0) << 16));
       c.y = Q16::fromRaw(c.y.raw() + (int32_t(w.y0) << 16));

@@ -1,7 +1,11 @@
 #include "vision/pairing.hpp"
 
+#include <algorithm>
+
 namespace arreg::vision {
 namespace {
+
+enum class Verdict : uint8_t { kNoRing, kAreaRatio, kCentroid, kShape, kColour, kCandidate };
 
 /// Sums of one region: enough for centroid and covariance.
 struct Moments {
@@ -16,6 +20,12 @@ Moments sum(const Moments& p, const Moments& q) {
 
 /// Central second moment (n*s_uv - s_u*s_v) / n^2 in px^2 Q8, rounded to nearest.
 int64_t centralQ8(int64_t n, int64_t suv, int64_t su, int64_t sv) {
+  // below 2^16 pixels (r2 < 144 px) every term fits int64: |su|, |sv| <= n 2^11 and |suv| <= n 2^22 (coordinates
+  // below 2^11), so n suv and su sv stay below 2^54 and their difference times 256 below 2^63; same result
+  if (n < 65536) {
+    const int64_t num = (n * suv - su * sv) * 256, den = n * n;
+    return num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den);
+  }
   const Int128 num = (Int128(n) * suv - Int128(su) * sv) * 256;
   const Int128 den = Int128(n) * n;
   return int64_t(num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den));
@@ -26,10 +36,16 @@ struct Shape {
   int64_t cxx = 0, cxy = 0, cyy = 0;  ///< covariance, px^2 Q8
 };
 
-Shape shapeOf(const Moments& m) {
+/// The centroid only (the ring's: the centroid test needs no more).
+Shape centroidOf(const Moments& m) {
   Shape s;
   s.x = Q16::fromRaw(int32_t((m.sx * 65536 + m.a / 2) / m.a));
   s.y = Q16::fromRaw(int32_t((m.sy * 65536 + m.a / 2) / m.a));
+  return s;
+}
+
+Shape shapeOf(const Moments& m) {
+  Shape s = centroidOf(m);
   s.cxx = centralQ8(m.a, m.sxx, m.sx, m.sx);
   s.cxy = centralQ8(m.a, m.sxy, m.sx, m.sy);
   s.cyy = centralQ8(m.a, m.syy, m.sy, m.sy);
@@ -106,12 +122,55 @@ bool colourOk(const PackedMask& mask, const Component& c, const Shape& s) {
 }
 
 void countHoles(const IVector<Component>& comps, const Params& p, PairingOutput& out) {
-  out.holes.clear();
-  for (std::size_t i = 0; i < comps.size(); ++i) (void)out.holes.push_back(0);
-  for (const Component& c : comps) {
-    if (c.enclosing == kNoComponent || c.area < p.minHoleAreaPx) continue;
-    uint16_t& h = out.holes[c.enclosing];
-    if (h < 0xFFFF) ++h;
+  const std::size_t n = std::min(comps.size(), out.holes.capacity());  // equal capacities: all of them
+  out.holes.commitSize(n);
+  uint16_t* holes = out.holes.data();
+  std::fill(holes, holes + n, uint16_t(0));
+  for (std::size_t i = 0; i < n; ++i) {
+    const Component& c = comps[i];
+    if (c.enclosing >= n || c.area < p.minHoleAreaPx) continue;  // kNoComponent is >= n
+    holes[c.enclosing] = uint16_t(holes[c.enclosing] + (holes[c.enclosing] < 0xFFFF ? 1 : 0));
+  }
+}
+
+/// The tests of centre component ci and the region around it, cheapest first; the candidate when all pass.
+/// `shapeTests` counts the pairs that got as far as the moment tests (the costly part).
+Verdict judge(const PairingInput& in, const PairingOutput& out, uint32_t ci, uint32_t& shapeTests,
+              CccCandidate& cand) {
+  const IVector<Component>& comps = *in.components;
+  const Params& p = *in.params;
+  if (!hasRing(comps, out, p, ci)) return Verdict::kNoRing;
+  const Component& c = comps[ci];
+  const Component& e = comps[c.enclosing];
+  const Moments mc = momentsOf(c), me = momentsOf(e), mf = sum(mc, me);
+  const Q16 r2 = discRadius(mf.a);
+  if (!areaRatioOk(p, mc.a, mf.a, r2)) return Verdict::kAreaRatio;
+  ++shapeTests;
+  const Shape sc = shapeOf(mc), se = centroidOf(me), sf = shapeOf(mf);
+  if (!centroidsOk(p, sc, se, r2)) return Verdict::kCentroid;
+  if (!shapeOk(p, sc, sf, discRadius(mc.a)) || !ellipseFillOk(p, mf.a, sf)) return Verdict::kShape;
+  if (!colourOk(*in.mask, c, sc)) return Verdict::kColour;
+  cand.centre = ci;
+  cand.ring = c.enclosing;
+  cand.kind = c.white ? CccKind::kWhite : CccKind::kBlack;
+  cand.x = sf.x;
+  cand.y = sf.y;
+  cand.covXXQ8 = sf.cxx;
+  cand.covXYQ8 = sf.cxy;
+  cand.covYYQ8 = sf.cyy;
+  cand.centreArea = mc.a;
+  cand.ringArea = me.a;
+  return Verdict::kCandidate;
+}
+
+void count(PairingRejects& r, Verdict v) {
+  switch (v) {
+    case Verdict::kNoRing: ++r.noRing; break;
+    case Verdict::kAreaRatio: ++r.areaRatio; break;
+    case Verdict::kCentroid: ++r.centroid; break;
+    case Verdict::kShape: ++r.shape; break;
+    case Verdict::kColour: ++r.colour; break;
+    case Verdict::kCandidate: break;
   }
 }
 
@@ -120,52 +179,27 @@ void countHoles(const IVector<Component>& comps, const Params& p, PairingOutput&
 Status<VisionError> run(const PairingInput& in, PairingOutput& out) {
   if (in.components == nullptr || in.mask == nullptr || in.params == nullptr) return VisionError::kBadInput;
   const IVector<Component>& comps = *in.components;
-  const Params& p = *in.params;
   out.candidates.clear();
   out.candidates.resetOverflow();
   out.rejects = PairingRejects{};
-  countHoles(comps, p, out);
+  out.shapeTests = 0;
+  out.shapeTestCapHit = false;
+  countHoles(comps, *in.params, out);
+  const uint32_t maxShapeTests = std::min<uint32_t>(in.maxShapeTests, limits::kMaxPairingShapeTests);
+  if (maxShapeTests == 0) return VisionError::kCandidateOverflow;
   for (uint32_t ci = 0; ci < comps.size(); ++ci) {
     if (!(comps[ci].white ? in.acceptWhite : in.acceptBlack)) continue;  // not this mask's kind: not a rejection
-    if (!hasRing(comps, out, p, ci)) {
-      ++out.rejects.noRing;
-      continue;
-    }
-    const Component& c = comps[ci];
-    const Component& e = comps[c.enclosing];
-    const Moments mc = momentsOf(c), me = momentsOf(e), mf = sum(mc, me);
-    const Q16 r2 = discRadius(mf.a);
-    if (!areaRatioOk(p, mc.a, mf.a, r2)) {
-      ++out.rejects.areaRatio;
-      continue;
-    }
-    const Shape sc = shapeOf(mc), se = shapeOf(me), sf = shapeOf(mf);
-    if (!centroidsOk(p, sc, se, r2)) {
-      ++out.rejects.centroid;
-      continue;
-    }
-    if (!shapeOk(p, sc, sf, discRadius(mc.a)) || !ellipseFillOk(p, mf.a, sf)) {
-      ++out.rejects.shape;
-      continue;
-    }
-    if (!colourOk(*in.mask, c, sc)) {
-      ++out.rejects.colour;
-      continue;
-    }
     CccCandidate cand;
-    cand.centre = ci;
-    cand.ring = c.enclosing;
-    cand.kind = c.white ? CccKind::kWhite : CccKind::kBlack;
-    cand.x = sf.x;
-    cand.y = sf.y;
-    cand.covXXQ8 = sf.cxx;
-    cand.covXYQ8 = sf.cxy;
-    cand.covYYQ8 = sf.cyy;
-    cand.centreArea = mc.a;
-    cand.ringArea = me.a;
-    (void)out.candidates.push_back(cand);  // a full vector refuses and counts; reported below
+    const Verdict v = judge(in, out, ci, out.shapeTests, cand);
+    count(out.rejects, v);
+    // the work bound: a full candidate list or the moment-test budget ends the search (counted as an overflow)
+    if (v == Verdict::kCandidate && !out.candidates.push_back(cand)) break;
+    if (out.shapeTests == maxShapeTests && ci + 1 < comps.size()) {
+      out.shapeTestCapHit = true;
+      break;
+    }
   }
-  if (out.candidates.overflowCount() != 0) return VisionError::kCandidateOverflow;
+  if (out.candidates.overflowCount() != 0 || out.shapeTestCapHit) return VisionError::kCandidateOverflow;
   return Status<VisionError>::ok();
 }
 

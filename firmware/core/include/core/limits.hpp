@@ -69,15 +69,19 @@ inline constexpr std::size_t kMaxComponents = 16384;
 inline constexpr std::size_t kMaxCccCandidates = 128;
 /// Windows in which the kind-biased masks are labelled per frame (vision/bias_windows.hpp): one per small
 /// mid-level component that may be a broken or swallowed ring, overlapping ones merged. The golden frames (target,
-/// fiducials, clutter) need 17 (median), 32 (p95); 64.
-inline constexpr std::size_t kMaxBiasWindows = 64;
+/// fiducials, clutter) need 17 (median), 32 (p95); 48.
+inline constexpr std::size_t kMaxBiasWindows = 48;
 /// Suspects considered per frame, in raster order (each is tested against every window: the work is suspects x
-/// windows): 4x the windows. A frame of noise specks has thousands of small components; its later ones are counted
+/// windows, ~10 instructions a test, 60 k at most): about 2.7x the windows. A frame of noise specks has thousands of small components; its later ones are counted
 /// as dropped.
-inline constexpr std::size_t kMaxBiasSuspects = 4 * kMaxBiasWindows;
+inline constexpr std::size_t kMaxBiasSuspects = 128;
 /// Pixels of those windows per frame: a quarter of a 640x480 frame (the golden frames: 22 k median, 47 k p95).
 /// It bounds the biased masks' labelling (a run per pixel at worst, limits the runs of the windows).
 inline constexpr uint32_t kMaxBiasWindowPixels = 76800;
+/// Centre/ring pairs per frame that reach pairing's moment tests (centroids, shapes: ~1.5 k instructions each, the
+/// rest of pairing is ~20 a component): as many as candidates may pass. Clutter rarely gets past the area ratio
+/// (the golden frames: <= 30); a frame of hundreds of rings stops at this many.
+inline constexpr uint32_t kMaxPairingShapeTests = uint32_t(kMaxCccCandidates);
 /// CCCs the front end reports per frame: every candidate can at most become one CCC.
 inline constexpr std::size_t kMaxCccs = kMaxCccCandidates;
 

@@ -12,7 +12,8 @@
 ///   minor/major axis ratio is >= minAxisRatio;
 /// - the paper's classification: the mask pixel at C's centroid has C's colour (white CCC: white centre).
 /// This rejects filled discs (no enclosing ring with one hole), arcs (no closed ring), ellipses and glyphs (area
-/// ratio), eccentric rings (centroids). Cost: linear in the number of components; no allocation.
+/// ratio), eccentric rings (centroids). Cost: linear in the number of components, plus ~1.5 k instructions for each
+/// pair that reaches the moment tests (at most PairingInput::maxShapeTests); no allocation.
 #include <cstdint>
 
 #include "core/fixed.hpp"
@@ -53,17 +54,23 @@ struct PairingInput {
   /// Which kinds of candidate to report: a kind-biased mask (threshold.hpp) is trusted for its own kind only.
   bool acceptWhite = true;
   bool acceptBlack = true;
+  /// Pairs that may reach the moment tests (the costly part; at most limits::kMaxPairingShapeTests): the caller's
+  /// share of its frame budget. Reaching it ends the search.
+  uint32_t maxShapeTests = limits::kMaxPairingShapeTests;
 };
 
 /// Caller-owned output and workspace (~48 KB).
 struct PairingOutput {
   StaticVector<CccCandidate, limits::kMaxCccCandidates> candidates;
   PairingRejects rejects;
+  uint32_t shapeTests = 0;        ///< pairs that reached the moment tests
+  bool shapeTestCapHit = false;   ///< maxShapeTests ended the search before the last component
   StaticVector<uint16_t, limits::kMaxComponents> holes;  ///< workspace: significant holes per component
 };
 
-/// Errors: kBadInput (null input); kCandidateOverflow when more than kMaxCccCandidates pass (the first ones in
-/// raster order are kept, the rest counted in candidates.overflowCount()). Allowed in the frame loop.
+/// Errors: kBadInput (null input); kCandidateOverflow when more than kMaxCccCandidates pass or the shape-test budget
+/// runs out first: the search ends there, the candidates found so far (in raster order) are kept, and
+/// candidates.overflowCount() / shapeTestCapHit say which. Allowed in the frame loop.
 Status<VisionError> run(const PairingInput& in, PairingOutput& out);
 
 }  // namespace arreg::vision
