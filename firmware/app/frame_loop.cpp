@@ -1,6 +1,7 @@
 #include "app/frame_loop.hpp"
 
 #include "app/pose_line.hpp"
+#include "app/target_pipeline.hpp"
 
 namespace arreg::app {
 namespace {
@@ -185,7 +186,7 @@ void FrameLoop::recognise() {
 /// The predictor learns this frame's registered patterns (their five centres and radii from the matches).
 void FrameLoop::observeTargets() {
   for (std::size_t i = 0; i < record_.targetCount; ++i) {
-    const target::TargetMatch& m = matches_[targetMatch_[i]];
+    const target::TargetMatch& m = posedMatches_[i];
     track::PatternObservation o;
     o.patternIndex = m.patternIndex;
     o.captureNs = record_.captureNs;
@@ -196,22 +197,18 @@ void FrameLoop::observeTargets() {
   predictor_.endFrame(record_.captureNs);
 }
 
+/// The poses, as `arreg poses` takes them (target_pipeline.hpp: overlap check, runners-up for failed matches).
 void FrameLoop::estimate() {
-  record_.poseFailures = 0;
-  record_.targetsDropped = 0;
-  for (std::size_t k = 0; k < matches_.size(); ++k) {
-    if (record_.targetCount == record_.targets.size()) {  // kMaxDrawnTargets (4) < kMaxTargets (8): not posed
-      ++record_.targetsDropped;
-      continue;
-    }
-    DrawnTarget& d = record_.targets[record_.targetCount];
-    d.model = nullptr;
-    if (estimator_.run(matches_[k], *config_.target, config_.camera, d.measured)) {
-      targetMatch_[record_.targetCount] = uint8_t(k);
-      ++record_.targetCount;
-    } else {
-      ++record_.poseFailures;
-    }
+  TargetPipelineReport report;
+  (void)poseTargets(matches_, recogniser_.alternates(), *config_.target, config_.camera, estimator_, poses_,
+                    &posedMatches_, report);
+  record_.poseFailures = report.poseFailures;
+  record_.targetsDropped = report.notPosed;
+  record_.alternatesUsed = report.alternatesUsed;
+  record_.targetCount = poses_.size();
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    record_.targets[i].model = nullptr;
+    record_.targets[i].measured = poses_[i];
   }
 }
 

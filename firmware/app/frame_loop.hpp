@@ -86,6 +86,7 @@ struct FrameRecord {
   uint32_t matches = 0;
   uint32_t poseFailures = 0;
   uint32_t targetsDropped = 0;  ///< recognised beyond limits::kMaxDrawnTargets: not posed nor drawn this frame
+  uint32_t alternatesUsed = 0;  ///< recogniser runners-up posed in place of a match whose pose failed
   uint32_t overlayCappedSegments = 0;  ///< segments not drawn: limits::kMaxRasterColumnsPerEye spent (both eyes)
   uint32_t imuBytes = 0;
   uint32_t imuSamples = 0;  ///< Xbus MTData2 samples decoded this frame (FrameLoop::imuSamples())
@@ -187,7 +188,8 @@ class FrameLoop {
   track::RoiFrontEnd roiFrontEnd_;
   track::RoiFrontEndStats roiStats_;
   uint32_t framesSinceFullSearch_ = 0;
-  std::array<uint8_t, limits::kMaxDrawnTargets> targetMatch_{};  ///< record_.targets[i] came from matches_[..]
+  StaticVector<pose::TargetPose, limits::kMaxDrawnTargets> poses_;
+  StaticVector<target::TargetMatch, limits::kMaxDrawnTargets> posedMatches_;  ///< the match of each of poses_
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs_;
   StaticVector<target::TargetMatch, limits::kMaxTargets> matches_;
   FrameRecord record_;

@@ -26,9 +26,26 @@ struct TargetPipelineReport {
   uint32_t poseFailures = 0;  ///< of those, poses rejected (degenerate, behind, reprojection)
   uint32_t alternatesUsed = 0;  ///< recogniser runners-up whose pose verified in place of a failed match
   bool recognitionCapHit = false;  ///< the recogniser's CCC or triple cap was hit this frame
+  uint32_t notPosed = 0;  ///< matches not posed because the pose output was full (kOutputFull)
 };
 
-/// Recognises the targets among `cccs`, then estimates each one's pose; `matches` is scratch (cleared), `poses`
+/// The first half: recognition into `matches` (cleared); `report` is reset. kOutputFull: the recogniser's output
+/// filled up (the best matches are kept; the second half may still run).
+Status<TargetPipelineError> recogniseTargets(const IVector<vision::Ccc>& cccs, const TargetModel& model,
+                                             target::Recogniser& recogniser, IVector<target::TargetMatch>& matches,
+                                             TargetPipelineReport& report);
+
+/// The second half: the pose of each match in order, then of the runners-up (`alternates`, the recogniser's) that
+/// share CCCs with a match whose pose failed; a pose that shares a CCC with an accepted one is not taken. `poses`
+/// (cleared) gets the accepted poses and `posed` (optional, cleared) their matches, in the same order. Adds to
+/// `report`'s pose counters.
+Status<TargetPipelineError> poseTargets(const IVector<target::TargetMatch>& matches,
+                                        const IVector<target::TargetMatch>& alternates, const TargetModel& model,
+                                        const CameraIntrinsics& camera, pose::PoseEstimator& estimator,
+                                        IVector<pose::TargetPose>& poses, IVector<target::TargetMatch>* posed,
+                                        TargetPipelineReport& report);
+
+/// Both halves: recognises the targets among `cccs`, then estimates each one's pose; `matches` is scratch (cleared), `poses`
 /// the output (cleared), in the recogniser's order, then any alternates used. A match whose pose fails
 /// (reprojection: an impostor) is left out and counted in `report`; the recogniser's runners-up that share CCCs
 /// with it are then tried, best score first, so the true target is not lost to an impostor. No two poses share
