@@ -35,7 +35,8 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
       (void)vision::run(vision::CandidateMergeInput{&pairing.candidates, &params}, merge);
     });
     maxCandidates = pairing.candidates.size();
-    candidateOverflow += pairing.candidates.overflowCount();
+    // a full candidate list or the spent moment-test budget: either way the search was cut short
+    candidateOverflow += pairing.candidates.overflowCount() + (pairing.shapeTestCapHit ? 1 : 0);
     fact(frame, "shape_tests_mid", pairing.shapeTests);
     fact(frame, "shape_test_cap_hit", pairing.shapeTestCapHit ? 1 : 0);
   }
