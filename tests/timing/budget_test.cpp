@@ -85,6 +85,20 @@ TEST_F(TimingBudget, TypicalFrames) {
   }
 }
 
+TEST_F(TimingBudget, TrackingModeFrames) {
+  const ProbeRun run = measure("tracking");
+  for (int i = 0; i < 3; ++i) {
+    const std::string f = "loop.typical" + std::to_string(i);
+    EXPECT_EQ(run.fact(f + "_search2", "loop_tracked"), 0) << f << ": searched in full";
+    EXPECT_EQ(run.fact(f + "_tracked", "loop_tracked"), 1) << f << ": processed in the predicted windows only";
+    EXPECT_GE(run.fact(f + "_tracked", "loop_targets"), 1) << f;
+    EXPECT_GT(run.fact(f + "_tracked", "loop_roi_windows"), 0) << f;
+    EXPECT_LE(run.fact(f + "_tracked", "loop_roi_pixels"),
+              long(limits::kMaxRoiWindows * limits::kMaxRoiWindowPx * limits::kMaxRoiWindowPx))
+        << f << ": the windows' capacity bounds the tracked frame";
+  }
+}
+
 TEST_F(TimingBudget, NoiseFillsTheComponentCapacity) {
   const ProbeRun run = measure("noise");
   EXPECT_EQ(run.fact("api.noise", "components_max"), long(limits::kMaxComponents));

@@ -54,7 +54,8 @@ struct StageRig {
 };
 
 struct LoopRig {
-  explicit LoopRig(Marks& marks);
+  /// `tracking`: FrameLoopConfig::roiTracking (off: every frame is searched in full).
+  explicit LoopRig(Marks& marks, bool tracking = false);
   /// One FrameLoop::step() on `img`, counted per frame-loop stage ("<frame>:capture", "<frame>:front_end", ...).
   void step(const std::string& frame, const test::TestImage& img);
 

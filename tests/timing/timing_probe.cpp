@@ -113,8 +113,9 @@ void StageRig::targetAndPose(Marks& marks, const std::string& frame) {
   fact(frame, "pose_iterations", iterations);
 }
 
-LoopRig::LoopRig(Marks& marks)
-    : profiling(marks, {"capture", "front_end", "target", "pose", "track", "overlay", "present"}), replay(profiling) {
+LoopRig::LoopRig(Marks& marks, bool tracking)
+    : profiling(marks, {"capture", "front_end", "target", "pose", "track", "overlay", "present"}),
+      replay(profiling, tracking) {
   // the names follow app::Stage; kStageCount guards against a stage added there and not here
   static_assert(app::kStageCount == 7, "name the new frame-loop stage in LoopRig's CountingClock");
 }
@@ -138,6 +139,9 @@ void LoopRig::step(const std::string& frame, const test::TestImage& img) {
   fact(frame, "loop_overlay_columns", columns);
   fact(frame, "loop_overlay_capped", r.overlayCappedSegments);
   fact(frame, "loop_targets_dropped", r.targetsDropped);
+  fact(frame, "loop_tracked", r.tracked ? 1 : 0);
+  fact(frame, "loop_roi_windows", r.roiWindows);
+  fact(frame, "loop_roi_pixels", r.roiPixels);
   fact(frame, "loop_runs", r.frontEnd.runs);
   fact(frame, "loop_components", r.frontEnd.components);
   fact(frame, "loop_run_overflows", r.frontEnd.runOverflows);
@@ -156,6 +160,21 @@ void frameBoth(Marks& marks, StageRig& rig, LoopRig& loop, const std::string& na
   rig.vision(marks, "api." + name, img);
   rig.targetAndPose(marks, "api." + name);
   for (int i = 0; i < (marks.underValgrind() ? 1 : repeats); ++i) loop.step("loop." + name, img);
+}
+
+/// ROI tracking mode (FrameLoopConfig::roiTracking): each typical frame once searched in full, which registers its
+/// target, twice ("loop.<frame>_search1", "_search2": the predictor needs two observations for its motion model),
+/// then once more, which the frame loop processes only in the predicted windows ("_tracked": front_end is then the
+/// windows' threshold, labelling, pairing and refinement).
+void trackingFrames(Marks& marks) {
+  for (int i = 0; i < 3; ++i) {
+    auto loop = std::make_unique<LoopRig>(marks, true);  // a fresh loop: no motion carried over between scenes
+    const test::TestImage img = typicalFrame(i);
+    const std::string name = "loop.typical" + std::to_string(i);
+    loop->step(name + "_search1", img);
+    loop->step(name + "_search2", img);
+    loop->step(name + "_tracked", img);
+  }
 }
 
 /// Eight targets (limits::kMaxTargetPoses) seen through a distorting lens with 1 px of centre noise, so the
@@ -250,9 +269,9 @@ int run(const std::string& scenario, int repeats) {
     frames.emplace_back("dots_over", dotsFrame(4, 4));
   } else if (scenario == "rings") {
     frames.emplace_back("rings", ringsFrame());
-  } else if (scenario != "recogniser" && scenario != "pose" && scenario != "overlay") {
+  } else if (scenario != "recogniser" && scenario != "pose" && scenario != "overlay" && scenario != "tracking") {
     std::fprintf(stderr, "timing_probe: unknown scenario '%s' (typical, noise, stripes, dots, rings, recogniser, "
-                 "pose, overlay)\n", scenario.c_str());
+                 "pose, overlay, tracking)\n", scenario.c_str());
     return 2;
   }
   marks.startCounting();
@@ -265,6 +284,7 @@ int run(const std::string& scenario, int repeats) {
     candidateRowsCccs(rig->cccs);
     rig->targetAndPose(marks, "rows");
   }
+  if (scenario == "tracking") trackingFrames(marks);
   if (scenario == "pose") poseWorst(marks, *rig);
   if (scenario == "overlay") overlayWorst(marks, *loop);
   if (!marks.underValgrind()) marks.printTimes();
