@@ -28,6 +28,7 @@
 #include "vision/pairing.hpp"
 #include "vision/params.hpp"
 #include "vision/refinement.hpp"
+#include "vision/refinement_budget.hpp"
 #include "vision/threshold.hpp"
 
 namespace arreg::app {
@@ -50,6 +51,7 @@ struct FrontEndStats {
   uint32_t duplicateCandidates = 0;  ///< candidates a kind-biased mask found again (merged away)
   uint32_t cccs = 0;             ///< CCCs reported
   uint32_t refinementRejects = 0;
+  uint32_t refinementDropped = 0;  ///< candidates beyond the refinement's pixel budget (refinement_budget.hpp)
   uint32_t noEdgeTiles = 0;      ///< threshold tiles without contrast (took a neighbour's threshold)
   uint32_t biasWindows = 0;      ///< windows the kind-biased masks were labelled in (Params::biasWindows)
   uint32_t biasWindowPixels = 0;

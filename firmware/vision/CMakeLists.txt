@@ -10,6 +10,7 @@ add_library(arreg_vision STATIC
   src/pairing.cpp
   src/candidate_merge.cpp
   src/bias_windows.cpp
+  src/refinement_budget.cpp
   src/refinement.cpp
 )
 target_include_directories(arreg_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -126,7 +126,8 @@ TEST_F(TimingBudget, RingsFillTheCandidateAndRecogniserCapacities) {
   const ProbeRun run = measure("rings");
   EXPECT_EQ(run.fact("api.rings", "candidates_max"), long(limits::kMaxCccCandidates));
   EXPECT_GT(run.fact("api.rings", "candidate_overflow"), 0);
-  EXPECT_EQ(run.fact("api.rings", "cccs"), long(limits::kMaxCccs)) << "every candidate refined";
+  EXPECT_GT(run.fact("api.rings", "refinement_dropped"), 0) << "kMaxRefinementPixels ends the refinement";
+  EXPECT_GT(run.fact("api.rings", "cccs"), 16) << "the candidates within the budget refined";
   EXPECT_GT(run.fact("api.rings", "cccs_dropped"), 0) << "more than kMaxTargetCccs white CCCs";
   EXPECT_EQ(run.fact("api.rings", "quad_cap_hit"), 1) << "the recogniser's search ended at kMaxQuadTests";
   EXPECT_GE(run.fact("loop.rings", "loop_candidate_overflows"), 1);

@@ -52,10 +52,15 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   }
   cccs.clear();
   if (labelFailures == 0) {
+    const std::size_t merged = merge.merged.size();
+    uint32_t dropped = 0;
     marks.section(frame + ":refinement", [&] {
+      dropped = vision::keepWithinRefinementBudget(merge.merged, params, limits::kMaxRefinementPixels);
       vision::RefinementOutput out{&cccs, 0};
       (void)vision::run(vision::RefinementInput{luma, &merge.merged, &params}, out);
     });
+    fact(frame, "refinement_dropped", dropped);
+    fact(frame, "refinement_candidates", (long long)merged);
   }
   fact(frame, "runs_max", (long long)maxRuns);
   fact(frame, "run_overflow", runOverflow);

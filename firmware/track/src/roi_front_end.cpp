@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "vision/refinement_budget.hpp"
+
 namespace arreg::track {
 namespace {
 
@@ -113,6 +115,8 @@ Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Cc
     if (!runWindow(in.frame, w, stats)) ++stats.overflows;
   }
   stats.candidates = uint32_t(all_.size());
+  // the full frame's refinement budget (refinement_budget.hpp); the windows' capacity keeps far below it
+  if (vision::keepWithinRefinementBudget(all_, *in.params, limits::kMaxRefinementPixels) != 0) ++stats.overflows;
   vision::RefinementOutput refined{&out, 0};
   const uint64_t t1 = now();
   const auto r = vision::run(vision::RefinementInput{in.frame, &all_, in.params}, refined);

@@ -82,6 +82,10 @@ inline constexpr uint32_t kMaxBiasWindowPixels = 76800;
 /// rest of pairing is ~20 a component): as many as candidates may pass. Clutter rarely gets past the area ratio
 /// (the golden frames: <= 30); a frame of hundreds of rings stops at this many.
 inline constexpr uint32_t kMaxPairingShapeTests = uint32_t(kMaxCccCandidates);
+/// Pixels the refinement may read per frame (vision/refinement_budget.hpp: three times each candidate's widest zone
+/// box). A typical golden frame needs 20-60 k (5-13 CCCs of r2 5-25 px); the budget holds 42 CCCs (a full target
+/// file's 2 patterns + 32 fiducials) of r2 ~ 12 px, or 8 of r2 ~ 28 px.
+inline constexpr uint32_t kMaxRefinementPixels = 160000;
 /// CCCs the front end reports per frame: every candidate can at most become one CCC.
 inline constexpr std::size_t kMaxCccs = kMaxCccCandidates;
 
