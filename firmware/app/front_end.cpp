@@ -152,7 +152,8 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   stats.candidates = uint32_t(merge_.merged.size());
   stats.duplicateCandidates = merge_.duplicates;
   if (!paired) ++counters_.candidateOverflows;  // kCandidateOverflow only: refine the ones kept
-  stats.refinementDropped = vision::keepWithinRefinementBudget(merge_.merged, params_, limits::kMaxRefinementPixels);
+  stats.refinementDropped = vision::keepWithinRefinementBudget(
+      merge_.merged, params_, limits::refinementPixelBudget(frame.width, frame.height));
   if (stats.refinementDropped != 0) ++counters_.candidateOverflows;
   vision::RefinementOutput refined{&out, 0};
   const auto r = vision::run(vision::RefinementInput{frame, &merge_.merged, &params_}, refined);

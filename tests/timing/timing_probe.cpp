@@ -55,7 +55,8 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
     const std::size_t merged = merge.merged.size();
     uint32_t dropped = 0;
     marks.section(frame + ":refinement", [&] {
-      dropped = vision::keepWithinRefinementBudget(merge.merged, params, limits::kMaxRefinementPixels);
+      dropped = vision::keepWithinRefinementBudget(merge.merged, params,
+                                                     limits::refinementPixelBudget(img.width, img.height));
       vision::RefinementOutput out{&cccs, 0};
       (void)vision::run(vision::RefinementInput{luma, &merge.merged, &params}, out);
     });

@@ -137,7 +137,9 @@ TEST(FrontEnd, AnyFrameSizeUpToTheLimit) {
   app::FrontEndStats stats;
   for (const auto& [w, h] : {std::pair{1280, 1024}, std::pair{333, 197}, std::pair{65, 61}}) {
     // CCCs near two opposite corners (so every tile column/row and the last partial word are exercised)
-    const double r2 = std::min(w, h) / 6.0;
+    // at most 50 px, the largest CCC at 300 mm from a 1280x1024 camera (the refinement's pixel budget is sized for
+    // such CCCs, limits::refinementPixelBudget)
+    const double r2 = std::min(50.0, std::min(w, h) / 6.0);
     const auto img = test::paint(w, h,
                                  {test::cccShape(1.6 * r2 + 0.3, 1.6 * r2 + 0.1, r2 / 2, r2, true),
                                   test::cccShape(w - 1.6 * r2 - 0.2, h - 1.6 * r2 - 0.4, r2 / 2, r2, false)},

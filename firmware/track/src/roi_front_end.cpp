@@ -116,7 +116,8 @@ Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Cc
   }
   stats.candidates = uint32_t(all_.size());
   // the full frame's refinement budget (refinement_budget.hpp); the windows' capacity keeps far below it
-  if (vision::keepWithinRefinementBudget(all_, *in.params, limits::kMaxRefinementPixels) != 0) ++stats.overflows;
+  if (vision::keepWithinRefinementBudget(
+          all_, *in.params, limits::refinementPixelBudget(in.frame.width, in.frame.height)) != 0) ++stats.overflows;
   vision::RefinementOutput refined{&out, 0};
   const uint64_t t1 = now();
   const auto r = vision::run(vision::RefinementInput{in.frame, &all_, in.params}, refined);

@@ -83,9 +83,13 @@ inline constexpr uint32_t kMaxBiasWindowPixels = 76800;
 /// (the golden frames: <= 30); a frame of hundreds of rings stops at this many.
 inline constexpr uint32_t kMaxPairingShapeTests = uint32_t(kMaxCccCandidates);
 /// Pixels the refinement may read per frame (vision/refinement_budget.hpp: three times each candidate's widest zone
-/// box). A typical golden frame needs 20-60 k (5-13 CCCs of r2 5-25 px); the budget holds 42 CCCs (a full target
-/// file's 2 patterns + 32 fiducials) of r2 ~ 12 px, or 8 of r2 ~ 28 px.
-inline constexpr uint32_t kMaxRefinementPixels = 160000;
+/// box): half the frame's pixels plus 64 k, so that a small frame still refines a few large CCCs. 640x480: 219 k,
+/// while a typical golden frame needs 20-60 k (5-13 CCCs of r2 5-25 px), 42 CCCs (a full target file's 2 patterns
+/// + 32 fiducials) of r2 ~ 15 px fit, or 5 of r2 ~ 50 px at 1280x1024 (300 mm).
+constexpr uint32_t refinementPixelBudget(int width, int height) {
+  return uint32_t(width) * uint32_t(height) / 2 + 65536;
+}
+inline constexpr uint32_t kMaxRefinementPixels = refinementPixelBudget(kMaxFrameWidth, kMaxFrameHeight);
 /// CCCs the front end reports per frame: every candidate can at most become one CCC.
 inline constexpr std::size_t kMaxCccs = kMaxCccCandidates;
 

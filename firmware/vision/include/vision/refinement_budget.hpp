@@ -1,7 +1,7 @@
 #pragma once
 /// @file refinement_budget.hpp
 /// The work bound of the refinement stage: its cost is proportional to the pixels its windows read, so the
-/// candidates of a frame are refined only while the sum of their window sizes fits limits::kMaxRefinementPixels.
+/// candidates of a frame are refined only while the sum of their window sizes fits limits::refinementPixelBudget.
 /// A candidate's size is the bounding box of its widest zone (the surround band's outer edge, normalised radius
 /// s = 1 + 3 (1 - rho) / 4, refinement.hpp) counted three times: the first pass reads it once, the second up to
 /// twice (its window is rescaled to the grey area, by at most 2x). Candidates beyond the budget are dropped in
