@@ -20,3 +20,5 @@ arreg_add_gtest(roi_exactness_property_test LABEL property
   LIBS arreg_app arreg_track)
 # The 32-bit targets' software 128-bit integer against the builtin (only where the builtin exists to compare with).
 arreg_add_gtest(int128_property_test LABEL property SOURCES int128_property_test.cpp LIBS arreg_core)
+# The threshold stage against its plain per-pixel reference (masks, tile thresholds, no-edge tiles).
+arreg_add_gtest(threshold_property_test LABEL property SOURCES threshold_property_test.cpp LIBS arreg_vision)
