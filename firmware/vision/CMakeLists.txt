@@ -3,7 +3,8 @@
 add_library(arreg_vision STATIC
   src/threshold.cpp
   src/pixel_kernels.cpp
-  src/pixel_kernels_x86.cpp
+  src/pixel_kernels_sse2.cpp
+  src/pixel_kernels_avx2.cpp
   src/pixel_kernels_neon.cpp
   src/morphology.cpp
   src/labelling.cpp

@@ -1,7 +1,7 @@
 // Every pixel-kernel implementation this CPU runs (SSE2/AVX2 on x86-64, NEON on aarch64, also under qemu-aarch64)
 // against the scalar reference, bit for bit: random rows and the edge cases (odd widths, widths that are not a
-// multiple of any vector size, stride > width, bands of 1..16 rows, all 0, all 255, full-range alternation,
-// thresholds equal to the pixel, grey and YUYV).
+// multiple of any vector size, stride > width, bands of 1..16 rows, 1..3 masks, all 0, all 255, full-range
+// alternation, thresholds equal to a pixel, grey and YUYV).
 #include "vision/pixel_kernels.hpp"
 
 #include <gtest/gtest.h>
@@ -72,46 +72,63 @@ void checkTileStats(const vision::PixelKernels& ref, const vision::PixelKernels&
   }
 }
 
-/// Thresholds for a row: random, all 0, all 255, or each equal to its pixel (or one below), the boundary of '>'.
+/// Tile thresholds for a band: random, all 0, all 255, or each equal to one of its tile's pixels (or one below),
+/// the boundary of '>'.
 std::vector<uint8_t> makeThresholds(std::mt19937& rng, const Band& b, int mode) {
-  std::vector<uint8_t> thr(kMaxWidth + 64);
-  for (int x = 0; x < int(thr.size()); ++x) {
-    const uint8_t pixel = x < b.width ? b.bytes[std::size_t(x) * std::size_t(b.step)] : 0;
+  std::vector<uint8_t> thr(kTiles + 1);
+  for (int t = 0; t < int(thr.size()); ++t) {
+    const int x = std::min(16 * t + int(rng() % 16), b.width - 1), y = int(rng() % unsigned(b.rows));
+    const uint8_t pixel = b.bytes[std::size_t(y * b.stride + x * b.step)];
     switch (mode) {
-      case 0: thr[std::size_t(x)] = uint8_t(rng()); break;
-      case 1: thr[std::size_t(x)] = 0; break;
-      case 2: thr[std::size_t(x)] = 255; break;
-      default: thr[std::size_t(x)] = uint8_t(pixel - (rng() % 2)); break;
+      case 0: thr[std::size_t(t)] = uint8_t(rng()); break;
+      case 1: thr[std::size_t(t)] = 0; break;
+      case 2: thr[std::size_t(t)] = 255; break;
+      default: thr[std::size_t(t)] = uint8_t(pixel - (rng() % 2)); break;
     }
   }
   return thr;
 }
 
+/// Mask rows of one band, kWords + 3 words apart; the words between rows must stay kCanary.
+struct MaskRows {
+  static constexpr int kStride = kWords + 3;
+  std::vector<uint64_t> words = std::vector<uint64_t>(std::size_t(kStride) * 16, kCanary);
+  uint64_t* row(int y) { return words.data() + std::ptrdiff_t(y) * kStride; }
+};
+
 void checkCompare(const vision::PixelKernels& ref, const vision::PixelKernels& k, const Band& b, std::mt19937& rng,
                   int fill) {
-  const std::vector<uint8_t> t0 = makeThresholds(rng, b, int(rng() % 4)), t1 = makeThresholds(rng, b, int(rng() % 4)),
-                             t2 = makeThresholds(rng, b, int(rng() % 4));
-  const uint8_t* thr[3] = {t0.data(), t1.data(), t2.data()};
-  uint64_t want[3][kWords + 1], got[3][kWords + 1], one[kWords + 1];
-  for (auto* a : {&want, &got}) {
-    for (auto& row : *a)
-      for (uint64_t& w : row) w = kCanary;
+  const int masks = 1 + int(rng() % 3);
+  std::vector<uint8_t> thr[3];
+  MaskRows want[3], got[3];
+  vision::CompareBand band{b.bytes.data(), b.stride, b.rows, b.step, b.width, masks, {}, {}, MaskRows::kStride};
+  for (int m = 0; m < 3; ++m) {
+    thr[m] = makeThresholds(rng, b, int(rng() % 4));
+    band.tileThreshold[m] = thr[m].data();
   }
-  for (uint64_t& w : one) w = kCanary;
+  static std::vector<uint8_t> scratch(vision::kCompareScratchBytes);
+  for (int m = 0; m < masks; ++m) band.dst[m] = want[m].row(0);
+  ref.compareBand(band, scratch.data());
+  std::fill(scratch.begin(), scratch.end(), uint8_t(rng()));  // the kernel must not depend on what is there
+  for (int m = 0; m < masks; ++m) band.dst[m] = got[m].row(0);
+  k.compareBand(band, scratch.data());
   const int words = (b.width + 63) / 64;
-  uint64_t* wantRows[3] = {want[0], want[1], want[2]};
-  uint64_t* gotRows[3] = {got[0], got[1], got[2]};
-  ref.compareRow3(b.bytes.data(), b.step, b.width, thr, wantRows);
-  k.compareRow3(b.bytes.data(), b.step, b.width, thr, gotRows);
-  k.compareRow(b.bytes.data(), b.step, b.width, thr[1], one);
   const uint64_t lastMask = b.width % 64 == 0 ? ~uint64_t(0) : (uint64_t(1) << (b.width % 64)) - 1;
   for (int m = 0; m < 3; ++m) {
-    for (int w = 0; w < words; ++w) ASSERT_EQ(want[m][w], got[m][w]) << where(k.name, b, fill) << " mask " << m;
-    ASSERT_EQ(got[m][words], kCanary) << where(k.name, b, fill) << ": wrote past the row";
-    ASSERT_EQ(want[m][words - 1] & ~lastMask, 0u) << "reference set bits past the width";
+    for (int y = 0; y < 16; ++y) {
+      for (int w = 0; w < MaskRows::kStride; ++w) {
+        const bool written = m < masks && y < b.rows && w < words;
+        ASSERT_EQ(want[m].row(y)[w], got[m].row(y)[w])
+            << where(k.name, b, fill) << " masks " << masks << " mask " << m << " row " << y << " word " << w;
+        if (!written) {
+          ASSERT_EQ(got[m].row(y)[w], kCanary) << where(k.name, b, fill) << ": wrote past the row";
+        }
+      }
+      if (m < masks && y < b.rows) {
+        ASSERT_EQ(want[m].row(y)[words - 1] & ~lastMask, 0u) << "bits past the width";
+      }
+    }
   }
-  for (int w = 0; w < words; ++w) ASSERT_EQ(one[w], want[1][w]) << where(k.name, b, fill) << " single mask";
-  ASSERT_EQ(one[words], kCanary) << where(k.name, b, fill) << ": wrote past the row";
 }
 
 /// The implementations a build must have: SSE2 on x86-64, NEON on aarch64 (so this test cannot pass by having
@@ -186,11 +203,17 @@ TEST(PixelKernels, ScalarReferenceFollowsItsDefinition) {
         ASSERT_EQ(lo[t], mn) << "width " << width << " tile " << t;
         ASSERT_EQ(hi[t], mx) << "width " << width << " tile " << t;
       }
-      std::vector<uint8_t> thr = makeThresholds(rng, b, 0);
-      uint64_t dst[kWords];
-      ref.compareRow(b.bytes.data(), step, width, thr.data(), dst);
-      for (int x = 0; x < width; ++x) {
-        ASSERT_EQ((dst[x / 64] >> (x % 64)) & 1u, at(x, 0) > thr[std::size_t(x)] ? 1u : 0u) << "x " << x;
+      const std::vector<uint8_t> thr = makeThresholds(rng, b, 0);
+      MaskRows dst;
+      uint8_t scratch[vision::kCompareScratchBytes];
+      ref.compareBand(vision::CompareBand{b.bytes.data(), b.stride, b.rows, step, width, 1, {thr.data()},
+                                          {dst.row(0)}, MaskRows::kStride},
+                      scratch);
+      for (int y = 0; y < 5; ++y) {
+        for (int x = 0; x < width; ++x) {
+          ASSERT_EQ((dst.row(y)[x / 64] >> (x % 64)) & 1u, at(x, y) > thr[std::size_t(x / 16)] ? 1u : 0u)
+              << "x " << x << " y " << y;
+        }
       }
     }
   }

@@ -126,17 +126,22 @@ void WindowThreshold::tileThresholds(const vision::Params& p) {
   }
 }
 
-void WindowThreshold::compare(const std::array<uint8_t, kMaxTiles * kMaxTiles>& thr, vision::PackedMask& out) const {
+void WindowThreshold::compare(const std::array<uint8_t, kMaxTiles * kMaxTiles>& thr, vision::PackedMask& out) {
   (void)out.reshape(w_, h_);  // w_, h_ <= kMaxRoiWindowPx: always fits
-  const std::ptrdiff_t off = std::ptrdiff_t(x0_) * frame_.stepBytes;
-  const vision::CompareRowFn compareRow = vision::pixelKernels().compareRow;
-  std::array<uint8_t, kMaxTiles * kTile> pixelThr;  // the tile thresholds of one tile row, one per pixel
-  for (int y = 0; y < h_; ++y) {
-    if (y % kTile == 0) {
-      const uint8_t* tileThr = thr.data() + std::size_t(y / kTile) * kMaxTiles;
-      for (int x = 0; x < w_; ++x) pixelThr[std::size_t(x)] = tileThr[x / kTile];
-    }
-    compareRow(frame_.row(y0_ + y) + off, frame_.stepBytes, w_, pixelThr.data(), out.row(y));
+  const vision::CompareBandFn compareBand = vision::pixelKernels().compareBand;
+  vision::CompareBand band;
+  band.strideBytes = frame_.strideBytes;
+  band.stepBytes = frame_.stepBytes;
+  band.width = w_;
+  band.masks = 1;
+  band.dstStrideWords = out.wordsPerRow();
+  for (int ty = 0; ty < tilesY_; ++ty) {
+    const int y = ty * kTile;
+    band.top = frame_.row(y0_ + y) + std::ptrdiff_t(x0_) * frame_.stepBytes;
+    band.rows = std::min(kTile, h_ - y);
+    band.tileThreshold[0] = thr.data() + std::size_t(ty) * kMaxTiles;
+    band.dst[0] = out.row(y);
+    compareBand(band, scratch_.data());
   }
 }
 

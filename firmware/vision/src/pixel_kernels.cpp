@@ -21,14 +21,17 @@ void tileStatsBandScalar(const uint8_t* top, std::ptrdiff_t strideBytes, int row
   }
 }
 
-void compareRowScalar(const uint8_t* row, int stepBytes, int width, const uint8_t* thr, uint64_t* dst) {
-  for (int k = 0; k < (width + 63) / 64; ++k) dst[k] = 0;
-  compareTailScalar(row, stepBytes, 0, width, thr, dst);
-}
-
-void compareRow3Scalar(const uint8_t* row, int stepBytes, int width, const uint8_t* const thr[3],
-                       uint64_t* const dst[3]) {
-  for (int m = 0; m < 3; ++m) compareRowScalar(row, stepBytes, width, thr[m], dst[m]);
+/// The definition, one mask and one row at a time.
+void compareBandScalar(const CompareBand& band, uint8_t* /*scratch*/) {
+  const int words = (band.width + 63) / 64;
+  for (int m = 0; m < band.masks; ++m) {
+    for (int y = 0; y < band.rows; ++y) {
+      uint64_t* dst = band.dst[m] + std::ptrdiff_t(y) * band.dstStrideWords;
+      for (int k = 0; k < words; ++k) dst[k] = 0;
+      compareTailScalar(band.top + std::ptrdiff_t(y) * band.strideBytes, band.stepBytes, 0, band.width,
+                        band.tileThreshold[m], dst);
+    }
+  }
 }
 
 }  // namespace
@@ -46,13 +49,14 @@ void tileStatsPairScalar(const uint8_t* a, const uint8_t* b, int stepBytes, int 
   }
 }
 
-void compareTailScalar(const uint8_t* row, int stepBytes, int x0, int width, const uint8_t* thr, uint64_t* dst) {
+void compareTailScalar(const uint8_t* row, int stepBytes, int x0, int width, const uint8_t* tileThreshold,
+                       uint64_t* dst) {
   for (int x = x0; x < width; ++x) {
-    if (row[std::ptrdiff_t(x) * stepBytes] > thr[x]) dst[x >> 6] |= uint64_t(1) << (x & 63);
+    if (row[std::ptrdiff_t(x) * stepBytes] > tileThreshold[x / kTile]) dst[x >> 6] |= uint64_t(1) << (x & 63);
   }
 }
 
-const PixelKernels kScalarKernels{"scalar", tileStatsBandScalar, compareRowScalar, compareRow3Scalar};
+const PixelKernels kScalarKernels{"scalar", tileStatsBandScalar, compareBandScalar};
 
 }  // namespace detail
 

@@ -15,10 +15,15 @@ extern const PixelKernels kAvx2Kernels;  ///< only to be called when the CPU has
 extern const PixelKernels kNeonKernels;
 #endif
 
+/// Bytes of CompareBandFn scratch per mask (one per pixel of the widest row).
+inline constexpr std::size_t kScratchRowBytes = kCompareScratchBytes / 3;
+
 /// Tile statistics of one row pair (a, b) of pixels [x0, width), scalar; x0 even.
 void tileStatsPairScalar(const uint8_t* a, const uint8_t* b, int stepBytes, int x0, int width, uint8_t* lo,
                          uint8_t* hi);
-/// Bits [x0, width) of a compared row ORed into dst (their words must hold zero there), scalar.
-void compareTailScalar(const uint8_t* row, int stepBytes, int x0, int width, const uint8_t* thr, uint64_t* dst);
+/// Bits [x0, width) of a compared row (pixel x against tileThreshold[x / 16]) ORed into the row's words dst (they
+/// must hold zero there), scalar.
+void compareTailScalar(const uint8_t* row, int stepBytes, int x0, int width, const uint8_t* tileThreshold,
+                       uint64_t* dst);
 
 }  // namespace arreg::vision::detail

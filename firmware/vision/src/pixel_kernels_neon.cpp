@@ -1,6 +1,6 @@
 // NEON pixel kernels (pixel_kernels.hpp) for aarch64, where Advanced SIMD is always present. vrhaddq_u8 is the
 // same rounding-up average as SSE2's pavgb and the reference's mean2; vld2q_u8 splits YUYV into luma and chroma.
-// Partial tiles and words at the row end go to the scalar reference.
+// A 16-pixel tile is one vector. Partial tiles at the row end go to the scalar reference.
 #if defined(__aarch64__)
 #include <arm_neon.h>
 
@@ -13,41 +13,54 @@ namespace {
 
 constexpr int kTile = 16;
 
-inline const uint8_t* pairRow(const uint8_t* top, std::ptrdiff_t stride, int rows, int y) {
+inline const uint8_t* bandRow(const uint8_t* top, std::ptrdiff_t stride, int rows, int y) {
   return top + std::ptrdiff_t(std::min(y, rows - 1)) * stride;
 }
 
-inline void clearWords(uint64_t* dst, int width) {
-  for (int k = 0; k < (width + 63) / 64; ++k) dst[k] = 0;
-}
-
 /// 16 luma bytes from pixel x: grey as is, YUYV de-interleaved (the even bytes).
-inline uint8x16_t loadLuma16(const uint8_t* row, int stepBytes, int x) {
-  if (stepBytes == 1) return vld1q_u8(row + x);
-  return vld2q_u8(row + 2 * x).val[0];
+template <int Step>
+inline uint8x16_t loadLuma16(const uint8_t* row, int x) {
+  if constexpr (Step == 1) {
+    return vld1q_u8(row + x);
+  } else {
+    return vld2q_u8(row + 2 * x).val[0];
+  }
 }
 
-void tileStatsBandNeon(const uint8_t* top, std::ptrdiff_t stride, int rows, int stepBytes, int width, uint8_t* lo,
-                       uint8_t* hi) {
+/// The 2x2 means of a tile's row pair, each in both bytes of its pixel pair (the vertical average averaged with
+/// its pair-swapped self), so no lane needs masking for min or max.
+template <int Step>
+inline uint8x16_t pairMeans16(const uint8_t* a, const uint8_t* b, int x) {
+  const uint8x16_t vert = vrhaddq_u8(loadLuma16<Step>(a, x), loadLuma16<Step>(b, x));
+  return vrhaddq_u8(vert, vrev16q_u8(vert));
+}
+
+template <int Step>
+void tileStatsNeon(const uint8_t* top, std::ptrdiff_t stride, int rows, int width, uint8_t* lo, uint8_t* hi) {
   const int full = width / kTile;
-  const uint8x16_t oddBytes = vreinterpretq_u8_u16(vdupq_n_u16(0xFF00));  // odd lanes: neutral for min and max
   for (int t = 0; t < full; ++t) {
     uint8x16_t mn = vdupq_n_u8(0xFF), mx = vdupq_n_u8(0);
     for (int y = 0; y < rows; y += 2) {
-      const uint8x16_t vert = vrhaddq_u8(loadLuma16(pairRow(top, stride, rows, y), stepBytes, t * kTile),
-                                         loadLuma16(pairRow(top, stride, rows, y + 1), stepBytes, t * kTile));
-      // even lanes: the 2x2 mean of columns 2i, 2i + 1
-      const uint8x16_t q = vrhaddq_u8(vert, vextq_u8(vert, vdupq_n_u8(0), 1));
-      mn = vminq_u8(mn, vorrq_u8(q, oddBytes));
-      mx = vmaxq_u8(mx, vbicq_u8(q, oddBytes));
+      const uint8x16_t q = pairMeans16<Step>(bandRow(top, stride, rows, y), bandRow(top, stride, rows, y + 1), kTile * t);
+      mn = vminq_u8(mn, q);
+      mx = vmaxq_u8(mx, q);
     }
     lo[t] = std::min(lo[t], vminvq_u8(mn));
     hi[t] = std::max(hi[t], vmaxvq_u8(mx));
   }
   if (full * kTile >= width) return;
   for (int y = 0; y < rows; y += 2) {
-    tileStatsPairScalar(pairRow(top, stride, rows, y), pairRow(top, stride, rows, y + 1), stepBytes, full * kTile,
-                        width, lo, hi);
+    tileStatsPairScalar(bandRow(top, stride, rows, y), bandRow(top, stride, rows, y + 1), Step, full * kTile, width,
+                        lo, hi);
+  }
+}
+
+void tileStatsBandNeon(const uint8_t* top, std::ptrdiff_t stride, int rows, int stepBytes, int width, uint8_t* lo,
+                       uint8_t* hi) {
+  if (stepBytes == 1) {
+    tileStatsNeon<1>(top, stride, rows, width, lo, hi);
+  } else {
+    tileStatsNeon<2>(top, stride, rows, width, lo, hi);
   }
 }
 
@@ -61,43 +74,49 @@ inline uint64_t foldBits(const uint8x16_t c[4]) {
   return vgetq_lane_u64(vreinterpretq_u64_u8(vpaddq_u8(p, p)), 0);
 }
 
-/// The mask word of pixels x .. x + 63 from their luma l[4] against thr.
-inline uint64_t greater64(const uint8x16_t l[4], const uint8_t* thr) {
-  uint8x16_t c[4];
-  for (int i = 0; i < 4; ++i) c[i] = vcgtq_u8(l[i], vld1q_u8(thr + 16 * i));
-  return foldBits(c);
-}
-
-inline void loadLuma64(const uint8_t* row, int stepBytes, int x, uint8x16_t l[4]) {
-  for (int i = 0; i < 4; ++i) l[i] = loadLuma16(row, stepBytes, x + 16 * i);
-}
-
-void compareRowNeon(const uint8_t* row, int stepBytes, int width, const uint8_t* thr, uint64_t* dst) {
-  clearWords(dst, width);
-  const int full = width / 64;
-  for (int k = 0; k < full; ++k) {
-    uint8x16_t l[4];
-    loadLuma64(row, stepBytes, 64 * k, l);
-    dst[k] = greater64(l, thr + 64 * k);
+/// The mask words k of one row for every mask, from `tiles` (1..4) full tiles of luma l (one load for all masks):
+/// each tile's threshold duplicated over its vector; zero bits for absent tiles.
+inline void maskWords(const CompareBand& band, const uint8x16_t l[4], int tiles, int k, uint64_t* const dst[3]) {
+  for (int m = 0; m < band.masks; ++m) {
+    uint8x16_t c[4] = {vdupq_n_u8(0), vdupq_n_u8(0), vdupq_n_u8(0), vdupq_n_u8(0)};
+    for (int i = 0; i < tiles; ++i) c[i] = vcgtq_u8(l[i], vdupq_n_u8(band.tileThreshold[m][4 * k + i]));
+    dst[m][k] = foldBits(c);
   }
-  compareTailScalar(row, stepBytes, full * 64, width, thr, dst);
 }
 
-void compareRow3Neon(const uint8_t* row, int stepBytes, int width, const uint8_t* const thr[3],
-                     uint64_t* const dst[3]) {
-  for (int m = 0; m < 3; ++m) clearWords(dst[m], width);
-  const int full = width / 64;
-  for (int k = 0; k < full; ++k) {
+template <int Step>
+void compareNeon(const CompareBand& band) {
+  const int fullTiles = band.width / kTile, fullWords = fullTiles / 4;
+  for (int y = 0; y < band.rows; ++y) {
+    const uint8_t* row = band.top + std::ptrdiff_t(y) * band.strideBytes;
+    uint64_t* dst[3] = {};
+    for (int m = 0; m < band.masks; ++m) dst[m] = band.dst[m] + std::ptrdiff_t(y) * band.dstStrideWords;
     uint8x16_t l[4];
-    loadLuma64(row, stepBytes, 64 * k, l);  // one read of the pixels for the three masks
-    for (int m = 0; m < 3; ++m) dst[m][k] = greater64(l, thr[m] + 64 * k);
+    for (int k = 0; k < fullWords; ++k) {
+      for (int i = 0; i < 4; ++i) l[i] = loadLuma16<Step>(row, 64 * k + kTile * i);
+      maskWords(band, l, 4, k, dst);
+    }
+    if (fullTiles * kTile == band.width && fullTiles % 4 == 0) continue;
+    // the partial last word: its full tiles by vector, then the scalar reference
+    for (int i = 0; i < fullTiles % 4; ++i) l[i] = loadLuma16<Step>(row, 64 * fullWords + kTile * i);
+    maskWords(band, l, fullTiles % 4, fullWords, dst);
+    for (int m = 0; m < band.masks; ++m) {
+      compareTailScalar(row, Step, fullTiles * kTile, band.width, band.tileThreshold[m], dst[m]);
+    }
   }
-  for (int m = 0; m < 3; ++m) compareTailScalar(row, stepBytes, full * 64, width, thr[m], dst[m]);
+}
+
+void compareBandNeon(const CompareBand& band, uint8_t* /*scratch*/) {
+  if (band.stepBytes == 1) {
+    compareNeon<1>(band);
+  } else {
+    compareNeon<2>(band);
+  }
 }
 
 }  // namespace
 
-const PixelKernels kNeonKernels{"neon", tileStatsBandNeon, compareRowNeon, compareRow3Neon};
+const PixelKernels kNeonKernels{"neon", tileStatsBandNeon, compareBandNeon};
 
 }  // namespace arreg::vision::detail
 #endif

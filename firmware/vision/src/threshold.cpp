@@ -1,7 +1,6 @@
 #include "vision/threshold.hpp"
 
 #include <algorithm>
-#include <cstring>
 
 #include "vision/pixel_kernels.hpp"
 
@@ -17,19 +16,19 @@ bool validInput(const ThresholdInput& in) {
          in.image.height <= limits::kMaxFrameHeight && (in.image.stepBytes == 1 || in.image.stepBytes == 2);
 }
 
-/// Min and max of the 2x2 means of one tile row's row pairs, per tile (see threshold.hpp).
-void tileRowStats(const LumaView& img, int ty, ThresholdOutput& out) {
-  const int y0 = ty * kTile;
-  const int y1 = std::min(y0 + kTile, img.height);
-  uint8_t lo[limits::kMaxTilesX], hi[limits::kMaxTilesX];
-  std::fill(lo, lo + out.tilesX, uint8_t(255));
-  std::fill(hi, hi + out.tilesX, uint8_t(0));
-  pixelKernels().tileStatsBand(img.row(y0), img.strideBytes, y1 - y0, img.stepBytes, img.width, lo, hi);
-  uint16_t* mn = out.tileMin4.data() + std::size_t(ty) * out.tilesX;
-  uint16_t* mx = out.tileMax4.data() + std::size_t(ty) * out.tilesX;
-  for (int tx = 0; tx < out.tilesX; ++tx) {
-    mn[tx] = uint16_t(4 * lo[tx]);
-    mx[tx] = uint16_t(4 * hi[tx]);
+using TileGrid = std::array<uint8_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY>;
+
+/// Min and max of the 2x2 means of every tile (see threshold.hpp), one kernel call per tile row.
+void tileStats(const LumaView& img, ThresholdOutput& out) {
+  const TileStatsBandFn stats = pixelKernels().tileStatsBand;
+  const std::size_t n = std::size_t(out.tilesX) * out.tilesY;
+  std::fill_n(out.tileMin.begin(), n, uint8_t(255));
+  std::fill_n(out.tileMax.begin(), n, uint8_t(0));
+  for (int ty = 0; ty < out.tilesY; ++ty) {
+    const int y0 = ty * kTile;
+    const std::size_t r = std::size_t(ty) * std::size_t(out.tilesX);
+    stats(img.row(y0), img.strideBytes, std::min(kTile, img.height - y0), img.stepBytes, img.width,
+          out.tileMin.data() + r, out.tileMax.data() + r);
   }
 }
 
@@ -38,33 +37,13 @@ void tileRowStats(const LumaView& img, int ty, ThresholdOutput& out) {
 uint16_t noiseFloor(ThresholdOutput& out) {
   out.rangeHistogram.fill(0);
   const std::size_t n = std::size_t(out.tilesX) * out.tilesY;
-  for (std::size_t k = 0; k < n; ++k) ++out.rangeHistogram[std::size_t(out.tileMax4[k] - out.tileMin4[k]) / 4];
+  for (std::size_t k = 0; k < n; ++k) ++out.rangeHistogram[out.tileMax[k] - out.tileMin[k]];
   std::size_t seen = 0;
   for (std::size_t b = 0; b < out.rangeHistogram.size(); ++b) {
     seen += out.rangeHistogram[b];
     if (4 * seen >= n) return uint16_t(b);
   }
   return 255;
-}
-
-/// Threshold of tile k whose neighbourhood [lo, hi] (4x grey) has an edge: the mid-range, except for a tile that
-/// is uniform itself (own range below the edge criterion). Such a tile holds no edge, so it gets one colour: the
-/// side of the mid-range its own middle lies on, with the threshold halfway between its own extreme and the
-/// neighbourhood's opposite one. Otherwise noise would flip its pixels whenever the mid-range falls on its level:
-/// an edge that is only a sliver at the far side of the neighbourhood, or a grey background halfway between the
-/// black and white inks of nearby clutter (which turned such areas into thousands of noise runs).
-int edgeThreshold(const ThresholdOutput& out, std::size_t k, int lo, int hi, int minRange4) {
-  const int ownLo = out.tileMin4[k], ownHi = out.tileMax4[k];
-  const int mid = (lo + hi) / 2;
-  if (ownHi - ownLo < minRange4) return (ownLo + ownHi) / 2 >= mid ? (lo + ownLo) / 8 : (ownHi + hi) / 8;
-  return mid / 4;
-}
-
-/// The kind-biased threshold of an edge tile: lo + percent (hi - lo) / 100 of its neighbourhood (4x grey in,
-/// grey out). A tile that is uniform itself keeps its one-colour threshold `mid` (it holds no edge to bias).
-int biasedThreshold(const ThresholdOutput& out, std::size_t k, int lo, int hi, int minRange4, int percent, int mid) {
-  if (out.tileMax4[k] - out.tileMin4[k] < minRange4) return mid;
-  return (lo * 100 + (hi - lo) * percent) / 400;
 }
 
 /// Stores tile k's three thresholds (mid-level, white-CCC biased, black-CCC biased).
@@ -74,134 +53,153 @@ void setThresholds(ThresholdOutput& out, std::size_t k, int mid, int white, int 
   out.tileThresholdBlackCcc[k] = uint8_t(black);
 }
 
-/// The 3x3 neighbourhood extremes in two separable passes: this one takes each tile's row neighbours (tx - 1 ..
-/// tx + 1, clipped) into rowMin4 / rowMax4, the caller the column neighbours of those (the same min and max).
-void neighbourhoodRows(ThresholdOutput& out) {
-  const int nx = out.tilesX;
-  for (int ty = 0; ty < out.tilesY; ++ty) {
+/// Each tile's min (max) with its row neighbours tx - 1 .. tx + 1, clipped: the first, separable pass of the 3x3
+/// neighbourhood extremes.
+void rowExtremes(const TileGrid& in, int nx, int ny, bool isMax, TileGrid& out) {
+  auto pick = [isMax](uint8_t a, uint8_t b) { return isMax ? std::max(a, b) : std::min(a, b); };
+  for (int ty = 0; ty < ny; ++ty) {
+    const uint8_t* a = in.data() + std::size_t(ty) * std::size_t(nx);
+    uint8_t* o = out.data() + std::size_t(ty) * std::size_t(nx);
+    if (nx == 1) {
+      o[0] = a[0];
+      continue;
+    }
+    o[0] = pick(a[0], a[1]);
+    for (int tx = 1; tx + 1 < nx; ++tx) o[tx] = pick(pick(a[tx - 1], a[tx]), a[tx + 1]);
+    o[nx - 1] = pick(a[nx - 2], a[nx - 1]);
+  }
+}
+
+/// The edge criterion and the biases of one frame, grey levels.
+struct TileRule {
+  int minRange;  ///< max(minTileContrast, noiseFloorFactor x noise floor)
+  int minPercent, whitePercent, blackPercent;
+};
+
+/// Thresholds of edge tile k whose neighbourhood is [lo, hi]: the mid-range, and lo + percent % of the range for
+/// the biased masks. A tile that is uniform itself (own range below the edge criterion) holds no edge, so it gets
+/// one colour in all three masks: the side of the mid-range its own middle lies on, with the threshold halfway
+/// between its own extreme and the neighbourhood's opposite one. Otherwise noise would flip its pixels whenever
+/// the mid-range falls on its level: an edge that is only a sliver at the far side of the neighbourhood, or a grey
+/// background halfway between the black and white inks of nearby clutter (which turned such areas into thousands
+/// of noise runs).
+void edgeThresholds(ThresholdOutput& out, std::size_t k, int lo, int hi, const TileRule& rule) {
+  const int ownLo = out.tileMin[k], ownHi = out.tileMax[k];
+  if (ownHi - ownLo < rule.minRange) {
+    const int one = ownLo + ownHi >= lo + hi ? (lo + ownLo) / 2 : (ownHi + hi) / 2;
+    setThresholds(out, k, one, one, one);
+    return;
+  }
+  const int range = hi - lo;
+  setThresholds(out, k, (lo + hi) / 2, lo + range * rule.whitePercent / 100, lo + range * rule.blackPercent / 100);
+}
+
+/// Every edge tile's thresholds from its 3x3 neighbourhood (the column pass over rowMin / rowMax); a no-edge tile
+/// gets distance kFar and its thresholds later (propagateThresholds reaches every tile when one has an edge).
+/// Returns the number of no-edge tiles.
+uint32_t neighbourhoodThresholds(ThresholdOutput& out, const TileRule& rule) {
+  const int nx = out.tilesX, ny = out.tilesY;
+  uint32_t noEdge = 0;
+  for (int ty = 0; ty < ny; ++ty) {
     const std::size_t r = std::size_t(ty) * std::size_t(nx);
+    const std::size_t up = std::size_t(std::max(ty - 1, 0)) * std::size_t(nx);
+    const std::size_t down = std::size_t(std::min(ty + 1, ny - 1)) * std::size_t(nx);
     for (int tx = 0; tx < nx; ++tx) {
-      const std::size_t i0 = r + std::size_t(std::max(tx - 1, 0)), i1 = r + std::size_t(std::min(tx + 1, nx - 1));
-      uint16_t lo = out.tileMin4[i0], hi = out.tileMax4[i0];
-      for (std::size_t i = i0 + 1; i <= i1; ++i) {
-        lo = std::min(lo, out.tileMin4[i]);
-        hi = std::max(hi, out.tileMax4[i]);
-      }
-      out.rowMin4[r + std::size_t(tx)] = lo;
-      out.rowMax4[r + std::size_t(tx)] = hi;
-    }
-  }
-}
-
-bool neighbourhoodThresholds(ThresholdOutput& out, const Params& p) {
-  bool any = false;
-  out.noiseFloor = noiseFloor(out);
-  const int minRange4 = 4 * std::max<int>(p.minTileContrast, p.noiseFloorFactor * out.noiseFloor);
-  const int minPercent = p.minTileContrastPercent;
-  neighbourhoodRows(out);
-  const std::size_t nx = std::size_t(out.tilesX);
-  for (int ty = 0; ty < out.tilesY; ++ty) {
-    const std::size_t j0 = std::size_t(std::max(ty - 1, 0)), j1 = std::size_t(std::min(ty + 1, out.tilesY - 1));
-    for (int tx = 0; tx < out.tilesX; ++tx) {
-      uint16_t lo = 0xFFFF, hi = 0;
-      for (std::size_t j = j0; j <= j1; ++j) {
-        lo = std::min(lo, out.rowMin4[j * nx + std::size_t(tx)]);
-        hi = std::max(hi, out.rowMax4[j * nx + std::size_t(tx)]);
-      }
-      const std::size_t k = std::size_t(ty) * out.tilesX + tx;
-      const int range = int(hi) - int(lo);
-      const bool edge = range >= minRange4 && range * 100 >= int(hi) * minPercent;
-      if (edge) {
-        const int mid = edgeThreshold(out, k, lo, hi, minRange4);
-        setThresholds(out, k, mid, biasedThreshold(out, k, lo, hi, minRange4, p.whiteCccThresholdPercent, mid),
-                      biasedThreshold(out, k, lo, hi, minRange4, p.blackCccThresholdPercent, mid));
-      } else {
-        const int mid = (int(lo) + int(hi)) / 8;
-        setThresholds(out, k, mid, mid, mid);
-      }
+      const std::size_t k = r + std::size_t(tx);
+      const int lo = std::min({out.rowMin[up + std::size_t(tx)], out.rowMin[k], out.rowMin[down + std::size_t(tx)]});
+      const int hi = std::max({out.rowMax[up + std::size_t(tx)], out.rowMax[k], out.rowMax[down + std::size_t(tx)]});
+      const int range = hi - lo;
+      const bool edge = range >= rule.minRange && range * 100 >= hi * rule.minPercent;
       out.tileDistance[k] = edge ? 0 : kFar;
-      any = any || edge;
+      out.tileSource[k] = uint16_t(k);
+      if (edge) edgeThresholds(out, k, lo, hi, rule);
+      noEdge += edge ? 0 : 1;
     }
   }
-  return any;
+  return noEdge;
 }
 
-/// No-edge tiles take the threshold of the nearest (city-block) tile with contrast: one forward and one backward
-/// raster pass, each looking at the two neighbours already visited.
+/// Tile k takes `from`'s nearest edge tile when that is closer (strictly: the first neighbour looked at wins a tie).
+inline void relax(ThresholdOutput& out, std::size_t k, std::size_t from, uint16_t& d) {
+  if (out.tileDistance[from] + 1 < d) {  // kFar + 1 never is
+    d = uint16_t(out.tileDistance[from] + 1);
+    out.tileSource[k] = out.tileSource[from];
+  }
+}
+
+/// No-edge tiles take the thresholds of the nearest (city-block) edge tile: one forward and one backward raster
+/// pass, each looking at the two neighbours already visited, tracking the edge tile's index (edge tiles never
+/// change, so its thresholds are copied once at the end).
 void propagateThresholds(ThresholdOutput& out) {
   const int nx = out.tilesX, ny = out.tilesY;
-  auto relax = [&](std::size_t k, std::size_t from) {
-    if (out.tileDistance[from] != kFar && out.tileDistance[from] + 1 < out.tileDistance[k]) {
-      out.tileDistance[k] = uint16_t(out.tileDistance[from] + 1);
-      setThresholds(out, k, out.tileThreshold[from], out.tileThresholdWhiteCcc[from], out.tileThresholdBlackCcc[from]);
-    }
-  };
   for (int ty = 0; ty < ny; ++ty) {
     for (int tx = 0; tx < nx; ++tx) {
       const std::size_t k = std::size_t(ty) * nx + tx;
-      if (tx > 0) relax(k, k - 1);
-      if (ty > 0) relax(k, k - nx);
+      uint16_t d = out.tileDistance[k];
+      if (d == 0) continue;
+      if (tx > 0) relax(out, k, k - 1, d);
+      if (ty > 0) relax(out, k, k - nx, d);
+      out.tileDistance[k] = d;
     }
   }
   for (int ty = ny - 1; ty >= 0; --ty) {
     for (int tx = nx - 1; tx >= 0; --tx) {
       const std::size_t k = std::size_t(ty) * nx + tx;
-      if (tx + 1 < nx) relax(k, k + 1);
-      if (ty + 1 < ny) relax(k, k + nx);
+      uint16_t d = out.tileDistance[k];
+      if (d == 0) continue;
+      if (tx + 1 < nx) relax(out, k, k + 1, d);
+      if (ty + 1 < ny) relax(out, k, k + nx, d);
+      out.tileDistance[k] = d;
     }
   }
-  out.noEdgeTiles = 0;
-  for (int k = 0; k < nx * ny; ++k) out.noEdgeTiles += out.tileDistance[std::size_t(k)] != 0 ? 1u : 0u;
+  for (std::size_t k = 0; k < std::size_t(nx) * ny; ++k) {
+    const std::size_t s = out.tileSource[k];
+    if (s != k) setThresholds(out, k, out.tileThreshold[s], out.tileThresholdWhiteCcc[s], out.tileThresholdBlackCcc[s]);
+  }
 }
 
 void localTileThresholds(const LumaView& img, const Params& p, ThresholdOutput& out) {
-  for (int ty = 0; ty < out.tilesY; ++ty) tileRowStats(img, ty, out);
-  if (neighbourhoodThresholds(out, p)) {
+  tileStats(img, out);
+  out.noiseFloor = noiseFloor(out);
+  const TileRule rule{std::max<int>(p.minTileContrast, p.noiseFloorFactor * out.noiseFloor), p.minTileContrastPercent,
+                      p.whiteCccThresholdPercent, p.blackCccThresholdPercent};
+  rowExtremes(out.tileMin, out.tilesX, out.tilesY, false, out.rowMin);
+  rowExtremes(out.tileMax, out.tilesX, out.tilesY, true, out.rowMax);
+  const std::size_t n = std::size_t(out.tilesX) * out.tilesY;
+  out.noEdgeTiles = neighbourhoodThresholds(out, rule);
+  if (out.noEdgeTiles == 0) return;
+  if (out.noEdgeTiles < n) {
     propagateThresholds(out);
     return;
   }
-  const std::size_t n = std::size_t(out.tilesX) * out.tilesY;
-  const uint16_t lo = *std::min_element(out.tileMin4.begin(), out.tileMin4.begin() + std::ptrdiff_t(n));
-  const uint16_t hi = *std::max_element(out.tileMax4.begin(), out.tileMax4.begin() + std::ptrdiff_t(n));
-  for (std::size_t k = 0; k < n; ++k) setThresholds(out, k, (lo + hi) / 8, (lo + hi) / 8, (lo + hi) / 8);
-  out.noEdgeTiles = uint32_t(n);
+  // no tile has contrast: the mid-range of the frame's extremes
+  const int lo = *std::min_element(out.tileMin.begin(), out.tileMin.begin() + std::ptrdiff_t(n));
+  const int hi = *std::max_element(out.tileMax.begin(), out.tileMax.begin() + std::ptrdiff_t(n));
+  for (std::size_t k = 0; k < n; ++k) setThresholds(out, k, (lo + hi) / 2, (lo + hi) / 2, (lo + hi) / 2);
 }
 
-}  // namespace
-
-namespace {
-
-/// Per-pixel thresholds of one tile row (the tile's threshold repeated over its 16 columns), so the kernels
-/// compare each pixel with its own byte.
-void expandThresholds(const uint8_t* tileThresholds, int width, uint8_t* perPixel) {
-  const int full = width / kTile;
-  for (int t = 0; t < full; ++t) {  // two 8-byte stores per tile (a memset call per tile cost 3x more)
-    const uint64_t v = 0x0101010101010101ULL * tileThresholds[t];
-    std::memcpy(perPixel + t * kTile, &v, 8);
-    std::memcpy(perPixel + t * kTile + 8, &v, 8);
-  }
-  if (full * kTile < width) std::memset(perPixel + full * kTile, tileThresholds[full], std::size_t(width - full * kTile));
-}
-
-/// The comparison pass: the mid-level mask, and the two kind-biased masks when asked for (one read of each pixel
-/// for all three).
+/// The comparison pass, one kernel call per tile row: the mid-level mask, and the two kind-biased masks when asked
+/// for (one read of each pixel for all three).
 void compareRows(const LumaView& img, bool biased, ThresholdOutput& out) {
-  const PixelKernels& k = pixelKernels();
-  const int masks = biased ? 3 : 1;
-  const uint8_t* tiles[3] = {out.tileThreshold.data(), out.tileThresholdWhiteCcc.data(),
-                             out.tileThresholdBlackCcc.data()};
-  const uint8_t* thr[3] = {out.pixelThreshold[0].data(), out.pixelThreshold[1].data(), out.pixelThreshold[2].data()};
-  for (int y = 0; y < img.height; ++y) {
-    if (y % kTile == 0) {
-      const std::size_t t = std::size_t(y / kTile) * out.tilesX;
-      for (int m = 0; m < masks; ++m) expandThresholds(tiles[m] + t, img.width, out.pixelThreshold[m].data());
-    }
-    if (!biased) {
-      k.compareRow(img.row(y), img.stepBytes, img.width, thr[0], out.mask.row(y));
-      continue;
-    }
-    uint64_t* dst[3] = {out.mask.row(y), out.whiteCccMask.row(y), out.blackCccMask.row(y)};
-    k.compareRow3(img.row(y), img.stepBytes, img.width, thr, dst);
+  const CompareBandFn compare = pixelKernels().compareBand;
+  CompareBand band;
+  band.strideBytes = img.strideBytes;
+  band.stepBytes = img.stepBytes;
+  band.width = img.width;
+  band.masks = biased ? 3 : 1;
+  band.dstStrideWords = out.mask.wordsPerRow();
+  for (int ty = 0; ty < out.tilesY; ++ty) {
+    const int y0 = ty * kTile;
+    const std::size_t t = std::size_t(ty) * std::size_t(out.tilesX);
+    band.top = img.row(y0);
+    band.rows = std::min(kTile, img.height - y0);
+    band.tileThreshold[0] = out.tileThreshold.data() + t;
+    band.tileThreshold[1] = out.tileThresholdWhiteCcc.data() + t;
+    band.tileThreshold[2] = out.tileThresholdBlackCcc.data() + t;
+    band.dst[0] = out.mask.row(y0);
+    band.dst[1] = biased ? out.whiteCccMask.row(y0) : nullptr;
+    band.dst[2] = biased ? out.blackCccMask.row(y0) : nullptr;
+    compare(band, out.compareScratch.data());
   }
 }
 
@@ -223,7 +221,9 @@ Status<VisionError> run(const ThresholdInput& in, ThresholdOutput& out) {
   } else {
     const std::size_t n = std::size_t(out.tilesX) * out.tilesY;
     const int g = in.params->globalThreshold;
-    for (std::size_t k = 0; k < n; ++k) setThresholds(out, k, g, g, g);
+    std::fill_n(out.tileThreshold.begin(), n, uint8_t(g));
+    std::fill_n(out.tileThresholdWhiteCcc.begin(), n, uint8_t(g));
+    std::fill_n(out.tileThresholdBlackCcc.begin(), n, uint8_t(g));
     out.noEdgeTiles = 0;
   }
   compareRows(img, out.kindBiased, out);

@@ -3,8 +3,8 @@
 /// The threshold stage (vision/threshold.hpp, kLocalTiles) for one tile-aligned window W of a frame, writing
 /// W-sized masks: tile statistics over W grown by one tile (the 3x3 neighbourhoods of W's tiles, clipped to the
 /// frame as the full frame clips them), the mid-level and white-CCC thresholds of W's tiles by the same rules, and
-/// each mask only when asked for. Built on the vision stage's public row kernels (tileStatsRowFast,
-/// thresholdRowFast), so a pixel of an edge tile gets the full frame's bit.
+/// each mask only when asked for. Built on the threshold stage's pixel kernels (vision/pixel_kernels.hpp:
+/// tileStatsBand, compareBand), so a pixel of an edge tile gets the full frame's bit.
 ///
 /// What is not the full frame's, flagged (`edge(t) == false`): a no-edge tile (its threshold comes from the nearest
 /// edge tile anywhere in the frame), and any tile whose decision depends on the edge criterion's noise-floor term
@@ -20,6 +20,7 @@
 #include "vision/luma.hpp"
 #include "vision/mask.hpp"
 #include "vision/params.hpp"
+#include "vision/pixel_kernels.hpp"
 
 namespace arreg::track {
 
@@ -51,7 +52,7 @@ class WindowThreshold {
   void tileStats(int sx0, int sy0, int sx1, int sy1);
   void tileThresholds(const vision::Params& p);
   bool sameBits(int tx, int ty, int a, int b) const;
-  void compare(const std::array<uint8_t, kMaxTiles * kMaxTiles>& thr, vision::PackedMask& out) const;
+  void compare(const std::array<uint8_t, kMaxTiles * kMaxTiles>& thr, vision::PackedMask& out);
 
   vision::LumaView frame_{};
   int x0_ = 0, y0_ = 0, w_ = 0, h_ = 0, tilesX_ = 0, tilesY_ = 0;
@@ -61,6 +62,7 @@ class WindowThreshold {
   std::array<uint16_t, kMaxStatTiles * kMaxStatTiles> min4_{}, max4_{};  ///< 4x grey, statistics grid
   std::array<uint8_t, kMaxTiles * kMaxTiles> mid_{}, white_{}, edge_{};  ///< window grid, row stride kMaxTiles
   vision::PackedMask mask_, whiteMask_;
+  std::array<uint8_t, vision::kCompareScratchBytes> scratch_{};  ///< the mask kernel's workspace
 };
 
 }  // namespace arreg::track

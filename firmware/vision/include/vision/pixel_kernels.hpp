@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/limits.hpp"
+
 namespace arreg::vision {
 
 /// Tile statistics of a band of rows (the rows of one 16-pixel tile row): for row pairs (y, min(y + 1, rows - 1)),
@@ -18,20 +20,33 @@ namespace arreg::vision {
 using TileStatsBandFn = void (*)(const uint8_t* top, std::ptrdiff_t strideBytes, int rows, int stepBytes, int width,
                                  uint8_t* lo, uint8_t* hi);
 
-/// Mask of one row against per-pixel thresholds: bit x of dst (bit x % 64 of word x / 64) = luma[x] > thr[x];
-/// the bits past `width` in the last word are zero. dst has (width + 63) / 64 words.
-using CompareRowFn = void (*)(const uint8_t* row, int stepBytes, int width, const uint8_t* thr, uint64_t* dst);
+/// One band of rows (at most one 16-pixel tile row) to compare against per-tile thresholds, up to three masks.
+struct CompareBand {
+  const uint8_t* top = nullptr;  ///< the band's first row of luma
+  std::ptrdiff_t strideBytes = 0;  ///< between rows
+  int rows = 0;                  ///< 1 .. 16
+  int stepBytes = 1;             ///< 1 grey, 2 YUYV
+  int width = 0;                 ///< pixels, 1 .. limits::kMaxFrameWidth
+  int masks = 0;                 ///< 1 .. 3
+  const uint8_t* tileThreshold[3] = {};  ///< per mask: the thresholds of the band's tiles, pixel x has [x / 16]
+  uint64_t* dst[3] = {};         ///< per mask: the first row's mask words, rows dstStrideWords apart
+  std::ptrdiff_t dstStrideWords = 0;
+};
 
-/// Three masks of one row in one read of its pixels: dst[m] = CompareRowFn(row, ..., thr[m], dst[m]), m = 0..2.
-using CompareRow3Fn = void (*)(const uint8_t* row, int stepBytes, int width, const uint8_t* const thr[3],
-                               uint64_t* const dst[3]);
+/// Scratch bytes a CompareBandFn may use (the implementations' per-pixel threshold rows: three rows of
+/// kMaxFrameWidth rounded up to a 64-pixel word).
+inline constexpr std::size_t kCompareScratchBytes = 3 * std::size_t(limits::kMaskWordsPerRow) * 64;
+
+/// The masks of a band: for m < masks, y < rows, x < width, bit x % 64 of word x / 64 of row y of dst[m] =
+/// luma(x, y) > tileThreshold[m][x / 16]; the bits past `width` in a row's last word are zero, no word past it is
+/// written. `scratch` holds kCompareScratchBytes (contents undefined in and out).
+using CompareBandFn = void (*)(const CompareBand& band, uint8_t* scratch);
 
 /// One implementation of all kernels.
 struct PixelKernels {
   const char* name;  ///< "scalar", "sse2", "avx2", "neon"
   TileStatsBandFn tileStatsBand;
-  CompareRowFn compareRow;
-  CompareRow3Fn compareRow3;
+  CompareBandFn compareBand;
 };
 
 /// The implementations this build has and this CPU can run, the scalar reference first (index 0); `count` gets

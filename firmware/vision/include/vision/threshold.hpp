@@ -30,6 +30,7 @@
 #include "vision/luma.hpp"
 #include "vision/mask.hpp"
 #include "vision/params.hpp"
+#include "vision/pixel_kernels.hpp"
 
 namespace arreg::vision {
 
@@ -53,15 +54,14 @@ struct ThresholdOutput {
   uint32_t noEdgeTiles = 0;  ///< tiles that took a neighbour's threshold this frame
 
   // workspace
-  std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileMin4{};  ///< 4x grey
-  std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileMax4{};
-  std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileDistance{};
-  /// Min / max of each tile and its row neighbours (the first pass of the 3x3 neighbourhood), 4x grey.
-  std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> rowMin4{};
-  std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> rowMax4{};
+  /// Min / max of each tile's 2x2 means, grey levels.
+  std::array<uint8_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileMin{}, tileMax{};
+  /// Min / max of each tile and its row neighbours (the first pass of the 3x3 neighbourhood), grey levels.
+  std::array<uint8_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> rowMin{}, rowMax{};
+  /// City-block distance to the nearest edge tile (0: an edge tile), and that tile's index.
+  std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileDistance{}, tileSource{};
   std::array<uint16_t, 256> rangeHistogram{};  ///< single-tile max - min, grey levels
-  /// The current tile row's thresholds per pixel, one row per mask (the kernels' input, pixel_kernels.hpp).
-  std::array<std::array<uint8_t, limits::kMaxFrameWidth>, 3> pixelThreshold{};
+  std::array<uint8_t, kCompareScratchBytes> compareScratch{};  ///< the mask kernel's workspace (pixel_kernels.hpp)
   uint16_t noiseFloor = 0;                     ///< lower quartile of the single-tile ranges, grey levels
 };
 
