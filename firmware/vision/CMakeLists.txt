@@ -2,6 +2,7 @@
 # fixed point only, no heap, no exceptions; app/ sequences the stages.
 add_library(arreg_vision STATIC
   src/threshold.cpp
+  src/threshold_tiles.cpp
   src/pixel_kernels.cpp
   src/pixel_kernels_sse2.cpp
   src/pixel_kernels_avx2.cpp

@@ -119,24 +119,34 @@ ARREG_AVX2 void tileStatsBandAvx2(const uint8_t* top, std::ptrdiff_t stride, int
 
 // ---- masks ------------------------------------------------------------------------------------------------------
 
+/// Spreads the tiles in both lanes of src (each lane holds the same 2 x Pairs tiles) over 32 pixels per pair,
+/// offset by 128: the in-lane shuffle of pair j picks tile 2j in the low lane, 2j + 1 in the high one.
+template <int Pairs>
+ARREG_AVX2 inline void spreadTiles(__m256i src, uint8_t* row) {
+  __m256i pick = _mm256_setr_m128i(_mm_setzero_si128(), _mm_set1_epi8(1));
+#pragma GCC unroll 8
+  for (int j = 0; j < Pairs; ++j) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(row + 32 * j), _mm256_shuffle_epi8(src, pick));
+    pick = _mm256_add_epi8(pick, _mm256_set1_epi8(2));
+  }
+}
+
 /// The band's full tiles' thresholds of each mask, one byte per pixel and offset by 128 (t ^ 0x80), so that the
-/// unsigned '>' is one signed compare of luma ^ 0x80 (shared by the masks). 16 tiles per load: both lanes hold
-/// them, and each in-lane shuffle spreads tiles 2j and 2j + 1 over 32 pixels.
+/// unsigned '>' is one signed compare of luma ^ 0x80 (shared by the masks). 16 tiles per load, then 8, then one.
 ARREG_AVX2 void expandThresholds(const CompareBand& band, int fullTiles, uint8_t* scratch) {
   const __m128i bias = _mm_set1_epi8(char(0x80));
-  const __m256i firstPair = _mm256_setr_m128i(_mm_setzero_si128(), _mm_set1_epi8(1)), two = _mm256_set1_epi8(2);
   for (int m = 0; m < band.masks; ++m) {
     const uint8_t* tiles = band.tileThreshold[m];
     uint8_t* row = scratch + std::size_t(m) * kScratchRowBytes;
     int t = 0;
     for (; t + 16 <= fullTiles; t += 16) {
-      const __m256i src = _mm256_broadcastsi128_si256(
-          _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tiles + t)), bias));
-      __m256i pick = firstPair;
-      for (int j = 0; j < 8; ++j) {
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(row + kTilePx * t + 32 * j), _mm256_shuffle_epi8(src, pick));
-        pick = _mm256_add_epi8(pick, two);
-      }
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(tiles + t));
+      spreadTiles<8>(_mm256_broadcastsi128_si256(_mm_xor_si128(v, bias)), row + kTilePx * t);
+    }
+    if (t + 8 <= fullTiles) {
+      const __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(tiles + t));
+      spreadTiles<4>(_mm256_broadcastsi128_si256(_mm_xor_si128(v, bias)), row + kTilePx * t);
+      t += 8;
     }
     for (; t < fullTiles; ++t) {
       _mm_storeu_si128(reinterpret_cast<__m128i*>(row + kTilePx * t), _mm_set1_epi8(char(tiles[t] ^ 0x80)));
@@ -179,14 +189,12 @@ ARREG_AVX2 void compareAvx2(const CompareBand& band, uint8_t* scratch) {
   expandThresholds(band, band.width / kTilePx, scratch);
   const __m256i bias = _mm256_set1_epi8(char(0x80));
   const std::size_t fullPx = std::size_t(band.width / 64) * 64;
-  for (int y = 0; y < band.rows; ++y) {
-    const uint8_t* row = band.top + std::ptrdiff_t(y) * band.strideBytes;
-    uint64_t* dst[Masks];
+  uint64_t* dst[Masks];
+  for (int m = 0; m < Masks; ++m) dst[m] = band.dst[m];
+  const uint8_t* row = band.top;
+  for (int y = 0; y < band.rows; ++y, row += band.strideBytes) {
     uint8_t* bytes[Masks];
-    for (int m = 0; m < Masks; ++m) {
-      dst[m] = band.dst[m] + std::ptrdiff_t(y) * band.dstStrideWords;
-      bytes[m] = reinterpret_cast<uint8_t*>(dst[m]);
-    }
+    for (int m = 0; m < Masks; ++m) bytes[m] = reinterpret_cast<uint8_t*>(dst[m]);
     const uint8_t* src = row;
     const uint8_t* thr = scratch;
     for (std::size_t k = 0; k < fullPx / 64; ++k, src += 64 * Step, thr += 64) {
@@ -201,6 +209,7 @@ ARREG_AVX2 void compareAvx2(const CompareBand& band, uint8_t* scratch) {
       }
     }
     if (int(fullPx) < band.width) compareRowTail<Step, Masks>(band, row, dst, int(fullPx), scratch);
+    for (int m = 0; m < Masks; ++m) dst[m] += band.dstStrideWords;
   }
 }
 

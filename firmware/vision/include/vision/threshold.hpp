@@ -54,10 +54,13 @@ struct ThresholdOutput {
   uint32_t noEdgeTiles = 0;  ///< tiles that took a neighbour's threshold this frame
 
   // workspace
+  static constexpr std::size_t kTiles = std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY;
+  static constexpr std::size_t kGridSlack = 32;  ///< bytes after a tile grid for vector reads past its last tile
   /// Min / max of each tile's 2x2 means, grey levels.
-  std::array<uint8_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileMin{}, tileMax{};
-  /// Min / max of each tile and its row neighbours (the first pass of the 3x3 neighbourhood), grey levels.
-  std::array<uint8_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> rowMin{}, rowMax{};
+  std::array<uint8_t, kTiles + kGridSlack> tileMin{}, tileMax{};
+  /// Min / max of each tile and its row neighbours (the first pass of the 3x3 neighbourhood), grey levels, from
+  /// index tilesX: the first and last tile rows are repeated above and below, so the column pass needs no clipping.
+  std::array<uint8_t, kTiles + 2 * limits::kMaxTilesX + kGridSlack> rowMin{}, rowMax{};
   /// City-block distance to the nearest edge tile (0: an edge tile), and that tile's index.
   std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileDistance{}, tileSource{};
   std::array<uint16_t, 256> rangeHistogram{};  ///< single-tile max - min, grey levels
