@@ -182,33 +182,67 @@ ARREG_AVX2 void compareRowTail(const CompareBand& band, const uint8_t* row, uint
   for (int m = 0; m < Masks; ++m) compareTailScalar(row, Step, x, band.width, band.tileThreshold[m], dst[m]);
 }
 
-/// Each row's full words from two 32-pixel vectors (one luma load and offset for all masks), each 32-bit movemask
-/// stored straight into its half of the mask word.
+/// Mask word k of one row in `Compared` of the masks (the rest, when Compared < Masks, get mask 0's word: their
+/// thresholds agree there): two 32-pixel vectors, luma loaded and offset once, each 32-bit movemask stored
+/// straight into its half of the word.
+template <int Step, int Masks, int Compared>
+ARREG_AVX2 inline void maskWord(const uint8_t* row, std::size_t k, const uint8_t* scratch, uint8_t* const bytes[]) {
+  const __m256i bias = _mm256_set1_epi8(char(0x80));
+  const __m256i v0 = _mm256_xor_si256(loadLuma32<Step>(row + 64 * Step * k, 0), bias);
+  const __m256i v1 = _mm256_xor_si256(loadLuma32<Step>(row + 64 * Step * k, 32), bias);
+  uint32_t lo = 0, hi = 0;
+#pragma GCC unroll 3
+  for (int m = 0; m < Masks; ++m) {
+    if (m < Compared) {
+      lo = greater32(v0, scratch + std::size_t(m) * kScratchRowBytes + 64 * k);
+      hi = greater32(v1, scratch + std::size_t(m) * kScratchRowBytes + 64 * k + 32);
+    }
+    std::memcpy(bytes[m] + 8 * k, &lo, 4);
+    std::memcpy(bytes[m] + 8 * k + 4, &hi, 4);
+  }
+}
+
+/// Sorts the band's full words into those where every mask's thresholds agree (`same`: one compare serves all
+/// masks; no-edge and uniform tiles have one threshold) and the rest (`differ`), each in ascending order.
+/// Branch-free; returns the number of `same` words.
+template <int Masks>
+ARREG_AVX2 int splitWords(const uint8_t* scratch, int words, uint8_t* same, uint8_t* differ) {
+  int n = 0;
+  for (int k = 0; k < words; ++k) {
+    __m256i eq = _mm256_set1_epi8(char(0xFF));
+    for (int m = 1; m < Masks; ++m) {
+      for (int half = 0; half < 64; half += 32) {
+        const uint8_t* t = scratch + 64 * k + half;
+        eq = _mm256_and_si256(eq, _mm256_cmpeq_epi8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(t)),
+                                                     _mm256_loadu_si256(reinterpret_cast<const __m256i*>(
+                                                         t + std::size_t(m) * kScratchRowBytes))));
+      }
+    }
+    const int agree = _mm256_movemask_epi8(eq) == -1 ? 1 : 0;
+    same[n] = uint8_t(k);
+    differ[k - n] = uint8_t(k);
+    n += agree;
+  }
+  return n;
+}
+
+/// Each row's full words, those where the masks' thresholds agree with one compare for all masks, then the rest;
+/// the order of the words only changes which is written first. The cost is bounded by every word differing.
 template <int Step, int Masks>
 ARREG_AVX2 void compareAvx2(const CompareBand& band, uint8_t* scratch) {
   expandThresholds(band, band.width / kTilePx, scratch);
-  const __m256i bias = _mm256_set1_epi8(char(0x80));
-  const std::size_t fullPx = std::size_t(band.width / 64) * 64;
+  const int words = band.width / 64;
+  uint8_t same[limits::kMaskWordsPerRow], differ[limits::kMaskWordsPerRow];
+  const int nSame = splitWords<Masks>(scratch, words, same, differ);
   uint64_t* dst[Masks];
   for (int m = 0; m < Masks; ++m) dst[m] = band.dst[m];
   const uint8_t* row = band.top;
   for (int y = 0; y < band.rows; ++y, row += band.strideBytes) {
     uint8_t* bytes[Masks];
     for (int m = 0; m < Masks; ++m) bytes[m] = reinterpret_cast<uint8_t*>(dst[m]);
-    const uint8_t* src = row;
-    const uint8_t* thr = scratch;
-    for (std::size_t k = 0; k < fullPx / 64; ++k, src += 64 * Step, thr += 64) {
-      const __m256i v0 = _mm256_xor_si256(loadLuma32<Step>(src, 0), bias);
-      const __m256i v1 = _mm256_xor_si256(loadLuma32<Step>(src, 32), bias);
-#pragma GCC unroll 3
-      for (int m = 0; m < Masks; ++m) {
-        const uint32_t lo = greater32(v0, thr + std::size_t(m) * kScratchRowBytes);
-        const uint32_t hi = greater32(v1, thr + std::size_t(m) * kScratchRowBytes + 32);
-        std::memcpy(bytes[m] + 8 * k, &lo, 4);
-        std::memcpy(bytes[m] + 8 * k + 4, &hi, 4);
-      }
-    }
-    if (int(fullPx) < band.width) compareRowTail<Step, Masks>(band, row, dst, int(fullPx), scratch);
+    for (int i = 0; i < nSame; ++i) maskWord<Step, Masks, 1>(row, same[i], scratch, bytes);
+    for (int i = 0; i < words - nSame; ++i) maskWord<Step, Masks, Masks>(row, differ[i], scratch, bytes);
+    if (64 * words < band.width) compareRowTail<Step, Masks>(band, row, dst, 64 * words, scratch);
     for (int m = 0; m < Masks; ++m) dst[m] += band.dstStrideWords;
   }
 }

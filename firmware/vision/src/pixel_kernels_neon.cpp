@@ -75,31 +75,56 @@ inline uint64_t foldBits(const uint8x16_t c[4]) {
 }
 
 /// The mask words k of one row for every mask, from `tiles` (1..4) full tiles of luma l (one load for all masks):
-/// each tile's threshold duplicated over its vector; zero bits for absent tiles.
-inline void maskWords(const CompareBand& band, const uint8x16_t l[4], int tiles, int k, uint64_t* const dst[3]) {
+/// each tile's threshold duplicated over its vector; zero bits for absent tiles. Only the first `compared` masks
+/// are compared; the others (their thresholds agree with mask 0's here) get mask 0's word.
+inline void maskWords(const CompareBand& band, const uint8x16_t l[4], int tiles, int k, int compared,
+                      uint64_t* const dst[3]) {
+  uint64_t word = 0;
   for (int m = 0; m < band.masks; ++m) {
-    uint8x16_t c[4] = {vdupq_n_u8(0), vdupq_n_u8(0), vdupq_n_u8(0), vdupq_n_u8(0)};
-    for (int i = 0; i < tiles; ++i) c[i] = vcgtq_u8(l[i], vdupq_n_u8(band.tileThreshold[m][4 * k + i]));
-    dst[m][k] = foldBits(c);
+    if (m < compared) {
+      uint8x16_t c[4] = {vdupq_n_u8(0), vdupq_n_u8(0), vdupq_n_u8(0), vdupq_n_u8(0)};
+      for (int i = 0; i < tiles; ++i) c[i] = vcgtq_u8(l[i], vdupq_n_u8(band.tileThreshold[m][4 * k + i]));
+      word = foldBits(c);
+    }
+    dst[m][k] = word;
   }
+}
+
+/// Sorts the band's full words into those where every mask's tile thresholds agree (one compare serves all masks)
+/// and the rest, each ascending; returns the number of the first kind.
+int splitWords(const CompareBand& band, int words, uint8_t* same, uint8_t* differ) {
+  int n = 0;
+  for (int k = 0; k < words; ++k) {
+    bool agree = true;
+    for (int m = 1; m < band.masks; ++m) {
+      for (int i = 0; i < 4; ++i) agree = agree && band.tileThreshold[m][4 * k + i] == band.tileThreshold[0][4 * k + i];
+    }
+    same[n] = uint8_t(k);
+    differ[k - n] = uint8_t(k);
+    n += agree ? 1 : 0;
+  }
+  return n;
 }
 
 template <int Step>
 void compareNeon(const CompareBand& band) {
   const int fullTiles = band.width / kTile, fullWords = fullTiles / 4;
+  uint8_t same[limits::kMaskWordsPerRow], differ[limits::kMaskWordsPerRow];
+  const int nSame = splitWords(band, fullWords, same, differ);
   for (int y = 0; y < band.rows; ++y) {
     const uint8_t* row = band.top + std::ptrdiff_t(y) * band.strideBytes;
     uint64_t* dst[3] = {};
     for (int m = 0; m < band.masks; ++m) dst[m] = band.dst[m] + std::ptrdiff_t(y) * band.dstStrideWords;
     uint8x16_t l[4];
-    for (int k = 0; k < fullWords; ++k) {
-      for (int i = 0; i < 4; ++i) l[i] = loadLuma16<Step>(row, 64 * k + kTile * i);
-      maskWords(band, l, 4, k, dst);
+    for (int i = 0; i < fullWords; ++i) {
+      const int k = i < nSame ? same[i] : differ[i - nSame];
+      for (int j = 0; j < 4; ++j) l[j] = loadLuma16<Step>(row, 64 * k + kTile * j);
+      maskWords(band, l, 4, k, i < nSame ? 1 : band.masks, dst);
     }
     if (fullTiles * kTile == band.width && fullTiles % 4 == 0) continue;
     // the partial last word: its full tiles by vector, then the scalar reference
     for (int i = 0; i < fullTiles % 4; ++i) l[i] = loadLuma16<Step>(row, 64 * fullWords + kTile * i);
-    maskWords(band, l, fullTiles % 4, fullWords, dst);
+    maskWords(band, l, fullTiles % 4, fullWords, band.masks, dst);
     for (int m = 0; m < band.masks; ++m) {
       compareTailScalar(row, Step, fullTiles * kTile, band.width, band.tileThreshold[m], dst[m]);
     }

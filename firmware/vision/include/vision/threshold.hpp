@@ -9,8 +9,10 @@
 /// frame's noise floor (lower quartile of the single tiles' ranges) is 'no-edge' and takes the threshold of the nearest tile that has contrast (two
 /// raster passes over the tile grid), so large uniform areas keep the colour of their surroundings instead of
 /// turning into noise. If no tile has contrast the frame gets the mid-range of its extremes. Cost: one pass over the
-/// pixels for the tile statistics and one for the comparison; linear in pixel count. The pixel work is done by the
-/// kernels of pixel_kernels.hpp (scalar reference, SSE2/AVX2, NEON: identical bits).
+/// pixels for the tile statistics and one for the comparison, linear in pixel count, plus a fixed amount per tile
+/// (the tile passes take no per-tile branch on the image); about 0.3 M x86-64 instructions for a 640x480 frame with the three
+/// masks, whatever its content. The pixel work is done by the kernels of pixel_kernels.hpp (scalar reference,
+/// SSE2/AVX2, NEON: identical bits), the tile-grid passes by threshold_tiles.cpp.
 /// Kind-biased masks (kLocalTiles with Params::kindBiasedMasks): the same pass also writes two more masks with the
 /// edge tiles' thresholds at lo + whiteCccThresholdPercent % and lo + blackCccThresholdPercent % of the
 /// neighbourhood range instead of halfway. A small blurred white CCC's thin dark ring only darkens to ~40-60% of
@@ -18,8 +20,9 @@
 /// white-biased mask (60%) keeps the ring closed while the centre's peak (~75%) stays white. The black-biased mask
 /// (40%) does the same for a black CCC's thin white ring. Pairing takes only white CCCs from the first and only
 /// black ones from the second. Uniform tiles keep their one-colour threshold in all three masks. Cost: the three
-/// comparisons share one read of each pixel (~+14 us per 640x480 frame on the host, AVX2); labelling the two extra
-/// masks costs more (~+90 us, FrontEnd).
+/// comparisons share one read of each pixel, and a 64-pixel word whose tiles have one threshold in all three masks
+/// (no-edge and uniform tiles) is compared once for the three; labelling the two extra masks costs more (~+90 us,
+/// FrontEnd).
 /// kGlobalFixed: the paper's baseline, grey > Params::globalThreshold (no biased masks).
 #include <array>
 #include <cstdint>
@@ -39,7 +42,7 @@ struct ThresholdInput {
   const Params* params = nullptr;
 };
 
-/// Caller-owned output and workspace (~530 KB: keep it static).
+/// Caller-owned output and workspace (~530 KB: keep it static). The tile arrays past tilesX x tilesY hold no result.
 struct ThresholdOutput {
   PackedMask mask;  ///< the thresholded frame (mid-level)
   PackedMask whiteCccMask;  ///< white-CCC biased mask; valid when kindBiased
