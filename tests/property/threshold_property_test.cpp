@@ -37,7 +37,8 @@ Frame makeFrame(std::mt19937& rng, int kind) {
   f.step = rng() % 4 == 0 ? 2 : 1;
   std::vector<int> grey(std::size_t(f.width) * f.height);
   const int base = int(rng() % 256);
-  const double gx = kind == 0 ? 0.0 : (int(rng() % 200) - 100) / 400.0, gy = kind == 0 ? 0.0 : (int(rng() % 200) - 100) / 400.0;
+  const double gx = kind == 0 ? 0.0 : (int(rng() % 200) - 100) / 400.0;
+  const double gy = kind == 0 ? 0.0 : (int(rng() % 200) - 100) / 400.0;
   for (int y = 0; y < f.height; ++y)
     for (int x = 0; x < f.width; ++x) grey[std::size_t(y) * f.width + x] = base + int(gx * x + gy * y);
   const int shapes = kind == 0 ? 0 : int(rng() % 12);
@@ -84,8 +85,8 @@ std::string compare(const vision::ThresholdOutput& out, const test::ReferenceThr
   const bool local = !ref.distance.empty();
   for (std::size_t k = 0; k < ref.mid.size(); ++k) {
     if (out.tileThreshold[k] != ref.mid[k]) return "mid threshold of tile " + std::to_string(k);
-    if (out.kindBiased && out.tileThresholdWhiteCcc[k] != ref.white[k]) return "white threshold of tile " + std::to_string(k);
-    if (out.kindBiased && out.tileThresholdBlackCcc[k] != ref.black[k]) return "black threshold of tile " + std::to_string(k);
+    if (out.kindBiased && out.tileThresholdWhiteCcc[k] != ref.white[k]) return "white, tile " + std::to_string(k);
+    if (out.kindBiased && out.tileThresholdBlackCcc[k] != ref.black[k]) return "black, tile " + std::to_string(k);
     if (local && (out.tileDistance[k] == 0) != (ref.distance[k] == 0)) return "edge flag of tile " + std::to_string(k);
   }
   if (out.noEdgeTiles != ref.noEdgeTiles) return "noEdgeTiles " + std::to_string(out.noEdgeTiles);

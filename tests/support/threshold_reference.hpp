@@ -70,8 +70,12 @@ inline ReferenceThreshold referenceThreshold(const vision::LumaView& img, const 
   } else {
     r.distance.assign(n, 0);
     std::vector<int> lo4(n), hi4(n);
-    for (int ty = 0; ty < ny; ++ty)
-      for (int tx = 0; tx < nx; ++tx) tileRange(img, tx, ty, lo4[std::size_t(ty) * nx + tx], hi4[std::size_t(ty) * nx + tx]);
+    for (int ty = 0; ty < ny; ++ty) {
+      for (int tx = 0; tx < nx; ++tx) {
+        const std::size_t k = std::size_t(ty) * nx + tx;
+        tileRange(img, tx, ty, lo4[k], hi4[k]);
+      }
+    }
     // noise floor: the lower quartile of the single tiles' ranges (grey levels)
     std::vector<int> ranges(n);
     for (std::size_t k = 0; k < n; ++k) ranges[k] = (hi4[k] - lo4[k]) / 4;

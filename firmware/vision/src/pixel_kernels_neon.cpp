@@ -41,7 +41,8 @@ void tileStatsNeon(const uint8_t* top, std::ptrdiff_t stride, int rows, int widt
   for (int t = 0; t < full; ++t) {
     uint8x16_t mn = vdupq_n_u8(0xFF), mx = vdupq_n_u8(0);
     for (int y = 0; y < rows; y += 2) {
-      const uint8x16_t q = pairMeans16<Step>(bandRow(top, stride, rows, y), bandRow(top, stride, rows, y + 1), kTile * t);
+      const uint8x16_t q =
+          pairMeans16<Step>(bandRow(top, stride, rows, y), bandRow(top, stride, rows, y + 1), kTile * t);
       mn = vminq_u8(mn, q);
       mx = vmaxq_u8(mx, q);
     }

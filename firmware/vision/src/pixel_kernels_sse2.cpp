@@ -53,7 +53,8 @@ void expandThresholds(const CompareBand& band, int fullTiles, uint8_t* scratch) 
   for (int m = 0; m < band.masks; ++m) {
     uint8_t* row = scratch + std::size_t(m) * kScratchRowBytes;
     for (int t = 0; t < fullTiles; ++t) {
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(row + kTilePx * t), _mm_set1_epi8(char(band.tileThreshold[m][t] ^ 0x80)));
+      const __m128i thr = _mm_set1_epi8(char(band.tileThreshold[m][t] ^ 0x80));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(row + kTilePx * t), thr);
     }
   }
 }
@@ -71,7 +72,8 @@ void compareSse2(const CompareBand& band, uint8_t* scratch) {
       const int x = kTilePx * t;
       const __m128i v = _mm_xor_si128(loadLuma16<Step>(row, x), bias);
       for (int m = 0; m < band.masks; ++m) {
-        const __m128i thr = _mm_loadu_si128(reinterpret_cast<const __m128i*>(scratch + std::size_t(m) * kScratchRowBytes + std::size_t(x)));
+        const uint8_t* t = scratch + std::size_t(m) * kScratchRowBytes + std::size_t(x);
+        const __m128i thr = _mm_loadu_si128(reinterpret_cast<const __m128i*>(t));
         storeBits<2>(dst[m], x, uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(v, thr))));
       }
     }

@@ -10,9 +10,9 @@
 /// raster passes over the tile grid), so large uniform areas keep the colour of their surroundings instead of
 /// turning into noise. If no tile has contrast the frame gets the mid-range of its extremes. Cost: one pass over the
 /// pixels for the tile statistics and one for the comparison, linear in pixel count, plus a fixed amount per tile
-/// (the tile passes take no per-tile branch on the image); about 0.3 M x86-64 instructions for a 640x480 frame with the three
-/// masks, whatever its content. The pixel work is done by the kernels of pixel_kernels.hpp (scalar reference,
-/// SSE2/AVX2, NEON: identical bits), the tile-grid passes by threshold_tiles.cpp.
+/// (the tile passes take no per-tile branch on the image); about 0.3 M x86-64 instructions for a 640x480 frame
+/// with the three masks, whatever its content. The pixel work is done by the kernels of pixel_kernels.hpp (scalar
+/// reference, SSE2/AVX2, NEON: identical bits), the tile-grid passes by threshold_tiles.cpp.
 /// Kind-biased masks (kLocalTiles with Params::kindBiasedMasks): the same pass also writes two more masks with the
 /// edge tiles' thresholds at lo + whiteCccThresholdPercent % and lo + blackCccThresholdPercent % of the
 /// neighbourhood range instead of halfway. A small blurred white CCC's thin dark ring only darkens to ~40-60% of
