@@ -1,0 +1,78 @@
+#pragma once
+/// @file refinement_sums.hpp
+/// The inner sums of the grey-level refinement (refinement.hpp): the level-plane sums over the centre, ring and
+/// surround zones of a candidate's window, and the ring-ness weight sums over its inner and outer zones. Two
+/// implementations give identical bits: `*Reference` visits every pixel of each row's span and tests its zone with
+/// the exact quadratic form (the definition), the default ones find each zone's pixels of a row as whole intervals
+/// with the same exact form and sum the intervals (refinement_sums.cpp). Integer only, no allocation, allowed in
+/// the frame loop. Exposed for the refinement stage and for tests/unit/refinement_sums_test.cpp only.
+#include <cstdint>
+
+#include "vision/luma.hpp"
+
+namespace arreg::vision::refine {
+
+/// The outer ellipse of a candidate: x^T Cov^-1 x = 4 s^2 is the curve at normalised radius s.
+struct Ellipse {
+  int64_t mxQ8 = 0, myQ8 = 0;         ///< centre, px Q8
+  int64_t cxx = 0, cxy = 0, cyy = 0;  ///< covariance, px^2 Q8
+  int64_t det = 0;                    ///< cxx cyy - cxy^2, px^4 Q16
+  int64_t spanQ24 = 0;                ///< det / cyy^2 (dimensionless, Q24): row half-width^2 = rem * this
+};
+
+/// Normalised radii^2 (Q16) of the zones, from rho = r1/r2 (see refinement.hpp).
+struct Zones {
+  int64_t core, ringLo, ringHi, surroundLo, surroundHi, inner, outer;
+};
+
+struct Window {
+  Ellipse e;
+  Zones z;
+  int x0 = 0, y0 = 0;  ///< integer origin of the plane coordinates (u, v)
+};
+
+/// Least-squares plane I = a + b u + c v over samples at integer offsets (u, v) from the window origin.
+struct PlaneSums {
+  int64_t n = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, si = 0, sui = 0, svi = 0;
+};
+
+struct Plane {
+  int64_t a = 0, b = 0, c = 0;  ///< grey Q16 at (0, 0), grey per px Q16 along u and v
+  int64_t at(int64_t u, int64_t v) const { return a + b * u + c * v; }
+};
+
+/// Sums of the ring-ness w (Q12) over the outer zone, and pixel and ring-ness sums over the inner zone.
+struct WeightSums {
+  int64_t ring = 0, ringU = 0, ringV = 0;        ///< outer zone: sum w, sum w u, sum w v
+  int64_t inN = 0, inU = 0, inV = 0;             ///< inner zone: pixels, sum u, sum v
+  int64_t inW = 0, inWU = 0, inWV = 0;           ///< inner zone: sum w, sum w u, sum w v
+  int64_t centre = 0, centreU = 0, centreV = 0;  ///< centre-ness 1 - mu w over the inner zone (set by the caller)
+};
+
+/// Threshold on the quadratic form (px^4 Q24) for normalised radius^2 s2 (Q16).
+int64_t formThreshold(const Ellipse& e, int64_t s2Q16);
+
+/// Rows [y0, y1] the ellipse of normalised radius^2 s2 can reach, clipped to the frame.
+bool rowRange(const Ellipse& e, int64_t s2Q16, int height, int& y0, int& y1);
+
+/// Columns [lo, hi] of row y that may lie inside normalised radius^2 s2 (about one pixel generous: the exact form
+/// decides), clipped to the frame.
+bool rowSpan(const Ellipse& e, int y, int64_t s2Q16, int width, int& lo, int& hi);
+
+/// 1 / (C - R) in Q20 (C - R in grey Q16), kept away from zero by `minDiff` with the sign of the contrast.
+int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16);
+
+/// Level sums: `centre` over s <= core and surroundLo <= s <= surroundHi, `ring` over ringLo <= s <= ringHi
+/// (pixels of each row's rowSpan at surroundHi, zones by the exact form). Added into the caller's sums.
+void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
+void levelSumsReference(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
+
+/// Weight sums with ring-ness w = clamp((C - I) / (C - R), 0, 1) (Q12), C and R the planes, over s <= outer
+/// (ring sums) and s <= inner (inner sums); 1/(C - R) by inverseQ20(., minDiffQ16) at each row span's ends,
+/// interpolated linearly between them. Added into `s` (centre* untouched).
+void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
+                WeightSums& s);
+void weightSumsReference(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
+                         WeightSums& s);
+
+}  // namespace arreg::vision::refine

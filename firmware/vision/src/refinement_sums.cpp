@@ -1,0 +1,224 @@
+// The refinement's sums by intervals (refinement_sums.hpp). Along a row the quadratic form q(x) of a window's
+// ellipse is a convex parabola, so each zone {q <= t} of the row is one interval of pixels and each annulus
+// {t0 <= q <= t1} is one or two. The interval ends are found exactly with the same integer form as the reference
+// (stepped from the previous row's ends, which move by about a pixel per row), then whole intervals are summed: the
+// pixel count and the sums of u and u^2 in closed form, the grey and ring-ness sums by the span kernels
+// (refinement_kernels.hpp). Integer sums do not depend on the order of their terms, so every total is the
+// reference's, bit for bit; tests/unit/refinement_sums_test.cpp checks it on random windows.
+#include <algorithm>
+
+#include "vision/refinement_kernels.hpp"
+#include "vision/refinement_sums.hpp"
+
+namespace arreg::vision::refine {
+namespace {
+
+int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+/// The reference's quadratic form of row y (px^4 Q24), q(x) = (cyy X + lin) X + cc with X = 256 x - mx, evaluated
+/// directly in wrapping 64-bit arithmetic: the same bits as RowForm's stepped values (both are the true form, which
+/// fits int64 for the windows refined: variances <= kMaxVarianceQ8, x within a pixel or two of the ellipse).
+struct RowQuad {
+  uint64_t cyy, lin, cc, mx;
+  int m;       ///< the integer x of the row's smallest q
+  int64_t qm;  ///< q(m)
+  RowQuad(const Ellipse& e, int y) {
+    const int64_t dy = int64_t(y) * 256 - e.myQ8;
+    cyy = uint64_t(e.cyy);
+    lin = uint64_t(-2 * e.cxy * dy);
+    cc = uint64_t(e.cxx * dy * dy);
+    mx = uint64_t(e.mxQ8);
+    // the real minimum is at X = cxy dy / cyy; the integer one is the floor of its x or the next pixel
+    const int xf = int(floorDiv(e.mxQ8 + floorDiv(e.cxy * dy, e.cyy), 256));
+    const int64_t q0 = at(xf), q1 = at(xf + 1);
+    m = q1 < q0 ? xf + 1 : xf;
+    qm = q1 < q0 ? q1 : q0;
+  }
+  int64_t at(int x) const {
+    const uint64_t X = uint64_t(int64_t(x) * 256) - mx;
+    return int64_t((cyy * X + lin) * X + cc);
+  }
+};
+
+/// The interval {x : q(x) <= t} of successive rows, each row's ends stepped from the previous row's (shifted with
+/// the row's minimum). q is convex with its minimum at m, so an end is exact once q(end) <= t < q(next outward).
+struct ZoneTrack {
+  int64_t t = 0;
+  int l = 0, r = 0;  ///< the ends when `on` (not clipped to the frame)
+  bool on = false;   ///< the row has a pixel with q <= t
+
+  void next(const RowQuad& f, int shift) {
+    if (f.qm > t) {
+      on = false;
+      return;
+    }
+    int gl = on ? std::min(l + shift, f.m) : f.m, gr = on ? std::max(r + shift, f.m) : f.m;
+    if (f.at(gl) <= t) {
+      while (f.at(gl - 1) <= t) --gl;
+    } else {
+      do ++gl; while (f.at(gl) > t);  // stops at m at the latest: q(m) <= t
+    }
+    if (f.at(gr) <= t) {
+      while (f.at(gr + 1) <= t) ++gr;
+    } else {
+      do --gr; while (f.at(gr) > t);
+    }
+    l = gl;
+    r = gr;
+    on = true;
+  }
+};
+
+/// sum_{u=1}^{n} u and sum u^2 as polynomials, so that sum_{u=a}^{b} = P(b) - P(a - 1) for any integers a <= b.
+int64_t sum1(int64_t n) { return n * (n + 1) / 2; }
+int64_t sum2(int64_t n) { return n * (n + 1) * (2 * n + 1) / 6; }
+
+/// The sums over u of one row's samples (v is folded in once by addRow).
+struct RowSums {
+  int64_t n = 0, su = 0, suu = 0, si = 0, sui = 0;
+};
+
+/// Adds the pixels [a, b] of a row, clipped to [lo, hi], with u = x - x0.
+void addSpan(const uint8_t* row, int stepBytes, int a, int b, int lo, int hi, int x0, RowSums& s) {
+  a = std::max(a, lo);
+  b = std::min(b, hi);
+  if (a > b) return;
+  const int64_t ua = a - x0, ub = b - x0;
+  s.n += ub - ua + 1;
+  s.su += sum1(ub) - sum1(ua - 1);
+  s.suu += sum2(ub) - sum2(ua - 1);
+  GreySums g;
+  refinementKernels().greySpan(row + std::ptrdiff_t(a) * stepBytes, stepBytes, b - a + 1, g);
+  s.si += g.sum;
+  s.sui += g.sumK + ua * g.sum;
+}
+
+/// The annulus {tLo <= q <= tHi} of a row from its zones hi = {q <= tHi} and lo = {q <= tLo - 1}.
+void addAnnulus(const uint8_t* row, int stepBytes, const ZoneTrack& hi, const ZoneTrack& lo, int x0, int spanLo,
+                int spanHi, RowSums& s) {
+  if (!hi.on) return;
+  if (!lo.on) {
+    addSpan(row, stepBytes, hi.l, hi.r, spanLo, spanHi, x0, s);
+    return;
+  }
+  addSpan(row, stepBytes, hi.l, lo.l - 1, spanLo, spanHi, x0, s);
+  addSpan(row, stepBytes, lo.r + 1, hi.r, spanLo, spanHi, x0, s);
+}
+
+void addRow(PlaneSums& p, const RowSums& r, int64_t v) {
+  p.n += r.n;
+  p.su += r.su;
+  p.sv += r.n * v;
+  p.suu += r.suu;
+  p.suv += r.su * v;
+  p.svv += r.n * v * v;
+  p.si += r.si;
+  p.sui += r.sui;
+  p.svi += r.si * v;
+}
+
+/// The level zones, outermost first: surround {q <= tSurHi}, {q < tSurLo}, ring {q <= tRingHi}, {q < tRingLo}, core.
+enum { kSurHi, kSurLo, kRingHi, kRingLo, kCore, kLevelZones };
+
+}  // namespace
+
+void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring) {
+  const Ellipse& e = w.e;
+  const int64_t t[kLevelZones] = {formThreshold(e, w.z.surroundHi), formThreshold(e, w.z.surroundLo) - 1,
+                                  formThreshold(e, w.z.ringHi), formThreshold(e, w.z.ringLo) - 1,
+                                  formThreshold(e, w.z.core)};
+  // the intervals are nested and the zones disjoint only for ordered thresholds (any radius ratio in (0, 1))
+  if (!(t[kSurHi] > t[kSurLo] && t[kSurLo] >= t[kRingHi] && t[kRingHi] > t[kRingLo] && t[kRingLo] >= t[kCore])) {
+    levelSumsReference(img, w, centre, ring);
+    return;
+  }
+  ZoneTrack z[kLevelZones];
+  for (int k = 0; k < kLevelZones; ++k) z[k].t = t[k];
+  int ya, yb;
+  if (!rowRange(e, w.z.surroundHi, img.height, ya, yb)) return;
+  int prevM = 0;
+  for (int y = ya; y <= yb; ++y) {
+    int lo, hi;
+    if (!rowSpan(e, y, w.z.surroundHi, img.width, lo, hi)) continue;
+    const RowQuad f(e, y);
+    for (int k = 0; k < kLevelZones; ++k) z[k].next(f, f.m - prevM);  // an outer zone off turns the inner ones off
+    prevM = f.m;
+    const uint8_t* row = img.row(y);
+    RowSums c, r;
+    addAnnulus(row, img.stepBytes, z[kSurHi], z[kSurLo], w.x0, lo, hi, c);
+    if (z[kCore].on) addSpan(row, img.stepBytes, z[kCore].l, z[kCore].r, lo, hi, w.x0, c);
+    addAnnulus(row, img.stepBytes, z[kRingHi], z[kRingLo], w.x0, lo, hi, r);
+    addRow(centre, c, y - w.y0);
+    addRow(ring, r, y - w.y0);
+  }
+}
+
+namespace {
+
+/// One row of weightSums: the outer zone [a, b] and the inner zone [ia, ib] (empty when ia > ib, else inside
+/// [a, b]) of the span [lo, hi], with u = x - x0.
+void weightRow(const uint8_t* row, int stepBytes, int lo, int a, int b, int ia, int ib, int x0,
+               const WeightLine& line, WeightSums& s) {
+  const RefinementKernels& k = refinementKernels();
+  WeightTotals in, out;
+  if (ia <= ib) {
+    k.weightSpan(row, stepBytes, lo, a, ia - 1, line, out);
+    k.weightSpan(row, stepBytes, lo, ia, ib, line, in);
+    k.weightSpan(row, stepBytes, lo, ib + 1, b, line, out);
+  } else {
+    k.weightSpan(row, stepBytes, lo, a, b, line, out);
+  }
+  const int64_t u0 = lo - x0;  // u = u0 + (x - lo)
+  s.ring = out.w + in.w;
+  s.ringU = out.wk + in.wk + u0 * s.ring;
+  if (ia <= ib) {
+    const int64_t ua = ia - x0, ub = ib - x0;
+    s.inN = ub - ua + 1;
+    s.inU = sum1(ub) - sum1(ua - 1);
+    s.inW = in.w;
+    s.inWU = in.wk + u0 * in.w;
+  }
+}
+
+}  // namespace
+
+void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
+                WeightSums& s) {
+  const Ellipse& e = w.e;
+  const int64_t tIn = formThreshold(e, w.z.inner), tOut = formThreshold(e, w.z.outer);
+  ZoneTrack out, in;
+  out.t = tOut;
+  in.t = std::min(tIn, tOut);  // the reference counts an inner pixel only inside the outer zone
+  int ya, yb;
+  if (!rowRange(e, w.z.outer, img.height, ya, yb)) return;
+  int prevM = 0;
+  for (int y = ya; y <= yb; ++y) {
+    int lo, hi;
+    if (!rowSpan(e, y, w.z.outer, img.width, lo, hi)) continue;
+    const RowQuad f(e, y);
+    out.next(f, f.m - prevM);
+    in.next(f, f.m - prevM);
+    prevM = f.m;
+    if (!out.on || std::max(out.l, lo) > std::min(out.r, hi)) continue;
+    const int64_t v = y - w.y0;
+    // 1/(C - R) varies slowly (illumination): interpolate it linearly along the row between the span ends
+    const int64_t invLo = inverseQ20(c.at(lo - w.x0, v) - r.at(lo - w.x0, v), minDiffQ16);
+    const int64_t invHi = inverseQ20(c.at(hi - w.x0, v) - r.at(hi - w.x0, v), minDiffQ16);
+    const int64_t invStepQ16 = hi > lo ? ((invHi - invLo) * 65536) / (hi - lo) : 0;
+    const WeightLine line{c.at(lo - w.x0, v), c.b, invLo, invStepQ16};
+    WeightSums row;
+    weightRow(img.row(y), img.stepBytes, lo, std::max(out.l, lo), std::min(out.r, hi),
+              in.on ? std::max(in.l, lo) : 1, in.on ? std::min(in.r, hi) : 0, w.x0, line, row);
+    s.ring += row.ring;
+    s.ringU += row.ringU;
+    s.ringV += row.ring * v;
+    s.inN += row.inN;
+    s.inU += row.inU;
+    s.inV += row.inN * v;
+    s.inW += row.inW;
+    s.inWU += row.inWU;
+    s.inWV += row.inW * v;
+  }
+}
+
+}  // namespace arreg::vision::refine
