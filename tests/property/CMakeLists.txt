@@ -20,3 +20,6 @@ arreg_add_gtest(roi_exactness_property_test LABEL property
   LIBS arreg_app arreg_track)
 # The 32-bit targets' software 128-bit integer against the builtin (only where the builtin exists to compare with).
 arreg_add_gtest(int128_property_test LABEL property SOURCES int128_property_test.cpp LIBS arreg_core)
+arreg_add_gtest(refinement_sums_property_test LABEL property
+  SOURCES refinement_sums_property_test.cpp
+  LIBS arreg_vision)

@@ -4,34 +4,41 @@
 
 namespace arreg::vision {
 namespace detail {
-namespace {
-
-void greySpanScalar(const uint8_t* p, int stepBytes, int n, GreySums& out) {
-  int64_t s = 0, sk = 0;
-  for (int k = 0; k < n; ++k) {
-    const int64_t g = p[std::ptrdiff_t(k) * stepBytes];
-    s += g;
-    sk += k * g;
-  }
-  out = GreySums{s, sk};
-}
-
-}  // namespace
-
-void weightSpanScalar(const uint8_t* row, int stepBytes, int lo, int a, int b, const WeightLine& line,
-                      WeightTotals& acc) {
-  int64_t w = 0, wk = 0;
+void weightSpanScalar(const uint8_t* row, int stepBytes, int lo, int a, int b, const WeightLine& line, int64_t& w,
+                      int64_t& wk) {
   for (int x = a; x <= b; ++x) {
     const int64_t k = x - lo;
     const int64_t wr = weightAt(line, k, row[std::ptrdiff_t(x) * stepBytes]);
     w += wr;
     wk += wr * k;
   }
-  acc.w += w;
-  acc.wk += wk;
 }
 
-const RefinementKernels kScalarRefinementKernels{"scalar", greySpanScalar, weightSpanScalar};
+void weightRangeScalar(const uint8_t* row, int stepBytes, int lo, int from, int to, int ia, int ib,
+                       const WeightLine& line, WeightTotals& out) {
+  if (from > to) return;
+  if (ia > ib || ib < from || ia > to) {
+    weightSpanScalar(row, stepBytes, lo, from, to, line, out.w, out.wk);
+    return;
+  }
+  const int i0 = ia > from ? ia : from, i1 = ib < to ? ib : to;
+  int64_t w = 0, wk = 0;
+  weightSpanScalar(row, stepBytes, lo, i0, i1, line, w, wk);
+  out.inW += w;
+  out.inWK += wk;
+  out.w += w;
+  out.wk += wk;
+  weightSpanScalar(row, stepBytes, lo, from, i0 - 1, line, out.w, out.wk);
+  weightSpanScalar(row, stepBytes, lo, i1 + 1, to, line, out.w, out.wk);
+}
+
+void weightRowScalar(const uint8_t* row, int stepBytes, int /*width*/, int lo, int a, int b, int ia, int ib,
+                     const WeightLine& line, WeightTotals& out) {
+  out = WeightTotals{};
+  weightRangeScalar(row, stepBytes, lo, a, b, ia, ib, line, out);
+}
+
+const RefinementKernels kScalarRefinementKernels{"scalar", weightRowScalar};
 
 }  // namespace detail
 
@@ -42,6 +49,9 @@ struct KernelTable {
   int count = 0;
   KernelTable() : all{detail::kScalarRefinementKernels, detail::kScalarRefinementKernels} {
     all[count++] = detail::kScalarRefinementKernels;
+#if defined(__x86_64__)
+    if (__builtin_cpu_supports("avx2")) all[count++] = detail::kAvx2RefinementKernels;
+#endif
   }
 };
 

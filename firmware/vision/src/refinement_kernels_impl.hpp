@@ -14,8 +14,15 @@ inline int64_t weightAt(const WeightLine& l, int64_t k, int64_t grey) {
   return p < 0 ? 0 : (p > 4096 ? 4096 : p);
 }
 
-void weightSpanScalar(const uint8_t* row, int stepBytes, int lo, int a, int b, const WeightLine& line,
-                      WeightTotals& acc);
+/// Adds the weights of pixels a..b (none when a > b) to w and wk (the scalar loop; the vector kernels' tails).
+void weightSpanScalar(const uint8_t* row, int stepBytes, int lo, int a, int b, const WeightLine& line, int64_t& w,
+                      int64_t& wk);
+/// Adds the weights of pixels from..to (none when from > to) to out: w and wk, and inW and inWK for those in
+/// [ia, ib] (empty when ia > ib).
+void weightRangeScalar(const uint8_t* row, int stepBytes, int lo, int from, int to, int ia, int ib,
+                       const WeightLine& line, WeightTotals& out);
+void weightRowScalar(const uint8_t* row, int stepBytes, int width, int lo, int a, int b, int ia, int ib,
+                     const WeightLine& line, WeightTotals& out);
 
 extern const RefinementKernels kScalarRefinementKernels;
 #if defined(__x86_64__)

@@ -7,6 +7,7 @@
 // reference's, bit for bit; tests/unit/refinement_sums_test.cpp checks it on random windows.
 #include <algorithm>
 
+#include "core/fixed.hpp"
 #include "vision/refinement_kernels.hpp"
 #include "vision/refinement_sums.hpp"
 
@@ -15,11 +16,12 @@ namespace {
 
 int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-/// The reference's quadratic form of row y (px^4 Q24), q(x) = (cyy X + lin) X + cc with X = 256 x - mx, evaluated
-/// directly in wrapping 64-bit arithmetic: the same bits as RowForm's stepped values (both are the true form, which
-/// fits int64 for the windows refined: variances <= kMaxVarianceQ8, x within a pixel or two of the ellipse).
+/// The reference's quadratic form of row y (px^4 Q24), q(x) = (cyy X + lin) X + cc with X = 256 x - mx, in
+/// wrapping 64-bit arithmetic: the same bits as RowForm's stepped values (both are the true form, which fits int64
+/// for the windows refined: variances <= kMaxVarianceQ8, x within a pixel or two of the ellipse). Along x,
+/// q(x+1) - q(x) = 512 cyy X + dc with dc = 65536 cyy + 256 lin, so a neighbour costs two adds and a shift.
 struct RowQuad {
-  uint64_t cyy, lin, cc, mx;
+  uint64_t cyy, lin, cc, mx, dc;
   int m;       ///< the integer x of the row's smallest q
   int64_t qm;  ///< q(m)
   RowQuad(const Ellipse& e, int y) {
@@ -28,6 +30,7 @@ struct RowQuad {
     lin = uint64_t(-2 * e.cxy * dy);
     cc = uint64_t(e.cxx * dy * dy);
     mx = uint64_t(e.mxQ8);
+    dc = (cyy << 16) + (lin << 8);
     // the real minimum is at X = cxy dy / cyy; the integer one is the floor of its x or the next pixel
     const int xf = int(floorDiv(e.mxQ8 + floorDiv(e.cxy * dy, e.cyy), 256));
     const int64_t q0 = at(xf), q1 = at(xf + 1);
@@ -37,6 +40,38 @@ struct RowQuad {
   int64_t at(int x) const {
     const uint64_t X = uint64_t(int64_t(x) * 256) - mx;
     return int64_t((cyy * X + lin) * X + cc);
+  }
+  /// The largest x >= m with q(x) <= t (q(m) <= t), stepped from the guess g >= m.
+  int rightEnd(int64_t t, int g) const {
+    uint64_t cX = cyy * (uint64_t(int64_t(g) * 256) - mx);  // cyy X(g)
+    uint64_t q = (cX + lin) * (uint64_t(int64_t(g) * 256) - mx) + cc;
+    const uint64_t step = cyy << 8;  // cyy X(g+1) - cyy X(g)
+    if (int64_t(q) <= t) {
+      for (uint64_t n; int64_t(n = q + (cX << 9) + dc) <= t; q = n, cX += step) ++g;
+    } else {
+      do {  // stops at m at the latest
+        --g;
+        cX -= step;
+        q -= (cX << 9) + dc;
+      } while (int64_t(q) > t);
+    }
+    return g;
+  }
+  /// The smallest x <= m with q(x) <= t (q(m) <= t), stepped from the guess g <= m.
+  int leftEnd(int64_t t, int g) const {
+    uint64_t cX = cyy * (uint64_t(int64_t(g) * 256) - mx);
+    uint64_t q = (cX + lin) * (uint64_t(int64_t(g) * 256) - mx) + cc;
+    const uint64_t step = cyy << 8;
+    if (int64_t(q) <= t) {
+      for (uint64_t n; int64_t(n = q - ((cX - step) << 9) - dc) <= t; q = n, cX -= step) --g;
+    } else {
+      do {
+        q += (cX << 9) + dc;
+        cX += step;
+        ++g;
+      } while (int64_t(q) > t);
+    }
+    return g;
   }
 };
 
@@ -52,45 +87,43 @@ struct ZoneTrack {
       on = false;
       return;
     }
-    int gl = on ? std::min(l + shift, f.m) : f.m, gr = on ? std::max(r + shift, f.m) : f.m;
-    if (f.at(gl) <= t) {
-      while (f.at(gl - 1) <= t) --gl;
-    } else {
-      do ++gl; while (f.at(gl) > t);  // stops at m at the latest: q(m) <= t
-    }
-    if (f.at(gr) <= t) {
-      while (f.at(gr + 1) <= t) ++gr;
-    } else {
-      do --gr; while (f.at(gr) > t);
-    }
-    l = gl;
-    r = gr;
+    l = f.leftEnd(t, on ? std::min(l + shift, f.m) : f.m);
+    r = f.rightEnd(t, on ? std::max(r + shift, f.m) : f.m);
     on = true;
   }
 };
-
-/// sum_{u=1}^{n} u and sum u^2 as polynomials, so that sum_{u=a}^{b} = P(b) - P(a - 1) for any integers a <= b.
-int64_t sum1(int64_t n) { return n * (n + 1) / 2; }
-int64_t sum2(int64_t n) { return n * (n + 1) * (2 * n + 1) / 6; }
 
 /// The sums over u of one row's samples (v is folded in once by addRow).
 struct RowSums {
   int64_t n = 0, su = 0, suu = 0, si = 0, sui = 0;
 };
 
-/// Adds the pixels [a, b] of a row, clipped to [lo, hi], with u = x - x0.
+/// sum_{u=a}^{b} u and u^2 for a <= b (n = b - a + 1): n (a + b) / 2 and n (2 (a^2 + a b + b^2) + b - a) / 6, both
+/// exact (the numerators are 2 and 6 times integers; the second is non-negative).
+int64_t spanSum1(int64_t a, int64_t b, int64_t n) { return (n * (a + b)) >> 1; }
+int64_t spanSum2(int64_t a, int64_t b, int64_t n) {
+  return int64_t(uint64_t(n * (2 * (a * a + a * b + b * b) + b - a)) / 6);
+}
+
+/// Adds the pixels [a, b] of a row, clipped to [lo, hi], with u = x - x0: n, sum u and sum u^2 in closed form,
+/// the grey sums in 32 bits (a row of kMaxFrameWidth = 1280 pixels: sum grey <= 2^19, sum k grey <= 2^28).
 void addSpan(const uint8_t* row, int stepBytes, int a, int b, int lo, int hi, int x0, RowSums& s) {
   a = std::max(a, lo);
   b = std::min(b, hi);
   if (a > b) return;
-  const int64_t ua = a - x0, ub = b - x0;
-  s.n += ub - ua + 1;
-  s.su += sum1(ub) - sum1(ua - 1);
-  s.suu += sum2(ub) - sum2(ua - 1);
-  GreySums g;
-  refinementKernels().greySpan(row + std::ptrdiff_t(a) * stepBytes, stepBytes, b - a + 1, g);
-  s.si += g.sum;
-  s.sui += g.sumK + ua * g.sum;
+  const int64_t ua = a - x0, ub = b - x0, n = ub - ua + 1;
+  s.n += n;
+  s.su += spanSum1(ua, ub, n);
+  s.suu += spanSum2(ua, ub, n);
+  const uint8_t* p = row + std::ptrdiff_t(a) * stepBytes;
+  const uint8_t* const end = p + std::ptrdiff_t(n) * stepBytes;
+  uint32_t g = 0, gk = 0;
+  for (uint32_t k = 0; p != end; p += stepBytes, ++k) {
+    g += *p;
+    gk += k * *p;
+  }
+  s.si += g;
+  s.sui += int64_t(gk) + ua * int64_t(g);
 }
 
 /// The annulus {tLo <= q <= tHi} of a row from its zones hi = {q <= tHi} and lo = {q <= tLo - 1}.
@@ -117,6 +150,17 @@ void addRow(PlaneSums& p, const RowSums& r, int64_t v) {
   p.svi += r.si * v;
 }
 
+/// Windows whose widest row of a zone is narrower than this are summed per pixel by the reference: on rows of a
+/// dozen pixels, finding up to ten interval ends costs more than testing each pixel (callgrind on detect_bench).
+constexpr int64_t kMinIntervalWidthPx = 24;
+constexpr int64_t kMinIntervalWidthPxW = 12;
+
+/// True when the widest row of the ellipse at normalised radius^2 s2 (2 sqrt(4 s2 cxx), px) is below `px`.
+bool narrow(const Ellipse& e, int64_t s2Q16, int64_t px) {
+  const int64_t halfQ8 = int64_t(detail::isqrtRound<uint64_t>(uint64_t((4 * s2Q16 * e.cxx) >> 8)));
+  return 2 * halfQ8 < px * 256;
+}
+
 /// The level zones, outermost first: surround {q <= tSurHi}, {q < tSurLo}, ring {q <= tRingHi}, {q < tRingLo}, core.
 enum { kSurHi, kSurLo, kRingHi, kRingLo, kCore, kLevelZones };
 
@@ -128,7 +172,8 @@ void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSum
                                   formThreshold(e, w.z.ringHi), formThreshold(e, w.z.ringLo) - 1,
                                   formThreshold(e, w.z.core)};
   // the intervals are nested and the zones disjoint only for ordered thresholds (any radius ratio in (0, 1))
-  if (!(t[kSurHi] > t[kSurLo] && t[kSurLo] >= t[kRingHi] && t[kRingHi] > t[kRingLo] && t[kRingLo] >= t[kCore])) {
+  if (!(t[kSurHi] > t[kSurLo] && t[kSurLo] >= t[kRingHi] && t[kRingHi] > t[kRingLo] && t[kRingLo] >= t[kCore]) ||
+      narrow(e, w.z.surroundHi, kMinIntervalWidthPx)) {
     levelSumsReference(img, w, centre, ring);
     return;
   }
@@ -153,39 +198,15 @@ void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSum
   }
 }
 
-namespace {
-
-/// One row of weightSums: the outer zone [a, b] and the inner zone [ia, ib] (empty when ia > ib, else inside
-/// [a, b]) of the span [lo, hi], with u = x - x0.
-void weightRow(const uint8_t* row, int stepBytes, int lo, int a, int b, int ia, int ib, int x0,
-               const WeightLine& line, WeightSums& s) {
-  const RefinementKernels& k = refinementKernels();
-  WeightTotals in, out;
-  if (ia <= ib) {
-    k.weightSpan(row, stepBytes, lo, a, ia - 1, line, out);
-    k.weightSpan(row, stepBytes, lo, ia, ib, line, in);
-    k.weightSpan(row, stepBytes, lo, ib + 1, b, line, out);
-  } else {
-    k.weightSpan(row, stepBytes, lo, a, b, line, out);
-  }
-  const int64_t u0 = lo - x0;  // u = u0 + (x - lo)
-  s.ring = out.w + in.w;
-  s.ringU = out.wk + in.wk + u0 * s.ring;
-  if (ia <= ib) {
-    const int64_t ua = ia - x0, ub = ib - x0;
-    s.inN = ub - ua + 1;
-    s.inU = sum1(ub) - sum1(ua - 1);
-    s.inW = in.w;
-    s.inWU = in.wk + u0 * in.w;
-  }
-}
-
-}  // namespace
-
 void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
                 WeightSums& s) {
   const Ellipse& e = w.e;
   const int64_t tIn = formThreshold(e, w.z.inner), tOut = formThreshold(e, w.z.outer);
+  if (narrow(e, w.z.outer, kMinIntervalWidthPxW)) {
+    weightSumsReference(img, w, c, r, minDiffQ16, s);
+    return;
+  }
+  const RefinementKernels& kernels = refinementKernels();
   ZoneTrack out, in;
   out.t = tOut;
   in.t = std::min(tIn, tOut);  // the reference counts an inner pixel only inside the outer zone
@@ -206,9 +227,21 @@ void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plan
     const int64_t invHi = inverseQ20(c.at(hi - w.x0, v) - r.at(hi - w.x0, v), minDiffQ16);
     const int64_t invStepQ16 = hi > lo ? ((invHi - invLo) * 65536) / (hi - lo) : 0;
     const WeightLine line{c.at(lo - w.x0, v), c.b, invLo, invStepQ16};
+    const int a = std::max(out.l, lo), b = std::min(out.r, hi);
+    const int ia = in.on ? std::max(in.l, lo) : 1, ib = in.on ? std::min(in.r, hi) : 0;
+    WeightTotals t;
+    kernels.weightRow(img.row(y), img.stepBytes, img.width, lo, a, b, ia, ib, line, t);
+    const int64_t u0 = lo - w.x0;  // u = u0 + (x - lo)
     WeightSums row;
-    weightRow(img.row(y), img.stepBytes, lo, std::max(out.l, lo), std::min(out.r, hi),
-              in.on ? std::max(in.l, lo) : 1, in.on ? std::min(in.r, hi) : 0, w.x0, line, row);
+    row.ring = t.w;
+    row.ringU = t.wk + u0 * t.w;
+    if (ia <= ib) {
+      const int64_t ua = ia - w.x0, ub = ib - w.x0;
+      row.inN = ub - ua + 1;
+      row.inU = spanSum1(ua, ub, ub - ua + 1);
+      row.inW = t.inW;
+      row.inWU = t.inWK + u0 * t.inW;
+    }
     s.ring += row.ring;
     s.ringU += row.ringU;
     s.ringV += row.ring * v;

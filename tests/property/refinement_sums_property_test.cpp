@@ -1,0 +1,187 @@
+// The refinement's interval sums against the per-pixel reference (refinement_sums.hpp), and every weight-kernel
+// implementation this CPU runs (AVX2 on x86-64, NEON on aarch64, also under qemu-aarch64) against the scalar one,
+// bit for bit: random windows (centres, covariances from round to very elongated and tilted, radius ratios, frame
+// edges cutting the window, grey and YUYV frames), random and extreme level planes (the kernels' lane-range checks
+// on both sides), and random rows for the kernels (every range, inner ranges, row ends).
+// Seed: ARREG_PROPERTY_SEED from the environment, else a fixed default; it is printed by every test.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "core/fixed.hpp"
+#include "vision/refinement_kernels.hpp"
+#include "vision/refinement_sums.hpp"
+
+namespace arreg {
+namespace {
+
+using vision::refine::Ellipse;
+using vision::refine::Plane;
+using vision::refine::PlaneSums;
+using vision::refine::WeightSums;
+using vision::refine::Window;
+
+uint64_t seed() {
+  const char* env = std::getenv("ARREG_PROPERTY_SEED");
+  const uint64_t s = env != nullptr ? std::strtoull(env, nullptr, 10) : 20261214;
+  std::printf("[ seed     ] ARREG_PROPERTY_SEED=%llu\n", static_cast<unsigned long long>(s));
+  return s;
+}
+
+struct Frame {
+  std::vector<uint8_t> bytes;
+  vision::LumaView view;
+};
+
+/// A frame of noise over a bright disc and a dark ring (so the zones see edges), grey or YUYV.
+Frame makeFrame(std::mt19937& rng, int width, int height, int step, double cx, double cy, double r) {
+  Frame f;
+  const std::ptrdiff_t stride = std::ptrdiff_t(width) * step + std::ptrdiff_t(rng() % 9);
+  f.bytes.assign(std::size_t(stride) * std::size_t(height), 0);
+  std::uniform_int_distribution<int> noise(-20, 20);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const double d = std::hypot(x - cx, y - cy) / r;
+      const int base = d < 0.5 ? 220 : (d < 1.0 ? 40 : 200);
+      for (int b = 0; b < step; ++b) {
+        f.bytes[std::size_t(y * stride + x * step + b)] = uint8_t(std::clamp(base + noise(rng), 0, 255));
+      }
+    }
+  }
+  f.view = vision::LumaView{f.bytes.data(), width, height, stride, step};
+  return f;
+}
+
+/// A random window: centre anywhere in (and a little outside) the frame, outer radius 3..60 px, axis ratio down
+/// to 1:6, any tilt; zones from a radius ratio in 0.3..0.8 (as refinement.cpp's zonesFor), or shuffled.
+Window makeWindow(std::mt19937& rng, int width, int height, double& cx, double& cy, double& r) {
+  std::uniform_real_distribution<double> u(0, 1);
+  r = 3 + 57 * u(rng) * u(rng);
+  cx = -10 + (width + 20) * u(rng);
+  cy = -10 + (height + 20) * u(rng);
+  const double ratio = 1 - 0.83 * u(rng) * u(rng), angle = 3.14159 * u(rng);
+  const double a2 = r * r / 4, b2 = a2 * ratio * ratio;  // variances of a filled disc of radius r: r^2 / 4
+  const double c = std::cos(angle), s = std::sin(angle);
+  Window w;
+  w.e.mxQ8 = std::llround(cx * 256);
+  w.e.myQ8 = std::llround(cy * 256);
+  w.e.cxx = std::max<int64_t>(1, std::llround((a2 * c * c + b2 * s * s) * 256));
+  w.e.cyy = std::max<int64_t>(1, std::llround((a2 * s * s + b2 * c * c) * 256));
+  w.e.cxy = std::llround((a2 - b2) * c * s * 256);
+  w.e.det = w.e.cxx * w.e.cyy - w.e.cxy * w.e.cxy;
+  if (w.e.det <= 0) {
+    w.e.cxy = 0;
+    w.e.det = w.e.cxx * w.e.cyy;
+  }
+  w.e.spanQ24 = int64_t((Int128(w.e.det) << 24) / (Int128(w.e.cyy) * w.e.cyy));
+  const double rho = 0.3 + 0.5 * u(rng), wd = 1 - rho;
+  auto q16 = [](double s) { return std::llround(s * s * 65536); };
+  w.z = {q16(rho / 2), q16(rho + wd / 4), q16(rho + 0.75 * wd), q16(1 + wd / 4), q16(1 + 0.75 * wd), q16((1 + rho) / 2),
+         q16(1 + wd / 2)};
+  if (rng() % 16 == 0) std::swap(w.z.core, w.z.surroundLo);  // unordered zones: the reference decides
+  w.x0 = int(std::lround(cx));
+  w.y0 = int(std::lround(cy));
+  return w;
+}
+
+void expectSame(const PlaneSums& a, const PlaneSums& b, int trial) {
+  EXPECT_EQ(a.n, b.n) << trial;
+  EXPECT_EQ(a.su, b.su) << trial;
+  EXPECT_EQ(a.sv, b.sv) << trial;
+  EXPECT_EQ(a.suu, b.suu) << trial;
+  EXPECT_EQ(a.suv, b.suv) << trial;
+  EXPECT_EQ(a.svv, b.svv) << trial;
+  EXPECT_EQ(a.si, b.si) << trial;
+  EXPECT_EQ(a.sui, b.sui) << trial;
+  EXPECT_EQ(a.svi, b.svi) << trial;
+}
+
+void expectSame(const WeightSums& a, const WeightSums& b, int trial) {
+  EXPECT_EQ(a.ring, b.ring) << trial;
+  EXPECT_EQ(a.ringU, b.ringU) << trial;
+  EXPECT_EQ(a.ringV, b.ringV) << trial;
+  EXPECT_EQ(a.inN, b.inN) << trial;
+  EXPECT_EQ(a.inU, b.inU) << trial;
+  EXPECT_EQ(a.inV, b.inV) << trial;
+  EXPECT_EQ(a.inW, b.inW) << trial;
+  EXPECT_EQ(a.inWU, b.inWU) << trial;
+  EXPECT_EQ(a.inWV, b.inWV) << trial;
+}
+
+/// Level planes C and R: a CCC's (grey 30..230 Q16, gentle slopes), or an extreme one past the kernels' lanes.
+Plane makePlane(std::mt19937& rng, bool extreme) {
+  std::uniform_int_distribution<int64_t> level(30 << 16, 230 << 16), slope(-(3 << 16), 3 << 16);
+  Plane p{level(rng), slope(rng), slope(rng)};
+  if (extreme) p.a = (rng() % 2 ? 1 : -1) * (int64_t(1) << (31 + rng() % 6));
+  return p;
+}
+
+TEST(RefinementSums, IntervalsEqualThePerPixelReference) {
+  std::mt19937 rng{uint32_t(seed())};
+  int trials = 0, nonEmpty = 0;
+  for (int t = 0; t < 1500; ++t) {
+    const int width = 40 + int(rng() % 200), height = 30 + int(rng() % 150), step = rng() % 4 == 0 ? 2 : 1;
+    double cx, cy, r;
+    const Window w = makeWindow(rng, width, height, cx, cy, r);
+    const Frame f = makeFrame(rng, width, height, step, cx, cy, r);
+    PlaneSums c0, r0, c1, r1;
+    vision::refine::levelSumsReference(f.view, w, c0, r0);
+    vision::refine::levelSums(f.view, w, c1, r1);
+    expectSame(c0, c1, t);
+    expectSame(r0, r1, t);
+    const Plane pc = makePlane(rng, rng() % 10 == 0), pr = makePlane(rng, false);
+    const int64_t minDiff = int64_t(1 + rng() % 20) << 15;
+    WeightSums s0, s1;
+    vision::refine::weightSumsReference(f.view, w, pc, pr, minDiff, s0);
+    vision::refine::weightSums(f.view, w, pc, pr, minDiff, s1);
+    expectSame(s0, s1, t);
+    ++trials;
+    if (c0.n > 0 && s0.inN > 0) ++nonEmpty;
+    if (::testing::Test::HasFailure()) break;
+  }
+  std::printf("%d windows, %d with pixels in every zone\n", trials, nonEmpty);
+  EXPECT_GT(nonEmpty, trials / 2);  // most windows lie in the frame: the comparison is not vacuous
+}
+
+TEST(RefinementKernels, EveryImplementationEqualsScalar) {
+  std::mt19937 rng(uint32_t(seed()) + 1);
+  int count = 0;
+  const vision::RefinementKernels* all = vision::availableRefinementKernels(count);
+  ASSERT_GE(count, 1);
+  EXPECT_STREQ(all[0].name, "scalar");
+  for (int i = 0; i < count; ++i) std::printf("implementation %s\n", all[i].name);
+  std::vector<uint8_t> row(2 * 1280 + 16);
+  for (int t = 0; t < 4000; ++t) {
+    const int width = 1 + int(rng() % 1280), step = 1 + int(rng() % 2);
+    for (auto& b : row) b = uint8_t(rng() % 4 == 0 ? (rng() % 2) * 255 : rng());
+    const int lo = int(rng() % uint32_t(width)), a = lo + int(rng() % uint32_t(width - lo));
+    const int b = a + int(rng() % uint32_t(width - a));
+    int ia = a + int(rng() % uint32_t(b - a + 1)), ib = ia + int(rng() % uint32_t(b - ia + 1));
+    if (rng() % 5 == 0) std::swap(ia, ib);  // empty inner range (or one pixel)
+    std::uniform_int_distribution<int64_t> level(-(40 << 16), 300 << 16), slope(-(4 << 16), 4 << 16);
+    vision::WeightLine line{level(rng), slope(rng), int64_t(rng() % 400000) - 200000,
+                            int64_t(rng() % 40000000) - 20000000};
+    if (t % 7 == 0) line.invLo = (rng() % 2 ? 1 : -1) * (int64_t(1) << (21 + rng() % 4));  // lanes too narrow
+    if (t % 11 == 0) line.cStep = int64_t(rng() % (uint64_t(1) << 24)) - (int64_t(1) << 23);
+    // the row buffer holds width pixels (a shorter one: the kernels must not read past it)
+    const std::vector<uint8_t> exact(row.begin(), row.begin() + std::ptrdiff_t(width) * step);
+    vision::WeightTotals ref;
+    all[0].weightRow(exact.data(), step, width, lo, a, b, ia, ib, line, ref);
+    for (int i = 1; i < count; ++i) {
+      vision::WeightTotals got;
+      all[i].weightRow(exact.data(), step, width, lo, a, b, ia, ib, line, got);
+      ASSERT_EQ(got.w, ref.w) << all[i].name << " trial " << t;
+      ASSERT_EQ(got.wk, ref.wk) << all[i].name << " trial " << t;
+      ASSERT_EQ(got.inW, ref.inW) << all[i].name << " trial " << t;
+      ASSERT_EQ(got.inWK, ref.inWK) << all[i].name << " trial " << t;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace arreg
