@@ -52,6 +52,9 @@ struct KernelTable {
 #if defined(__x86_64__)
     if (__builtin_cpu_supports("avx2")) all[count++] = detail::kAvx2RefinementKernels;
 #endif
+#if defined(__aarch64__)
+    all[count++] = detail::kNeonRefinementKernels;  // Advanced SIMD is mandatory on AArch64
+#endif
   }
 };
 

@@ -14,6 +14,19 @@ inline int64_t weightAt(const WeightLine& l, int64_t k, int64_t grey) {
   return p < 0 ? 0 : (p > 4096 ? 4096 : p);
 }
 
+/// True when, for every pixel k in [ka, kb] of the row, C(k) fits int32 (|C| < 2^31, so C >> 8 and the numerator
+/// (C >> 8) - (I << 8) stay below 2^24 in magnitude) and |1/(C - R)(k)| < 2^22: then the product is below 2^46
+/// and its bits 16..47 are exactly product >> 16. Both are monotone in k, so their ends bound them. A CCC window
+/// has |C| <= 2^24 (grey Q16) and |1/(C - R)| <= 2^36 / (minContrast 2^15) <= 2^21 for minContrast >= 1.
+inline bool fitsLanes(const WeightLine& l, int64_t ka, int64_t kb) {
+  constexpr int64_t kC = int64_t(1) << 31, kInv = int64_t(1) << 22, kInputs = int64_t(1) << 40;
+  auto in = [](int64_t v, int64_t lim) { return v > -lim && v < lim; };
+  if (!in(l.cLo, kC) || !in(l.cStep, kC) || !in(l.invLo, kInv) || !in(l.invStepQ16, kInputs)) return false;
+  auto cAt = [&](int64_t k) { return l.cLo + k * l.cStep; };  // below 2^42: k < kMaxFrameWidth
+  auto inv = [&](int64_t k) { return l.invLo + ((k * l.invStepQ16) >> 16); };
+  return in(cAt(ka), kC) && in(cAt(kb), kC) && in(inv(ka), kInv) && in(inv(kb), kInv);
+}
+
 /// Adds the weights of pixels a..b (none when a > b) to w and wk (the scalar loop; the vector kernels' tails).
 void weightSpanScalar(const uint8_t* row, int stepBytes, int lo, int a, int b, const WeightLine& line, int64_t& w,
                       int64_t& wk);

@@ -14,7 +14,39 @@
 namespace arreg::vision::refine {
 namespace {
 
-int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+#define ARREG_INLINE inline __attribute__((always_inline))
+
+/// rowSpan (refinement_sums_reference.cpp) for successive rows with the same bits, cheaper: its rounded square
+/// root is stepped from the previous row's (isqrtRound(v) is the unique R >= 0 with R (R - 1) < v <= R (R + 1),
+/// or 0 for v = 0, and changes little from row to row), and the one division also gives the row's floor for
+/// RowQuad.
+struct SpanStepper {
+  const Ellipse& e;
+  int64_t reach;  ///< (4 s2 cyy) >> 8, px^2 Q16
+  int width;
+  uint64_t root = 0;
+
+  SpanStepper(const Ellipse& el, int64_t s2Q16, int w) : e(el), reach((4 * s2Q16 * el.cyy) >> 8), width(w) {}
+
+  /// rowSpan(e, y, s2, width, lo, hi); floorXy gets floor(cxy dy / cyy) when true.
+  ARREG_INLINE bool span(int y, int& lo, int& hi, int64_t& floorXy) {
+    const int64_t dy = int64_t(y) * 256 - e.myQ8;
+    const int64_t rem = reach - dy * dy;
+    if (rem < 0) return false;
+    const uint64_t v = uint64_t(int64_t((Int128(rem) * e.spanQ24) >> 24) >> 12);
+    uint64_t r = root;
+    while (r * (r + 1) < v) ++r;
+    while (r > 0 && r * (r - 1) >= v) --r;
+    root = r;
+    const int64_t hw = int64_t(r + 1) << 6;
+    const int64_t t = e.cxy * dy, quot = t / e.cyy;
+    floorXy = quot - (t % e.cyy < 0 ? 1 : 0);  // cyy > 0
+    const int64_t c = e.mxQ8 + quot;
+    lo = int(std::max<int64_t>(0, ((c - hw) >> 8) - 1));
+    hi = int(std::min<int64_t>(width - 1, ((c + hw) >> 8) + 1));
+    return lo <= hi;
+  }
+};
 
 /// The reference's quadratic form of row y (px^4 Q24), q(x) = (cyy X + lin) X + cc with X = 256 x - mx, in
 /// wrapping 64-bit arithmetic: the same bits as RowForm's stepped values (both are the true form, which fits int64
@@ -24,7 +56,8 @@ struct RowQuad {
   uint64_t cyy, lin, cc, mx, dc;
   int m;       ///< the integer x of the row's smallest q
   int64_t qm;  ///< q(m)
-  RowQuad(const Ellipse& e, int y) {
+  /// Row y, with floorXy = floor(cxy dy / cyy).
+  RowQuad(const Ellipse& e, int y, int64_t floorXy) {
     const int64_t dy = int64_t(y) * 256 - e.myQ8;
     cyy = uint64_t(e.cyy);
     lin = uint64_t(-2 * e.cxy * dy);
@@ -32,7 +65,7 @@ struct RowQuad {
     mx = uint64_t(e.mxQ8);
     dc = (cyy << 16) + (lin << 8);
     // the real minimum is at X = cxy dy / cyy; the integer one is the floor of its x or the next pixel
-    const int xf = int(floorDiv(e.mxQ8 + floorDiv(e.cxy * dy, e.cyy), 256));
+    const int xf = int((e.mxQ8 + floorXy) >> 8);  // >> 8 is the floor of / 256
     const int64_t q0 = at(xf), q1 = at(xf + 1);
     m = q1 < q0 ? xf + 1 : xf;
     qm = q1 < q0 ? q1 : q0;
@@ -82,7 +115,7 @@ struct ZoneTrack {
   int l = 0, r = 0;  ///< the ends when `on` (not clipped to the frame)
   bool on = false;   ///< the row has a pixel with q <= t
 
-  void next(const RowQuad& f, int shift) {
+  ARREG_INLINE void next(const RowQuad& f, int shift) {
     if (f.qm > t) {
       on = false;
       return;
@@ -107,7 +140,7 @@ int64_t spanSum2(int64_t a, int64_t b, int64_t n) {
 
 /// Adds the pixels [a, b] of a row, clipped to [lo, hi], with u = x - x0: n, sum u and sum u^2 in closed form,
 /// the grey sums in 32 bits (a row of kMaxFrameWidth = 1280 pixels: sum grey <= 2^19, sum k grey <= 2^28).
-void addSpan(const uint8_t* row, int stepBytes, int a, int b, int lo, int hi, int x0, RowSums& s) {
+ARREG_INLINE void addSpan(const uint8_t* row, int stepBytes, int a, int b, int lo, int hi, int x0, RowSums& s) {
   a = std::max(a, lo);
   b = std::min(b, hi);
   if (a > b) return;
@@ -127,7 +160,7 @@ void addSpan(const uint8_t* row, int stepBytes, int a, int b, int lo, int hi, in
 }
 
 /// The annulus {tLo <= q <= tHi} of a row from its zones hi = {q <= tHi} and lo = {q <= tLo - 1}.
-void addAnnulus(const uint8_t* row, int stepBytes, const ZoneTrack& hi, const ZoneTrack& lo, int x0, int spanLo,
+ARREG_INLINE void addAnnulus(const uint8_t* row, int stepBytes, const ZoneTrack& hi, const ZoneTrack& lo, int x0, int spanLo,
                 int spanHi, RowSums& s) {
   if (!hi.on) return;
   if (!lo.on) {
@@ -182,10 +215,12 @@ void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSum
   int ya, yb;
   if (!rowRange(e, w.z.surroundHi, img.height, ya, yb)) return;
   int prevM = 0;
+  SpanStepper spans(e, w.z.surroundHi, img.width);
   for (int y = ya; y <= yb; ++y) {
     int lo, hi;
-    if (!rowSpan(e, y, w.z.surroundHi, img.width, lo, hi)) continue;
-    const RowQuad f(e, y);
+    int64_t floorXy;
+    if (!spans.span(y, lo, hi, floorXy)) continue;
+    const RowQuad f(e, y, floorXy);
     for (int k = 0; k < kLevelZones; ++k) z[k].next(f, f.m - prevM);  // an outer zone off turns the inner ones off
     prevM = f.m;
     const uint8_t* row = img.row(y);
@@ -213,10 +248,12 @@ void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plan
   int ya, yb;
   if (!rowRange(e, w.z.outer, img.height, ya, yb)) return;
   int prevM = 0;
+  SpanStepper spans(e, w.z.outer, img.width);
   for (int y = ya; y <= yb; ++y) {
     int lo, hi;
-    if (!rowSpan(e, y, w.z.outer, img.width, lo, hi)) continue;
-    const RowQuad f(e, y);
+    int64_t floorXy;
+    if (!spans.span(y, lo, hi, floorXy)) continue;
+    const RowQuad f(e, y, floorXy);
     out.next(f, f.m - prevM);
     in.next(f, f.m - prevM);
     prevM = f.m;
