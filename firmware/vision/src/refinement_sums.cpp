@@ -16,38 +16,6 @@ namespace {
 
 #define ARREG_INLINE inline __attribute__((always_inline))
 
-/// rowSpan (refinement_sums_reference.cpp) for successive rows with the same bits, cheaper: its rounded square
-/// root is stepped from the previous row's (isqrtRound(v) is the unique R >= 0 with R (R - 1) < v <= R (R + 1),
-/// or 0 for v = 0, and changes little from row to row), and the one division also gives the row's floor for
-/// RowQuad.
-struct SpanStepper {
-  const Ellipse& e;
-  int64_t reach;  ///< (4 s2 cyy) >> 8, px^2 Q16
-  int width;
-  uint64_t root = 0;
-
-  SpanStepper(const Ellipse& el, int64_t s2Q16, int w) : e(el), reach((4 * s2Q16 * el.cyy) >> 8), width(w) {}
-
-  /// rowSpan(e, y, s2, width, lo, hi); floorXy gets floor(cxy dy / cyy) when true.
-  ARREG_INLINE bool span(int y, int& lo, int& hi, int64_t& floorXy) {
-    const int64_t dy = int64_t(y) * 256 - e.myQ8;
-    const int64_t rem = reach - dy * dy;
-    if (rem < 0) return false;
-    const uint64_t v = uint64_t(int64_t((Int128(rem) * e.spanQ24) >> 24) >> 12);
-    uint64_t r = root;
-    while (r * (r + 1) < v) ++r;
-    while (r > 0 && r * (r - 1) >= v) --r;
-    root = r;
-    const int64_t hw = int64_t(r + 1) << 6;
-    const int64_t t = e.cxy * dy, quot = t / e.cyy;
-    floorXy = quot - (t % e.cyy < 0 ? 1 : 0);  // cyy > 0
-    const int64_t c = e.mxQ8 + quot;
-    lo = int(std::max<int64_t>(0, ((c - hw) >> 8) - 1));
-    hi = int(std::min<int64_t>(width - 1, ((c + hw) >> 8) + 1));
-    return lo <= hi;
-  }
-};
-
 /// The reference's quadratic form of row y (px^4 Q24), q(x) = (cyy X + lin) X + cc with X = 256 x - mx, in
 /// wrapping 64-bit arithmetic: the same bits as RowForm's stepped values (both are the true form, which fits int64
 /// for the windows refined: variances <= kMaxVarianceQ8, x within a pixel or two of the ellipse). Along x,
@@ -207,7 +175,7 @@ void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSum
   // the intervals are nested and the zones disjoint only for ordered thresholds (any radius ratio in (0, 1))
   if (!(t[kSurHi] > t[kSurLo] && t[kSurLo] >= t[kRingHi] && t[kRingHi] > t[kRingLo] && t[kRingLo] >= t[kCore]) ||
       narrow(e, w.z.surroundHi, kMinIntervalWidthPx)) {
-    levelSumsReference(img, w, centre, ring);
+    levelSumsPerPixel(img, w, centre, ring);
     return;
   }
   ZoneTrack z[kLevelZones];
@@ -238,7 +206,7 @@ void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plan
   const Ellipse& e = w.e;
   const int64_t tIn = formThreshold(e, w.z.inner), tOut = formThreshold(e, w.z.outer);
   if (narrow(e, w.z.outer, kMinIntervalWidthPxW)) {
-    weightSumsReference(img, w, c, r, minDiffQ16, s);
+    weightSumsPerPixel(img, w, c, r, minDiffQ16, s);
     return;
   }
   const RefinementKernels& kernels = refinementKernels();

@@ -115,7 +115,10 @@ int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16) {
   return (int64_t(1) << 36) / diffQ16;
 }
 
-void levelSumsReference(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring) {
+namespace {
+
+template <class SpanOf>
+void levelSumsWith(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring, SpanOf&& spanOf) {
   const Ellipse& e = w.e;
   const int64_t tCore = formThreshold(e, w.z.core), tRingLo = formThreshold(e, w.z.ringLo),
                 tRingHi = formThreshold(e, w.z.ringHi), tSurLo = formThreshold(e, w.z.surroundLo),
@@ -124,7 +127,7 @@ void levelSumsReference(const LumaView& img, const Window& w, PlaneSums& centre,
   if (!rowRange(e, w.z.surroundHi, img.height, ya, yb)) return;
   for (int y = ya; y <= yb; ++y) {
     int lo, hi;
-    if (!rowSpan(e, y, w.z.surroundHi, img.width, lo, hi)) continue;
+    if (!spanOf(y, lo, hi)) continue;
     const uint8_t* row = img.row(y);
     RowForm f(e, y, lo);
     RowSums c, r;
@@ -142,15 +145,16 @@ void levelSumsReference(const LumaView& img, const Window& w, PlaneSums& centre,
   }
 }
 
-void weightSumsReference(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
-                         WeightSums& s) {
+template <class SpanOf>
+void weightSumsWith(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
+                    WeightSums& s, SpanOf&& spanOf) {
   const Ellipse& e = w.e;
   const int64_t tIn = formThreshold(e, w.z.inner), tOut = formThreshold(e, w.z.outer);
   int ya, yb;
   if (!rowRange(e, w.z.outer, img.height, ya, yb)) return;
   for (int y = ya; y <= yb; ++y) {
     int lo, hi;
-    if (!rowSpan(e, y, w.z.outer, img.width, lo, hi)) continue;
+    if (!spanOf(y, lo, hi)) continue;
     const int64_t v = y - w.y0;
     // 1/(C - R) varies slowly (illumination): interpolate it linearly along the row between the span ends
     const int64_t invLo = inverseQ20(c.at(lo - w.x0, v) - r.at(lo - w.x0, v), minDiffQ16);
@@ -169,6 +173,32 @@ void weightSumsReference(const LumaView& img, const Window& w, const Plane& c, c
     s.inWU += row.inWU;
     s.inWV += row.inW * v;
   }
+}
+
+}  // namespace
+
+void levelSumsReference(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring) {
+  levelSumsWith(img, w, centre, ring,
+                [&](int y, int& lo, int& hi) { return rowSpan(w.e, y, w.z.surroundHi, img.width, lo, hi); });
+}
+
+void levelSumsPerPixel(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring) {
+  SpanStepper spans(w.e, w.z.surroundHi, img.width);
+  int64_t floorXy;
+  levelSumsWith(img, w, centre, ring, [&](int y, int& lo, int& hi) { return spans.span(y, lo, hi, floorXy); });
+}
+
+void weightSumsReference(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
+                         WeightSums& s) {
+  weightSumsWith(img, w, c, r, minDiffQ16, s,
+                 [&](int y, int& lo, int& hi) { return rowSpan(w.e, y, w.z.outer, img.width, lo, hi); });
+}
+
+void weightSumsPerPixel(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
+                        WeightSums& s) {
+  SpanStepper spans(w.e, w.z.outer, img.width);
+  int64_t floorXy;
+  weightSumsWith(img, w, c, r, minDiffQ16, s, [&](int y, int& lo, int& hi) { return spans.span(y, lo, hi, floorXy); });
 }
 
 }  // namespace arreg::vision::refine

@@ -6,7 +6,10 @@
 /// the exact quadratic form (the definition), the default ones find each zone's pixels of a row as whole intervals
 /// with the same exact form and sum the intervals (refinement_sums.cpp). Integer only, no allocation, allowed in
 /// the frame loop. Exposed for the refinement stage and for tests/unit/refinement_sums_test.cpp only.
+#include <algorithm>
 #include <cstdint>
+
+#include "core/int128.hpp"
 
 #include "vision/luma.hpp"
 
@@ -59,6 +62,38 @@ bool rowRange(const Ellipse& e, int64_t s2Q16, int height, int& y0, int& y1);
 /// decides), clipped to the frame.
 bool rowSpan(const Ellipse& e, int y, int64_t s2Q16, int width, int& lo, int& hi);
 
+/// rowSpan for successive rows (y increasing) with the same bits, cheaper: its rounded square
+/// root is stepped from the previous row's (isqrtRound(v) is the unique R >= 0 with R (R - 1) < v <= R (R + 1),
+/// or 0 for v = 0, and changes little from row to row), and the one division also gives the row's floor for
+/// RowQuad.
+struct SpanStepper {
+  const Ellipse& e;
+  int64_t reach;  ///< (4 s2 cyy) >> 8, px^2 Q16
+  int width;
+  uint64_t root = 0;
+
+  SpanStepper(const Ellipse& el, int64_t s2Q16, int w) : e(el), reach((4 * s2Q16 * el.cyy) >> 8), width(w) {}
+
+  /// rowSpan(e, y, s2, width, lo, hi); floorXy gets floor(cxy dy / cyy) when true.
+  bool span(int y, int& lo, int& hi, int64_t& floorXy) {
+    const int64_t dy = int64_t(y) * 256 - e.myQ8;
+    const int64_t rem = reach - dy * dy;
+    if (rem < 0) return false;
+    const uint64_t v = uint64_t(int64_t((Int128(rem) * e.spanQ24) >> 24) >> 12);
+    uint64_t r = root;
+    while (r * (r + 1) < v) ++r;
+    while (r > 0 && r * (r - 1) >= v) --r;
+    root = r;
+    const int64_t hw = int64_t(r + 1) << 6;
+    const int64_t t = e.cxy * dy, quot = t / e.cyy;
+    floorXy = quot - (t % e.cyy < 0 ? 1 : 0);  // cyy > 0
+    const int64_t c = e.mxQ8 + quot;
+    lo = int(std::max<int64_t>(0, ((c - hw) >> 8) - 1));
+    hi = int(std::min<int64_t>(width - 1, ((c + hw) >> 8) + 1));
+    return lo <= hi;
+  }
+};
+
 /// 1 / (C - R) in Q20 (C - R in grey Q16), kept away from zero by `minDiff` with the sign of the contrast.
 int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16);
 
@@ -66,6 +101,9 @@ int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16);
 /// (pixels of each row's rowSpan at surroundHi, zones by the exact form). Added into the caller's sums.
 void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
 void levelSumsReference(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
+/// The reference's per-pixel loop with the spans of SpanStepper (the same bits; refinement_sums.cpp uses it for
+/// windows too narrow for intervals).
+void levelSumsPerPixel(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
 
 /// Weight sums with ring-ness w = clamp((C - I) / (C - R), 0, 1) (Q12), C and R the planes, over s <= outer
 /// (ring sums) and s <= inner (inner sums); 1/(C - R) by inverseQ20(., minDiffQ16) at each row span's ends,
@@ -74,5 +112,7 @@ void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plan
                 WeightSums& s);
 void weightSumsReference(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
                          WeightSums& s);
+void weightSumsPerPixel(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
+                        WeightSums& s);
 
 }  // namespace arreg::vision::refine
