@@ -89,7 +89,9 @@ void weightRowNeon(const uint8_t* row, int stepBytes, int width, int lo, int a, 
                    const WeightLine& line, WeightTotals& out) {
   out = WeightTotals{};
   int x = a;
-  if (b - a >= 7 && fitsLanes(line, a - lo, b - lo)) x = weightVectors(row, stepBytes, width, lo, a, b, ia, ib, line, out);
+  if (b - a >= 7 && fitsLanes(line, a - lo, b - lo)) {
+    x = weightVectors(row, stepBytes, width, lo, a, b, ia, ib, line, out);
+  }
   if (x <= b) weightRangeScalar(row, stepBytes, lo, x, b, ia, ib, line, out);
 }
 

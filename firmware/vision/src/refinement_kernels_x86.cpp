@@ -60,8 +60,8 @@ ARREG_AVX2 int weightVectors(const uint8_t* row, int stepBytes, int width, int l
   Lanes s{_mm256_setzero_si256(), _mm256_setzero_si256(), _mm256_setzero_si256(), _mm256_setzero_si256()};
   int x = a;
   for (; x <= b && x + 8 <= width; x += 8) {
-    const __m256i inv =
-        _mm256_add_epi32(_mm256_add_epi32(invLo, _mm256_mullo_epi32(k, vA)), _mm256_srli_epi32(_mm256_mullo_epi32(k, vB), 16));
+    const __m256i inv = _mm256_add_epi32(_mm256_add_epi32(invLo, _mm256_mullo_epi32(k, vA)),
+                                         _mm256_srli_epi32(_mm256_mullo_epi32(k, vB), 16));
     const __m256i w = _mm256_and_si256(weights8(loadLuma8(row, stepBytes, x), cAt, inv), _mm256_cmpgt_epi32(kEnd, k));
     const __m256i wk = _mm256_mullo_epi32(w, k);
     const __m256i inM = _mm256_and_si256(_mm256_cmpgt_epi32(k, inLo), _mm256_cmpgt_epi32(inHi, k));
@@ -83,7 +83,9 @@ ARREG_AVX2 void weightRowAvx2(const uint8_t* row, int stepBytes, int width, int 
                               const WeightLine& line, WeightTotals& out) {
   out = WeightTotals{};
   int x = a;
-  if (b - a >= 7 && fitsLanes(line, a - lo, b - lo)) x = weightVectors(row, stepBytes, width, lo, a, b, ia, ib, line, out);
+  if (b - a >= 7 && fitsLanes(line, a - lo, b - lo)) {
+    x = weightVectors(row, stepBytes, width, lo, a, b, ia, ib, line, out);
+  }
   if (x <= b) weightRangeScalar(row, stepBytes, lo, x, b, ia, ib, line, out);
 }
 

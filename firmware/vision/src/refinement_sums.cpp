@@ -2,9 +2,10 @@
 // ellipse is a convex parabola, so each zone {q <= t} of the row is one interval of pixels and each annulus
 // {t0 <= q <= t1} is one or two. The interval ends are found exactly with the same integer form as the reference
 // (stepped from the previous row's ends, which move by about a pixel per row), then whole intervals are summed: the
-// pixel count and the sums of u and u^2 in closed form, the grey and ring-ness sums by the span kernels
-// (refinement_kernels.hpp). Integer sums do not depend on the order of their terms, so every total is the
-// reference's, bit for bit; tests/unit/refinement_sums_test.cpp checks it on random windows.
+// pixel count and the sums of u and u^2 in closed form, the grey sums by a short loop, the ring-ness weights by the
+// row kernel (refinement_kernels.hpp: AVX2, NEON). Integer sums do not depend on the order of their terms, so every
+// total is the reference's, bit for bit; tests/property/refinement_sums_property_test.cpp checks it on random
+// windows. Windows too narrow for the bookkeeping to pay run the reference's per-pixel loop.
 #include <algorithm>
 
 #include "core/fixed.hpp"
@@ -128,8 +129,8 @@ ARREG_INLINE void addSpan(const uint8_t* row, int stepBytes, int a, int b, int l
 }
 
 /// The annulus {tLo <= q <= tHi} of a row from its zones hi = {q <= tHi} and lo = {q <= tLo - 1}.
-ARREG_INLINE void addAnnulus(const uint8_t* row, int stepBytes, const ZoneTrack& hi, const ZoneTrack& lo, int x0, int spanLo,
-                int spanHi, RowSums& s) {
+ARREG_INLINE void addAnnulus(const uint8_t* row, int stepBytes, const ZoneTrack& hi, const ZoneTrack& lo, int x0,
+                             int spanLo, int spanHi, RowSums& s) {
   if (!hi.on) return;
   if (!lo.on) {
     addSpan(row, stepBytes, hi.l, hi.r, spanLo, spanHi, x0, s);
@@ -151,8 +152,9 @@ void addRow(PlaneSums& p, const RowSums& r, int64_t v) {
   p.svi += r.si * v;
 }
 
-/// Windows whose widest row of a zone is narrower than this are summed per pixel by the reference: on rows of a
-/// dozen pixels, finding up to ten interval ends costs more than testing each pixel (callgrind on detect_bench).
+/// Windows whose widest row of a zone is narrower than this (px; level pass, weight pass) are summed per pixel: on
+/// rows of a dozen pixels, finding up to ten interval ends costs more than testing each pixel (chosen by callgrind
+/// on detect_bench: 24/12 beat 16/8, 12/6 and 32/8).
 constexpr int64_t kMinIntervalWidthPx = 24;
 constexpr int64_t kMinIntervalWidthPxW = 12;
 

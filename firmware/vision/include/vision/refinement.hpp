@@ -21,7 +21,8 @@
 /// 6. concentricity: |e1 - e_ring| <= concentricTolPx + concentricTolRel * r2.
 /// Radii come from the calibrated weight sums (effective areas), so innerRadiusPx / outerRadiusPx = r1/r2. Candidates with too little contrast, a contrast of the wrong
 /// sign, degenerate weights, or a refined centre more than maxRefineShiftRel * r2 from the mask centroid are
-/// dropped and counted. Cost: proportional to the candidates' window areas only. No allocation.
+/// dropped and counted. Cost: proportional to the candidates' window areas only; the zone sums are taken over
+/// exact per-row intervals (refinement_sums.hpp, the same bits as a per-pixel test). No allocation.
 #include <cstdint>
 
 #include "core/result.hpp"

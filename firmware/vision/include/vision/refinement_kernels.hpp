@@ -1,9 +1,10 @@
 #pragma once
 /// @file refinement_kernels.hpp
-/// The per-pixel kernel of the grey-level refinement's interval sums (refinement_sums.cpp): the ring-ness weights, in implementations
-/// that give identical bits: the scalar reference (the definition), AVX2 on x86-64 (chosen at run time), NEON on
-/// aarch64. Luma is read as grey (stepBytes 1) or from packed YUYV (stepBytes 2). Integer only, no allocation,
-/// allowed in the frame loop; tests/unit/refinement_kernels_test.cpp runs every implementation against the scalar.
+/// The per-pixel kernel of the grey-level refinement's interval sums (refinement_sums.cpp), the ring-ness weights
+/// of a row, in implementations that give identical bits: the scalar reference (the definition), AVX2 on x86-64
+/// (chosen at run time), NEON on aarch64. Luma is read as grey (stepBytes 1) or from packed YUYV (stepBytes 2).
+/// Integer only, no allocation, allowed in the frame loop; tests/property/refinement_sums_property_test.cpp runs
+/// every implementation against the scalar one.
 #include <cstddef>
 #include <cstdint>
 
