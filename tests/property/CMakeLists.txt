@@ -22,3 +22,6 @@ arreg_add_gtest(roi_exactness_property_test LABEL property
 arreg_add_gtest(int128_property_test LABEL property SOURCES int128_property_test.cpp LIBS arreg_core)
 # The threshold stage against its plain per-pixel reference (masks, tile thresholds, no-edge tiles).
 arreg_add_gtest(threshold_property_test LABEL property SOURCES threshold_property_test.cpp LIBS arreg_vision)
+arreg_add_gtest(refinement_sums_property_test LABEL property
+  SOURCES refinement_sums_property_test.cpp
+  LIBS arreg_vision)

@@ -1,0 +1,48 @@
+#pragma once
+// The implementations behind refinement_kernels.hpp (refinement_kernels*.cpp), internal to arreg_vision.
+#include "vision/refinement_kernels.hpp"
+
+namespace arreg::vision::detail {
+
+/// The weight of pixel k of a row (the definition of WeightSpanFn; unsigned products wrap as the signed ones of
+/// the reference refinement would, without undefined behaviour).
+inline int64_t weightAt(const WeightLine& l, int64_t k, int64_t grey) {
+  const int64_t cAt = int64_t(uint64_t(l.cLo) + uint64_t(k) * uint64_t(l.cStep));
+  const int64_t inv = l.invLo + (int64_t(uint64_t(k) * uint64_t(l.invStepQ16)) >> 16);
+  const int64_t num = (cAt - (grey << 16)) >> 8;
+  const int64_t p = int64_t(uint64_t(num) * uint64_t(inv)) >> 16;
+  return p < 0 ? 0 : (p > 4096 ? 4096 : p);
+}
+
+/// True when, for every pixel k in [ka, kb] of the row, C(k) fits int32 (|C| < 2^31, so C >> 8 and the numerator
+/// (C >> 8) - (I << 8) stay below 2^24 in magnitude) and |1/(C - R)(k)| < 2^22: then the product is below 2^46
+/// and its bits 16..47 are exactly product >> 16. Both are monotone in k, so their ends bound them. A CCC window
+/// has |C| <= 2^24 (grey Q16) and |1/(C - R)| <= 2^36 / (minContrast 2^15) <= 2^21 for minContrast >= 1.
+inline bool fitsLanes(const WeightLine& l, int64_t ka, int64_t kb) {
+  constexpr int64_t kC = int64_t(1) << 31, kInv = int64_t(1) << 22, kInputs = int64_t(1) << 40;
+  auto in = [](int64_t v, int64_t lim) { return v > -lim && v < lim; };
+  if (!in(l.cLo, kC) || !in(l.cStep, kC) || !in(l.invLo, kInv) || !in(l.invStepQ16, kInputs)) return false;
+  auto cAt = [&](int64_t k) { return l.cLo + k * l.cStep; };  // below 2^42: k < kMaxFrameWidth
+  auto inv = [&](int64_t k) { return l.invLo + ((k * l.invStepQ16) >> 16); };
+  return in(cAt(ka), kC) && in(cAt(kb), kC) && in(inv(ka), kInv) && in(inv(kb), kInv);
+}
+
+/// Adds the weights of pixels a..b (none when a > b) to w and wk (the scalar loop; the vector kernels' tails).
+void weightSpanScalar(const uint8_t* row, int stepBytes, int lo, int a, int b, const WeightLine& line, int64_t& w,
+                      int64_t& wk);
+/// Adds the weights of pixels from..to (none when from > to) to out: w and wk, and inW and inWK for those in
+/// [ia, ib] (empty when ia > ib).
+void weightRangeScalar(const uint8_t* row, int stepBytes, int lo, int from, int to, int ia, int ib,
+                       const WeightLine& line, WeightTotals& out);
+void weightRowScalar(const uint8_t* row, int stepBytes, int width, int lo, int a, int b, int ia, int ib,
+                     const WeightLine& line, WeightTotals& out);
+
+extern const RefinementKernels kScalarRefinementKernels;
+#if defined(__x86_64__)
+extern const RefinementKernels kAvx2RefinementKernels;
+#endif
+#if defined(__aarch64__)
+extern const RefinementKernels kNeonRefinementKernels;
+#endif
+
+}  // namespace arreg::vision::detail
