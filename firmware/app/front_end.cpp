@@ -94,7 +94,9 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
 /// The kind-biased masks: over the whole frame, or (Params::biasWindows) only in the windows around the mid-level
 /// mask's suspects (bias_windows.hpp; labelling_ and pairing_ still hold the mid-level mask's results). White-CCC
 /// windows first, as the whole masks. A window whose labelling overflows is dropped and counted, not fatal.
-Status<FrontEndError> FrontEnd::pairBiased(int width, int height, FrontEndStats& stats, uint64_t& t, bool& fatal) {
+Status<FrontEndError> FrontEnd::pairBiased(const vision::LumaView& frameLuma, FrontEndStats& stats, uint64_t& t,
+                                           bool& fatal) {
+  const int width = frameLuma.width, height = frameLuma.height;
   if (!params_.biasWindows) {
     const auto w = pairMask(threshold_.whiteCccMask, true, false, stats, t, fatal);
     if (fatal) return w;
@@ -114,7 +116,7 @@ Status<FrontEndError> FrontEnd::pairBiased(int width, int height, FrontEndStats&
         ++stats.biasWindowsSkipped;
         continue;
       }
-      (void)vision::extractWindow(white ? threshold_.whiteCccMask : threshold_.blackCccMask, w, windowMask_);
+      if (!vision::biasWindowMask(frameLuma, threshold_, w, alignedMask_, windowMask_)) continue;
       const auto s = pairMask(windowMask_, white != 0, white == 0, stats, t, fatal, w.x0, w.y0);
       if (fatal) ++stats.biasWindowOverflows;
       else if (result && !s) result = s;
@@ -130,7 +132,9 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   out.clear();
   params_ = vision::Params::forGeometry(geometry, base_);
   const uint64_t t0 = now();
-  if (auto s = vision::run(vision::ThresholdInput{frame, &params_}, threshold_); !s) return fail(s.error(), stats);
+  if (auto s = vision::run(vision::ThresholdInput{frame, &params_, !params_.biasWindows}, threshold_); !s) {
+    return fail(s.error(), stats);
+  }
   stats.noEdgeTiles = threshold_.noEdgeTiles;
   const uint64_t t1 = now();
   if (auto s = vision::run(vision::MorphologyInput{&threshold_.mask, &params_}, morphology_); !s) {
@@ -145,7 +149,7 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   bool fatal = false;
   Status<FrontEndError> paired = pairMask(morphology_.mask, true, true, stats, t, fatal);
   if (!fatal && threshold_.kindBiased) {
-    const auto b = pairBiased(frame.width, frame.height, stats, t, fatal);
+    const auto b = pairBiased(frame, stats, t, fatal);
     if (paired && !b) paired = b;
   }
   if (fatal) return failWith(paired.error(), stats);

@@ -90,7 +90,7 @@ class FrontEnd {
   /// the frame loop but costs a pass over the pixels.
   void unpackMask(MaskStage which, GreyView out) const;
   const vision::PackedMask& mask(MaskStage which) const {
-    switch (which) {
+    switch (which) {  // the biased masks are whole only with Params::biasWindows off
       case MaskStage::kThresholded: return threshold_.mask;
       case MaskStage::kWhiteCcc: return threshold_.whiteCccMask;
       case MaskStage::kBlackCcc: return threshold_.blackCccMask;
@@ -113,7 +113,7 @@ class FrontEnd {
                                 IVector<vision::Ccc>& out, FrontEndStats& stats);
   Status<FrontEndError> pairMask(const vision::PackedMask& mask, bool white, bool black, FrontEndStats& stats,
                                  uint64_t& t, bool& fatal, int x0 = 0, int y0 = 0);
-  Status<FrontEndError> pairBiased(int width, int height, FrontEndStats& stats, uint64_t& t, bool& fatal);
+  Status<FrontEndError> pairBiased(const vision::LumaView& frame, FrontEndStats& stats, uint64_t& t, bool& fatal);
   Status<FrontEndError> fail(vision::VisionError e, FrontEndStats& stats);
   Status<FrontEndError> failWith(FrontEndError e, FrontEndStats& stats);
   void publishCounters(FrontEndStats& stats) const;
@@ -131,6 +131,7 @@ class FrontEnd {
   vision::CandidateMergeOutput merge_;
   vision::BiasWindowOutput biasWindows_;
   vision::PackedMask windowMask_;  ///< one bias window of a kind-biased mask
+  vision::PackedMask alignedMask_;  ///< workspace: that window widened left to the tile grid
   uint32_t shapeTestsLeft_ = 0;    ///< this frame's pairing budget (limits::kMaxPairingShapeTests) still unused
 };
 

@@ -31,7 +31,7 @@ struct StageRig {
   vision::PairingOutput pairing;
   vision::CandidateMergeOutput merge;
   vision::BiasWindowOutput biasWindows;
-  vision::PackedMask windowMask;
+  vision::PackedMask windowMask, alignedMask;
   uint32_t shapeTestsLeft = 0;  ///< the frame's pairing budget, as app::FrontEnd keeps it
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
   TargetModel model;
@@ -47,8 +47,8 @@ struct StageRig {
   /// windows' labelling, pairing and merge are one section, "labelling.windows", with the windows' choice in
   /// "pairing.windows".
   void vision(Marks& marks, const std::string& frame, const test::TestImage& img);
-  /// Labels, pairs and merges every bias window (as app::FrontEnd does); false when a labelling failed.
-  void labelWindows(std::size_t& maxRuns, long long& overflows);
+  /// Thresholds, labels, pairs and merges every bias window (as app::FrontEnd does).
+  void labelWindows(const vision::LumaView& luma, std::size_t& maxRuns, long long& overflows);
   /// Recognition on `cccs` ("<frame>:target") and the pose of every match ("<frame>:pose", all in one section).
   void targetAndPose(Marks& marks, const std::string& frame);
 };

@@ -14,7 +14,7 @@ namespace arreg::timing {
 
 void StageRig::vision(Marks& marks, const std::string& frame, const test::TestImage& img) {
   const vision::LumaView luma = vision::LumaView::grey(img.cview());
-  marks.section(frame + ":threshold", [&] { (void)vision::run(vision::ThresholdInput{luma, &params}, threshold); });
+  marks.section(frame + ":threshold", [&] { (void)vision::run(vision::ThresholdInput{luma, &params, !params.biasWindows}, threshold); });
   marks.section(frame + ":morphology",
                 [&] { (void)vision::run(vision::MorphologyInput{&threshold.mask, &params}, morphology); });
   merge.clear();
@@ -48,7 +48,7 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
     fact(frame, "bias_windows", (long long)biasWindows.windows.size());
     fact(frame, "bias_window_pixels", (long long)biasWindows.pixels);
     fact(frame, "bias_suspects_dropped", (long long)biasWindows.dropped);
-    marks.section(frame + ":labelling.windows", [&] { labelWindows(maxRuns, runOverflow); });
+    marks.section(frame + ":labelling.windows", [&] { labelWindows(luma, maxRuns, runOverflow); });
   }
   cccs.clear();
   if (labelFailures == 0) {
@@ -73,9 +73,9 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   fact(frame, "cccs", (long long)cccs.size());
 }
 
-void StageRig::labelWindows(std::size_t& maxRuns, long long& overflows) {
+void StageRig::labelWindows(const vision::LumaView& luma, std::size_t& maxRuns, long long& overflows) {
   for (const vision::BiasWindow& w : biasWindows.windows) {
-    (void)vision::extractWindow(w.white ? threshold.whiteCccMask : threshold.blackCccMask, w, windowMask);
+    if (!vision::biasWindowMask(luma, threshold, w, alignedMask, windowMask)) continue;
     const bool ok = vision::run(vision::LabellingInput{&windowMask}, labelling).isOk();
     maxRuns = std::max(maxRuns, labelling.runs.size());
     overflows += ok ? 0 : 1;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "vision/pixel_kernels.hpp"
+
 namespace arreg::vision {
 namespace {
 
@@ -96,6 +98,40 @@ void run(const BiasWindowInput& in, BiasWindowOutput& out) {
     // a region of its own kind that swallowed a CCC's ring (the ring's level fell on its side of the mid level)
     if (blob && !addWindow(windowOf(c, 2, c.white != 0, in.width, in.height), out)) ++out.dropped;
   }
+}
+
+bool biasWindowMask(const LumaView& image, ThresholdOutput& thr, const BiasWindow& w, PackedMask& aligned,
+                    PackedMask& dst) {
+  constexpr int kTile = limits::kThresholdTilePx;
+  if (!thr.kindBiased || w.x0 < 0 || w.y0 < 0 || w.x1 > image.width || w.y1 > image.height || w.width() <= 0 ||
+      w.height() <= 0) {
+    return false;
+  }
+  const int ax0 = w.x0 / kTile * kTile;  // the kernel reads tile thresholds from a tile boundary on
+  if (!aligned.reshape(w.x1 - ax0, w.height())) return false;
+  const uint8_t* tiles = w.white ? thr.tileThresholdWhiteCcc.data() : thr.tileThresholdBlackCcc.data();
+  CompareBand band;
+  band.strideBytes = image.strideBytes;
+  band.stepBytes = image.stepBytes;
+  band.width = w.x1 - ax0;
+  band.masks = 1;
+  band.dstStrideWords = aligned.wordsPerRow();
+  const CompareBandFn compare = pixelKernels().compareBand;
+  for (int y = w.y0; y < w.y1;) {  // one band per tile row the window crosses
+    const int ty = y / kTile, end = std::min<int>(w.y1, (ty + 1) * kTile);
+    band.top = image.row(y) + std::ptrdiff_t(ax0) * image.stepBytes;
+    band.rows = end - y;
+    band.tileThreshold[0] = tiles + std::size_t(ty) * std::size_t(thr.tilesX) + std::size_t(ax0 / kTile);
+    band.dst[0] = aligned.row(y - w.y0);
+    compare(band, thr.compareScratch.data());
+    y = end;
+  }
+  BiasWindow inAligned = w;
+  inAligned.x0 = int16_t(w.x0 - ax0);
+  inAligned.x1 = int16_t(w.x1 - ax0);
+  inAligned.y0 = 0;
+  inAligned.y1 = int16_t(w.height());
+  return extractWindow(aligned, inAligned, dst);
 }
 
 bool extractWindow(const PackedMask& src, const BiasWindow& w, PackedMask& dst) {

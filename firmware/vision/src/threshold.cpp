@@ -103,8 +103,9 @@ Status<VisionError> run(const ThresholdInput& in, ThresholdOutput& out) {
   out.tilesY = (img.height + kTile - 1) / kTile;
   const bool local = in.params->thresholdMode == ThresholdMode::kLocalTiles;
   out.kindBiased = local && in.params->kindBiasedMasks;
-  if (out.kindBiased && (!out.whiteCccMask.reshape(img.width, img.height) ||
-                         !out.blackCccMask.reshape(img.width, img.height))) {
+  out.biasedMasksWritten = out.kindBiased && in.writeBiasedMasks;
+  if (out.biasedMasksWritten && (!out.whiteCccMask.reshape(img.width, img.height) ||
+                                 !out.blackCccMask.reshape(img.width, img.height))) {
     return VisionError::kBadInput;
   }
   if (local) {
@@ -114,7 +115,7 @@ Status<VisionError> run(const ThresholdInput& in, ThresholdOutput& out) {
     setAll(out, n, in.params->globalThreshold);
     out.noEdgeTiles = 0;
   }
-  compareRows(img, out.kindBiased, out);
+  compareRows(img, out.biasedMasksWritten, out);
   return Status<VisionError>::ok();
 }
 

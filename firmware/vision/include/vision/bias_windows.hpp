@@ -31,9 +31,11 @@
 #include "core/limits.hpp"
 #include "core/static_vector.hpp"
 #include "vision/labelling.hpp"
+#include "vision/luma.hpp"
 #include "vision/mask.hpp"
 #include "vision/pairing.hpp"
 #include "vision/params.hpp"
+#include "vision/threshold.hpp"
 
 namespace arreg::vision {
 
@@ -63,6 +65,13 @@ struct BiasWindowOutput {
 
 /// Fills `out` (cleared first). Never fails: bad input gives no windows.
 void run(const BiasWindowInput& in, BiasWindowOutput& out);
+
+/// The kind-biased mask of window w (white-CCC when w.white), thresholded from `image` against the frame's biased
+/// tile thresholds in `thr` (threshold.hpp, kindBiased): the same bits as the whole biased mask there. `aligned`
+/// is workspace (the window widened left to the tile grid); `dst` is reshaped to the window. False when the window
+/// is not inside the frame or the thresholds are not set. Uses thr's kernel scratch.
+bool biasWindowMask(const LumaView& image, ThresholdOutput& thr, const BiasWindow& w, PackedMask& aligned,
+                    PackedMask& dst);
 
 /// Copies window w of `src` (a full-frame mask) into `dst`, reshaped to the window's size (bit x of dst's row y is
 /// src's pixel (w.x0 + x, w.y0 + y)). False when the window does not lie inside src.

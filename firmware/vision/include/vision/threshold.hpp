@@ -40,14 +40,20 @@ namespace arreg::vision {
 struct ThresholdInput {
   LumaView image;
   const Params* params = nullptr;
+  /// With kindBiased: write the whole biased masks too. app::FrontEnd passes !Params::biasWindows: with bias windows
+  /// it thresholds only the windows of the biased masks (bias_windows.hpp, biasWindowMask).
+  bool writeBiasedMasks = true;
 };
 
 /// Caller-owned output and workspace (~530 KB: keep it static). The tile arrays past tilesX x tilesY hold no result.
 struct ThresholdOutput {
   PackedMask mask;  ///< the thresholded frame (mid-level)
-  PackedMask whiteCccMask;  ///< white-CCC biased mask; valid when kindBiased
-  PackedMask blackCccMask;  ///< black-CCC biased mask; valid when kindBiased
-  bool kindBiased = false;  ///< the biased masks were written this frame
+  PackedMask whiteCccMask;  ///< white-CCC biased mask; valid when biasedMasksWritten
+  PackedMask blackCccMask;  ///< black-CCC biased mask; valid when biasedMasksWritten
+  bool kindBiased = false;  ///< the biased tile thresholds were set this frame
+  /// ... and the whole biased masks written (ThresholdInput::writeBiasedMasks; without them bias_windows.hpp's
+  /// biasWindowMask thresholds windows of them from the same tile thresholds)
+  bool biasedMasksWritten = false;
   /// Per-tile threshold (grey > it is white), row-major tilesX x tilesY; for debug and tests.
   std::array<uint8_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileThreshold{};
   std::array<uint8_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileThresholdWhiteCcc{};
