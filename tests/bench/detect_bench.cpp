@@ -107,11 +107,12 @@ struct Bench {
   Fnv digest;
   uint64_t cccTotal = 0, targetTotal = 0;
   std::vector<double> runs, windows, windowPixels;  ///< per frame: runs labelled, bias windows and their pixels
+  std::vector<double> nsPerRun;  ///< per-frame median labelling ns / runs labelled (all masks)
 
   /// Runs one frame `repeat` times; keeps each stage's median over the repeats.
   void frame(const sim::Image& img, int repeat) {
     const ConstGreyView v{img.pixels.data(), img.width, img.height, img.width};
-    std::vector<double> t[kStages];
+    std::vector<double> t[kStages], perRun;
     for (int r = 0; r < repeat; ++r) {
       const uint64_t t0 = clock.nowNs();
       const auto s = pipeline->run(v, cccs, targets);
@@ -121,7 +122,9 @@ struct Bench {
       const uint64_t ns[kStages] = {fs.thresholdNs, fs.morphologyNs, fs.labellingNs, fs.pairingNs,
                                     fs.refinementNs, fs.totalNs, (t1 - t0) - fs.totalNs, t1 - t0};
       for (int k = 0; k < kStages; ++k) t[k].push_back(double(ns[k]) / 1000.0);
+      perRun.push_back(double(fs.labellingNs) / double(std::max<uint32_t>(fs.runs, 1)));
     }
+    nsPerRun.push_back(percentile(perRun, 0.5));
     for (int k = 0; k < kStages; ++k) perStage[k].push_back(percentile(t[k], 0.5));
     digestFrame(digest, cccs, targets);
     const app::FrontEndStats& fs = pipeline->frontEndStats();
@@ -172,6 +175,7 @@ int main(int argc, char** argv) {
   std::printf("%-22s %10.0f %10.0f\n", "bias windows", percentile(b.windows, 0.5), percentile(b.windows, 0.95));
   std::printf("%-22s %10.0f %10.0f\n", "bias window pixels", percentile(b.windowPixels, 0.5),
               percentile(b.windowPixels, 0.95));
+  std::printf("%-22s %10.2f\n", "labelling ns per run", percentile(b.nsPerRun, 0.5));
   if (o.digest) std::printf("digest %016llx\n", static_cast<unsigned long long>(b.digest.h));
   return 0;
 }
