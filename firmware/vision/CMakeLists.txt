@@ -15,3 +15,8 @@ add_library(arreg_vision STATIC
 )
 target_include_directories(arreg_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(arreg_vision PUBLIC arreg_core PRIVATE arreg_firmware_flags)
+# The labelling's per-run moment sums are six scalar adds into one component; GCC's SLP vectoriser packs them into
+# SSE/NEON pairs that take twice the instructions (shuffles in and out) for no gain: keep them scalar.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/labelling.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+endif()

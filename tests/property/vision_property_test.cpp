@@ -1,5 +1,6 @@
 // Properties of the run-length labelling on random masks (seeds printed): RLE encode/decode round trip, component
-// areas add up to the per-colour pixel counts and both colours to the frame, moments add up to the frame's.
+// areas add up to the per-colour pixel counts and both colours to the frame, moments add up to the frame's, and
+// every component field (order, moments, box, enclosing, colour, border flag) equals a naive flood fill's.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -8,6 +9,7 @@
 
 #include "ccc_painter.hpp"
 #include "mask_util.hpp"
+#include "naive_label.hpp"
 #include "vision/labelling.hpp"
 
 namespace arreg {
@@ -63,13 +65,13 @@ TEST_F(LabellingProperty, RunsDecodeToTheMask) {
       int x = 0;
       for (uint32_t k = b->out.rowStart[std::size_t(y)]; k < b->out.rowStart[std::size_t(y) + 1]; ++k) {
         const vision::Run& r = b->out.runs[k];
-        ASSERT_EQ(r.y, y);
+        const uint8_t white = b->out.components[vision::componentOf(b->out, r)].white;
         ASSERT_EQ(r.x0, x);
         ASSERT_GT(r.x1, r.x0);
         if (k > b->out.rowStart[std::size_t(y)]) {
-          ASSERT_NE(r.white, b->out.runs[k - 1].white);
+          ASSERT_NE(white, b->out.components[vision::componentOf(b->out, b->out.runs[k - 1])].white);
         }
-        for (int i = r.x0; i < r.x1; ++i) dec[std::size_t(y) * w + i] = r.white;
+        for (int i = r.x0; i < r.x1; ++i) dec[std::size_t(y) * w + i] = white;
         x = r.x1;
       }
       ASSERT_EQ(x, w);
@@ -112,6 +114,39 @@ TEST_F(LabellingProperty, AreasAndMomentsAddUp) {
     ASSERT_EQ(sxx, int64_t(h) * (int64_t(w - 1) * w * (2 * w - 1) / 6));
     ASSERT_EQ(syy, int64_t(w) * (int64_t(h - 1) * h * (2 * h - 1) / 6));
     ASSERT_EQ(sxy, (int64_t(w - 1) * w / 2) * (int64_t(h - 1) * h / 2));
+  }
+}
+
+TEST_F(LabellingProperty, EveryComponentFieldMatchesAFloodFill) {
+  std::mt19937 rng(seed_ + 2);
+  auto b = std::make_unique<Buffers>();
+  for (int iter = 0; iter < 60; ++iter) {
+    int w, h;
+    const auto bin = randomMask(rng, w, h);
+    test::toMask(bin, w, h, b->mask);
+    ASSERT_TRUE(vision::run(vision::LabellingInput{&b->mask}, b->out).isOk());
+    std::vector<int> labels;
+    const auto ref = test::naiveLabel(bin, w, h, &labels);
+    ASSERT_EQ(b->out.components.size(), ref.size()) << "iteration " << iter;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      const vision::Component& c = b->out.components[i];
+      const test::NaiveComponent& r = ref[i];
+      const test::NaiveComponent got{c.white, c.area, c.sumX, c.sumY, c.sumXX, c.sumXY, c.sumYY};
+      ASSERT_EQ(got, r) << "iteration " << iter << " component " << i;  // colour and moments, raster order
+      ASSERT_EQ(c.minX, r.minX) << "iteration " << iter << " component " << i;
+      ASSERT_EQ(c.minY, r.minY) << "iteration " << iter << " component " << i;
+      ASSERT_EQ(c.maxX, r.maxX) << "iteration " << iter << " component " << i;
+      ASSERT_EQ(c.maxY, r.maxY) << "iteration " << iter << " component " << i;
+      ASSERT_EQ(c.enclosing, r.enclosing < 0 ? vision::kNoComponent : uint32_t(r.enclosing)) << "iteration " << iter;
+      ASSERT_EQ(c.touchesBorder != 0, r.touchesBorder) << "iteration " << iter << " component " << i;
+    }
+    // every run maps to the component of its pixels
+    for (int y = 0; y < h; ++y) {
+      for (uint32_t k = b->out.rowStart[std::size_t(y)]; k < b->out.rowStart[std::size_t(y) + 1]; ++k) {
+        const vision::Run& r = b->out.runs[k];
+        for (int x = r.x0; x < r.x1; ++x) ASSERT_EQ(int(vision::componentOf(b->out, r)), labels[std::size_t(y) * w + x]);
+      }
+    }
   }
 }
 

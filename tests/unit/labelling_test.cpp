@@ -39,10 +39,13 @@ TEST_P(LabellingTest, MatchesFloodFill) {
     // components are numbered in raster order of their first pixel, like the flood fill
     ASSERT_EQ(got.size(), ref.size()) << "seed " << seed;
     EXPECT_EQ(got, ref) << "seed " << seed;
-    // every run carries its component's index
-    for (const auto& r : b->out.runs) {
-      for (int x = r.x0; x < r.x1; ++x) {
-        ASSERT_EQ(int(r.label), labels[std::size_t(r.y) * w + x]);
+    // every run's label maps to its component's index
+    for (int y = 0; y < h; ++y) {
+      for (uint32_t k = b->out.rowStart[std::size_t(y)]; k < b->out.rowStart[std::size_t(y) + 1]; ++k) {
+        const vision::Run& r = b->out.runs[k];
+        for (int x = r.x0; x < r.x1; ++x) {
+          ASSERT_EQ(int(vision::componentOf(b->out, r)), labels[std::size_t(y) * w + x]);
+        }
       }
     }
   }

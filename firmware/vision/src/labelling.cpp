@@ -7,8 +7,7 @@ namespace arreg::vision {
 namespace {
 
 /// Prefix sums over the columns, so a run's x moments are two table reads instead of a cubic with a division:
-/// sum of x over [a, b) = kSumX[b] - kSumX[a], of x^2 = kSumXX[b] - kSumXX[a]. 2 x 1281 int64 (20 KB), built at
-/// compile time.
+/// sum of x over [a, b) = x[b] - x[a], of x^2 = xx[b] - xx[a]. 2 x 1281 int64 (20 KB), built at compile time.
 struct ColumnSums {
   std::array<int64_t, limits::kMaxFrameWidth + 1> x{}, xx{};
   constexpr ColumnSums() {
@@ -20,22 +19,22 @@ struct ColumnSums {
 };
 constexpr ColumnSums kColumnSums{};
 
-/// Adds run r to its provisional component. Runs reach a label in raster order, so the label's minY is its
-/// first run's (set when it opened) and its maxY is the current row.
-inline void addRun(Component& c, const Run& r, int width, uint8_t edgeRow) {
-  const int64_t a = r.x0, b = r.x1, y = r.y, n = b - a;
-  const int64_t sx = kColumnSums.x[r.x1] - kColumnSums.x[r.x0];
+/// Adds run [x0, x1) of row y (yy = y * y) to provisional label c. Runs reach a label in raster order, so its minY
+/// (set when it opened) is final and its maxY is the current row. While labelling, maxX is exclusive (the largest
+/// x1; compact() makes it inclusive), and the box grows by a compare and a rarely taken branch per side.
+/// touchesBorder is left to compact(): it follows from the box.
+[[gnu::always_inline]] inline void addRun(Component& c, uint32_t x0, uint32_t x1, int64_t y, int64_t yy) {
+  const int64_t n = int64_t(x1) - int64_t(x0);
+  const int64_t sx = kColumnSums.x[x1] - kColumnSums.x[x0];
   c.area += n;
   c.sumX += sx;
   c.sumY += n * y;
-  c.sumXX += kColumnSums.xx[r.x1] - kColumnSums.xx[r.x0];
+  c.sumXX += kColumnSums.xx[x1] - kColumnSums.xx[x0];
   c.sumXY += sx * y;
-  c.sumYY += n * y * y;
-  c.minX = std::min<int16_t>(c.minX, int16_t(a));
-  c.maxX = std::max<int16_t>(c.maxX, int16_t(b - 1));
+  c.sumYY += n * yy;
+  c.minX = std::min(c.minX, int16_t(x0));
+  c.maxX = std::max(c.maxX, int16_t(x1));
   c.maxY = int16_t(y);
-  // bitwise, not ||: one unpredictable branch per run less
-  c.touchesBorder |= uint8_t((a == 0) | (b == width) | edgeRow);
 }
 
 void mergeInto(Component& dst, const Component& src) {
@@ -49,67 +48,85 @@ void mergeInto(Component& dst, const Component& src) {
   dst.maxX = std::max(dst.maxX, src.maxX);
   dst.minY = std::min(dst.minY, src.minY);
   dst.maxY = std::max(dst.maxY, src.maxY);
-  dst.touchesBorder = uint8_t(dst.touchesBorder | src.touchesBorder);
+}
+
+/// Where the runs of one row start: edge[0] = 0, edge[j] = the j-th colour change, edge[m] = width for a row of
+/// m runs; then two entries past any column (kNoEdge) so that the row, as the row above of the next one, needs no
+/// bounds check: kMaxFrameWidth + 3 entries a row.
+constexpr uint32_t kNoEdge = 0xFFFFFFFFu;
+constexpr std::size_t kRowEdges = limits::kMaxFrameWidth + 3;
+static_assert(2 * kRowEdges <= std::tuple_size_v<decltype(LabellingOutput::rowEdges)>);
+
+/// Appends base + i for every set bit i of t (the colour changes of one mask word).
+[[gnu::always_inline]] inline uint32_t* appendEdges(uint64_t t, uint32_t base, uint32_t* p) {
+  for (; t != 0; t &= t - 1) *p++ = base + uint32_t(__builtin_ctzll(t));
+  return p;
+}
+
+/// Fills `e` for one mask row of `words` words (the last one masked by lastMask); returns its number of runs m.
+/// Two words in three hold no colour change on typical frames: a word equal to `fill` (64 copies of the pixel
+/// before it) is skipped with one compare.
+[[gnu::always_inline]] inline uint32_t findEdges(const uint64_t* w, int words, uint64_t lastMask, int width,
+                                                 uint32_t* e) {
+  e[0] = 0;
+  uint32_t* p = e + 1;
+  uint64_t fill = 0 - (w[0] & 1u);  // the pixel "left of x = 0" equals pixel 0: no change there
+  const std::size_t last = std::size_t(words) - 1;
+  for (std::size_t i = 0; i < last; ++i) {
+    const uint64_t v = w[i];
+    if (v == fill) continue;
+    // (v << 1) - fill shifts in the previous pixel: fill is 0 or ~0
+    p = appendEdges(v ^ ((v << 1) - fill), uint32_t(i * 64), p);
+    fill = uint64_t(int64_t(v) >> 63);
+  }
+  p = appendEdges((w[last] ^ ((w[last] << 1) - fill)) & lastMask, uint32_t(last * 64), p);
+  *p = uint32_t(width);
+  return uint32_t(p - e);
 }
 
 /// The labelling of one mask over raw pointers into the output's storage (the IVector bookkeeping, re-read after
-/// every store through a uint8_t member, cost a third of the stage); sizes are committed once at the end.
-class RowLabeller {
+/// every store through a uint8_t member, cost a third of the stage); sizes are committed once at the end. The
+/// per-run state lives in locals of labelRuns() so that stores into the runs and components cannot alias it.
+class Labeller {
  public:
-  RowLabeller(LabellingOutput& out, int width, int height)
+  Labeller(LabellingOutput& out, const PackedMask& m)
       : runs_(out.runs.data()),
         comps_(out.components.data()),
-        parent_(out.parent.data()),
+        parent_(out.labelComponent.data()),
+        edges_(out.rowEdges.data()),
         runCap_(uint32_t(out.runs.capacity())),
-        compCap_(uint32_t(std::min(out.components.capacity(), out.parent.capacity()))),
-        width_(width),
-        height_(height) {}
+        compCap_(uint32_t(std::min(out.components.capacity(), out.labelComponent.capacity()))),
+        mask_(m),
+        lastMask_(m.lastWordMask()) {
+    // the "row above" row 0: no run, only kNoEdge, wide enough for the search index to count down from width + 1
+    std::fill(edges_ + kRowEdges, edges_ + 2 * kRowEdges, kNoEdge);
+  }
 
-  /// Appends run [x0, x1) of row y and links it to the row above ([prevBegin, prevEnd) of the runs).
-  [[gnu::always_inline]] bool emit(int x0, int x1, int y, uint8_t white, uint32_t prevEnd, uint32_t rowBegin) {
-    if (nRuns_ == runCap_) {
-      overflow_ = VisionError::kRunOverflow;
-      return false;
-    }
-    uint32_t label = kNoComponent;
-    // 6-connectivity: the row above touches [x0, x1] (one pixel to the right included)
-    // the row above (if any) ends with a run whose x1 is the width > x0, so this scan stops inside it
-    if (j_ < prevEnd) {
-      while (runs_[j_].x1 <= x0) ++j_;
-    }
-    // colours alternate along a row, so the same-colour runs above are every other one from the first: no
-    // per-run colour test (a branch the predictor missed on one run in three)
-    uint32_t k = j_ < prevEnd ? j_ + uint32_t(runs_[j_].white ^ white) : prevEnd;
-    for (; k < prevEnd && runs_[k].x0 <= x1; k += 2) {
-      label = label == kNoComponent ? findRoot(runs_[k].label) : unite(label, runs_[k].label);
-    }
-    if (label == kNoComponent && !open(x0, y, white, rowBegin, label)) return false;
-    Run& r = runs_[nRuns_++];
-    r.x0 = uint16_t(x0);
-    r.x1 = uint16_t(x1);
-    r.y = uint16_t(y);
-    r.white = white;
-    r.reserved = 0;
-    r.label = label;
-    addRun(comps_[label], r, width_, edgeRow_);
-    return true;
-  }
-  void startRow(uint32_t prevBegin, int y) {
-    j_ = prevBegin;
-    edgeRow_ = uint8_t(y == 0 || y == height_ - 1);
-  }
+  /// Labels row y against the row above (its runs start at prevBegin); false on an overflow.
+  bool row(int y, uint32_t prevBegin);
   uint32_t runCount() const { return nRuns_; }
   VisionError overflow() const { return overflow_; }
   /// Sets the output's sizes (and, after an overflow, counts the refused element in its IVector).
   void commit(LabellingOutput& out) const {
     out.runs.commitSize(nRuns_);
     out.components.commitSize(nComps_);
-    out.parent.commitSize(nComps_);
+    out.labelComponent.commitSize(nComps_);
     if (overflow_ == VisionError::kRunOverflow) (void)out.runs.push_back(Run{});
     if (overflow_ == VisionError::kComponentOverflow) (void)out.components.emplaceDefault();
   }
 
  private:
+  /// Where one row's runs are read and written.
+  struct RowRefs {
+    const uint32_t* edges;  ///< this row's edges
+    const uint32_t* above;  ///< the row above's edges (x0 of its runs, then kNoEdge)
+    const Run* up;          ///< the row above's runs
+    Run* out;               ///< this row's runs
+    int y;
+    uint8_t white0;  ///< colour of the row's first run
+  };
+  uint32_t labelRuns(const RowRefs& r, uint32_t count, std::size_t k);
+
   uint32_t findRoot(uint32_t x) {
     while (parent_[x] != x) {
       parent_[x] = parent_[parent_[x]];  // path halving keeps parent[x] < x
@@ -118,44 +135,107 @@ class RowLabeller {
     return x;
   }
   /// Joins the sets of a and b; the lower root wins so roots stay the first label in raster order.
-  uint32_t unite(uint32_t a, uint32_t b) {
+  [[gnu::noinline]] uint32_t unite(uint32_t a, uint32_t b) {
     const uint32_t ra = findRoot(a), rb = findRoot(b);
     if (ra < rb) parent_[rb] = ra;
     if (rb < ra) parent_[ra] = rb;
     return std::min(ra, rb);
   }
-  bool open(int x0, int y, uint8_t white, uint32_t rowBegin, uint32_t& label) {
+  /// A new label for run j of the row, which touches no run of its colour above; its sums start from this run.
+  /// The run left of it (none at x0 = 0) surrounds the new region: its label is the new one's `enclosing`
+  /// (resolved to a component at the end). kNoComponent when the capacity is exhausted.
+  [[gnu::always_inline]] uint32_t open(const RowRefs& r, uint32_t j) {
     if (nComps_ == compCap_) {
       overflow_ = VisionError::kComponentOverflow;
-      return false;
+      return kNoComponent;
     }
-    label = nComps_++;
+    const uint32_t label = nComps_++;
     parent_[label] = label;
+    const uint32_t x0 = r.edges[j], x1 = r.edges[j + 1];
+    const int64_t y = r.y, n = int64_t(x1) - int64_t(x0), sx = kColumnSums.x[x1] - kColumnSums.x[x0];
     Component& c = comps_[label];
-    c = Component{};
-    c.white = white;
-    c.minX = c.maxX = int16_t(x0);
+    c.area = n;
+    c.sumX = sx;
+    c.sumY = n * y;
+    c.sumXX = kColumnSums.xx[x1] - kColumnSums.xx[x0];
+    c.sumXY = sx * y;
+    c.sumYY = n * y * y;
+    c.minX = int16_t(x0);
+    c.maxX = int16_t(x1);  // exclusive while labelling
     c.minY = c.maxY = int16_t(y);
-    // the run left of this one (same row) surrounds the new region; provisional label, resolved at the end
-    c.enclosing = nRuns_ > rowBegin ? runs_[nRuns_ - 1].label : kNoComponent;
-    return true;
+    c.enclosing = j > 0 ? r.out[j - 1].label : kNoComponent;
+    c.white = uint8_t(r.white0 ^ (j & 1u));
+    c.touchesBorder = 0;
+    return label;
   }
 
   Run* runs_;
   Component* comps_;
   uint32_t* parent_;
+  uint32_t* edges_;  ///< rows y (even) and y (odd) at offsets 0 and kRowEdges
   uint32_t runCap_, compCap_;
   uint32_t nRuns_ = 0, nComps_ = 0;
-  int width_, height_;
-  uint32_t j_ = 0;
-  uint8_t edgeRow_ = 0;  ///< the current row is the first or the last
+  const PackedMask& mask_;
+  uint64_t lastMask_;
+  uint8_t prevWhite_ = 0;  ///< colour of the first run of the row above
   VisionError overflow_ = VisionError::kBadInput;
 };
 
-/// Folds every provisional label into its root and numbers the roots 0..n-1; afterwards parent[label] is the
-/// label's component index. parent[i] < i for non-roots, so one increasing pass suffices.
-void compact(LabellingOutput& out) {
-  IVector<uint32_t>& parent = out.parent;
+/// Runs 0 .. count-1 of a row; returns how many were labelled (< count after a component overflow). For a run
+/// [x0, x1) of colour c the same-colour runs above that touch it under 6-connectivity are those overlapping columns
+/// [x0, x1] (one to the right included). Colours alternate along both rows, so they are every other run above from
+/// the first one (k) that ends right of x0, up to the first that starts right of x1. The run of the other colour
+/// just before that one is where the next run's search starts (it ends right of x1, and the earlier ones of that
+/// colour end at or before x1): one pass over the row above in all, no rescan.
+uint32_t Labeller::labelRuns(const RowRefs& r, uint32_t count, std::size_t k) {
+  const int64_t y = r.y, yy = y * y;
+  const uint32_t* const above = r.above;
+  const Run* const up = r.up;
+  Component* const comps = comps_;
+  Run* o = r.out;
+  for (const uint32_t *ep = r.edges, *const end = ep + count; ep != end; ++ep) {
+    const uint32_t x0 = ep[0], x1 = ep[1];
+    if (above[k] > x1) {  // no run of this colour above: a new label
+      const uint32_t label = open(r, uint32_t(ep - r.edges));
+      if (label == kNoComponent) return uint32_t(ep - r.edges);
+      --k;
+      *o++ = Run{uint16_t(x0), uint16_t(x1), label};
+      continue;
+    }
+    uint32_t label = up[k].label;
+    for (k += 2; above[k] <= x1; k += 2) {
+      if (up[k].label != label) label = unite(label, up[k].label);
+    }
+    --k;
+    *o++ = Run{uint16_t(x0), uint16_t(x1), label};
+    addRun(comps[label], x0, x1, y, yy);
+  }
+  return count;
+}
+
+/// One row: its edges, then its runs. A row adds at most width runs: the run capacity is checked once per row.
+bool Labeller::row(int y, uint32_t prevBegin) {
+  uint32_t* const e = edges_ + (y & 1 ? kRowEdges : 0);
+  const uint64_t* const w = mask_.row(y);
+  const uint32_t m = findEdges(w, mask_.wordsPerRow(), lastMask_, mask_.width(), e);
+  const uint32_t count = std::min(m, runCap_ - nRuns_);
+  const RowRefs refs{e, edges_ + (y & 1 ? 0 : kRowEdges), runs_ + prevBegin, runs_ + nRuns_, y, uint8_t(w[0] & 1u)};
+  // row 0 has no runs above: its search index starts at width + 1 and counts down, over kNoEdge entries only
+  const std::size_t k = y == 0 ? std::size_t(mask_.width()) + 1 : std::size_t(prevWhite_ ^ refs.white0);
+  prevWhite_ = refs.white0;
+  const uint32_t done = labelRuns(refs, count, k);
+  nRuns_ += done;
+  if (done < count) return false;  // kComponentOverflow
+  e[m] = e[m + 1] = kNoEdge;
+  if (count < m) overflow_ = VisionError::kRunOverflow;
+  return count == m;
+}
+
+/// Folds every provisional label into its root and numbers the roots 0..n-1; afterwards labelComponent[label] is
+/// the label's component index. parent[i] < i for non-roots, so one increasing pass suffices. Then the enclosing
+/// labels become component indices and the border flags follow from the bounding boxes.
+void compact(LabellingOutput& out, int width, int height) {
+  IVector<uint32_t>& parent = out.labelComponent;
   IVector<Component>& comps = out.components;
   const std::size_t n = comps.size();
   std::size_t k = 0;
@@ -170,17 +250,11 @@ void compact(LabellingOutput& out) {
     }
   }
   comps.truncate(k);
-  for (std::size_t c = 0; c < k; ++c) {
-    if (comps[c].enclosing != kNoComponent) comps[c].enclosing = parent[comps[c].enclosing];
+  for (Component& c : comps) {
+    if (c.enclosing != kNoComponent) c.enclosing = parent[c.enclosing];
+    --c.maxX;  // inclusive from here
+    c.touchesBorder = uint8_t(c.minX == 0 || c.minY == 0 || c.maxX == width - 1 || c.maxY == height - 1);
   }
-  for (Run& r : out.runs) r.label = parent[r.label];
-}
-
-/// The output after an overflow in row y: what was labelled, the overflow counted; unusable for pairing.
-VisionError finish(const RowLabeller& labeller, LabellingOutput& out, int y) {
-  out.rowStart.commitSize(std::size_t(y) + 1);
-  labeller.commit(out);
-  return labeller.overflow();
 }
 
 }  // namespace
@@ -191,39 +265,24 @@ Status<VisionError> run(const LabellingInput& in, LabellingOutput& out) {
   out.runs.clear();
   out.rowStart.clear();
   out.components.clear();
-  out.parent.clear();
-  RowLabeller labeller(out, m.width(), m.height());
-  const int words = m.wordsPerRow();
-  const uint64_t lastMask = m.lastWordMask();
-  uint32_t prevEnd = 0;
+  out.labelComponent.clear();
+  Labeller labeller(out, m);
   uint32_t* rowStart = out.rowStart.data();  // capacity kMaxFrameHeight + 1 >= height + 1
+  uint32_t prevBegin = 0;
   for (int y = 0; y < m.height(); ++y) {
-    const uint64_t* w = m.row(y);
-    const uint32_t rowBegin = labeller.runCount();
-    rowStart[y] = rowBegin;
-    labeller.startRow(y > 0 ? rowStart[y - 1] : 0, y);
-    uint8_t white = uint8_t(w[0] & 1u);
-    int start = 0;
-    uint64_t carry = w[0] & 1u;  // pixel "left of x = 0" equals pixel 0: no transition there
-    for (int k = 0; k < words; ++k) {
-      uint64_t t = w[k] ^ ((w[k] << 1) | carry);
-      carry = w[k] >> 63;
-      if (k + 1 == words) t &= lastMask;
-      while (t != 0) {
-        const int x = k * 64 + __builtin_ctzll(t);
-        t &= t - 1;
-        if (!labeller.emit(start, x, y, white, prevEnd, rowBegin)) return finish(labeller, out, y);
-        white ^= 1u;
-        start = x;
-      }
+    rowStart[y] = labeller.runCount();
+    if (!labeller.row(y, prevBegin)) {
+      // the output after an overflow in row y: what was labelled, the overflow counted; unusable for pairing
+      out.rowStart.commitSize(std::size_t(y) + 1);
+      labeller.commit(out);
+      return labeller.overflow();
     }
-    if (!labeller.emit(start, m.width(), y, white, prevEnd, rowBegin)) return finish(labeller, out, y);
-    prevEnd = labeller.runCount();
+    prevBegin = rowStart[y];
   }
   rowStart[m.height()] = labeller.runCount();
   out.rowStart.commitSize(std::size_t(m.height()) + 1);
   labeller.commit(out);
-  compact(out);
+  compact(out, m.width(), m.height());
   return Status<VisionError>::ok();
 }
 

@@ -55,7 +55,7 @@ inline constexpr int kMaxTilesY = (kMaxFrameHeight + kThresholdTilePx - 1) / kTh
 /// Runs (maximal horizontal stretches of one colour, both colours) per frame. Every row has at least one run; each
 /// colour change starts one more. Budget: 128 runs per row on average over 1024 rows = 131072, i.e. a colour change
 /// every 10 px across a full 1280 px row on every row. Measured on the rendered golden frames (640x480, target +
-/// clutter + noise up to 6, no morphology): ~1-5k runs (4754 on the benchmark frame). 12 bytes each: 1.5 MB.
+/// clutter + noise up to 6, no morphology): ~1-5k runs (4754 on the benchmark frame). 8 bytes each: 1 MB.
 inline constexpr std::size_t kMaxRuns = 131072;
 /// Connected components of both colours per frame, and equally the provisional labels the run labelling may open
 /// (a label opens at each run with no same-colour run above it, so labels >= components). Budget: 16384. A CCC
