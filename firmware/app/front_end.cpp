@@ -79,10 +79,7 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
       vision::PairingInput{&labelling_.components, &mask, &params_, white, black, shapeTestsLeft_}, pairing_);
   shapeTestsLeft_ -= std::min(shapeTestsLeft_, pairing_.shapeTests);
   addRejects(stats.pairingRejects, pairing_.rejects);
-  for (vision::CccCandidate& c : pairing_.candidates) {
-    c.x = Q16::fromRaw(c.x.raw() + (int32_t(x0) << 16));
-    c.y = Q16::fromRaw(c.y.raw() + (int32_t(y0) << 16));
-  }
+  vision::moveBy(pairing_.candidates, x0, y0);
   const auto merged = vision::run(vision::CandidateMergeInput{&pairing_.candidates, &params_}, merge_);
   t = now();
   stats.pairingNs += t - t1;
@@ -92,8 +89,8 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
 }
 
 /// The kind-biased masks: over the whole frame, or (Params::biasWindows) only in the windows around the mid-level
-/// mask's suspects (bias_windows.hpp; labelling_ and pairing_ still hold the mid-level mask's results). White-CCC
-/// windows first, as the whole masks. A window whose labelling overflows is dropped and counted, not fatal.
+/// mask's suspects (bias_windows.hpp; labelling_ and pairing_ still hold the mid-level mask's results), in their
+/// order (white-CCC windows first, as the whole masks). A window whose labelling overflows is dropped and counted.
 Status<FrontEndError> FrontEnd::pairBiased(const vision::LumaView& frameLuma, FrontEndStats& stats, uint64_t& t,
                                            bool& fatal) {
   const int width = frameLuma.width, height = frameLuma.height;
@@ -109,19 +106,16 @@ Status<FrontEndError> FrontEnd::pairBiased(const vision::LumaView& frameLuma, Fr
   stats.biasWindowPixels = biasWindows_.pixels;
   stats.biasSuspectsDropped = biasWindows_.dropped;
   Status<FrontEndError> result = Status<FrontEndError>::ok();
-  for (const uint8_t white : {1, 0}) {
-    for (const vision::BiasWindow& w : biasWindows_.windows) {
-      if (w.white != white) continue;
-      if (shapeTestsLeft_ == 0) {  // the frame's pairing budget is spent: the rest would be cut short anyway
-        ++stats.biasWindowsSkipped;
-        continue;
-      }
-      if (!vision::biasWindowMask(frameLuma, threshold_, w, alignedMask_, windowMask_)) continue;
-      const auto s = pairMask(windowMask_, white != 0, white == 0, stats, t, fatal, w.x0, w.y0);
-      if (fatal) ++stats.biasWindowOverflows;
-      else if (result && !s) result = s;
-      fatal = false;
+  for (const vision::BiasWindow& w : biasWindows_.windows) {  // white-CCC windows first
+    if (shapeTestsLeft_ == 0) {  // the frame's pairing budget is spent: the rest would be cut short anyway
+      ++stats.biasWindowsSkipped;
+      continue;
     }
+    if (!vision::biasWindowMask(frameLuma, threshold_, w, alignedMask_, windowMask_)) continue;
+    const auto s = pairMask(windowMask_, w.white != 0, w.white == 0, stats, t, fatal, w.x0, w.y0);
+    if (fatal) ++stats.biasWindowOverflows;
+    else if (result && !s) result = s;
+    fatal = false;
   }
   return result;
 }

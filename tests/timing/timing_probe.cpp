@@ -75,20 +75,17 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
 
 void StageRig::labelWindows(const vision::LumaView& luma, std::size_t& maxRuns, long long& overflows) {
   for (const vision::BiasWindow& w : biasWindows.windows) {
-    if (!vision::biasWindowMask(luma, threshold, w, alignedMask, windowMask)) continue;
+    // as app::FrontEnd: a spent pairing budget skips the window before its threshold and labelling
+    if (shapeTestsLeft == 0 || !vision::biasWindowMask(luma, threshold, w, alignedMask, windowMask)) continue;
     const bool ok = vision::run(vision::LabellingInput{&windowMask}, labelling).isOk();
     maxRuns = std::max(maxRuns, labelling.runs.size());
     overflows += ok ? 0 : 1;
     if (!ok) continue;
-    if (shapeTestsLeft == 0) continue;
     (void)vision::run(vision::PairingInput{&labelling.components, &windowMask, &params, w.white != 0, w.white == 0,
                                            shapeTestsLeft},
                       pairing);
     shapeTestsLeft -= std::min(shapeTestsLeft, pairing.shapeTests);
-    for (vision::CccCandidate& c : pairing.candidates) {
-      c.x = Q16::fromRaw(c.x.raw() + (int32_t(w.x0) << 16));
-      c.y = Q16::fromRaw(c.y.raw() + (int32_t(w.y0) << 16));
-    }
+    vision::moveBy(pairing.candidates, w.x0, w.y0);
     (void)vision::run(vision::CandidateMergeInput{&pairing.candidates, &params}, merge);
   }
 }

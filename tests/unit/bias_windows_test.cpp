@@ -96,6 +96,10 @@ TEST(BiasWindows, OverlappingWindowsOfOneMaskMergeAndOthersDoNot) {
     if (w.white == 1 && w.x0 == 95 && w.x1 == 119) ++merged;
   }
   EXPECT_EQ(merged, 1);
+  // the white-CCC mask's windows first (the order the front end labels them in, as the whole masks)
+  EXPECT_EQ(r.out->windows[0].white, 1);
+  EXPECT_EQ(r.out->windows[1].white, 1);
+  EXPECT_EQ(r.out->windows[2].white, 0);
   uint32_t pixels = 0;
   for (const vision::BiasWindow& w : r.out->windows) pixels += w.pixels();
   EXPECT_EQ(r.out->pixels, pixels);

@@ -90,11 +90,7 @@ bool RoiFrontEnd::runWindow(const vision::LumaView& frame, const RoiWindow& w, R
   }
   for (std::size_t i = 0; i < windowMerge_.merged.size(); ++i) {
     if (!exact_[i]) continue;
-    vision::CccCandidate c = windowMerge_.merged[i];
-    // whole-pixel offsets: the centroid's rounding sees the same remainder, the covariance does not change
-    c.x = Q16::fromRaw(c.x.raw() + (int32_t(w.x0) << 16));
-    c.y = Q16::fromRaw(c.y.raw() + (int32_t(w.y0) << 16));
-    if (!all_.push_back(c)) return false;
+    if (!all_.push_back(vision::movedBy(windowMerge_.merged[i], w.x0, w.y0))) return false;
   }
   return true;
 }

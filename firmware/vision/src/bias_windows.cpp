@@ -1,6 +1,7 @@
 #include "vision/bias_windows.hpp"
 
 #include <algorithm>
+#include <array>
 
 #include "vision/pixel_kernels.hpp"
 
@@ -62,6 +63,17 @@ bool addWindow(BiasWindow w, BiasWindowOutput& out) {
   return true;
 }
 
+/// Orders the windows white-CCC mask first, each mask's in the order they were made (the whole masks' order:
+/// white-CCC, then black-CCC).
+void whiteFirst(IVector<BiasWindow>& ws) {
+  std::array<BiasWindow, limits::kMaxBiasWindows> sorted;
+  std::size_t n = 0;
+  for (const uint8_t white : {1, 0})
+    for (const BiasWindow& w : ws)
+      if (w.white == white) sorted[n++] = w;
+  std::copy(sorted.begin(), sorted.begin() + std::ptrdiff_t(n), ws.begin());
+}
+
 /// Flags the rings and centres of the mid-level candidates: their CCCs are found already.
 void markFound(const BiasWindowInput& in, BiasWindowOutput& out) {
   const std::size_t n = std::min(in.components->size(), out.found.capacity());
@@ -98,6 +110,7 @@ void run(const BiasWindowInput& in, BiasWindowOutput& out) {
     // a region of its own kind that swallowed a CCC's ring (the ring's level fell on its side of the mid level)
     if (blob && !addWindow(windowOf(c, 2, c.white != 0, in.width, in.height), out)) ++out.dropped;
   }
+  whiteFirst(out.windows);
 }
 
 bool biasWindowMask(const LumaView& image, ThresholdOutput& thr, const BiasWindow& w, PackedMask& aligned,

@@ -176,6 +176,18 @@ void count(PairingRejects& r, Verdict v) {
 
 }  // namespace
 
+CccCandidate movedBy(const CccCandidate& c, int dx, int dy) {
+  CccCandidate m = c;
+  m.x = Q16::fromRaw(c.x.raw() + (int32_t(dx) << 16));
+  m.y = Q16::fromRaw(c.y.raw() + (int32_t(dy) << 16));
+  return m;
+}
+
+void moveBy(IVector<CccCandidate>& candidates, int dx, int dy) {
+  if (dx == 0 && dy == 0) return;
+  for (CccCandidate& c : candidates) c = movedBy(c, dx, dy);
+}
+
 Status<VisionError> run(const PairingInput& in, PairingOutput& out) {
   if (in.components == nullptr || in.mask == nullptr || in.params == nullptr) return VisionError::kBadInput;
   const IVector<Component>& comps = *in.components;

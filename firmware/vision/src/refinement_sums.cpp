@@ -169,6 +169,24 @@ enum { kSurHi, kSurLo, kRingHi, kRingLo, kCore, kLevelZones };
 
 }  // namespace
 
+/// Calls fn(y, lo, hi, f, dm) for every row that the zone of normalised radius^2 s2 reaches: its span [lo, hi], its
+/// quadratic form f, and dm = f.m minus the previous such row's (what the zone trackers step by).
+template <class Fn>
+void forEachSpanRow(const Ellipse& e, int64_t s2, const LumaView& img, Fn&& fn) {
+  int ya, yb;
+  if (!rowRange(e, s2, img.height, ya, yb)) return;
+  int prevM = 0;
+  SpanStepper spans(e, s2, img.width);
+  for (int y = ya; y <= yb; ++y) {
+    int lo, hi;
+    int64_t floorXy;
+    if (!spans.span(y, lo, hi, floorXy)) continue;
+    const RowQuad f(e, y, floorXy);
+    fn(y, lo, hi, f, f.m - prevM);
+    prevM = f.m;
+  }
+}
+
 void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring) {
   const Ellipse& e = w.e;
   const int64_t t[kLevelZones] = {formThreshold(e, w.z.surroundHi), formThreshold(e, w.z.surroundLo) - 1,
@@ -182,17 +200,8 @@ void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSum
   }
   ZoneTrack z[kLevelZones];
   for (int k = 0; k < kLevelZones; ++k) z[k].t = t[k];
-  int ya, yb;
-  if (!rowRange(e, w.z.surroundHi, img.height, ya, yb)) return;
-  int prevM = 0;
-  SpanStepper spans(e, w.z.surroundHi, img.width);
-  for (int y = ya; y <= yb; ++y) {
-    int lo, hi;
-    int64_t floorXy;
-    if (!spans.span(y, lo, hi, floorXy)) continue;
-    const RowQuad f(e, y, floorXy);
-    for (int k = 0; k < kLevelZones; ++k) z[k].next(f, f.m - prevM);  // an outer zone off turns the inner ones off
-    prevM = f.m;
+  forEachSpanRow(e, w.z.surroundHi, img, [&](int y, int lo, int hi, const RowQuad& f, int dm) {
+    for (int k = 0; k < kLevelZones; ++k) z[k].next(f, dm);  // an outer zone off turns the inner ones off
     const uint8_t* row = img.row(y);
     RowSums c, r;
     addAnnulus(row, img.stepBytes, z[kSurHi], z[kSurLo], w.x0, lo, hi, c);
@@ -200,7 +209,7 @@ void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSum
     addAnnulus(row, img.stepBytes, z[kRingHi], z[kRingLo], w.x0, lo, hi, r);
     addRow(centre, c, y - w.y0);
     addRow(ring, r, y - w.y0);
-  }
+  });
 }
 
 void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
@@ -215,19 +224,10 @@ void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plan
   ZoneTrack out, in;
   out.t = tOut;
   in.t = std::min(tIn, tOut);  // the reference counts an inner pixel only inside the outer zone
-  int ya, yb;
-  if (!rowRange(e, w.z.outer, img.height, ya, yb)) return;
-  int prevM = 0;
-  SpanStepper spans(e, w.z.outer, img.width);
-  for (int y = ya; y <= yb; ++y) {
-    int lo, hi;
-    int64_t floorXy;
-    if (!spans.span(y, lo, hi, floorXy)) continue;
-    const RowQuad f(e, y, floorXy);
-    out.next(f, f.m - prevM);
-    in.next(f, f.m - prevM);
-    prevM = f.m;
-    if (!out.on || std::max(out.l, lo) > std::min(out.r, hi)) continue;
+  forEachSpanRow(e, w.z.outer, img, [&](int y, int lo, int hi, const RowQuad& f, int dm) {
+    out.next(f, dm);
+    in.next(f, dm);
+    if (!out.on || std::max(out.l, lo) > std::min(out.r, hi)) return;
     const int64_t v = y - w.y0;
     // 1/(C - R) varies slowly (illumination): interpolate it linearly along the row between the span ends
     const int64_t invLo = inverseQ20(c.at(lo - w.x0, v) - r.at(lo - w.x0, v), minDiffQ16);
@@ -258,7 +258,7 @@ void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plan
     s.inW += row.inW;
     s.inWU += row.inWU;
     s.inWV += row.inW * v;
-  }
+  });
 }
 
 }  // namespace arreg::vision::refine

@@ -56,7 +56,7 @@ struct BiasWindowInput {
 };
 
 struct BiasWindowOutput {
-  StaticVector<BiasWindow, limits::kMaxBiasWindows> windows;
+  StaticVector<BiasWindow, limits::kMaxBiasWindows> windows;  ///< the white-CCC mask's first
   uint32_t suspects = 0;  ///< components that qualified (also those beyond kMaxBiasSuspects)
   uint32_t pixels = 0;    ///< pixels of the windows
   uint32_t dropped = 0;   ///< suspects whose window did not fit the window or pixel capacity

@@ -68,6 +68,12 @@ struct PairingOutput {
   StaticVector<uint16_t, limits::kMaxComponents> holes;  ///< workspace: significant holes per component
 };
 
+/// `c` found in a window whose first pixel is frame pixel (dx, dy), in frame coordinates. Exact: the centroid moves
+/// by whole pixels (its rounding sees the same remainder) and the covariance and areas do not change.
+CccCandidate movedBy(const CccCandidate& c, int dx, int dy);
+/// The same for every candidate of `candidates`, in place.
+void moveBy(IVector<CccCandidate>& candidates, int dx, int dy);
+
 /// Errors: kBadInput (null input); kCandidateOverflow when more than kMaxCccCandidates pass or the shape-test budget
 /// runs out first: the search ends there, the candidates found so far (in raster order) are kept, and
 /// candidates.overflowCount() / shapeTestCapHit say which. Allowed in the frame loop.
