@@ -74,15 +74,13 @@ void whiteFirst(IVector<BiasWindow>& ws) {
   std::copy(sorted.begin(), sorted.begin() + std::ptrdiff_t(n), ws.begin());
 }
 
-/// Flags the rings and centres of the mid-level candidates: their CCCs are found already.
-void markFound(const BiasWindowInput& in, BiasWindowOutput& out) {
-  const std::size_t n = std::min(in.components->size(), out.found.capacity());
-  out.found.commitSize(n);
-  std::fill(out.found.begin(), out.found.end(), uint8_t(0));
+/// Flags (value 1) or unflags (0) the rings and centres of the mid-level candidates: their CCCs are found already.
+void markFound(const BiasWindowInput& in, BiasWindowOutput& out, uint8_t value) {
   if (in.found == nullptr) return;
+  const std::size_t n = std::min(in.components->size(), out.found.size());
   for (const CccCandidate& c : *in.found) {
-    if (c.ring < n) out.found[c.ring] = 1;
-    if (c.centre < n) out.found[c.centre] = 1;
+    if (c.ring < n) out.found[c.ring] = value;
+    if (c.centre < n) out.found[c.centre] = value;
   }
 }
 
@@ -92,12 +90,14 @@ void run(const BiasWindowInput& in, BiasWindowOutput& out) {
   out.windows.clear();
   out.suspects = out.pixels = out.dropped = 0;
   if (in.components == nullptr || in.params == nullptr || in.width <= 0 || in.height <= 0) return;
-  markFound(in, out);
+  markFound(in, out, 1);
   const Params& p = *in.params;
   const IVector<Component>& comps = *in.components;
-  for (std::size_t i = 0; i < comps.size(); ++i) {
+  const std::size_t n = std::min(comps.size(), out.found.size());  // equal capacities: all of them
+  for (std::size_t i = 0; i < n; ++i) {
     const Component& c = comps[i];
-    if (out.found[i] != 0 || c.touchesBorder || c.area < p.minSuspectAreaPx) continue;
+    // cheapest first: most components of a busy frame are specks below minSuspectAreaPx
+    if (c.area < p.minSuspectAreaPx || c.touchesBorder || out.found[i] != 0) continue;
     const int side = std::max(c.maxX - c.minX, c.maxY - c.minY) + 1;
     const bool arc = side <= p.maxArcSidePx, blob = side >= p.minBlobSidePx && side <= p.maxBlobSidePx;
     if (!arc && !blob) continue;
@@ -110,6 +110,7 @@ void run(const BiasWindowInput& in, BiasWindowOutput& out) {
     // a region of its own kind that swallowed a CCC's ring (the ring's level fell on its side of the mid level)
     if (blob && !addWindow(windowOf(c, 2, c.white != 0, in.width, in.height), out)) ++out.dropped;
   }
+  markFound(in, out, 0);  // found is all zero between runs
   whiteFirst(out.windows);
 }
 

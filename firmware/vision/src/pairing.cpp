@@ -58,12 +58,20 @@ Q16 discRadius(int64_t area) {
   return Q16::fromRaw(int32_t(detail::isqrtRound<uint64_t>(v)));
 }
 
-bool hasRing(const IVector<Component>& comps, const PairingOutput& out, const Params& p, uint32_t ci) {
+constexpr uint32_t kManyHoles = 0xFFFFFFFFu;  ///< PairingOutput::holeOf: two or more significant holes
+
+/// Component ci can be a centre: hole-free, not at the border, large enough, of an accepted kind, inside a ring of
+/// the other colour with exactly one significant hole (ci itself when minCentreAreaPx >= minHoleAreaPx).
+bool hasRing(const PairingInput& in, const PairingOutput& out, uint32_t ci) {
+  const IVector<Component>& comps = *in.components;
+  const Params& p = *in.params;
   const Component& c = comps[ci];
-  if (c.touchesBorder || c.area < p.minCentreAreaPx || c.enclosing == kNoComponent) return false;
-  if (out.holes[ci] != 0) return false;  // the centre disc is hole-free
+  if (c.touchesBorder || c.area < p.minCentreAreaPx || c.enclosing >= comps.size()) return false;
+  if (!(c.white ? in.acceptWhite : in.acceptBlack)) return false;
+  if (out.holeOf[ci] != 0) return false;  // the centre disc is hole-free
+  const uint32_t eh = out.holeOf[c.enclosing];
   const Component& e = comps[c.enclosing];
-  return !e.touchesBorder && e.white != c.white && out.holes[c.enclosing] == 1;
+  return !e.touchesBorder && e.white != c.white && eh != 0 && eh != kManyHoles;
 }
 
 bool areaRatioOk(const Params& p, int64_t centre, int64_t filled, Q16 r2) {
@@ -121,25 +129,47 @@ bool colourOk(const PackedMask& mask, const Component& c, const Shape& s) {
   return mask.get(int(x), int(y)) == (c.white != 0);
 }
 
-void countHoles(const IVector<Component>& comps, const Params& p, PairingOutput& out) {
-  const std::size_t n = std::min(comps.size(), out.holes.capacity());  // equal capacities: all of them
-  out.holes.commitSize(n);
-  uint16_t* holes = out.holes.data();
-  std::fill(holes, holes + n, uint16_t(0));
-  for (std::size_t i = 0; i < n; ++i) {
-    const Component& c = comps[i];
-    if (c.enclosing >= n || c.area < p.minHoleAreaPx) continue;  // kNoComponent is >= n
-    holes[c.enclosing] = uint16_t(holes[c.enclosing] + (holes[c.enclosing] < 0xFFFF ? 1 : 0));
+/// The one pass over all components (the per-component cost of the stage, ~10 instructions): each component's
+/// significant holes in holeOf (0 none, i + 1 the one hole i, kManyHoles several), and the components that have
+/// any in `rings` (to visit, and to reset holeOf after the run), in the order of their first significant hole: a
+/// ring with exactly one comes in the raster order of its centre.
+void findHoles(const IVector<Component>& comps, const Params& p, PairingOutput& out) {
+  const uint32_t n = uint32_t(std::min(comps.size(), out.holeOf.size()));  // equal capacities: all of them
+  const int64_t minHole = p.minHoleAreaPx;
+  const Component* c = comps.data();
+  uint32_t* holeOf = out.holeOf.data();
+  uint16_t* rings = out.rings.data();
+  uint32_t k = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t e = c[i].enclosing;  // kNoComponent is >= n
+    if (e >= n) continue;
+    const uint32_t v = holeOf[e];
+    // a busy frame's specks mostly lie in one background region, whose hole count is settled after two of them
+    if (v == kManyHoles || c[i].area < minHole) continue;
+    if (v == 0) {
+      rings[k++] = uint16_t(e);
+      holeOf[e] = i + 1;
+    } else {
+      holeOf[e] = kManyHoles;
+    }
   }
+  out.ringCount = k;
 }
 
-/// The tests of centre component ci and the region around it, cheapest first; the candidate when all pass.
+/// Components of an accepted kind among the first `end` (the noRing counter's base).
+uint32_t acceptedBefore(const PairingInput& in, uint32_t end) {
+  if (in.acceptWhite && in.acceptBlack) return end;
+  uint32_t n = 0;
+  for (uint32_t i = 0; i < end; ++i) n += ((*in.components)[i].white ? in.acceptWhite : in.acceptBlack) ? 1 : 0;
+  return n;
+}
+
+/// The tests of centre component ci (which hasRing) and the ring around it, cheapest first; the candidate when all
+/// pass.
 /// `shapeTests` counts the pairs that got as far as the moment tests (the costly part).
-Verdict judge(const PairingInput& in, const PairingOutput& out, uint32_t ci, uint32_t& shapeTests,
-              CccCandidate& cand) {
+Verdict judge(const PairingInput& in, uint32_t ci, uint32_t& shapeTests, CccCandidate& cand) {
   const IVector<Component>& comps = *in.components;
   const Params& p = *in.params;
-  if (!hasRing(comps, out, p, ci)) return Verdict::kNoRing;
   const Component& c = comps[ci];
   const Component& e = comps[c.enclosing];
   const Moments mc = momentsOf(c), me = momentsOf(e), mf = sum(mc, me);
@@ -174,6 +204,17 @@ void count(PairingRejects& r, Verdict v) {
   }
 }
 
+/// One centre candidate through the moment tests, as the raster-order search does; true when the search ends
+/// there (a full candidate list, or the moment-test budget spent before the last component).
+bool judgeCentre(const PairingInput& in, PairingOutput& out, uint32_t ci, uint32_t maxShapeTests) {
+  CccCandidate cand;
+  const Verdict v = judge(in, ci, out.shapeTests, cand);
+  count(out.rejects, v);
+  const bool full = v == Verdict::kCandidate && !out.candidates.push_back(cand);
+  if (!full && out.shapeTests == maxShapeTests && ci + 1 < in.components->size()) out.shapeTestCapHit = true;
+  return full || out.shapeTestCapHit;
+}
+
 }  // namespace
 
 CccCandidate movedBy(const CccCandidate& c, int dx, int dy) {
@@ -196,21 +237,36 @@ Status<VisionError> run(const PairingInput& in, PairingOutput& out) {
   out.rejects = PairingRejects{};
   out.shapeTests = 0;
   out.shapeTestCapHit = false;
-  countHoles(comps, *in.params, out);
+  out.ringCount = 0;
   const uint32_t maxShapeTests = std::min<uint32_t>(in.maxShapeTests, limits::kMaxPairingShapeTests);
   if (maxShapeTests == 0) return VisionError::kCandidateOverflow;
-  for (uint32_t ci = 0; ci < comps.size(); ++ci) {
-    if (!(comps[ci].white ? in.acceptWhite : in.acceptBlack)) continue;  // not this mask's kind: not a rejection
-    CccCandidate cand;
-    const Verdict v = judge(in, out, ci, out.shapeTests, cand);
-    count(out.rejects, v);
-    // the work bound: a full candidate list or the moment-test budget ends the search (counted as an overflow)
-    if (v == Verdict::kCandidate && !out.candidates.push_back(cand)) break;
-    if (out.shapeTests == maxShapeTests && ci + 1 < comps.size()) {
-      out.shapeTestCapHit = true;
-      break;
+  findHoles(comps, *in.params, out);
+  // The centres in raster order: through the rings' one holes when every centre is a significant hole
+  // (minCentreAreaPx >= minHoleAreaPx, the defaults), else over all components. `end`: the components the
+  // raster-order search reached (the rest are not counted as rejected).
+  uint32_t end = uint32_t(comps.size()), judged = 0;
+  if (in.params->minCentreAreaPx >= in.params->minHoleAreaPx) {
+    for (uint32_t r = 0; r < out.ringCount; ++r) {
+      const uint32_t h = out.holeOf[out.rings[r]];
+      if (h == kManyHoles || !hasRing(in, out, h - 1)) continue;
+      ++judged;
+      if (judgeCentre(in, out, h - 1, maxShapeTests)) {
+        end = h;
+        break;
+      }
+    }
+  } else {
+    for (uint32_t ci = 0; ci < comps.size(); ++ci) {
+      if (!hasRing(in, out, ci)) continue;
+      ++judged;
+      if (judgeCentre(in, out, ci, maxShapeTests)) {
+        end = ci + 1;
+        break;
+      }
     }
   }
+  out.rejects.noRing = acceptedBefore(in, end) - judged;
+  for (uint32_t r = 0; r < out.ringCount; ++r) out.holeOf[out.rings[r]] = 0;  // holeOf is all zero between runs
   if (out.candidates.overflowCount() != 0 || out.shapeTestCapHit) return VisionError::kCandidateOverflow;
   return Status<VisionError>::ok();
 }

@@ -26,6 +26,7 @@
 /// limits::kMaxBiasWindowPixels pixels per frame; suspects beyond that are counted in `dropped`. Cost: linear in
 /// the components, plus suspects x windows for the merge.
 /// No allocation; allowed in the frame loop.
+#include <array>
 #include <cstdint>
 
 #include "core/limits.hpp"
@@ -60,7 +61,9 @@ struct BiasWindowOutput {
   uint32_t suspects = 0;  ///< components that qualified (also those beyond kMaxBiasSuspects)
   uint32_t pixels = 0;    ///< pixels of the windows
   uint32_t dropped = 0;   ///< suspects whose window did not fit the window or pixel capacity
-  StaticVector<uint8_t, limits::kMaxComponents> found;  ///< workspace: per component, a found candidate's part
+  /// Workspace: per component, 1 when it is a found candidate's part; all zero between runs (a run resets the
+  /// entries it set, so no pass over all components clears it).
+  std::array<uint8_t, limits::kMaxComponents> found{};
 };
 
 /// Fills `out` (cleared first). Never fails: bad input gives no windows.

@@ -12,8 +12,11 @@
 ///   minor/major axis ratio is >= minAxisRatio;
 /// - the paper's classification: the mask pixel at C's centroid has C's colour (white CCC: white centre).
 /// This rejects filled discs (no enclosing ring with one hole), arcs (no closed ring), ellipses and glyphs (area
-/// ratio), eccentric rings (centroids). Cost: linear in the number of components, plus ~1.5 k instructions for each
+/// ratio), eccentric rings (centroids). Cost: one pass over the components (~10 x86 instructions each: a component
+/// that is no significant hole of anything, or whose enclosing region has several, costs no more), then the rings
+/// with exactly one hole (their centre's cheap tests, in raster order), plus ~1.5 k instructions for each
 /// pair that reaches the moment tests (at most PairingInput::maxShapeTests); no allocation.
+#include <array>
 #include <cstdint>
 
 #include "core/fixed.hpp"
@@ -59,14 +62,19 @@ struct PairingInput {
   uint32_t maxShapeTests = limits::kMaxPairingShapeTests;
 };
 
-/// Caller-owned output and workspace (~48 KB).
+/// Caller-owned output and workspace (~108 KB).
 struct PairingOutput {
   StaticVector<CccCandidate, limits::kMaxCccCandidates> candidates;
   PairingRejects rejects;
   uint32_t shapeTests = 0;        ///< pairs that reached the moment tests
   bool shapeTestCapHit = false;   ///< maxShapeTests ended the search before the last component
-  StaticVector<uint16_t, limits::kMaxComponents> holes;  ///< workspace: significant holes per component
+  // Workspace (~128 KB). holeOf: per component 0 (no significant hole), i + 1 (its one hole is component i) or
+  // 0xFFFFFFFF (several); all zero between runs (a run resets the entries it set, so no pass clears it).
+  std::array<uint32_t, limits::kMaxComponents> holeOf{};
+  std::array<uint16_t, limits::kMaxComponents> rings{};  ///< components with a significant hole, first-hole order
+  uint32_t ringCount = 0;
 };
+static_assert(limits::kMaxComponents <= 65536, "PairingOutput keeps component indices in 16 bits");
 
 /// `c` found in a window whose first pixel is frame pixel (dx, dy), in frame coordinates. Exact: the centroid moves
 /// by whole pixels (its rounding sees the same remainder) and the covariance and areas do not change.
