@@ -71,6 +71,27 @@ S absOf(S v) {
   return abs(v);
 }
 
+/// A sum of products rounded once: for Fixed<> the products are summed exactly in the wide intermediate
+/// (__int128 for Q32) and rounded to nearest at the end, instead of once per product (fewer instructions than
+/// `sum += a * b`, and at most 0.5 LSB of error whatever the number of terms); for floating point, `sum += a * b`.
+/// Wraps like Fixed<>'s operators if the sum does not fit (the callers' ranges keep it inside: see above).
+template <typename S>
+struct ProductSum {
+  S sum = S(0);
+  void add(S a, S b) { sum += a * b; }
+  S value() const { return sum; }
+};
+
+template <typename Rep, int F>
+struct ProductSum<Fixed<Rep, F>> {
+  using T = Fixed<Rep, F>;
+  typename T::Wide sum = 0;
+  void add(T a, T b) { sum += typename T::Wide(a.raw()) * typename T::Wide(b.raw()); }
+  T value() const {
+    return T::fromRaw(::arreg::detail::wrapTo<Rep>(::arreg::detail::shiftRound<typename T::Wide>(sum, F)));
+  }
+};
+
 /// [a]x, the cross-product matrix: skew(a) * b == a x b.
 template <typename S>
 Mat3<S> skew(const Vec3<S>& a) {

@@ -12,6 +12,8 @@
 /// so J^T J <= 5 * 2 * 4e8 = 4e9 would only be reached for a 5 m target at arm's length; for the 160 x 100 mm
 /// target at >= 300 mm it stays below 1e6.
 #include <array>
+#include <cstddef>
+#include <utility>
 
 #include "pose/pose_math.hpp"
 
@@ -33,49 +35,72 @@ struct RefineReport {
 
 namespace detail {
 
+/// The upper triangle of a 6x6 matrix, row by row: entry e is (kTriRow[e], kTriCol[e]).
+inline constexpr std::array<int, 21> kTriRow = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5};
+inline constexpr std::array<int, 21> kTriCol = {0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5};
+
+/// One point's share of the normal equations, unrolled at compile time: a += ju ju^T + jv jv^T (upper triangle),
+/// b += ju eu + jv ev. ju's entry 4 (du/dty) and jv's entry 3 (dv/dtx) are structurally zero and left out: exact,
+/// since a zero product adds nothing to an exact sum.
+template <typename S, std::size_t... E>
+void addPoint(std::array<ProductSum<S>, 21>& a, std::array<ProductSum<S>, 6>& b, const std::array<S, 6>& ju,
+              const std::array<S, 6>& jv, S eu, S ev, std::index_sequence<E...>) {
+  const auto entry = [&]<std::size_t I>(std::integral_constant<std::size_t, I>) {
+    constexpr int r = kTriRow[I], c = kTriCol[I];
+    if constexpr (r != 4 && c != 4) a[I].add(ju[r], ju[c]);
+    if constexpr (r != 3 && c != 3) a[I].add(jv[r], jv[c]);
+  };
+  (entry(std::integral_constant<std::size_t, E>{}), ...);
+  for (int r = 0; r < 6; ++r) {
+    if (r != 4) b[std::size_t(r)].add(ju[std::size_t(r)], eu);
+    if (r != 3) b[std::size_t(r)].add(jv[std::size_t(r)], ev);
+  }
+}
+
 /// Normal equations of the reprojection error at `pose`: J^T J (6x6), J^T e, and the cost. False when a point
-/// is not at least 1 mm in front of the camera.
+/// is not at least 1 mm in front of the camera. Every entry is one ProductSum over the points (rounded once).
+/// For a point q = R X, p = q + t: ju = (q x gu, gu), gu = (fx/z, 0, -fx x/z^2); jv = (q x gv, gv),
+/// gv = (0, fy/z, -fy y/z^2); the cross products are written out without their zero terms.
 template <typename S, int N>
 bool normalEquations(const std::array<Vec2<S>, N>& modelMm, const std::array<Vec2<S>, N>& idealPx,
                      const Pinhole<S>& cam, const Pose<S>& pose, MatN<S, 6>& jtj, VecN<S, 6>& jte, S& cost) {
   // 1/z is formed as (K/z)/K with K = 2^12 so that it keeps ~30 significant bits in fixed point for z <= 2e4 mm.
   const S k = S(4096);
   const S invK = ratio<S>(1, 4096);
-  jtj.setZero();
-  jte.setZero();
-  cost = S(0);
+  std::array<ProductSum<S>, 21> a;  // upper triangle of J^T J, row by row
+  std::array<ProductSum<S>, 6> b;
+  ProductSum<S> c;
   for (int i = 0; i < N; ++i) {
     const Vec3<S> q = pose.R.template leftCols<2>() * modelMm[i];
-    const Vec3<S> p = q + pose.t;
-    if (!(p.z() > S(1))) return false;
-    const S kz = k / p.z();
-    const S xn = (p.x() * kz) * invK;
-    const S yn = (p.y() * kz) * invK;
+    const S pz = q.z() + pose.t.z();
+    if (!(pz > S(1))) return false;
+    const S kz = k / pz;
+    const S xn = ((q.x() + pose.t.x()) * kz) * invK;
+    const S yn = ((q.y() + pose.t.y()) * kz) * invK;
     const S fxz = (cam.fx * kz) * invK;
     const S fyz = (cam.fy * kz) * invK;
     const S eu = cam.fx * xn + cam.cx - idealPx[i].x();
     const S ev = cam.fy * yn + cam.cy - idealPx[i].y();
-    const Vec3<S> gu(fxz, S(0), -fxz * xn);
-    const Vec3<S> gv(S(0), fyz, -fyz * yn);
-    VecN<S, 6> ju, jv;
-    ju << q.cross(gu), gu;
-    jv << q.cross(gv), gv;
-    for (int r = 0; r < 6; ++r)  // upper triangle only; mirrored below
-      for (int c = r; c < 6; ++c) jtj(r, c) += ju(r) * ju(c) + jv(r) * jv(c);
-    jte += ju * eu + jv * ev;
-    cost += eu * eu + ev * ev;
+    const S guz = -fxz * xn, gvz = -fyz * yn;
+    const std::array<S, 6> ju = {q.y() * guz, q.z() * fxz - q.x() * guz, -(q.y() * fxz), fxz, S(0), guz};
+    const std::array<S, 6> jv = {q.y() * gvz - q.z() * fyz, -(q.x() * gvz), q.x() * fyz, S(0), fyz, gvz};
+    addPoint<S>(a, b, ju, jv, eu, ev, std::make_index_sequence<21>{});
+    c.add(eu, eu);
+    c.add(ev, ev);
   }
-  for (int r = 1; r < 6; ++r)
-    for (int c = 0; c < r; ++c) jtj(r, c) = jtj(c, r);
+  for (std::size_t e = 0; e < 21; ++e) jtj(kTriRow[e], kTriCol[e]) = jtj(kTriCol[e], kTriRow[e]) = a[e].value();
+  for (int r = 0; r < 6; ++r) jte(r) = b[std::size_t(r)].value();
+  cost = c.value();
   return true;
 }
 
-/// Applies delta = (w, dt): R <- orth(C(w/2) R), t <- t + dt.
+/// Applies delta = (w, dt): R <- C(w/2) R, t <- t + dt. C is a rotation up to rounding (~1e-10 per entry in Q32),
+/// so R stays orthonormal to ~1e-9 over the iteration budget; refinePose re-orthonormalises once at the end.
 template <typename S>
 Pose<S> applyUpdate(const Pose<S>& pose, const VecN<S, 6>& delta) {
   Pose<S> next;
   const Vec3<S> halfW = delta.template head<3>() * ratio<S>(1, 2);
-  next.R = reorthonormalise<S>(cayley<S>(halfW) * pose.R);
+  next.R = cayley<S>(halfW) * pose.R;
   next.t = pose.t + delta.template tail<3>();
   return next;
 }
@@ -104,7 +129,7 @@ ScaledSystem<S> scaleSystem(const MatN<S, 6>& jtj, const VecN<S, 6>& jte) {
     sys.scale(i) = sc;
   }
   for (int i = 0; i < 6; ++i) {
-    for (int j = 0; j < 6; ++j) sys.a(i, j) = (sys.scale(i) * jtj(i, j)) * sys.scale(j);
+    for (int j = i; j < 6; ++j) sys.a(i, j) = sys.a(j, i) = (sys.scale(i) * jtj(i, j)) * sys.scale(j);
     sys.b(i) = -(sys.scale(i) * jte(i));
   }
   sys.ok = true;
@@ -140,8 +165,10 @@ bool negligible(const VecN<S, 6>& delta) {
 
 /// Refines `pose` in place over N model points (plane z = 0, mm) observed at ideal pixels `idealPx`.
 /// Levenberg-Marquardt: damping starts at 2^-10, shrinks 8x after a step that lowers the cost (floor 2^-20) and
-/// grows 8x after one that does not (the pose is kept); stops after a negligible step, when damping exceeds 2^10,
-/// or after limits.maxIterations evaluations. The cost never increases.
+/// grows 8x after one that does not (the pose is kept); stops at a negligible step, when damping exceeds 2^10, or
+/// after limits.maxIterations steps. The negligible step is applied without evaluating it (an evaluation costs as
+/// much as an iteration; the step moves the pose by less than `negligible`'s thresholds, which changes the cost by
+/// a second-order amount: costPx2 is the cost before it). Otherwise the cost never increases.
 template <typename S, int N>
 RefineReport<S> refinePose(const std::array<Vec2<S>, N>& modelMm, const std::array<Vec2<S>, N>& idealPx,
                            const Pinhole<S>& cam, const RefineLimits& limits, Pose<S>& pose) {
@@ -162,6 +189,10 @@ RefineReport<S> refinePose(const std::array<Vec2<S>, N>& modelMm, const std::arr
       lambda *= S(8);
       continue;
     }
+    if (detail::negligible<S>(delta)) {  // converged: the step is taken without its evaluation (see above)
+      pose = detail::applyUpdate<S>(pose, delta);
+      break;
+    }
     const Pose<S> next = detail::applyUpdate<S>(pose, delta);
     S nextCost;
     const bool valid = detail::normalEquations<S, N>(modelMm, idealPx, cam, next, jtj, jte, nextCost);
@@ -173,8 +204,8 @@ RefineReport<S> refinePose(const std::array<Vec2<S>, N>& modelMm, const std::arr
     } else {
       lambda *= S(8);
     }
-    if (detail::negligible<S>(delta)) break;
   }
+  if (report.iterations > 0) pose.R = reorthonormalise<S>(pose.R);  // the steps' rounding drift, once
   return report;
 }
 
