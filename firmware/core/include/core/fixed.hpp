@@ -84,6 +84,11 @@ constexpr U isqrtRound(U v) {
   if constexpr (sizeof(U) <= 8) {
     // the highest power of 4 <= v straight from the leading-zero count (the loop below finds the same one)
     bit = v == 0 ? U(0) : U(U(1) << ((63 - __builtin_clzll(uint64_t(v))) & ~1));
+  } else {
+    // the same from the high or the low 64 bits (Q32's square roots: ~30 loop steps fewer)
+    const uint64_t hi = uint64_t(v >> 64), lo = uint64_t(v);
+    if (hi != 0) bit = U(1) << ((127 - __builtin_clzll(hi)) & ~1);
+    else bit = lo == 0 ? U(0) : U(1) << ((63 - __builtin_clzll(lo)) & ~1);
   }
   while (bit > v) bit >>= 2;
   while (bit != 0) {

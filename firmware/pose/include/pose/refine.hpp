@@ -11,6 +11,7 @@
 /// whatever the units: this is what keeps the fixed-point solve accurate. Magnitudes: |g| ~ fx/z <= 10, |q x g| <= fx |X| / z <= 2e4,
 /// so J^T J <= 5 * 2 * 4e8 = 4e9 would only be reached for a 5 m target at arm's length; for the 160 x 100 mm
 /// target at >= 300 mm it stays below 1e6.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <utility>
@@ -116,17 +117,31 @@ struct ScaledSystem {
   bool ok = false;
 };
 
+/// The power of two 2^-k that brings a positive diagonal v into [1/4, 1] once squared (v 4^-k in [1/4, 1]), at
+/// most 32 steps either way (diagonals in [2^-64, 2^64]; Q32 holds [2^-32, 2^31]): by halving and doubling for
+/// floating point, from the position of the highest set bit for Fixed<> (exact: no rounding).
+template <typename S>
+S diagonalScale(S v) {
+  S sc = S(1);
+  for (int k = 0; k < 32 && v > S(1); ++k) v *= ratio<S>(1, 4), sc *= ratio<S>(1, 2);
+  for (int k = 0; k < 32 && v < ratio<S>(1, 4); ++k) v *= S(4), sc *= S(2);
+  return sc;
+}
+
+template <typename Rep, int F>
+Fixed<Rep, F> diagonalScale(Fixed<Rep, F> v) {
+  // raw in [2^m, 2^(m+1)); raw 4^-k in [2^(F-2), 2^F] for m - 2k in {F - 2, F - 1}
+  const int m = 63 - __builtin_clzll(uint64_t(v.raw()));
+  const int k = std::clamp((m - F + 2) >> 1, -(int(sizeof(Rep)) * 8 - 2 - F), F);  // 2^-k must fit Rep
+  return Fixed<Rep, F>::fromRaw(Rep(1) << (F - k));
+}
+
 template <typename S>
 ScaledSystem<S> scaleSystem(const MatN<S, 6>& jtj, const VecN<S, 6>& jte) {
   ScaledSystem<S> sys;
-  const S quarter = ratio<S>(1, 4), half = ratio<S>(1, 2);
   for (int i = 0; i < 6; ++i) {
     if (!(jtj(i, i) > S(0))) return sys;
-    S v = jtj(i, i), sc = S(1);
-    // at most 32 steps either way for diagonals in [2^-64, 2^64] (and Q32 holds [2^-32, 2^31])
-    for (int k = 0; k < 32 && v > S(1); ++k) v *= quarter, sc *= half;
-    for (int k = 0; k < 32 && v < quarter; ++k) v *= S(4), sc *= S(2);
-    sys.scale(i) = sc;
+    sys.scale(i) = diagonalScale(jtj(i, i));
   }
   for (int i = 0; i < 6; ++i) {
     for (int j = i; j < 6; ++j) sys.a(i, j) = sys.a(j, i) = (sys.scale(i) * jtj(i, j)) * sys.scale(j);
