@@ -38,7 +38,8 @@ bool hungYehHarwood(const std::array<Vec2<S>, 4>& modelMm, const std::array<Vec2
   const S modelSize = sqrtOf(modelPairs);  // mm; six squared distances of < 1e7 mm^2 each
   if (!(modelSize > S(0))) return false;
   std::array<Vec2<S>, 4> q;
-  for (int i = 0; i < 4; ++i) q[i] = (modelMm[i] - qMean) / modelSize;
+  const S invSize = S(1) / modelSize;  // one division; multiplying keeps ~1e-7 relative, ample for a start pose
+  for (int i = 0; i < 4; ++i) q[i] = (modelMm[i] - qMean) * invSize;
 
   // Step 1: affine coordinates of Q3 in the basis (Q0, Q1, Q2).
   const Vec2<S> e1 = q[1] - q[0], e2 = q[2] - q[0], e3 = q[3] - q[0];
@@ -55,8 +56,9 @@ bool hungYehHarwood(const std::array<Vec2<S>, 4>& modelMm, const std::array<Vec2
   const Vec3<S> c12 = c1.cross(c2);
   const S det3 = c0.dot(c12);
   if (absOf<S>(det3) < ratio<S>(1, 1 << 28)) return false;  // image points (nearly) colinear
-  std::array<S, 4> depth = {m[3].dot(c12) / det3, c0.dot(m[3].cross(c2)) / det3, c0.dot(c1.cross(m[3])) / det3,
-                            S(1)};
+  const S invDet3 = S(1) / det3;
+  std::array<S, 4> depth = {m[3].dot(c12) * invDet3, c0.dot(m[3].cross(c2)) * invDet3,
+                            c0.dot(c1.cross(m[3])) * invDet3, S(1)};
   for (const S& d : depth)
     if (!(d > S(0))) return false;
 
@@ -81,7 +83,7 @@ bool hungYehHarwood(const std::array<Vec2<S>, 4>& modelMm, const std::array<Vec2
   if (!(detM > S(0))) return false;
   Eigen::Matrix<S, 2, 2> scatterInv;
   scatterInv << scatter(1, 1), -scatter(0, 1), -scatter(1, 0), scatter(0, 0);
-  const Eigen::Matrix<S, 3, 2> cols = (cross * scatterInv) / detM;  // = modelSize * [r1 r2] for exact data
+  const Eigen::Matrix<S, 3, 2> cols = (cross * scatterInv) * (S(1) / detM);  // = modelSize * [r1 r2] for exact data
   out.R = rotationFromColumns<S>(cols.col(0), cols.col(1));
   out.t = pMean - out.R.template leftCols<2>() * qMean;
   return true;
@@ -98,7 +100,7 @@ bool flipHypothesis(const Pose<S>& pose, const Vec2<S>& modelCentreMm, Pose<S>& 
   const Vec3<S> centre = pose.R.template leftCols<2>() * modelCentreMm + pose.t;  // camera frame, mm
   const S dist = sqrtOf(centre.squaredNorm());
   if (!(dist > S(0))) return false;
-  const Vec3<S> v = centre / dist;
+  const Vec3<S> v = centre * (S(1) / dist);
   const Vec3<S> n = pose.R.col(2);
   const Vec3<S> nFlipped = v * (S(2) * n.dot(v)) - n;
   Mat3<S> turn;

@@ -126,12 +126,13 @@ Mat3<S> reorthonormalise(const Mat3<S>& r) {
 /// third column r1 x r2. a and b must be non-zero and not parallel.
 template <typename S>
 Mat3<S> rotationFromColumns(const Vec3<S>& a, const Vec3<S>& b) {
-  const Vec3<S> ua = a / sqrtOf(a.squaredNorm());
-  const Vec3<S> ub = b / sqrtOf(b.squaredNorm());
+  // one reciprocal per vector, multiplied in (a third of the divisions)
+  const Vec3<S> ua = a * (S(1) / sqrtOf(a.squaredNorm()));
+  const Vec3<S> ub = b * (S(1) / sqrtOf(b.squaredNorm()));
   Vec3<S> s = ua + ub;
   Vec3<S> d = ua - ub;
-  s /= sqrtOf(s.squaredNorm());
-  d /= sqrtOf(d.squaredNorm());
+  s *= S(1) / sqrtOf(s.squaredNorm());
+  d *= S(1) / sqrtOf(d.squaredNorm());
   const S invSqrt2 = S(1) / sqrtOf(S(2));
   Mat3<S> r;
   r.col(0) = (s + d) * invSqrt2;
@@ -148,7 +149,7 @@ bool minimalRotation(const Vec3<S>& n, const Vec3<S>& m, Mat3<S>& out) {
   const S c = n.dot(m);
   if (S(1) + c < ratio<S>(1, 1 << 20)) return false;
   const Mat3<S> w = skew<S>(n.cross(m));
-  out = Mat3<S>::Identity() + w + (w * w) / (S(1) + c);
+  out = Mat3<S>::Identity() + w + (w * w) * (S(1) / (S(1) + c));  // 1 + c in (0, 2]
   return true;
 }
 
