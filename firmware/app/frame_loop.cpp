@@ -148,7 +148,7 @@ bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
   mark(Stage::kFrontEnd, t);
   recognise();
   mark(Stage::kTarget, t);
-  estimate();
+  estimate(true);
   mark(Stage::kPose, t);
   bool all = true;
   for (const uint8_t pattern : prediction_.patterns) {
@@ -173,7 +173,7 @@ void FrameLoop::fullStep(const hal::CameraFrame& frame, uint64_t& t) {
   mark(Stage::kFrontEnd, t);
   recognise();
   mark(Stage::kTarget, t);
-  estimate();
+  estimate(false);
   mark(Stage::kPose, t);
 }
 
@@ -197,11 +197,14 @@ void FrameLoop::observeTargets() {
   predictor_.endFrame(record_.captureNs);
 }
 
-/// The poses, as `arreg poses` takes them (target_pipeline.hpp: overlap check, runners-up for failed matches).
-void FrameLoop::estimate() {
+/// The poses, as `arreg poses` takes them (target_pipeline.hpp: overlap check, runners-up for failed matches); a
+/// tracked frame (`warm`) starts each pattern's refinement from its pose in the last detect.
+void FrameLoop::estimate(bool warm) {
   TargetPipelineReport report;
   (void)poseTargets(matches_, recogniser_.alternates(), *config_.target, config_.camera, estimator_, poses_,
-                    &posedMatches_, report);
+                    &posedMatches_, report, warm ? &priors_ : nullptr);
+  priors_.clear();
+  for (const pose::TargetPose& p : poses_) (void)priors_.push_back(p);  // equal capacities
   record_.poseFailures = report.poseFailures;
   record_.targetsDropped = report.notPosed;
   record_.alternatesUsed = report.alternatesUsed;

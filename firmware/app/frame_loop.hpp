@@ -169,7 +169,7 @@ class FrameLoop {
   void fullStep(const hal::CameraFrame& frame, uint64_t& t);
   void recognise();
   void observeTargets();
-  void estimate();
+  void estimate(bool warm);
   void track();
   void draw();
   void updateStatus();
@@ -190,6 +190,8 @@ class FrameLoop {
   uint32_t framesSinceFullSearch_ = 0;
   StaticVector<pose::TargetPose, limits::kMaxDrawnTargets> poses_;
   StaticVector<target::TargetMatch, limits::kMaxDrawnTargets> posedMatches_;  ///< the match of each of poses_
+  /// The last detect's poses: a tracked frame's warm starts (PoseParams::warmStart)
+  StaticVector<pose::TargetPose, limits::kMaxDrawnTargets> priors_;
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs_;
   StaticVector<target::TargetMatch, limits::kMaxTargets> matches_;
   FrameRecord record_;

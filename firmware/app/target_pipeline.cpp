@@ -7,6 +7,7 @@ struct PoseSink {
   IVector<pose::TargetPose>& poses;
   IVector<target::TargetMatch>* posed;
   TargetPipelineReport& report;
+  const IVector<pose::TargetPose>* priors;
   uint32_t used = 0;  ///< CCCs of the accepted poses
   bool full = false;
 };
@@ -20,8 +21,11 @@ bool acceptPose(const target::TargetMatch& m, const TargetModel& model, const Ca
     ++out.report.notPosed;
     return false;
   }
+  const pose::TargetPose* prior = nullptr;
+  if (out.priors != nullptr)
+    for (const pose::TargetPose& q : *out.priors) prior = q.patternIndex == m.patternIndex ? &q : prior;
   pose::TargetPose p;
-  if (!estimator.run(m, model, camera, p)) return false;
+  if (!estimator.run(m, model, camera, prior, p)) return false;
   (void)out.poses.push_back(p);  // not full: checked above
   if (out.posed != nullptr) (void)out.posed->push_back(m);
   out.used |= m.cccMask;
@@ -48,10 +52,10 @@ Status<TargetPipelineError> poseTargets(const IVector<target::TargetMatch>& matc
                                         const IVector<target::TargetMatch>& alternates, const TargetModel& model,
                                         const CameraIntrinsics& camera, pose::PoseEstimator& estimator,
                                         IVector<pose::TargetPose>& poses, IVector<target::TargetMatch>* posed,
-                                        TargetPipelineReport& report) {
+                                        TargetPipelineReport& report, const IVector<pose::TargetPose>* priors) {
   poses.clear();
   if (posed != nullptr) posed->clear();
-  PoseSink out{poses, posed, report};
+  PoseSink out{poses, posed, report, priors};
   uint32_t failedMask = 0;  // CCCs of matches whose pose did not verify
   for (const target::TargetMatch& m : matches)
     if (!acceptPose(m, model, camera, estimator, out)) {

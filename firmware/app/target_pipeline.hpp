@@ -38,12 +38,14 @@ Status<TargetPipelineError> recogniseTargets(const IVector<vision::Ccc>& cccs, c
 /// The second half: the pose of each match in order, then of the runners-up (`alternates`, the recogniser's) that
 /// share CCCs with a match whose pose failed; a pose that shares a CCC with an accepted one is not taken. `poses`
 /// (cleared) gets the accepted poses and `posed` (optional, cleared) their matches, in the same order. Adds to
-/// `report`'s pose counters.
+/// `report`'s pose counters. `priors` (optional; tracking mode: the previous frame's poses, not aliasing `poses`):
+/// a match whose pattern has one is warm-started from it (PoseParams::warmStart).
 Status<TargetPipelineError> poseTargets(const IVector<target::TargetMatch>& matches,
                                         const IVector<target::TargetMatch>& alternates, const TargetModel& model,
                                         const CameraIntrinsics& camera, pose::PoseEstimator& estimator,
                                         IVector<pose::TargetPose>& poses, IVector<target::TargetMatch>* posed,
-                                        TargetPipelineReport& report);
+                                        TargetPipelineReport& report,
+                                        const IVector<pose::TargetPose>* priors = nullptr);
 
 /// Both halves: recognises the targets among `cccs`, then estimates each one's pose; `matches` is scratch (cleared), `poses`
 /// the output (cleared), in the recogniser's order, then any alternates used. A match whose pose fails

@@ -36,6 +36,15 @@ void fill(const PoseSolution<Q32>& sol, TargetPose& out) {
   out.iterations = uint8_t(sol.iterations);
 }
 
+Pose<Q32> poseOf(const TargetPose& p) {
+  Pose<Q32> q;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) q.R(r, c) = p.R[r][c];
+    q.t(r) = p.tMm[r];
+  }
+  return q;
+}
+
 int clampInt(int v, int hi) { return v < 1 ? 1 : (v > hi ? hi : v); }
 
 }  // namespace
@@ -47,6 +56,11 @@ PoseEstimator::PoseEstimator(const PoseParams& params) : params_(params) {
 
 Status<PoseError> PoseEstimator::run(const target::TargetMatch& match, const TargetModel& model,
                                      const CameraIntrinsics& camera, TargetPose& out) {
+  return run(match, model, camera, nullptr, out);
+}
+
+Status<PoseError> PoseEstimator::run(const target::TargetMatch& match, const TargetModel& model,
+                                     const CameraIntrinsics& camera, const TargetPose* prior, TargetPose& out) {
   ++stats_.runs;
   if (match.patternIndex >= model.patterns.size()) return ++stats_.failures, PoseError::kBadPattern;
   if (!(camera.fx > Q32()) || !(camera.fy > Q32())) return ++stats_.failures, PoseError::kBadIntrinsics;
@@ -54,8 +68,21 @@ Status<PoseError> PoseEstimator::run(const target::TargetMatch& match, const Tar
   out.patternIndex = match.patternIndex;
   out.id = pattern.id;
   out.pointsPx = match.pointsPx;
+  const PoseProblem<Q32> problem = makeProblem(match, pattern, camera, params_);
   PoseSolution<Q32> sol;
-  const EstimateStatus st = estimatePlanarPose<Q32>(makeProblem(match, pattern, camera, params_), sol);
+  if (params_.warmStart && prior != nullptr && prior->patternIndex == match.patternIndex) {
+    if (refineFromStart<Q32>(problem, poseOf(*prior), sol) == EstimateStatus::kOk &&
+        !(sol.rmsBestPx > params_.maxReprojRmsPx)) {
+      const Q32 ambiguity = prior->ambiguity, secondRms = prior->secondRmsPx;  // prior may alias out
+      fill(sol, out);
+      out.ambiguity = ambiguity;
+      out.secondRmsPx = secondRms;
+      ++stats_.warmStarts;
+      return Status<PoseError>::ok();
+    }
+    ++stats_.warmFallbacks;
+  }
+  const EstimateStatus st = estimatePlanarPose<Q32>(problem, sol);
   if (st == EstimateStatus::kDegenerate) return ++stats_.failures, PoseError::kDegenerate;
   if (st == EstimateStatus::kBehindCamera) return ++stats_.failures, PoseError::kBehindCamera;
   fill(sol, out);

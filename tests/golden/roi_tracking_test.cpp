@@ -9,6 +9,8 @@
 // search in that frame and stays registered.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -33,8 +35,23 @@ bool samePose(const pose::TargetPose& a, const pose::TargetPose& b) {
   return a.patternIndex == b.patternIndex && a.R == b.R && a.tMm == b.tMm && a.pointsPx == b.pointsPx;
 }
 
+/// Rotation angle between two Q32 rotations, degrees, and the distance between their translations, mm.
+double rotationDiffDeg(const pose::TargetPose& a, const pose::TargetPose& b) {
+  double tr = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) tr += a.R[r][c].raw() * 0x1p-32 * (b.R[r][c].raw() * 0x1p-32);
+  return std::acos(std::clamp((tr - 1) / 2, -1.0, 1.0)) * 180 / 3.141592653589793;
+}
+double translationDiffMm(const pose::TargetPose& a, const pose::TargetPose& b) {
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) d2 += std::pow((a.tMm[i].raw() - b.tMm[i].raw()) * 0x1p-32, 2);
+  return std::sqrt(d2);
+}
+
 struct Counts {
   int frames = 0, attempts = 0, hits = 0, windowCccs = 0, mismatches = 0, poseMismatches = 0;
+  int warmHits = 0, warmPoses = 0;
+  double warmMaxDeg = 0, warmMaxMm = 0;
   int truthChecked = 0, truthOutside = 0, movingChecked = 0;
   int maxNoiseFloor = 0;
 };
@@ -96,12 +113,34 @@ class RoiTrackingSession : public ::testing::Test {
     }
   }
 
+  /// The warm-started tracker: its poses on a hit against the full solve's of the same frame.
+  static void compareWarm(test::TrackingHarness& warm, const vision::LumaView& luma, uint64_t ns,
+                          const std::vector<pose::TargetPose>& fullPoses) {
+    test::DetectTimes t;
+    const bool hit = warm.tracked(luma, ns, t);
+    if (hit) {
+      ++counts_.warmHits;
+      for (std::size_t i = 0; i < warm.poseCount(); ++i)
+        for (const pose::TargetPose& p : fullPoses) {
+          if (p.patternIndex != warm.pose(i).patternIndex) continue;
+          ++counts_.warmPoses;
+          counts_.warmMaxDeg = std::max(counts_.warmMaxDeg, rotationDiffDeg(warm.pose(i), p));
+          counts_.warmMaxMm = std::max(counts_.warmMaxMm, translationDiffMm(warm.pose(i), p));
+        }
+    } else {
+      (void)warm.full(luma, t);
+    }
+    warm.observe(ns);
+  }
+
   static void run() {
     sim::RenderPool pool(*world_, 2, 8);
-    // two harnesses: one searches every frame in full, the other tracks as the frame loop does
+    // three harnesses: one searches every frame in full, one tracks as the frame loop does with the pose's warm
+    // start off (bit-exact poses), one with it on (as the frame loop runs by default)
     auto full = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi);
-    auto tracker = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi);
-    full->timed = tracker->timed = false;
+    auto tracker = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi, false);
+    auto warm = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi, true);
+    full->timed = tracker->timed = warm->timed = false;
     auto threshold = std::make_unique<vision::ThresholdOutput>();
     const vision::Params params = vision::Params::forGeometry(setup_->target.ccc);
     test::DetectTimes t;
@@ -126,6 +165,7 @@ class RoiTrackingSession : public ::testing::Test {
       }
       if (!hit) (void)tracker->full(luma, t);
       tracker->observe(ns);
+      compareWarm(*warm, luma, ns, fullPoses);
       pool.release(k);
     }
     std::printf("frames %d, tracking attempts %d, hits %d; window CCCs %d, not in the full-frame result %d; "
@@ -134,6 +174,8 @@ class RoiTrackingSession : public ::testing::Test {
                 counts_.frames, counts_.attempts, counts_.hits, counts_.windowCccs, counts_.mismatches,
                 counts_.poseMismatches, counts_.truthChecked, counts_.movingChecked, counts_.truthOutside,
                 counts_.maxNoiseFloor);
+    std::printf("warm-started poses: %d hits, %d poses; largest difference to the full solve %.2e deg, %.2e mm\n",
+                counts_.warmHits, counts_.warmPoses, counts_.warmMaxDeg, counts_.warmMaxMm);
   }
 
   static inline sim::Scenario scenario_;
@@ -151,6 +193,15 @@ TEST_F(RoiTrackingSession, WindowCccsAreBitIdenticalToFullFrame) {
   ASSERT_GT(counts_.windowCccs, 0);
   EXPECT_EQ(counts_.mismatches, 0);
   EXPECT_EQ(counts_.poseMismatches, 0);
+}
+
+// The warm start refines last frame's pose instead of solving from scratch: the same minimum, within the
+// refinement's stopping threshold (steps below 2^-20 rad and 2^-10 mm) amplified along a face-on target's weak
+// direction.
+TEST_F(RoiTrackingSession, WarmStartedPosesMatchTheFullSolve) {
+  ASSERT_GT(counts_.warmPoses, counts_.frames / 2);
+  EXPECT_LT(counts_.warmMaxDeg, 0.01);
+  EXPECT_LT(counts_.warmMaxMm, 0.1);
 }
 
 TEST_F(RoiTrackingSession, NoiseFloorInsideTheExactnessCondition) {

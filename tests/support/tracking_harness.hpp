@@ -38,8 +38,10 @@ struct DetectTimes {
 
 class TrackingHarness {
  public:
-  TrackingHarness(const TargetModel& target, const CameraIntrinsics& camera, const track::RoiPredictorParams& roi = {})
-      : target_(&target), camera_(camera), predictor_(roi) {
+  /// `warmStart`: PoseParams::warmStart in tracking mode (as the frame loop), off for bit-exact comparisons.
+  TrackingHarness(const TargetModel& target, const CameraIntrinsics& camera, const track::RoiPredictorParams& roi = {},
+                  bool warmStart = true)
+      : target_(&target), camera_(camera), predictor_(roi), estimator_(poseParams(warmStart)) {
     params_ = vision::Params::forGeometry(target.ccc, frontEnd_.params());
   }
 
@@ -66,7 +68,7 @@ class TrackingHarness {
     t0 = now();
     (void)roi_.run(track::RoiFrontEndInput{frame, &prediction_.windows, &params_}, cccs_, roiStats_);
     t.frontEnd = now() - t0;
-    recogniseAndPose(t);
+    recogniseAndPose(t, true);
     for (const uint8_t p : prediction_.patterns) {
       bool found = false;
       for (std::size_t i = 0; i < poseCount_; ++i) found = found || poses_[i].patternIndex == p;
@@ -107,16 +109,30 @@ class TrackingHarness {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
         .count();
   }
-  std::size_t recogniseAndPose(DetectTimes& t) {
+  static pose::PoseParams poseParams(bool warmStart) {
+    pose::PoseParams p;
+    p.warmStart = warmStart;
+    return p;
+  }
+  /// The last detect's pose of `pattern` (tracking mode's warm start), or nullptr.
+  const pose::TargetPose* prior(uint8_t pattern) const {
+    for (std::size_t i = 0; i < priorCount_; ++i)
+      if (priors_[i].patternIndex == pattern) return &priors_[i];
+    return nullptr;
+  }
+  std::size_t recogniseAndPose(DetectTimes& t, bool warm = false) {
     auto t0 = now();
     (void)recogniser_.run(cccs_, *target_, matches_);
     t.target = now() - t0;
     t0 = now();
     poseCount_ = 0;
     for (std::size_t k = 0; k < matches_.size(); ++k) {
-      if (estimator_.run(matches_[k], *target_, camera_, poses_[poseCount_])) poseMatch_[poseCount_++] = uint8_t(k);
+      const pose::TargetPose* p = warm ? prior(matches_[k].patternIndex) : nullptr;
+      if (estimator_.run(matches_[k], *target_, camera_, p, poses_[poseCount_])) poseMatch_[poseCount_++] = uint8_t(k);
     }
     t.pose = now() - t0;
+    priors_ = poses_;
+    priorCount_ = poseCount_;
     return poseCount_;
   }
 
@@ -134,7 +150,8 @@ class TrackingHarness {
   pose::PoseEstimator estimator_;
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs_;
   StaticVector<target::TargetMatch, limits::kMaxTargets> matches_;
-  std::array<pose::TargetPose, limits::kMaxTargets> poses_{};
+  std::array<pose::TargetPose, limits::kMaxTargets> poses_{}, priors_{};
+  std::size_t priorCount_ = 0;
   std::array<uint8_t, limits::kMaxTargets> poseMatch_{};
   std::size_t poseCount_ = 0;
   bool attempted_ = false;

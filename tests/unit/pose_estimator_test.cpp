@@ -57,6 +57,51 @@ TEST_F(PoseEstimatorTest, UndistortsTheCentresFirst) {
   EXPECT_LT((test::translationOf(p) - truth.t).norm(), 1e-2);
 }
 
+// Tracking mode: last frame's pose as the start. A target that moved a little is refined from it to the full
+// solve's minimum (within the refinement's stopping threshold) and keeps the prior's ambiguity; a prior that does
+// not verify falls back to the full solve, bit for bit; another pattern's prior, or warm start off, is ignored.
+TEST_F(PoseEstimatorTest, WarmStartRefinesThePriorOrFallsBackToTheFullSolve) {
+  const CameraIntrinsics ci = cam_.toFixed();
+  TargetPose prior, warm, cold;
+  ASSERT_TRUE(est_.run(test::matchFromPixels(test::projectPattern(cam_, poseAt(30, -20, 650, 40, 70),
+                                                                  model_.patterns[1]), 1),
+                       model_, ci, prior)
+                  .isOk());
+  const DPose moved = poseAt(34, -18, 656, 41, 69);
+  const target::TargetMatch m = test::matchFromPixels(test::projectPattern(cam_, moved, model_.patterns[1]), 1);
+  ASSERT_TRUE(est_.run(m, model_, ci, &prior, warm).isOk());
+  EXPECT_EQ(est_.stats().warmStarts, 1u);
+  ASSERT_TRUE(est_.run(m, model_, ci, cold).isOk());
+  EXPECT_LT(test::rotationDiffDeg(test::rotationOf(warm), test::rotationOf(cold)), 1e-4);
+  EXPECT_LT((test::translationOf(warm) - test::translationOf(cold)).norm(), 1e-3);
+  EXPECT_LT(test::rotationDiffDeg(test::rotationOf(warm), moved.R), 1e-4);
+  EXPECT_EQ(warm.ambiguity, prior.ambiguity);
+  EXPECT_EQ(warm.secondRmsPx, prior.secondRmsPx);
+  EXPECT_LT(warm.iterations, cold.iterations);
+
+  TargetPose far = prior;  // a start 1 m away: its refinement does not come back within 0.5 px in 10 steps
+  far.tMm[0] = far.tMm[0] + Q32(1000);
+  far.tMm[2] = far.tMm[2] + Q32(3000);
+  TargetPose fallback;
+  ASSERT_TRUE(est_.run(m, model_, ci, &far, fallback).isOk());
+  EXPECT_EQ(est_.stats().warmFallbacks, 1u);
+  EXPECT_EQ(fallback.R, cold.R);
+  EXPECT_EQ(fallback.tMm, cold.tMm);
+  EXPECT_EQ(fallback.ambiguity, cold.ambiguity);
+
+  TargetPose otherPattern = prior, ignored;
+  otherPattern.patternIndex = 0;
+  ASSERT_TRUE(est_.run(m, model_, ci, &otherPattern, ignored).isOk());
+  EXPECT_EQ(ignored.R, cold.R);
+  PoseParams off;
+  off.warmStart = false;
+  PoseEstimator noWarm(off);
+  ASSERT_TRUE(noWarm.run(m, model_, ci, &prior, ignored).isOk());
+  EXPECT_EQ(ignored.R, cold.R);
+  EXPECT_EQ(noWarm.stats().warmStarts, 0u);
+  EXPECT_EQ(est_.stats().warmStarts, 1u);
+}
+
 TEST_F(PoseEstimatorTest, RejectsFivePointsThatNoRigidTargetExplains) {
   const DPose truth = poseAt(0, 0, 800, 20, 0);
   auto px = test::projectPattern(cam_, truth, model_.patterns[0]);

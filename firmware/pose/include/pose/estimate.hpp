@@ -99,4 +99,20 @@ EstimateStatus estimatePlanarPose(const PoseProblem<S>& pr, PoseSolution<S>& out
   return EstimateStatus::kOk;
 }
 
+/// Tracking mode's warm start: the refinement alone from `start` (undistortion, then Levenberg-Marquardt over the
+/// five points); `out.best` and `out.rmsBestPx` are set, no second hypothesis.
+template <typename S>
+EstimateStatus refineFromStart(const PoseProblem<S>& pr, const Pose<S>& start, PoseSolution<S>& out) {
+  std::array<Vec2<S>, 5> normalised;
+  out.idealPx = idealPixels<S>(pr, normalised);
+  out.best = start;
+  const RefineReport<S> r = refinePose<S, 5>(pr.modelMm, out.idealPx, pr.camera, pr.refine, out.best);
+  if (!r.ok) return EstimateStatus::kBehindCamera;
+  out.iterations = r.iterations;
+  out.hasSecond = out.flipWins = false;
+  out.rmsBestPx = rmsFromCost<S>(r.costPx2);
+  out.rmsSecondPx = out.ambiguity = S(0);
+  return EstimateStatus::kOk;
+}
+
 }  // namespace arreg::pose

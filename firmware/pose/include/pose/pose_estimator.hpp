@@ -50,6 +50,11 @@ struct PoseParams {
   /// 5-CCC set of clutter and target rings fitted at 1.0 px with the pose 76 degrees off (pipeline property test,
   /// seed 31337, scene 2118 of the aarch64-generated inputs).
   Q32 maxReprojRmsPx = Q32::fromRatio(1, 2);
+  /// Tracking mode's warm start: given a prior pose of the same pattern (the previous frame's), refine it directly
+  /// (no closed form, no flipped hypothesis) and keep it when it reprojects within maxReprojRmsPx; otherwise the
+  /// full solve. About a quarter of the full solve's instructions. The result then depends on the prior: off, every
+  /// pose is the full solve's (bit-identical whichever frames were tracked).
+  bool warmStart = true;
 };
 
 /// Counters since construction.
@@ -58,6 +63,8 @@ struct PoseStats {
   uint32_t failures = 0;  ///< any error returned
   uint32_t reprojectionRejected = 0;
   uint32_t flipChosen = 0;  ///< the flipped hypothesis fitted better than the closed-form one
+  uint32_t warmStarts = 0;     ///< poses refined from a prior and kept
+  uint32_t warmFallbacks = 0;  ///< priors whose refinement did not verify (the full solve ran)
 };
 
 class PoseEstimator {
@@ -68,6 +75,11 @@ class PoseEstimator {
   /// it is complete but should not be used as a pose; on other errors it is unspecified.
   Status<PoseError> run(const target::TargetMatch& match, const TargetModel& model, const CameraIntrinsics& camera,
                         TargetPose& out);
+  /// The same with a prior (nullptr: none; used when PoseParams::warmStart and its pattern is the match's): the
+  /// prior is refined over the five centres and kept when it verifies, with the prior's ambiguity and secondRmsPx
+  /// (the flipped hypothesis is not re-solved); else the full solve.
+  Status<PoseError> run(const target::TargetMatch& match, const TargetModel& model, const CameraIntrinsics& camera,
+                        const TargetPose* prior, TargetPose& out);
 
   const PoseStats& stats() const { return stats_; }
 
