@@ -76,8 +76,9 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
     return toFrontEnd(labelled.error());
   }
   const auto paired = vision::run(
-      vision::PairingInput{&labelling_.components, &mask, &params_, white, black, shapeTestsLeft_}, pairing_);
+      vision::PairingInput{&labelling_, &mask, &params_, white, black, shapeTestsLeft_, momentWorkLeft_}, pairing_);
   shapeTestsLeft_ -= std::min(shapeTestsLeft_, pairing_.shapeTests);
+  momentWorkLeft_ -= std::min(momentWorkLeft_, pairing_.momentWork);
   addRejects(stats.pairingRejects, pairing_.rejects);
   vision::moveBy(pairing_.candidates, x0, y0);
   const auto merged = vision::run(vision::CandidateMergeInput{&pairing_.candidates, &params_}, merge_);
@@ -107,7 +108,7 @@ Status<FrontEndError> FrontEnd::pairBiased(const vision::LumaView& frameLuma, Fr
   stats.biasSuspectsDropped = biasWindows_.dropped;
   Status<FrontEndError> result = Status<FrontEndError>::ok();
   for (const vision::BiasWindow& w : biasWindows_.windows) {  // white-CCC windows first
-    if (shapeTestsLeft_ == 0) {  // the frame's pairing budget is spent: the rest would be cut short anyway
+    if (shapeTestsLeft_ == 0 || momentWorkLeft_ == 0) {  // the frame's pairing budget is spent: the rest would be cut short anyway
       ++stats.biasWindowsSkipped;
       continue;
     }
@@ -139,6 +140,7 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   stats.morphologyNs = t - t1;
   merge_.clear();
   shapeTestsLeft_ = limits::kMaxPairingShapeTests;
+  momentWorkLeft_ = limits::kMaxPairingMomentWork;
   // the mid-level mask first (its candidates are kept over duplicates), then each kind from its biased mask
   bool fatal = false;
   Status<FrontEndError> paired = pairMask(morphology_.mask, true, true, stats, t, fatal);

@@ -133,6 +133,7 @@ class FrontEnd {
   vision::PackedMask windowMask_;  ///< one bias window of a kind-biased mask
   vision::PackedMask alignedMask_;  ///< workspace: that window widened left to the tile grid
   uint32_t shapeTestsLeft_ = 0;    ///< this frame's pairing budget (limits::kMaxPairingShapeTests) still unused
+  uint32_t momentWorkLeft_ = 0;    ///< and its moment-walk budget (limits::kMaxPairingMomentWork)
 };
 
 }  // namespace arreg::app

@@ -34,7 +34,7 @@ struct Fixture {
     (void)vision::run(vision::ThresholdInput{luma(), &params}, threshold);
     (void)vision::run(vision::MorphologyInput{&threshold.mask, &params}, morphology);
     (void)vision::run(vision::LabellingInput{&morphology.mask}, labelling);
-    (void)vision::run(vision::PairingInput{&labelling.components, &morphology.mask, &params}, pairing);
+    (void)vision::run(vision::PairingInput{&labelling, &morphology.mask, &params}, pairing);
   }
   vision::LumaView luma() const {
     return vision::LumaView::grey(ConstGreyView{image.pixels.data(), image.width, image.height, image.width});
@@ -80,7 +80,7 @@ void BM_Pairing(benchmark::State& s) {
   auto out = std::make_unique<vision::PairingOutput>();
   for (auto _ : s) {
     benchmark::DoNotOptimize(
-        vision::run(vision::PairingInput{&f.labelling.components, &f.morphology.mask, &f.params}, *out));
+        vision::run(vision::PairingInput{&f.labelling, &f.morphology.mask, &f.params}, *out));
   }
   s.counters["candidates"] = double(out->candidates.size());
 }

@@ -1,6 +1,7 @@
 // Properties of the run-length labelling on random masks (seeds printed): RLE encode/decode round trip, component
-// areas add up to the per-colour pixel counts and both colours to the frame, moments add up to the frame's, and
-// every component field (order, moments, box, enclosing, colour, border flag) equals a naive flood fill's.
+// areas add up to the per-colour pixel counts and both colours to the frame, moments (summed on demand from the
+// runs, componentMoments) add up to the frame's, and every component field (order, area, box, enclosing, colour,
+// border flag) and the moments, of a component alone and paired with the one around it, equal a naive flood fill's.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -91,17 +92,23 @@ TEST_F(LabellingProperty, AreasAndMomentsAddUp) {
     int64_t white = 0, area[2] = {0, 0}, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) white += bin[std::size_t(y) * w + x];
-    for (const auto& c : b->out.components) {
+    for (uint32_t i = 0; i < b->out.components.size(); ++i) {
+      const vision::Component& c = b->out.components[i];
+      vision::Moments m, none;
+      vision::componentMoments(b->out, i, i, m, none);
       ASSERT_GT(c.area, 0);
+      ASSERT_EQ(m.area, c.area);
       area[c.white] += c.area;
-      sx += c.sumX;
-      sy += c.sumY;
-      sxx += c.sumXX;
-      syy += c.sumYY;
-      sxy += c.sumXY;
+      sx += m.sumX;
+      sy += m.sumY;
+      sxx += m.sumXX;
+      syy += m.sumYY;
+      sxy += m.sumXY;
       // the bounding box holds the centroid
-      ASSERT_LE(c.minX * c.area, c.sumX);
-      ASSERT_GE(c.maxX * c.area, c.sumX);
+      ASSERT_LE(c.minX * m.area, m.sumX);
+      ASSERT_GE(c.maxX * m.area, m.sumX);
+      ASSERT_LE(c.minY * m.area, m.sumY);
+      ASSERT_GE(c.maxY * m.area, m.sumY);
       if (c.enclosing != vision::kNoComponent) {
         ASSERT_NE(b->out.components[c.enclosing].white, c.white);
       }
@@ -131,8 +138,23 @@ TEST_F(LabellingProperty, EveryComponentFieldMatchesAFloodFill) {
     for (std::size_t i = 0; i < ref.size(); ++i) {
       const vision::Component& c = b->out.components[i];
       const test::NaiveComponent& r = ref[i];
-      const test::NaiveComponent got{c.white, c.area, c.sumX, c.sumY, c.sumXX, c.sumXY, c.sumYY};
+      // the moments pairing sums on demand: of the component alone, and of it with the region around it in one
+      // walk (the ring's box holds the centre's), each exactly the flood fill's
+      vision::Moments m, none;
+      vision::componentMoments(b->out, uint32_t(i), uint32_t(i), m, none);
+      ASSERT_EQ(c.area, r.area) << "iteration " << iter << " component " << i;
+      const test::NaiveComponent got{c.white, m.area, m.sumX, m.sumY, m.sumXX, m.sumXY, m.sumYY};
       ASSERT_EQ(got, r) << "iteration " << iter << " component " << i;  // colour and moments, raster order
+      if (c.enclosing != vision::kNoComponent) {
+        vision::Moments mc, me;
+        vision::componentMoments(b->out, uint32_t(i), c.enclosing, mc, me);
+        const test::NaiveComponent& re = ref[c.enclosing];
+        ASSERT_EQ(got, (test::NaiveComponent{c.white, mc.area, mc.sumX, mc.sumY, mc.sumXX,
+                                         mc.sumXY, mc.sumYY}))
+            << "iteration " << iter << " component " << i << " with its enclosing one";
+        ASSERT_EQ(re, (test::NaiveComponent{re.white, me.area, me.sumX, me.sumY, me.sumXX, me.sumXY, me.sumYY}))
+            << "iteration " << iter << " enclosing component " << c.enclosing;
+      }
       ASSERT_EQ(c.minX, r.minX) << "iteration " << iter << " component " << i;
       ASSERT_EQ(c.minY, r.minY) << "iteration " << iter << " component " << i;
       ASSERT_EQ(c.maxX, r.maxX) << "iteration " << iter << " component " << i;

@@ -25,7 +25,7 @@ struct StageChain {
     return vision::run(vision::ThresholdInput{luma, &params}, threshold).isOk() &&
            vision::run(vision::MorphologyInput{&threshold.mask, &params}, morphology).isOk() &&
            vision::run(vision::LabellingInput{&morphology.mask}, labelling).isOk() &&
-           vision::run(vision::PairingInput{&labelling.components, &morphology.mask, &params}, pairing).isOk();
+           vision::run(vision::PairingInput{&labelling, &morphology.mask, &params}, pairing).isOk();
   }
   /// pair() then refinement.
   bool all(const TestImage& img) {

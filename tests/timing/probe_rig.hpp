@@ -33,6 +33,7 @@ struct StageRig {
   vision::BiasWindowOutput biasWindows;
   vision::PackedMask windowMask, alignedMask;
   uint32_t shapeTestsLeft = 0;  ///< the frame's pairing budget, as app::FrontEnd keeps it
+  uint32_t momentWorkLeft = 0;  ///< and its moment-walk budget
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
   TargetModel model;
   CameraIntrinsics camera = test::DCamera{}.toFixed();

@@ -30,14 +30,16 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   labelFailures += labelled ? 0 : 1;  // the front end ends the frame here: the labelling output is unusable
   if (labelled) {
     marks.section(frame + ":pairing.mid", [&] {
-      (void)vision::run(vision::PairingInput{&labelling.components, &morphology.mask, &params, true, true}, pairing);
+      (void)vision::run(vision::PairingInput{&labelling, &morphology.mask, &params, true, true}, pairing);
       shapeTestsLeft = limits::kMaxPairingShapeTests - pairing.shapeTests;
+      momentWorkLeft = limits::kMaxPairingMomentWork - std::min(limits::kMaxPairingMomentWork, pairing.momentWork);
       (void)vision::run(vision::CandidateMergeInput{&pairing.candidates, &params}, merge);
     });
     maxCandidates = pairing.candidates.size();
     // a full candidate list or the spent moment-test budget: either way the search was cut short
     candidateOverflow += pairing.candidates.overflowCount() + (pairing.shapeTestCapHit ? 1 : 0);
     fact(frame, "shape_tests_mid", pairing.shapeTests);
+    fact(frame, "moment_work_mid", pairing.momentWork);
     fact(frame, "shape_test_cap_hit", pairing.shapeTestCapHit ? 1 : 0);
   }
   if (labelled && threshold.kindBiased) {
@@ -76,15 +78,16 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
 void StageRig::labelWindows(const vision::LumaView& luma, std::size_t& maxRuns, long long& overflows) {
   for (const vision::BiasWindow& w : biasWindows.windows) {
     // as app::FrontEnd: a spent pairing budget skips the window before its threshold and labelling
-    if (shapeTestsLeft == 0 || !vision::biasWindowMask(luma, threshold, w, alignedMask, windowMask)) continue;
+    if (shapeTestsLeft == 0 || momentWorkLeft == 0 || !vision::biasWindowMask(luma, threshold, w, alignedMask, windowMask)) continue;
     const bool ok = vision::run(vision::LabellingInput{&windowMask}, labelling).isOk();
     maxRuns = std::max(maxRuns, labelling.runs.size());
     overflows += ok ? 0 : 1;
     if (!ok) continue;
-    (void)vision::run(vision::PairingInput{&labelling.components, &windowMask, &params, w.white != 0, w.white == 0,
-                                           shapeTestsLeft},
+    (void)vision::run(vision::PairingInput{&labelling, &windowMask, &params, w.white != 0, w.white == 0,
+                                           shapeTestsLeft, momentWorkLeft},
                       pairing);
     shapeTestsLeft -= std::min(shapeTestsLeft, pairing.shapeTests);
+    momentWorkLeft -= std::min(momentWorkLeft, pairing.momentWork);
     vision::moveBy(pairing.candidates, w.x0, w.y0);
     (void)vision::run(vision::CandidateMergeInput{&pairing.candidates, &params}, merge);
   }

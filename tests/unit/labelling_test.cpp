@@ -1,4 +1,5 @@
-// Run-based labelling against a naive flood fill: same components, areas and moments, both colours.
+// Run-based labelling against a naive flood fill: same components, areas and moments (summed on demand), both
+// colours.
 #include "vision/labelling.hpp"
 
 #include <gtest/gtest.h>
@@ -18,9 +19,18 @@ struct Buffers {
   vision::LabellingOutput out;
 };
 
-std::vector<test::NaiveComponent> fromStage(const IVector<vision::Component>& comps) {
+/// Each component's colour and moments, summed from the runs (componentMoments), whose area must be the
+/// component's own.
+std::vector<test::NaiveComponent> fromStage(const vision::LabellingOutput& out) {
   std::vector<test::NaiveComponent> v;
-  for (const auto& c : comps) v.push_back({c.white, c.area, c.sumX, c.sumY, c.sumXX, c.sumXY, c.sumYY});
+  for (uint32_t i = 0; i < out.components.size(); ++i) {
+    const vision::Component& c = out.components[i];
+    vision::Moments m, none;
+    vision::componentMoments(out, i, i, m, none);
+    EXPECT_EQ(m.area, c.area) << "component " << i;
+    EXPECT_EQ(none.area, 0) << "component " << i;
+    v.push_back({c.white, m.area, m.sumX, m.sumY, m.sumXX, m.sumXY, m.sumYY});
+  }
   return v;
 }
 
@@ -35,7 +45,7 @@ TEST_P(LabellingTest, MatchesFloodFill) {
     ASSERT_TRUE(vision::run(vision::LabellingInput{&b->mask}, b->out).isOk());
     std::vector<int> labels;
     auto ref = test::naiveLabel(bin, w, h, &labels);
-    auto got = fromStage(b->out.components);
+    auto got = fromStage(b->out);
     // components are numbered in raster order of their first pixel, like the flood fill
     ASSERT_EQ(got.size(), ref.size()) << "seed " << seed;
     EXPECT_EQ(got, ref) << "seed " << seed;
@@ -76,7 +86,13 @@ TEST(Labelling, EnclosingIsTheRingAroundTheDisc) {
   EXPECT_EQ(disc.white, 1);
   EXPECT_EQ(disc.enclosing, 1u);
   EXPECT_FALSE(disc.touchesBorder);
-  EXPECT_NEAR(double(disc.sumX) / double(disc.area), 30.3, 0.1);
+  vision::Moments md, mr;
+  vision::componentMoments(b->out, 2, 1, md, mr);
+  EXPECT_EQ(md.area, disc.area);
+  EXPECT_EQ(mr.area, ring.area);
+  EXPECT_NEAR(double(md.sumX) / double(md.area), 30.3, 0.1);
+  EXPECT_NEAR(double(mr.sumX) / double(mr.area), 30.3, 0.1);
+  EXPECT_NEAR(double(mr.sumY) / double(mr.area), 24.6, 0.1);
   EXPECT_NEAR(double(disc.area), 3.14159 * 36, 8);
 }
 

@@ -120,7 +120,7 @@ std::size_t biasedCandidates(test::StageChain& c, bool white, bool acceptWhite, 
   const vision::PackedMask& m = white ? c.threshold.whiteCccMask : c.threshold.blackCccMask;
   EXPECT_TRUE(vision::run(vision::LabellingInput{&m}, c.labelling).isOk());
   EXPECT_TRUE(
-      vision::run(vision::PairingInput{&c.labelling.components, &m, &c.params, acceptWhite, acceptBlack}, c.pairing)
+      vision::run(vision::PairingInput{&c.labelling, &m, &c.params, acceptWhite, acceptBlack}, c.pairing)
           .isOk());
   return c.pairing.candidates.size();
 }

@@ -45,7 +45,7 @@ uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bo
   const uint64_t t1 = now();
   stats.labellingNs += t1 - t0;
   if (fatal) return 0;
-  fatal = !vision::run(vision::PairingInput{&labelling_.components, &mask, &windowParams_, white, black}, pairing_);
+  fatal = !vision::run(vision::PairingInput{&labelling_, &mask, &windowParams_, white, black}, pairing_);
   const std::size_t before = windowMerge_.merged.size();
   fatal = fatal || !vision::run(vision::CandidateMergeInput{&pairing_.candidates, &windowParams_}, windowMerge_);
   stats.pairingNs += now() - t1;

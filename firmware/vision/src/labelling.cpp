@@ -19,31 +19,31 @@ struct ColumnSums {
 };
 constexpr ColumnSums kColumnSums{};
 
-/// Adds run [x0, x1) of row y (yy = y * y) to provisional label c. Runs reach a label in raster order, so its minY
-/// (set when it opened) is final and its maxY is the current row. While labelling, maxX is exclusive (the largest
-/// x1; compact() makes it inclusive), and the box grows by a compare and a rarely taken branch per side.
-/// touchesBorder is left to compact(): it follows from the box.
-[[gnu::always_inline]] inline void addRun(Component& c, uint32_t x0, uint32_t x1, int64_t y, int64_t yy) {
+/// Adds run [x0, x1) of row y (yy = y * y) to the moments m, in closed form.
+[[gnu::always_inline]] inline void addMoments(Moments& m, uint32_t x0, uint32_t x1, int64_t y, int64_t yy) {
   const int64_t n = int64_t(x1) - int64_t(x0);
   const int64_t sx = kColumnSums.x[x1] - kColumnSums.x[x0];
-  c.area += n;
-  c.sumX += sx;
-  c.sumY += n * y;
-  c.sumXX += kColumnSums.xx[x1] - kColumnSums.xx[x0];
-  c.sumXY += sx * y;
-  c.sumYY += n * yy;
-  c.minX = std::min(c.minX, int16_t(x0));
-  c.maxX = std::max(c.maxX, int16_t(x1));
-  c.maxY = int16_t(y);
+  m.area += n;
+  m.sumX += sx;
+  m.sumY += n * y;
+  m.sumXX += kColumnSums.xx[x1] - kColumnSums.xx[x0];
+  m.sumXY += sx * y;
+  m.sumYY += n * yy;
+}
+
+/// Adds run [x0, x1) of row y to provisional label c. Runs reach a label in raster order, so its minY (set when it
+/// opened) is final and its maxY is the current row. While labelling, maxX is exclusive (the largest x1; compact()
+/// makes it inclusive), and the box grows by a compare and a rarely taken branch per side. touchesBorder is left
+/// to compact(): it follows from the box.
+[[gnu::always_inline]] inline void addRun(Component& c, uint32_t x0, uint32_t x1, int16_t y) {
+  c.area += int32_t(x1 - x0);
+  if (int16_t(x0) < c.minX) c.minX = int16_t(x0);
+  if (int16_t(x1) > c.maxX) c.maxX = int16_t(x1);
+  c.maxY = y;
 }
 
 void mergeInto(Component& dst, const Component& src) {
   dst.area += src.area;
-  dst.sumX += src.sumX;
-  dst.sumY += src.sumY;
-  dst.sumXX += src.sumXX;
-  dst.sumXY += src.sumXY;
-  dst.sumYY += src.sumYY;
   dst.minX = std::min(dst.minX, src.minX);
   dst.maxX = std::max(dst.maxX, src.maxX);
   dst.minY = std::min(dst.minY, src.minY);
@@ -152,20 +152,8 @@ class Labeller {
     const uint32_t label = nComps_++;
     parent_[label] = label;
     const uint32_t x0 = r.edges[j], x1 = r.edges[j + 1];
-    const int64_t y = r.y, n = int64_t(x1) - int64_t(x0), sx = kColumnSums.x[x1] - kColumnSums.x[x0];
-    Component& c = comps_[label];
-    c.area = n;
-    c.sumX = sx;
-    c.sumY = n * y;
-    c.sumXX = kColumnSums.xx[x1] - kColumnSums.xx[x0];
-    c.sumXY = sx * y;
-    c.sumYY = n * y * y;
-    c.minX = int16_t(x0);
-    c.maxX = int16_t(x1);  // exclusive while labelling
-    c.minY = c.maxY = int16_t(y);
-    c.enclosing = j > 0 ? r.out[j - 1].label : kNoComponent;
-    c.white = uint8_t(r.white0 ^ (j & 1u));
-    c.touchesBorder = 0;
+    comps_[label] = Component{int32_t(x1 - x0), int16_t(x0), int16_t(r.y), int16_t(x1), int16_t(r.y),  // x1: exclusive
+                              j > 0 ? r.out[j - 1].label : kNoComponent, uint8_t(r.white0 ^ (j & 1u)), 0};
     return label;
   }
 
@@ -188,7 +176,7 @@ class Labeller {
 /// just before that one is where the next run's search starts (it ends right of x1, and the earlier ones of that
 /// colour end at or before x1): one pass over the row above in all, no rescan.
 uint32_t Labeller::labelRuns(const RowRefs& r, uint32_t count, std::size_t k) {
-  const int64_t y = r.y, yy = y * y;
+  const int16_t y = int16_t(r.y);
   const uint32_t* const above = r.above;
   const Run* const up = r.up;
   Component* const comps = comps_;
@@ -208,7 +196,7 @@ uint32_t Labeller::labelRuns(const RowRefs& r, uint32_t count, std::size_t k) {
     }
     --k;
     *o++ = Run{uint16_t(x0), uint16_t(x1), label};
-    addRun(comps[label], x0, x1, y, yy);
+    addRun(comps[label], x0, x1, y);
   }
   return count;
 }
@@ -284,6 +272,32 @@ Status<VisionError> run(const LabellingInput& in, LabellingOutput& out) {
   labeller.commit(out);
   compact(out, m.width(), m.height());
   return Status<VisionError>::ok();
+}
+
+uint32_t componentMoments(const LabellingOutput& out, uint32_t a, uint32_t b, Moments& ma, Moments& mb) {
+  ma = mb = Moments{};
+  const Component& ca = out.components[a];
+  const Component& cb = out.components[b];
+  const uint32_t boxX0 = uint32_t(std::min(ca.minX, cb.minX)), boxX1 = uint32_t(std::max(ca.maxX, cb.maxX));
+  const int y1 = std::max(ca.maxY, cb.maxY);
+  const Run* const runs = out.runs.data();
+  const uint32_t* const rowStart = out.rowStart.data();
+  const uint32_t* const comp = out.labelComponent.data();
+  uint32_t work = 0;
+  for (int y = std::min(ca.minY, cb.minY); y <= y1; ++y) {
+    const Run* const end = runs + rowStart[y + 1];
+    // runs tile the row in order: the first one ending right of the box's left edge
+    const Run* r = std::partition_point(runs + rowStart[y], end, [boxX0](const Run& q) { return q.x1 <= boxX0; });
+    const Run* const first = r;
+    const int64_t yy = int64_t(y) * y;
+    for (; r != end && r->x0 <= boxX1; ++r) {
+      const uint32_t c = comp[r->label];
+      if (c == a) addMoments(ma, r->x0, r->x1, y, yy);
+      else if (c == b) addMoments(mb, r->x0, r->x1, y, yy);
+    }
+    work += 1 + uint32_t(r - first);
+  }
+  return work;
 }
 
 }  // namespace arreg::vision

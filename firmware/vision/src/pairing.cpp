@@ -7,15 +7,9 @@ namespace {
 
 enum class Verdict : uint8_t { kNoRing, kAreaRatio, kCentroid, kShape, kColour, kCandidate };
 
-/// Sums of one region: enough for centroid and covariance.
-struct Moments {
-  int64_t a = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-};
-
-Moments momentsOf(const Component& c) { return Moments{c.area, c.sumX, c.sumY, c.sumXX, c.sumXY, c.sumYY}; }
-
 Moments sum(const Moments& p, const Moments& q) {
-  return Moments{p.a + q.a, p.sx + q.sx, p.sy + q.sy, p.sxx + q.sxx, p.sxy + q.sxy, p.syy + q.syy};
+  return Moments{p.area + q.area, p.sumX + q.sumX, p.sumY + q.sumY, p.sumXX + q.sumXX, p.sumXY + q.sumXY,
+                 p.sumYY + q.sumYY};
 }
 
 /// Central second moment (n*s_uv - s_u*s_v) / n^2 in px^2 Q8, rounded to nearest.
@@ -39,16 +33,16 @@ struct Shape {
 /// The centroid only (the ring's: the centroid test needs no more).
 Shape centroidOf(const Moments& m) {
   Shape s;
-  s.x = Q16::fromRaw(int32_t((m.sx * 65536 + m.a / 2) / m.a));
-  s.y = Q16::fromRaw(int32_t((m.sy * 65536 + m.a / 2) / m.a));
+  s.x = Q16::fromRaw(int32_t((m.sumX * 65536 + m.area / 2) / m.area));
+  s.y = Q16::fromRaw(int32_t((m.sumY * 65536 + m.area / 2) / m.area));
   return s;
 }
 
 Shape shapeOf(const Moments& m) {
   Shape s = centroidOf(m);
-  s.cxx = centralQ8(m.a, m.sxx, m.sx, m.sx);
-  s.cxy = centralQ8(m.a, m.sxy, m.sx, m.sy);
-  s.cyy = centralQ8(m.a, m.syy, m.sy, m.sy);
+  s.cxx = centralQ8(m.area, m.sumXX, m.sumX, m.sumX);
+  s.cxy = centralQ8(m.area, m.sumXY, m.sumX, m.sumY);
+  s.cyy = centralQ8(m.area, m.sumYY, m.sumY, m.sumY);
   return s;
 }
 
@@ -63,7 +57,7 @@ constexpr uint32_t kManyHoles = 0xFFFFFFFFu;  ///< PairingOutput::holeOf: two or
 /// Component ci can be a centre: hole-free, not at the border, large enough, of an accepted kind, inside a ring of
 /// the other colour with exactly one significant hole (ci itself when minCentreAreaPx >= minHoleAreaPx).
 bool hasRing(const PairingInput& in, const PairingOutput& out, uint32_t ci) {
-  const IVector<Component>& comps = *in.components;
+  const IVector<Component>& comps = in.labelling->components;
   const Params& p = *in.params;
   const Component& c = comps[ci];
   if (c.touchesBorder || c.area < p.minCentreAreaPx || c.enclosing >= comps.size()) return false;
@@ -160,25 +154,28 @@ void findHoles(const IVector<Component>& comps, const Params& p, PairingOutput& 
 uint32_t acceptedBefore(const PairingInput& in, uint32_t end) {
   if (in.acceptWhite && in.acceptBlack) return end;
   uint32_t n = 0;
-  for (uint32_t i = 0; i < end; ++i) n += ((*in.components)[i].white ? in.acceptWhite : in.acceptBlack) ? 1 : 0;
+  for (uint32_t i = 0; i < end; ++i) n += ((in.labelling->components)[i].white ? in.acceptWhite : in.acceptBlack) ? 1 : 0;
   return n;
 }
 
 /// The tests of centre component ci (which hasRing) and the ring around it, cheapest first; the candidate when all
 /// pass.
-/// `shapeTests` counts the pairs that got as far as the moment tests (the costly part).
-Verdict judge(const PairingInput& in, uint32_t ci, uint32_t& shapeTests, CccCandidate& cand) {
-  const IVector<Component>& comps = *in.components;
+/// `out.shapeTests` counts the pairs that got as far as the moment tests (the costly part), `out.momentWork` the
+/// rows and runs their moment walks read.
+Verdict judge(const PairingInput& in, PairingOutput& out, uint32_t ci, CccCandidate& cand) {
+  const IVector<Component>& comps = in.labelling->components;
   const Params& p = *in.params;
   const Component& c = comps[ci];
-  const Component& e = comps[c.enclosing];
-  const Moments mc = momentsOf(c), me = momentsOf(e), mf = sum(mc, me);
-  const Q16 r2 = discRadius(mf.a);
-  if (!areaRatioOk(p, mc.a, mf.a, r2)) return Verdict::kAreaRatio;
-  ++shapeTests;
+  const int64_t filled = int64_t(c.area) + comps[c.enclosing].area;
+  const Q16 r2 = discRadius(filled);
+  if (!areaRatioOk(p, c.area, filled, r2)) return Verdict::kAreaRatio;
+  ++out.shapeTests;
+  Moments mc, me;  // labelling leaves the moments to the few components that get here
+  out.momentWork += componentMoments(*in.labelling, ci, c.enclosing, mc, me);
+  const Moments mf = sum(mc, me);
   const Shape sc = shapeOf(mc), se = centroidOf(me), sf = shapeOf(mf);
   if (!centroidsOk(p, sc, se, r2)) return Verdict::kCentroid;
-  if (!shapeOk(p, sc, sf, discRadius(mc.a)) || !ellipseFillOk(p, mf.a, sf)) return Verdict::kShape;
+  if (!shapeOk(p, sc, sf, discRadius(mc.area)) || !ellipseFillOk(p, mf.area, sf)) return Verdict::kShape;
   if (!colourOk(*in.mask, c, sc)) return Verdict::kColour;
   cand.centre = ci;
   cand.ring = c.enclosing;
@@ -188,8 +185,8 @@ Verdict judge(const PairingInput& in, uint32_t ci, uint32_t& shapeTests, CccCand
   cand.covXXQ8 = sf.cxx;
   cand.covXYQ8 = sf.cxy;
   cand.covYYQ8 = sf.cyy;
-  cand.centreArea = mc.a;
-  cand.ringArea = me.a;
+  cand.centreArea = mc.area;
+  cand.ringArea = me.area;
   return Verdict::kCandidate;
 }
 
@@ -204,14 +201,21 @@ void count(PairingRejects& r, Verdict v) {
   }
 }
 
+/// The search's work bounds: pairs through the moment tests, rows and runs their moment walks may read.
+struct Budgets {
+  uint32_t shapeTests, momentWork;
+};
+
 /// One centre candidate through the moment tests, as the raster-order search does; true when the search ends
-/// there (a full candidate list, or the moment-test budget spent before the last component).
-bool judgeCentre(const PairingInput& in, PairingOutput& out, uint32_t ci, uint32_t maxShapeTests) {
+/// there (a full candidate list, or the moment-test or moment-walk budget spent before the last component; the last
+/// walk may overshoot the walk budget by one ring's rows and runs).
+bool judgeCentre(const PairingInput& in, PairingOutput& out, uint32_t ci, const Budgets& b) {
   CccCandidate cand;
-  const Verdict v = judge(in, ci, out.shapeTests, cand);
+  const Verdict v = judge(in, out, ci, cand);
   count(out.rejects, v);
   const bool full = v == Verdict::kCandidate && !out.candidates.push_back(cand);
-  if (!full && out.shapeTests == maxShapeTests && ci + 1 < in.components->size()) out.shapeTestCapHit = true;
+  const bool spent = out.shapeTests == b.shapeTests || out.momentWork >= b.momentWork;
+  if (!full && spent && ci + 1 < in.labelling->components.size()) out.shapeTestCapHit = true;
   return full || out.shapeTestCapHit;
 }
 
@@ -230,16 +234,18 @@ void moveBy(IVector<CccCandidate>& candidates, int dx, int dy) {
 }
 
 Status<VisionError> run(const PairingInput& in, PairingOutput& out) {
-  if (in.components == nullptr || in.mask == nullptr || in.params == nullptr) return VisionError::kBadInput;
-  const IVector<Component>& comps = *in.components;
+  if (in.labelling == nullptr || in.mask == nullptr || in.params == nullptr) return VisionError::kBadInput;
+  const IVector<Component>& comps = in.labelling->components;
   out.candidates.clear();
   out.candidates.resetOverflow();
   out.rejects = PairingRejects{};
   out.shapeTests = 0;
+  out.momentWork = 0;
   out.shapeTestCapHit = false;
   out.ringCount = 0;
-  const uint32_t maxShapeTests = std::min<uint32_t>(in.maxShapeTests, limits::kMaxPairingShapeTests);
-  if (maxShapeTests == 0) return VisionError::kCandidateOverflow;
+  const Budgets budgets{std::min<uint32_t>(in.maxShapeTests, limits::kMaxPairingShapeTests),
+                        std::min<uint32_t>(in.maxMomentWork, limits::kMaxPairingMomentWork)};
+  if (budgets.shapeTests == 0 || budgets.momentWork == 0) return VisionError::kCandidateOverflow;
   findHoles(comps, *in.params, out);
   // The centres in raster order: through the rings' one holes when every centre is a significant hole
   // (minCentreAreaPx >= minHoleAreaPx, the defaults), else over all components. `end`: the components the
@@ -250,7 +256,7 @@ Status<VisionError> run(const PairingInput& in, PairingOutput& out) {
       const uint32_t h = out.holeOf[out.rings[r]];
       if (h == kManyHoles || !hasRing(in, out, h - 1)) continue;
       ++judged;
-      if (judgeCentre(in, out, h - 1, maxShapeTests)) {
+      if (judgeCentre(in, out, h - 1, budgets)) {
         end = h;
         break;
       }
@@ -259,7 +265,7 @@ Status<VisionError> run(const PairingInput& in, PairingOutput& out) {
     for (uint32_t ci = 0; ci < comps.size(); ++ci) {
       if (!hasRing(in, out, ci)) continue;
       ++judged;
-      if (judgeCentre(in, out, ci, maxShapeTests)) {
+      if (judgeCentre(in, out, ci, budgets)) {
         end = ci + 1;
         break;
       }

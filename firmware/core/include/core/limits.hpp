@@ -82,6 +82,9 @@ inline constexpr uint32_t kMaxBiasWindowPixels = 76800;
 /// rest of pairing is ~20 a component): as many as candidates may pass. Clutter rarely gets past the area ratio
 /// (the golden frames: <= 30); a frame of hundreds of rings stops at this many.
 inline constexpr uint32_t kMaxPairingShapeTests = uint32_t(kMaxCccCandidates);
+/// Rows plus runs per frame that pairing's moment walks may read (labelling.hpp componentMoments: the pair's rows,
+/// the runs overlapping the ring's box, ~10-15 instructions each). PROVISIONAL.
+inline constexpr uint32_t kMaxPairingMomentWork = 65536;
 /// Pixels the refinement may read per frame (vision/refinement_budget.hpp: three times each candidate's widest zone
 /// box): half the frame's pixels plus 64 k, so that a small frame still refines a few large CCCs. 640x480: 219 k,
 /// while a typical golden frame needs 20-60 k (5-13 CCCs of r2 5-25 px), 42 CCCs (a full target file's 2 patterns

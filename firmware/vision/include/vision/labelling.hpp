@@ -1,21 +1,22 @@
 #pragma once
 /// @file labelling.hpp
-/// Stage 3: packed mask -> runs and connected components of BOTH colours, with their moments.
+/// Stage 3: packed mask -> runs and connected components of BOTH colours, with their areas and boxes (moments on
+/// demand).
 ///
 /// Every row is cut into runs (maximal stretches of one colour; they alternate and tile the row). A run joins the
 /// same-colour runs of the row above that touch it under 6-connectivity: pixel (x, y) neighbours (x-1, y),
 /// (x+1, y), (x, y-1), (x+1, y-1), (x-1, y+1), (x, y+1). That is the hexagonal-grid topology, which, unlike 4 or 8
 /// connectivity, is its own dual: a closed ring of either colour separates its inside from its outside for the
 /// other colour too, so white and black CCCs are labelled alike. Labels are merged by union-find (the lower label
-/// wins, so a component's root is its first run in raster order); area, first and second moments and the
-/// bounding box are summed per run in closed form into the run's provisional label; a final pass folds labels
-/// into their roots, numbers the components 0..n-1 in raster order of their first run and sets touchesBorder from
+/// wins, so a component's root is its first run in raster order); the area and the bounding box are summed per run
+/// into the run's provisional label (the moments are not: componentMoments() sums them from the runs for the few
+/// components pairing tests); a final pass folds labels into their roots, numbers the components 0..n-1 in raster order of their first run and sets touchesBorder from
 /// the boxes. Runs keep their provisional labels: labelComponent (componentOf) maps them to components.
 ///
 /// Each component also records `enclosing`: the component of the run just left of its first run. Nothing lies
 /// above that run's row in the component, so that neighbour is the region around it, not one of its holes: for a
-/// CCC's centre disc it is the ring. Cost: linear in the number of runs plus the words of the mask (about 88 x86-64
-/// instructions a run on typical 640x480 frames, word scan and compaction included).
+/// CCC's centre disc it is the ring. Cost: linear in the number of runs plus the words of the mask (about NN x86-64
+/// instructions a run on typical 640x480 frames, word scan and compaction included; 88 with the moments summed).
 #include <array>
 #include <cstdint>
 
@@ -38,15 +39,21 @@ static_assert(sizeof(Run) == 8);
 
 inline constexpr uint32_t kNoComponent = 0xFFFFFFFFu;
 
-/// One connected region. Moments are exact sums over its pixels (pixel centres at integer coordinates).
+/// One connected region: its area and bounding box. Its moments are not summed while labelling (pairing needs
+/// them for a few components a frame): componentMoments() sums them from the runs on demand. 20 bytes.
 struct Component {
-  int64_t area = 0;
-  int64_t sumX = 0, sumY = 0;
-  int64_t sumXX = 0, sumXY = 0, sumYY = 0;
+  int32_t area = 0;  ///< px (at most kMaxFramePixels = 1.3 M < 2^31)
   int16_t minX = 0, minY = 0, maxX = 0, maxY = 0;  ///< inclusive bounding box
   uint32_t enclosing = kNoComponent;  ///< the region around it (see file comment); kNoComponent at the frame edge
   uint8_t white = 0;
   uint8_t touchesBorder = 0;  ///< has a pixel in the first/last row or column
+};
+static_assert(sizeof(Component) == 20);
+
+/// Exact sums over one region's pixels (pixel centres at integer coordinates): px, px^2, px^3. Below 1280 x 1024
+/// every sum fits int64 (sumXX < 2^31 px x 2^21 px^2).
+struct Moments {
+  int64_t area = 0, sumX = 0, sumY = 0, sumXX = 0, sumXY = 0, sumYY = 0;
 };
 
 struct LabellingInput {
@@ -66,6 +73,14 @@ struct LabellingOutput {
 
 /// Index into `components` of the component run `r` (one of out.runs) belongs to; valid after a successful run.
 inline uint32_t componentOf(const LabellingOutput& out, const Run& r) { return out.labelComponent[r.label]; }
+
+/// The moments of components `a` and `b` (indices into out.components; a == b is allowed, mb then stays zero) of a
+/// successful run, summed from the runs: one walk over the rows of the two components' joint bounding box, a binary
+/// search per row for the first run reaching into the box, then every run overlapping the box whose component is
+/// a or b, in closed form. For a CCC (b the ring around the centre a) that box is the ring's. Returns the work done,
+/// rows walked plus runs read (~10-15 x86 instructions each): callers bound it (pairing.hpp). Allowed in the frame
+/// loop; no allocation.
+uint32_t componentMoments(const LabellingOutput& out, uint32_t a, uint32_t b, Moments& ma, Moments& mb);
 
 /// Errors: kBadInput (null/empty mask); kRunOverflow / kComponentOverflow when a capacity is exceeded (the
 /// IVector overflow counters of `runs` / `components` say by how many; the output is then unusable).

@@ -15,7 +15,9 @@
 /// ratio), eccentric rings (centroids). Cost: one pass over the components (~10 x86 instructions each: a component
 /// that is no significant hole of anything, or whose enclosing region has several, costs no more), then the rings
 /// with exactly one hole (their centre's cheap tests, in raster order), plus ~1.5 k instructions for each
-/// pair that reaches the moment tests (at most PairingInput::maxShapeTests); no allocation.
+/// pair that reaches the moment tests (at most PairingInput::maxShapeTests) and the walk over the ring's rows that
+/// sums the pair's moments (labelling.hpp componentMoments: at most PairingInput::maxMomentWork rows and runs a
+/// call, plus one ring's); no allocation.
 #include <array>
 #include <cstdint>
 
@@ -51,7 +53,7 @@ struct PairingRejects {
 };
 
 struct PairingInput {
-  const IVector<Component>* components = nullptr;
+  const LabellingOutput* labelling = nullptr;  ///< the components, and the runs their moments are summed from
   const PackedMask* mask = nullptr;  ///< the mask the components came from (for the centroid colour)
   const Params* params = nullptr;
   /// Which kinds of candidate to report: a kind-biased mask (threshold.hpp) is trusted for its own kind only.
@@ -60,6 +62,9 @@ struct PairingInput {
   /// Pairs that may reach the moment tests (the costly part; at most limits::kMaxPairingShapeTests): the caller's
   /// share of its frame budget. Reaching it ends the search.
   uint32_t maxShapeTests = limits::kMaxPairingShapeTests;
+  /// Rows plus runs the moment walks may read (at most limits::kMaxPairingMomentWork): the caller's share of its
+  /// frame budget. Reaching it ends the search.
+  uint32_t maxMomentWork = limits::kMaxPairingMomentWork;
 };
 
 /// Caller-owned output and workspace (~108 KB).
@@ -67,7 +72,8 @@ struct PairingOutput {
   StaticVector<CccCandidate, limits::kMaxCccCandidates> candidates;
   PairingRejects rejects;
   uint32_t shapeTests = 0;        ///< pairs that reached the moment tests
-  bool shapeTestCapHit = false;   ///< maxShapeTests ended the search before the last component
+  uint32_t momentWork = 0;        ///< rows walked plus runs read by their moment walks (componentMoments)
+  bool shapeTestCapHit = false;   ///< maxShapeTests or maxMomentWork ended the search before the last component
   // Workspace (~128 KB). holeOf: per component 0 (no significant hole), i + 1 (its one hole is component i) or
   // 0xFFFFFFFF (several); all zero between runs (a run resets the entries it set, so no pass clears it).
   std::array<uint32_t, limits::kMaxComponents> holeOf{};
