@@ -65,7 +65,8 @@ void FrontEnd::publishCounters(FrontEndStats& stats) const {
 Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool white, bool black,
                                          FrontEndStats& stats, uint64_t& t, bool& fatal, int x0, int y0) {
   fatal = false;
-  const auto labelled = vision::run(vision::LabellingInput{&mask}, labelling_);
+  const auto labelled = vision::run(vision::LabellingInput{&mask, runsLeft_}, labelling_);
+  runsLeft_ -= std::min(runsLeft_, uint32_t(labelling_.runs.size()));
   const uint64_t t1 = now();
   stats.labellingNs += t1 - t;
   t = t1;
@@ -79,6 +80,7 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
       vision::PairingInput{&labelling_, &mask, &params_, white, black, shapeTestsLeft_, momentWorkLeft_}, pairing_);
   shapeTestsLeft_ -= std::min(shapeTestsLeft_, pairing_.shapeTests);
   momentWorkLeft_ -= std::min(momentWorkLeft_, pairing_.momentWork);
+  stats.momentWork += pairing_.momentWork;
   addRejects(stats.pairingRejects, pairing_.rejects);
   vision::moveBy(pairing_.candidates, x0, y0);
   const auto merged = vision::run(vision::CandidateMergeInput{&pairing_.candidates, &params_}, merge_);
@@ -91,13 +93,17 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
 
 /// The kind-biased masks: over the whole frame, or (Params::biasWindows) only in the windows around the mid-level
 /// mask's suspects (bias_windows.hpp; labelling_ and pairing_ still hold the mid-level mask's results), in their
-/// order (white-CCC windows first, as the whole masks). A window whose labelling overflows is dropped and counted.
+/// order (white-CCC windows first, as the whole masks). A window whose labelling overflows a capacity is dropped and
+/// counted; one that overflows the frame's run budget (limits::labellingRunBudget, shared with the mid-level mask)
+/// ends the frame with kRunOverflow, as the mid-level mask does.
 Status<FrontEndError> FrontEnd::pairBiased(const vision::LumaView& frameLuma, FrontEndStats& stats, uint64_t& t,
                                            bool& fatal) {
   const int width = frameLuma.width, height = frameLuma.height;
-  if (!params_.biasWindows) {
+  if (!params_.biasWindows) {  // whole masks (a comparison mode): each gets the frame's run budget
+    runsLeft_ = limits::labellingRunBudget(width, height);
     const auto w = pairMask(threshold_.whiteCccMask, true, false, stats, t, fatal);
     if (fatal) return w;
+    runsLeft_ = limits::labellingRunBudget(width, height);
     const auto b = pairMask(threshold_.blackCccMask, false, true, stats, t, fatal);
     return !w ? w : b;
   }
@@ -114,6 +120,7 @@ Status<FrontEndError> FrontEnd::pairBiased(const vision::LumaView& frameLuma, Fr
     }
     if (!vision::biasWindowMask(frameLuma, threshold_, w, alignedMask_, windowMask_)) continue;
     const auto s = pairMask(windowMask_, w.white != 0, w.white == 0, stats, t, fatal, w.x0, w.y0);
+    if (fatal && s.error() == FrontEndError::kRunOverflow) return s;  // the frame's run budget is spent: it fails
     if (fatal) ++stats.biasWindowOverflows;
     else if (result && !s) result = s;
     fatal = false;
@@ -141,6 +148,7 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   merge_.clear();
   shapeTestsLeft_ = limits::kMaxPairingShapeTests;
   momentWorkLeft_ = limits::kMaxPairingMomentWork;
+  runsLeft_ = limits::labellingRunBudget(frame.width, frame.height);  // the mid-level mask and the bias windows
   // the mid-level mask first (its candidates are kept over duplicates), then each kind from its biased mask
   bool fatal = false;
   Status<FrontEndError> paired = pairMask(morphology_.mask, true, true, stats, t, fatal);

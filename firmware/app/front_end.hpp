@@ -35,7 +35,7 @@ namespace arreg::app {
 
 enum class FrontEndError : uint8_t {
   kBadInput,           ///< empty frame, frame above limits::kMaxFrameWidth x kMaxFrameHeight, odd YUYV width
-  kRunOverflow,        ///< the mask had more than limits::kMaxRuns runs: no CCCs this frame
+  kRunOverflow,        ///< the masks had more runs than the frame's budget (limits::labellingRunBudget): no CCCs
   kComponentOverflow,  ///< more than limits::kMaxComponents components: no CCCs this frame
   kCandidateOverflow,  ///< more than limits::kMaxCccCandidates candidates: the first ones were refined
   kOutputOverflow,     ///< the caller's vector filled up: it holds the first CCCs found
@@ -47,6 +47,7 @@ struct FrontEndStats {
   uint64_t thresholdNs = 0, morphologyNs = 0, labellingNs = 0, pairingNs = 0, refinementNs = 0, totalNs = 0;
   uint32_t runs = 0;             ///< runs in the labelled masks and windows, both colours
   uint32_t components = 0;       ///< connected components of the labelled masks, both colours
+  uint32_t momentWork = 0;       ///< rows and runs pairing's moment walks read (limits::kMaxPairingMomentWork)
   uint32_t candidates = 0;       ///< centre/ring pairs that passed the mask tests, duplicates merged
   uint32_t duplicateCandidates = 0;  ///< candidates a kind-biased mask found again (merged away)
   uint32_t cccs = 0;             ///< CCCs reported
@@ -134,6 +135,7 @@ class FrontEnd {
   vision::PackedMask alignedMask_;  ///< workspace: that window widened left to the tile grid
   uint32_t shapeTestsLeft_ = 0;    ///< this frame's pairing budget (limits::kMaxPairingShapeTests) still unused
   uint32_t momentWorkLeft_ = 0;    ///< and its moment-walk budget (limits::kMaxPairingMomentWork)
+  uint32_t runsLeft_ = 0;          ///< this frame's run budget (limits::labellingRunBudget) still unused
 };
 
 }  // namespace arreg::app

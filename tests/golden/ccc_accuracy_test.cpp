@@ -35,10 +35,19 @@ struct Tally {
 
 using CccList = StaticVector<vision::Ccc, limits::kMaxCccs>;
 
+/// The most work one frame took (all masks and windows), against the frame budgets of limits.hpp.
+struct MaxWork {
+  uint32_t runs = 0, momentWork = 0;
+};
+MaxWork gMaxWork;
+
 bool run(app::FrontEnd& fe, const sim::Image& img, CccList& out) {
   app::FrontEndStats stats;
-  return fe.run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, out, stats)
-      .isOk();
+  const bool ok =
+      fe.run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, out, stats).isOk();
+  gMaxWork.runs = std::max(gMaxWork.runs, stats.runs);
+  gMaxWork.momentWork = std::max(gMaxWork.momentWork, stats.momentWork);
+  return ok;
 }
 
 /// Matches detections to the truth (nearest of the same kind within kMatchPx) and tallies.
@@ -101,6 +110,8 @@ TEST_F(CccAccuracy, RecallRmsAndFalsePositives) {
               double(target.falses) / rendered);
   std::printf("clutter-only frames %d: false CCCs %d (%.3f/frame)\n", kClutterFrames, clutter.falses,
               double(clutter.falses) / kClutterFrames);
+  std::printf("most work a frame: %u runs labelled (budget %u), %u moment-walk rows and runs (budget %u)\n",
+              gMaxWork.runs, limits::labellingRunBudget(640, 480), gMaxWork.momentWork, limits::kMaxPairingMomentWork);
   for (int b = 0; b < 8; ++b) {
     if (target.bins[b] == 0) continue;
     std::printf("  r2 %s%d px: %d/%d = %.3f\n", b == 7 ? ">= " : "in [", b, target.binsFound[b], target.bins[b],

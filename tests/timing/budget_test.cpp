@@ -99,27 +99,36 @@ TEST_F(TimingBudget, TrackingModeFrames) {
   }
 }
 
-TEST_F(TimingBudget, NoiseFillsTheComponentCapacity) {
+/// The frame's run budget (limits::labellingRunBudget, the mid-level mask and the bias windows together) bounds the
+/// labelling: a frame that needs more stops there, counted, and fails without reaching pairing or refinement.
+void expectRunBudgetHit(const ProbeRun& run, const std::string& name) {
+  const std::string api = "api." + name, loop = "loop." + name;
+  EXPECT_EQ(run.fact(api, "run_budget"), long(limits::labellingRunBudget(640, 480))) << api;
+  EXPECT_EQ(run.fact(api, "runs_frame"), run.fact(api, "run_budget")) << api << ": the budget was filled";
+  EXPECT_GT(run.fact(api, "run_overflow"), 0) << api;
+  EXPECT_EQ(run.fact(api, "label_failures"), 1) << api << ": the frame fails";
+  EXPECT_GE(run.fact(loop, "loop_run_overflows"), 1) << loop;
+}
+
+TEST_F(TimingBudget, NoiseFillsTheRunBudget) {
   const ProbeRun run = measure("noise");
-  EXPECT_EQ(run.fact("api.noise", "components_max"), long(limits::kMaxComponents));
-  EXPECT_GT(run.fact("api.noise", "component_overflow"), 0);
-  EXPECT_GE(run.fact("loop.noise", "loop_component_overflows"), 1);
+  expectRunBudgetHit(run, "noise");
+  EXPECT_GT(run.fact("api.noise", "components_max"), 5000) << "thousands of specks: many labels opened";
 }
 
-TEST_F(TimingBudget, StripesFillTheRunCapacity) {
+TEST_F(TimingBudget, StripesFillTheRunBudget) {
   const ProbeRun run = measure("stripes");
-  EXPECT_GE(run.fact("api.stripes", "runs_max"), long(limits::kMaxRuns * 9 / 10)) << "within capacity, near it";
-  EXPECT_EQ(run.fact("api.stripes", "run_overflow"), 0);
-  EXPECT_EQ(run.fact("api.stripes_over", "runs_max"), long(limits::kMaxRuns));
-  EXPECT_GT(run.fact("api.stripes_over", "run_overflow"), 0);
-  EXPECT_GE(run.fact("loop.stripes_over", "loop_run_overflows"), 1);
+  expectRunBudgetHit(run, "stripes");
+  expectRunBudgetHit(run, "stripes_over");
 }
 
-TEST_F(TimingBudget, DotsFillTheComponentCapacity) {
+/// Dots open a component for every other run, the costliest runs (kMaxComponents is not reached within the run
+/// budget at 640x480; Labelling.ReportsComponentOverflow covers it).
+TEST_F(TimingBudget, DotsFillTheRunBudgetWithComponents) {
   const ProbeRun run = measure("dots");
-  EXPECT_GE(run.fact("api.dots", "components_max"), long(limits::kMaxComponents * 9 / 10));
+  expectRunBudgetHit(run, "dots");
+  EXPECT_GE(run.fact("api.dots", "components_max"), long(limits::labellingRunBudget(640, 480) / 4));
   EXPECT_EQ(run.fact("api.dots", "component_overflow"), 0);
-  EXPECT_GT(run.fact("api.dots_over", "component_overflow"), 0);
 }
 
 TEST_F(TimingBudget, RingsFillTheCandidateAndRecogniserCapacities) {

@@ -174,6 +174,17 @@ TEST(FrontEnd, ReportsBadInputAndCountsOverflows) {
   }
   EXPECT_EQ(stats.runOverflows, 2u);
   EXPECT_EQ(out->size(), 0u);
+  // 640x480 stripes 4 px wide: 160 runs a row, 76 800 in all, over the frame's budget (limits::labellingRunBudget)
+  auto fresh = std::make_unique<app::FrontEnd>();
+  test::TestImage vga(640, 480);
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) vga.at(x, y) = (x / 4 % 2) ? 250 : 5;
+  const auto over = fresh->run(vga.cview(), CccGeometry{}, *out, stats);
+  ASSERT_FALSE(over.isOk());
+  EXPECT_EQ(over.error(), app::FrontEndError::kRunOverflow);
+  EXPECT_EQ(stats.runs, limits::labellingRunBudget(640, 480)) << "labelled up to the budget";
+  EXPECT_EQ(stats.runOverflows, 1u);
+  EXPECT_EQ(out->size(), 0u);
   // an output vector with room for one CCC: the first is kept, the overflow reported and counted
   StaticVector<vision::Ccc, 1> one;
   const auto img = twoCccs();

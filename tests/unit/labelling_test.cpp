@@ -108,6 +108,23 @@ TEST(Labelling, ReportsRunOverflow) {
   EXPECT_GT(b->out.runs.overflowCount(), 0u);
 }
 
+TEST(Labelling, StopsAtTheCallersRunBudget) {
+  auto b = std::make_unique<Buffers>();
+  // 100 x 50, one colour change every 5 px: 20 runs a row, 1000 in all
+  std::vector<uint8_t> bin(std::size_t(100) * 50);
+  for (std::size_t i = 0; i < bin.size(); ++i) bin[i] = (i % 100) / 5 % 2;
+  test::toMask(bin, 100, 50, b->mask);
+  ASSERT_TRUE(vision::run(vision::LabellingInput{&b->mask, 1000}, b->out).isOk());  // exactly the budget
+  EXPECT_EQ(b->out.runs.size(), 1000u);
+  const uint32_t before = b->out.runs.overflowCount();
+  const auto s = vision::run(vision::LabellingInput{&b->mask, 999}, b->out);
+  ASSERT_FALSE(s.isOk());
+  EXPECT_EQ(s.error(), vision::VisionError::kRunOverflow);
+  EXPECT_EQ(b->out.runs.overflowCount(), before + 1) << "the refused run is counted";
+  EXPECT_EQ(b->out.runs.size(), 999u) << "labelled up to the budget, no further";
+  EXPECT_FALSE(vision::run(vision::LabellingInput{&b->mask, 0}, b->out).isOk());
+}
+
 TEST(Labelling, ReportsComponentOverflow) {
   auto b = std::make_unique<Buffers>();
   // isolated white pixels every 3rd column and row: 427 * 342 = 146k components > kMaxComponents

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 
 namespace arreg::vision {
 namespace {
@@ -18,18 +19,6 @@ struct ColumnSums {
   }
 };
 constexpr ColumnSums kColumnSums{};
-
-/// Adds run [x0, x1) of row y (yy = y * y) to the moments m, in closed form.
-[[gnu::always_inline]] inline void addMoments(Moments& m, uint32_t x0, uint32_t x1, int64_t y, int64_t yy) {
-  const int64_t n = int64_t(x1) - int64_t(x0);
-  const int64_t sx = kColumnSums.x[x1] - kColumnSums.x[x0];
-  m.area += n;
-  m.sumX += sx;
-  m.sumY += n * y;
-  m.sumXX += kColumnSums.xx[x1] - kColumnSums.xx[x0];
-  m.sumXY += sx * y;
-  m.sumYY += n * yy;
-}
 
 /// Adds run [x0, x1) of row y to provisional label c. Runs reach a label in raster order, so its minY (set when it
 /// opened) is final and its maxY is the current row. While labelling, maxX is exclusive (the largest x1; compact()
@@ -89,12 +78,12 @@ static_assert(2 * kRowEdges <= std::tuple_size_v<decltype(LabellingOutput::rowEd
 /// per-run state lives in locals of labelRuns() so that stores into the runs and components cannot alias it.
 class Labeller {
  public:
-  Labeller(LabellingOutput& out, const PackedMask& m)
+  Labeller(LabellingOutput& out, const PackedMask& m, uint32_t maxRuns)
       : runs_(out.runs.data()),
         comps_(out.components.data()),
         parent_(out.labelComponent.data()),
         edges_(out.rowEdges.data()),
-        runCap_(uint32_t(out.runs.capacity())),
+        runCap_(std::min(uint32_t(out.runs.capacity()), maxRuns)),
         compCap_(uint32_t(std::min(out.components.capacity(), out.labelComponent.capacity()))),
         mask_(m),
         lastMask_(m.lastWordMask()) {
@@ -111,7 +100,7 @@ class Labeller {
     out.runs.commitSize(nRuns_);
     out.components.commitSize(nComps_);
     out.labelComponent.commitSize(nComps_);
-    if (overflow_ == VisionError::kRunOverflow) (void)out.runs.push_back(Run{});
+    if (overflow_ == VisionError::kRunOverflow) out.runs.countOverflow();  // kMaxRuns or the caller's budget
     if (overflow_ == VisionError::kComponentOverflow) (void)out.components.emplaceDefault();
   }
 
@@ -254,7 +243,7 @@ Status<VisionError> run(const LabellingInput& in, LabellingOutput& out) {
   out.rowStart.clear();
   out.components.clear();
   out.labelComponent.clear();
-  Labeller labeller(out, m);
+  Labeller labeller(out, m, in.maxRuns);
   uint32_t* rowStart = out.rowStart.data();  // capacity kMaxFrameHeight + 1 >= height + 1
   uint32_t prevBegin = 0;
   for (int y = 0; y < m.height(); ++y) {
@@ -274,8 +263,46 @@ Status<VisionError> run(const LabellingInput& in, LabellingOutput& out) {
   return Status<VisionError>::ok();
 }
 
+namespace {
+
+/// Sums of one row's runs of a region: pixels, x, x^2 (the y moments follow from the row).
+struct RowSums {
+  int64_t n = 0, sx = 0, sxx = 0;
+  [[gnu::always_inline]] void add(uint32_t x0, uint32_t x1) {
+    n += int64_t(x1) - int64_t(x0);
+    sx += kColumnSums.x[x1] - kColumnSums.x[x0];
+    sxx += kColumnSums.xx[x1] - kColumnSums.xx[x0];
+  }
+  [[gnu::always_inline]] void addTo(Moments& m, int64_t y) const {
+    m.area += n;
+    m.sumX += sx;
+    m.sumY += n * y;
+    m.sumXX += sxx;
+    m.sumXY += sx * y;
+    m.sumYY += n * y * y;
+  }
+};
+
+/// The run of row [begin, end) that holds column x (runs tile the row in order), searched from begin + hint (the
+/// previous row's answer: neighbouring rows have similar runs; kNoHint: a binary search). `steps` counts the runs
+/// stepped over.
+constexpr std::size_t kNoHint = ~std::size_t(0);
+const Run* runAt(const Run* begin, const Run* end, std::size_t hint, uint32_t x, uint32_t& steps) {
+  if (hint == kNoHint) {
+    steps += uint32_t(std::bit_width(std::size_t(end - begin)));
+    return std::partition_point(begin, end, [x](const Run& q) { return q.x1 <= x; });
+  }
+  const Run* r = begin + std::min(hint, std::size_t(end - begin) - 1);
+  const Run* const start = r;
+  while (r->x0 > x) --r;  // the row's first run starts at 0 <= x
+  while (r->x1 <= x) ++r;  // its last one ends at width > x
+  steps += uint32_t(r > start ? r - start : start - r);
+  return r;
+}
+
+}  // namespace
+
 uint32_t componentMoments(const LabellingOutput& out, uint32_t a, uint32_t b, Moments& ma, Moments& mb) {
-  ma = mb = Moments{};
   const Component& ca = out.components[a];
   const Component& cb = out.components[b];
   const uint32_t boxX0 = uint32_t(std::min(ca.minX, cb.minX)), boxX1 = uint32_t(std::max(ca.maxX, cb.maxX));
@@ -283,20 +310,27 @@ uint32_t componentMoments(const LabellingOutput& out, uint32_t a, uint32_t b, Mo
   const Run* const runs = out.runs.data();
   const uint32_t* const rowStart = out.rowStart.data();
   const uint32_t* const comp = out.labelComponent.data();
+  Moments sa, sb;
   uint32_t work = 0;
+  std::size_t hint = kNoHint;
   for (int y = std::min(ca.minY, cb.minY); y <= y1; ++y) {
+    const Run* const begin = runs + rowStart[y];
     const Run* const end = runs + rowStart[y + 1];
-    // runs tile the row in order: the first one ending right of the box's left edge
-    const Run* r = std::partition_point(runs + rowStart[y], end, [boxX0](const Run& q) { return q.x1 <= boxX0; });
+    const Run* r = runAt(begin, end, hint, boxX0, work);
+    hint = std::size_t(r - begin);
     const Run* const first = r;
-    const int64_t yy = int64_t(y) * y;
+    RowSums ra, rb;
     for (; r != end && r->x0 <= boxX1; ++r) {
       const uint32_t c = comp[r->label];
-      if (c == a) addMoments(ma, r->x0, r->x1, y, yy);
-      else if (c == b) addMoments(mb, r->x0, r->x1, y, yy);
+      if (c == a) ra.add(r->x0, r->x1);
+      else if (c == b) rb.add(r->x0, r->x1);
     }
+    ra.addTo(sa, y);
+    rb.addTo(sb, y);
     work += 1 + uint32_t(r - first);
   }
+  ma = sa;
+  mb = a == b ? Moments{} : sb;
   return work;
 }
 

@@ -57,6 +57,17 @@ inline constexpr int kMaxTilesY = (kMaxFrameHeight + kThresholdTilePx - 1) / kTh
 /// every 10 px across a full 1280 px row on every row. Measured on the rendered golden frames (640x480, target +
 /// clutter + noise up to 6, no morphology): ~1-5k runs (4754 on the benchmark frame). 8 bytes each: 1 MB.
 inline constexpr std::size_t kMaxRuns = 131072;
+/// Runs labelled per frame, the mid-level mask and the bias windows together (app::FrontEnd, track::RoiFrontEnd;
+/// a frame that needs more fails with kRunOverflow, counted): the labelling stage's work bound, a run per 6 pixels,
+/// at most kMaxRuns. 640x480: 51 200. The golden frames need up to 40 745 (the 420 frames of the CCC accuracy test,
+/// at most 19.5 k at their p95), so 26 % headroom; below ~41 k they would lose CCCs. The instruction budget of the
+/// labelling stage (1.3 M at 640x480, docs/timing_budget.md) would allow only ~26 k runs at ~50 instructions a run:
+/// no value fits both, recall wins, and a frame that fills this budget costs ~2.6-2.9 M instructions (waived in
+/// tests/timing/budgets.json).
+constexpr uint32_t labellingRunBudget(int width, int height) {
+  const uint32_t perPixels = uint32_t(width) * uint32_t(height) / 6;
+  return perPixels < uint32_t(kMaxRuns) ? perPixels : uint32_t(kMaxRuns);
+}
 /// Connected components of both colours per frame, and equally the provisional labels the run labelling may open
 /// (a label opens at each run with no same-colour run above it, so labels >= components). Budget: 16384. A CCC
 /// target needs ~3 per CCC plus the background; clutter and noise specks yield a few hundred per 640x480 frame
@@ -82,9 +93,12 @@ inline constexpr uint32_t kMaxBiasWindowPixels = 76800;
 /// rest of pairing is ~20 a component): as many as candidates may pass. Clutter rarely gets past the area ratio
 /// (the golden frames: <= 30); a frame of hundreds of rings stops at this many.
 inline constexpr uint32_t kMaxPairingShapeTests = uint32_t(kMaxCccCandidates);
-/// Rows plus runs per frame that pairing's moment walks may read (labelling.hpp componentMoments: the pair's rows,
-/// the runs overlapping the ring's box, ~10-15 instructions each). PROVISIONAL.
-inline constexpr uint32_t kMaxPairingMomentWork = 65536;
+/// Rows plus runs per frame that pairing's moment walks may read (labelling.hpp componentMoments: the rows of the
+/// ring's box and the runs overlapping it, ~35 instructions each on the golden frames). The golden frames need up
+/// to 3.3 k (~75 a tested pair), a frame of rings that fills kMaxPairingShapeTests 9.7 k: 16384 (~570 k
+/// instructions at most). Without it a frame of long thin diagonal rings would make every walk read most of the
+/// frame's runs.
+inline constexpr uint32_t kMaxPairingMomentWork = 16384;
 /// Pixels the refinement may read per frame (vision/refinement_budget.hpp: three times each candidate's widest zone
 /// box): half the frame's pixels plus 64 k, so that a small frame still refines a few large CCCs. 640x480: 219 k,
 /// while a typical golden frame needs 20-60 k (5-13 CCCs of r2 5-25 px), 42 CCCs (a full target file's 2 patterns

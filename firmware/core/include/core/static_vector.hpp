@@ -24,6 +24,8 @@ class IVector {
   /// Pushes that were refused because the vector was full, since construction or the last resetOverflow().
   uint32_t overflowCount() const { return overflowCount_; }
   void resetOverflow() { overflowCount_ = 0; }
+  /// Counts an element refused by a bound tighter than the capacity (a caller's work budget).
+  void countOverflow() { ++overflowCount_; }
 
   /// Appends `v`; false (and counted) if full.
   [[nodiscard]] bool push_back(const T& v) {

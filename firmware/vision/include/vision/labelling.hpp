@@ -58,6 +58,9 @@ struct Moments {
 
 struct LabellingInput {
   const PackedMask* mask = nullptr;
+  /// Runs this call may produce (at most limits::kMaxRuns): the caller's share of its frame's run budget
+  /// (limits::labellingRunBudget). A mask with more runs fails with kRunOverflow.
+  uint32_t maxRuns = uint32_t(limits::kMaxRuns);
 };
 
 /// Caller-owned output and workspace (~2.1 MB: keep it static).
@@ -82,8 +85,9 @@ inline uint32_t componentOf(const LabellingOutput& out, const Run& r) { return o
 /// loop; no allocation.
 uint32_t componentMoments(const LabellingOutput& out, uint32_t a, uint32_t b, Moments& ma, Moments& mb);
 
-/// Errors: kBadInput (null/empty mask); kRunOverflow / kComponentOverflow when a capacity is exceeded (the
-/// IVector overflow counters of `runs` / `components` say by how many; the output is then unusable).
+/// Errors: kBadInput (null/empty mask); kRunOverflow when the mask has more than in.maxRuns runs (or kMaxRuns),
+/// kComponentOverflow when the component capacity is exceeded (the IVector overflow counters of `runs` /
+/// `components` count the refused element; the output is then unusable).
 /// Allowed in the frame loop; no allocation.
 Status<VisionError> run(const LabellingInput& in, LabellingOutput& out);
 
