@@ -131,7 +131,7 @@ TEST_F(CccAccuracy, LocalThresholdBeatsTheGlobalBaseline) {
   baseline->setParams(global);
   auto adaptive = std::make_unique<app::FrontEnd>();  // a kinder baseline: one global threshold per frame, its mean
   Tally local, paper, perFrame;
-  int frames = 0;
+  int frames = 0, baselineOverBudget = 0;
   for (int i = 0; i < 60; ++i) {
     sim::Rng rng(kSeed * 7 + uint64_t(i));
     // the scene of frame i under harsh light: gradient 0.6..0.9, gain 0.3..0.6
@@ -148,13 +148,16 @@ TEST_F(CccAccuracy, LocalThresholdBeatsTheGlobalBaseline) {
     vision::Params m = global;
     m.globalThreshold = uint8_t(mean / double(g->render.image.pixels.size()));
     adaptive->setParams(m);
-    ASSERT_TRUE(run(*adaptive, g->render.image, *out));
+    // a global threshold at the mean splits the flat noisy regions into specks: frames over the run budget
+    // (limits::labellingRunBudget) fail as on the board, finding nothing
+    baselineOverBudget += run(*adaptive, g->render.image, *out) ? 0 : 1;
     score(g->render, *out, perFrame);
   }
   std::printf("harsh light, %d frames: recall local tiles %.4f (%d/%d), paper's global threshold 127 %.4f (%d/%d), "
               "global threshold at each frame's mean %.4f (%d/%d)\n",
               frames, local.recall(), local.found, local.truths, paper.recall(), paper.found, paper.truths,
               perFrame.recall(), perFrame.found, perFrame.truths);
+  std::printf("  the mean-threshold baseline failed on %d frames over the run budget\n", baselineOverBudget);
   EXPECT_GT(local.recall(), paper.recall() + 0.2);
   EXPECT_GT(local.recall(), perFrame.recall() + 0.05);
   EXPECT_GE(local.recall(), 0.9);
