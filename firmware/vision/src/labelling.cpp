@@ -22,12 +22,11 @@ constexpr ColumnSums kColumnSums{};
 
 /// Adds run [x0, x1) of row y to provisional label c. Runs reach a label in raster order, so its minY (set when it
 /// opened) is final and its maxY is the current row. While labelling, maxX is exclusive (the largest x1; compact()
-/// makes it inclusive), and the box grows by a compare and a rarely taken branch per side. touchesBorder is left
-/// to compact(): it follows from the box.
+/// makes it inclusive). touchesBorder is left to compact(): it follows from the box.
 [[gnu::always_inline]] inline void addRun(Component& c, uint32_t x0, uint32_t x1, int16_t y) {
   c.area += int32_t(x1 - x0);
-  if (int16_t(x0) < c.minX) c.minX = int16_t(x0);
-  if (int16_t(x1) > c.maxX) c.maxX = int16_t(x1);
+  c.minX = std::min(c.minX, int16_t(x0));  // branch-free: a blob's edge moves on about every other row
+  c.maxX = std::max(c.maxX, int16_t(x1));
   c.maxY = y;
 }
 
@@ -330,7 +329,7 @@ uint32_t componentMoments(const LabellingOutput& out, uint32_t a, uint32_t b, Mo
     work += 1 + uint32_t(r - first);
   }
   ma = sa;
-  mb = a == b ? Moments{} : sb;
+  mb = sb;  // zero when a == b: every run of a went to sa
   return work;
 }
 
