@@ -62,7 +62,7 @@ inline constexpr std::size_t kMaxRuns = 131072;
 /// at most kMaxRuns. 640x480: 51 200. The golden frames need up to 40 745 (the 420 frames of the CCC accuracy test,
 /// at most 19.5 k at their p95), so 26 % headroom; below ~41 k they would lose CCCs. The instruction budget of the
 /// labelling stage (1.3 M at 640x480, docs/timing_budget.md) would allow only ~26 k runs at ~50 instructions a run:
-/// no value fits both, recall wins, and a frame that fills this budget costs ~2.6-2.9 M instructions (waived in
+/// no value fits both, recall wins, and a frame that fills this budget costs 2.2-2.7 M instructions (waived in
 /// tests/timing/budgets.json).
 constexpr uint32_t labellingRunBudget(int width, int height) {
   const uint32_t perPixels = uint32_t(width) * uint32_t(height) / 6;
