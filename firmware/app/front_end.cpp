@@ -114,7 +114,8 @@ Status<FrontEndError> FrontEnd::pairBiased(const vision::LumaView& frameLuma, Fr
   stats.biasSuspectsDropped = biasWindows_.dropped;
   Status<FrontEndError> result = Status<FrontEndError>::ok();
   for (const vision::BiasWindow& w : biasWindows_.windows) {  // white-CCC windows first
-    if (shapeTestsLeft_ == 0 || momentWorkLeft_ == 0) {  // the frame's pairing budget is spent: the rest would be cut short anyway
+    // the frame's pairing budgets are spent: the rest would be cut short anyway
+    if (shapeTestsLeft_ == 0 || momentWorkLeft_ == 0) {
       ++stats.biasWindowsSkipped;
       continue;
     }

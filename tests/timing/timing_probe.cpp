@@ -87,7 +87,8 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
 void StageRig::labelWindows(const vision::LumaView& luma, std::size_t& maxRuns, long long& overflows) {
   for (const vision::BiasWindow& w : biasWindows.windows) {
     // as app::FrontEnd: a spent pairing budget skips the window before its threshold and labelling
-    if (shapeTestsLeft == 0 || momentWorkLeft == 0 || !vision::biasWindowMask(luma, threshold, w, alignedMask, windowMask)) continue;
+    if (shapeTestsLeft == 0 || momentWorkLeft == 0) continue;
+    if (!vision::biasWindowMask(luma, threshold, w, alignedMask, windowMask)) continue;
     const bool ok = vision::run(vision::LabellingInput{&windowMask, runsLeft}, labelling).isOk();
     maxRuns = std::max(maxRuns, labelling.runs.size());
     runsLeft -= std::min(runsLeft, uint32_t(labelling.runs.size()));

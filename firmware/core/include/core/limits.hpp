@@ -71,7 +71,7 @@ constexpr uint32_t labellingRunBudget(int width, int height) {
 /// Connected components of both colours per frame, and equally the provisional labels the run labelling may open
 /// (a label opens at each run with no same-colour run above it, so labels >= components). Budget: 16384. A CCC
 /// target needs ~3 per CCC plus the background; clutter and noise specks yield a few hundred per 640x480 frame
-/// (306 on the benchmark frame; ~1500 before the uniform-tile threshold rule). 64 bytes each: 1 MB.
+/// (306 on the benchmark frame; ~1500 before the uniform-tile threshold rule). 20 bytes each: 320 KB.
 inline constexpr std::size_t kMaxComponents = 16384;
 /// CCC candidates (centre/ring pairs that pass the mask tests) per frame: two 5-point patterns (10) plus
 /// kMaxFiducials (32) black fiducials = 42; 128 leaves room for clutter that survives the mask tests and is

@@ -10,13 +10,15 @@
 /// other colour too, so white and black CCCs are labelled alike. Labels are merged by union-find (the lower label
 /// wins, so a component's root is its first run in raster order); the area and the bounding box are summed per run
 /// into the run's provisional label (the moments are not: componentMoments() sums them from the runs for the few
-/// components pairing tests); a final pass folds labels into their roots, numbers the components 0..n-1 in raster order of their first run and sets touchesBorder from
-/// the boxes. Runs keep their provisional labels: labelComponent (componentOf) maps them to components.
+/// components pairing tests); a final pass folds labels into their roots, numbers the components 0..n-1 in raster
+/// order of their first run and sets touchesBorder from the boxes. Runs keep their provisional labels:
+/// labelComponent (componentOf) maps them to components.
 ///
 /// Each component also records `enclosing`: the component of the run just left of its first run. Nothing lies
 /// above that run's row in the component, so that neighbour is the region around it, not one of its holes: for a
-/// CCC's centre disc it is the ring. Cost: linear in the number of runs plus the words of the mask (about NN x86-64
-/// instructions a run on typical 640x480 frames, word scan and compaction included; 88 with the moments summed).
+/// CCC's centre disc it is the ring. Cost: linear in the number of runs plus the words of the mask (about 67-70 x86-64
+/// instructions a run on typical 640x480 frames, word scan and compaction included; 86-89 with the moments summed
+/// per run), and at most in.maxRuns runs.
 #include <array>
 #include <cstdint>
 
@@ -63,7 +65,7 @@ struct LabellingInput {
   uint32_t maxRuns = uint32_t(limits::kMaxRuns);
 };
 
-/// Caller-owned output and workspace (~2.1 MB: keep it static).
+/// Caller-owned output and workspace (~1.4 MB: keep it static).
 struct LabellingOutput {
   StaticVector<Run, limits::kMaxRuns> runs;                ///< raster order
   StaticVector<uint32_t, limits::kMaxFrameHeight + 1> rowStart;  ///< runs of row y: [rowStart[y], rowStart[y+1])
