@@ -4,16 +4,48 @@
 // DUMP=<frame> prints the mask (MASK=0 mid-level, 1 white-CCC, 2 black-CCC) and grey levels around each miss;
 // WPCT, BPCT, AXIS, RTOLPX (percent), BIASED=0/1, WINDOWS=0/1 override Params; CLUTTER=1 also counts false CCCs on the 100
 // clutter-only frames.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "app/front_end.hpp"
 #include "fixed_double.hpp"
 #include "golden_scenes.hpp"
 
 using namespace arreg;
+
+namespace {
+
+struct CentreError {
+  double r2, errPx;
+};
+
+/// Centre error statistics of the found CCCs (r2 >= 5 px), all and by outer radius.
+void printErrorStats(const std::vector<CentreError>& all) {
+  const double bands[] = {5, 8, 12, 20, 1e9};
+  for (int b = -1; b < 4; ++b) {
+    std::vector<double> e;
+    for (const CentreError& c : all) {
+      if (b < 0 || (c.r2 >= bands[b] && c.r2 < bands[b + 1])) e.push_back(c.errPx);
+    }
+    if (e.empty()) continue;
+    std::sort(e.begin(), e.end());
+    double sq = 0;
+    for (double v : e) sq += v * v;
+    const auto at = [&](double q) { return e[std::min(e.size() - 1, std::size_t(q * double(e.size())))]; };
+    std::printf("centre error %s: n %zu rms %.4f median %.4f p95 %.4f max %.4f px\n",
+                b < 0 ? "r2 >= 5 px" : (std::string("r2 in [") + std::to_string(int(bands[b])) + ", " +
+                                        (b == 3 ? std::string("inf") : std::to_string(int(bands[b + 1]))) + ")")
+                                           .c_str(),
+                e.size(), std::sqrt(sq / double(e.size())), at(0.5), at(0.95), e.back());
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const int frames = argc > 1 ? std::atoi(argv[1]) : 320;
@@ -29,6 +61,7 @@ int main(int argc, char** argv) {
   fe->setParams(params);
   int truths = 0, found5 = 0, falses = 0;
   double sq = 0;
+  std::vector<CentreError> errors;
   for (int i = 0; i < frames; ++i) {
     const auto f = test::renderGoldenFrame(20261214, i, true);
     if (!f) continue;
@@ -64,6 +97,7 @@ int main(int argc, char** argv) {
         ++truths;
         found5 += found;
         if (found) sq += bestD * bestD;
+        if (found) errors.push_back({c.outerRadiusPx, bestD});
       }
       if (found) continue;
       for (const auto& k : fe->candidates()) {
@@ -87,6 +121,7 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("recall %d/%d = %.4f rms %.4f\n", found5, truths, double(found5) / truths, std::sqrt(sq / found5));
+  printErrorStats(errors);
   if (std::getenv("CLUTTER")) {
     for (int i = 0; i < 100; ++i) {
       const auto f = test::renderGoldenFrame(20261214 + 1, i, false);
