@@ -3,7 +3,8 @@
 // "refinement"), then the recall and RMS over r2 >= 5 px. Usage: ccc_miss_report [frames]. Environment:
 // DUMP=<frame> prints the mask (MASK=0 mid-level, 1 white-CCC, 2 black-CCC) and grey levels around each miss;
 // WPCT, BPCT, AXIS, RTOLPX (percent), BIASED=0/1, WINDOWS=0/1 override Params; CLUTTER=1 also counts false CCCs on the 100
-// clutter-only frames.
+// clutter-only frames; FOCAL (percent) scales the camera's focal length (FOCAL=300: CCCs of r2 ~ 15-60 px, as the
+// tracked session's close views).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -59,11 +60,16 @@ int main(int argc, char** argv) {
   if (const char* e = std::getenv("BIASED")) params.kindBiasedMasks = std::atoi(e) != 0;
   if (const char* e = std::getenv("WINDOWS")) params.biasWindows = std::atoi(e) != 0;
   fe->setParams(params);
+  sim::CameraModel cam;  // FOCAL (percent) scales the focal length: larger CCCs (the pose sampler keeps them in view)
+  if (const char* e = std::getenv("FOCAL")) {
+    cam.fx *= std::atoi(e) / 100.0;
+    cam.fy *= std::atoi(e) / 100.0;
+  }
   int truths = 0, found5 = 0, falses = 0;
   double sq = 0;
   std::vector<CentreError> errors;
   for (int i = 0; i < frames; ++i) {
-    const auto f = test::renderGoldenFrame(20261214, i, true);
+    const auto f = test::renderGoldenFrame(20261214, i, true, cam);
     if (!f) continue;
     app::FrontEndStats st;
     const auto& img = f->render.image;
