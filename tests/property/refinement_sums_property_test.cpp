@@ -58,7 +58,8 @@ Frame makeFrame(std::mt19937& rng, int width, int height, int step, double cx, d
 }
 
 /// A random window: centre anywhere in (and a little outside) the frame, outer radius 3..60 px, axis ratio down
-/// to 1:6, any tilt; zones from a radius ratio in 0.3..0.8 (as refinement.cpp's zonesFor), or shuffled.
+/// to 1:6, any tilt; zones from a radius ratio in 0.3..0.8 (as refinement.cpp's zonesFor), or shuffled; row
+/// strides 1..7.
 Window makeWindow(std::mt19937& rng, int width, int height, double& cx, double& cy, double& r) {
   std::uniform_real_distribution<double> u(0, 1);
   r = 3 + 57 * u(rng) * u(rng);
@@ -86,6 +87,9 @@ Window makeWindow(std::mt19937& rng, int width, int height, double& cx, double& 
   if (rng() % 16 == 0) std::swap(w.z.core, w.z.surroundLo);  // unordered zones: the reference decides
   w.x0 = int(std::lround(cx));
   w.y0 = int(std::lround(cy));
+  // row strides (refinement.cpp samples the rows of large CCCs): every row in half of the windows
+  w.levelStride = rng() % 2 == 0 ? 1 : 2 + int(rng() % 6);
+  w.weightStride = rng() % 2 == 0 ? 1 : 2 + int(rng() % 6);
   return w;
 }
 

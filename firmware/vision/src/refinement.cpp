@@ -66,6 +66,34 @@ Q16 radiusFromAreaQ12(int64_t areaQ12) {
   return Q16::fromRaw(int32_t(detail::isqrtRound<uint64_t>(v)));
 }
 
+/// Rows summed across a zone (at least; every row of a smaller CCC). The first pass only places and scales the
+/// second pass's window, so its level planes (20 rows across the surround's outer edge) and its weights (16 rows
+/// across the outer zone) take a bounded number of rows at any size: its cost is O(r2) a candidate, not O(r2^2).
+/// The second pass sets the precision and sums every weight row; its level planes' slopes, taken over fewer rows,
+/// move the centre (20 rows: RMS 0.030 -> 0.036 px on CCCs of r2 > 20 px, ccc_miss_report FOCAL=550), 64 rows do
+/// not (0.0297 -> 0.0299 px), so the second pass keeps every level row up to r2 ~ 47 px.
+constexpr int64_t kLevelRowsFirst = 20;
+constexpr int64_t kLevelRowsSecond = 64;
+constexpr int64_t kFirstPassWeightRows = 16;
+
+/// The stride that leaves at least `rows` rows across the zone of normalised radius^2 s2 (its height 2 sqrt(4 s2
+/// cyy) px), >= 1.
+int strideFor(const Ellipse& e, int64_t s2Q16, int64_t rows) {
+  const int64_t heightQ8 = 2 * int64_t(detail::isqrtRound<uint64_t>(uint64_t((4 * s2Q16 * e.cyy) >> 8)));
+  return int(std::max<int64_t>(1, heightQ8 / (rows * 256)));
+}
+
+void setStrides(Window& w, bool firstPass) {
+  w.levelStride = strideFor(w.e, w.z.surroundHi, firstPass ? kLevelRowsFirst : kLevelRowsSecond);
+  w.weightStride = firstPass ? strideFor(w.e, w.z.outer, kFirstPassWeightRows) : 1;
+}
+
+/// Scales weight sums over every `stride`-th row to the whole window (each sampled row stands for `stride`).
+void scaleRows(WeightSums& s, int stride) {
+  if (stride == 1) return;
+  for (int64_t* v : {&s.ring, &s.ringU, &s.ringV, &s.inN, &s.inU, &s.inV, &s.inW, &s.inWU, &s.inWV}) *v *= stride;
+}
+
 bool makeWindow(const CccCandidate& cand, const Params& p, Window& w) {
   if (cand.covXXQ8 <= 0 || cand.covYYQ8 <= 0 || cand.covXXQ8 > kMaxVarianceQ8 || cand.covYYQ8 > kMaxVarianceQ8) {
     return false;
@@ -79,6 +107,7 @@ bool makeWindow(const CccCandidate& cand, const Params& p, Window& w) {
   w.z = zonesFor(p.radiusRatio);
   w.x0 = int(cand.x.roundToInt());
   w.y0 = int(cand.y.roundToInt());
+  setStrides(w, true);
   return true;
 }
 
@@ -124,6 +153,7 @@ bool refinePass(const LumaView& img, const Window& w, CccKind kind, const Params
   const int64_t minDiff = int64_t(p.minContrast) << 16;
   if ((kind == CccKind::kWhite) ? r.diff0 < minDiff : r.diff0 > -minDiff) return false;
   refine::weightSums(img, w, c, rp, minDiff / 2, r.s);
+  scaleRows(r.s, w.weightStride);
   if (!calibrateContrast(p, r.s, r.muQ16)) return false;
   const int64_t e1x = centroidQ16(w.x0, r.s.centreU, r.s.centre), e1y = centroidQ16(w.y0, r.s.centreV, r.s.centre);
   const int64_t erx = centroidQ16(w.x0, r.s.ringU, r.s.ring), ery = centroidQ16(w.y0, r.s.ringV, r.s.ring);
@@ -164,6 +194,7 @@ bool refineOne(const LumaView& img, const CccCandidate& cand, const Params& p, C
   if (!refinePass(img, w, cand.kind, p, first)) return false;
   rescaleWindow(w, first);
   if (w.e.det <= 0 || w.e.cxx > kMaxVarianceQ8 || w.e.cyy > kMaxVarianceQ8) return false;
+  setStrides(w, false);
   if (!refinePass(img, w, cand.kind, p, r)) return false;
   // sanity: the refined centre stays near the mask centroid
   const Q16 r2 = radiusFromAreaQ12((cand.centreArea + cand.ringArea) * kOneQ12);

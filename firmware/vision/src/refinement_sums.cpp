@@ -169,15 +169,16 @@ enum { kSurHi, kSurLo, kRingHi, kRingLo, kCore, kLevelZones };
 
 }  // namespace
 
-/// Calls fn(y, lo, hi, f, dm) for every row that the zone of normalised radius^2 s2 reaches: its span [lo, hi], its
-/// quadratic form f, and dm = f.m minus the previous such row's (what the zone trackers step by).
+/// Calls fn(y, lo, hi, f, dm) for every row of the stride (anchored at y0) that the zone of normalised radius^2 s2
+/// reaches: its span [lo, hi], its quadratic form f, and dm = f.m minus the previous such row's (what the zone
+/// trackers step by).
 template <class Fn>
-void forEachSpanRow(const Ellipse& e, int64_t s2, const LumaView& img, Fn&& fn) {
+void forEachSpanRow(const Ellipse& e, int64_t s2, const LumaView& img, int y0, int stride, Fn&& fn) {
   int ya, yb;
   if (!rowRange(e, s2, img.height, ya, yb)) return;
   int prevM = 0;
   SpanStepper spans(e, s2, img.width);
-  for (int y = ya; y <= yb; ++y) {
+  for (int y = firstStrideRow(ya, y0, stride); y <= yb; y += stride) {
     int lo, hi;
     int64_t floorXy;
     if (!spans.span(y, lo, hi, floorXy)) continue;
@@ -200,7 +201,7 @@ void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSum
   }
   ZoneTrack z[kLevelZones];
   for (int k = 0; k < kLevelZones; ++k) z[k].t = t[k];
-  forEachSpanRow(e, w.z.surroundHi, img, [&](int y, int lo, int hi, const RowQuad& f, int dm) {
+  forEachSpanRow(e, w.z.surroundHi, img, w.y0, w.levelStride, [&](int y, int lo, int hi, const RowQuad& f, int dm) {
     for (int k = 0; k < kLevelZones; ++k) z[k].next(f, dm);  // an outer zone off turns the inner ones off
     const uint8_t* row = img.row(y);
     RowSums c, r;
@@ -224,16 +225,13 @@ void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plan
   ZoneTrack out, in;
   out.t = tOut;
   in.t = std::min(tIn, tOut);  // the reference counts an inner pixel only inside the outer zone
-  forEachSpanRow(e, w.z.outer, img, [&](int y, int lo, int hi, const RowQuad& f, int dm) {
+  forEachSpanRow(e, w.z.outer, img, w.y0, w.weightStride, [&](int y, int lo, int hi, const RowQuad& f, int dm) {
     out.next(f, dm);
     in.next(f, dm);
     if (!out.on || std::max(out.l, lo) > std::min(out.r, hi)) return;
     const int64_t v = y - w.y0;
-    // 1/(C - R) varies slowly (illumination): interpolate it linearly along the row between the span ends
-    const int64_t invLo = inverseQ20(c.at(lo - w.x0, v) - r.at(lo - w.x0, v), minDiffQ16);
-    const int64_t invHi = inverseQ20(c.at(hi - w.x0, v) - r.at(hi - w.x0, v), minDiffQ16);
-    const int64_t invStepQ16 = hi > lo ? ((invHi - invLo) * 65536) / (hi - lo) : 0;
-    const WeightLine line{c.at(lo - w.x0, v), c.b, invLo, invStepQ16};
+    const InverseLine inv = inverseLine(c, r, lo - w.x0, hi - w.x0, v, minDiffQ16);
+    const WeightLine line{c.at(lo - w.x0, v), c.b, inv.invLo, inv.invStepQ16};
     const int a = std::max(out.l, lo), b = std::min(out.r, hi);
     const int ia = in.on ? std::max(in.l, lo) : 1, ib = in.on ? std::min(in.r, hi) : 0;
     WeightTotals t;

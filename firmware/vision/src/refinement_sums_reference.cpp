@@ -115,6 +115,17 @@ int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16) {
   return (int64_t(1) << 36) / diffQ16;
 }
 
+InverseLine inverseLine(const Plane& c, const Plane& r, int64_t ulo, int64_t uhi, int64_t v, int64_t minDiffQ16) {
+  // 1/(C - R) varies slowly (illumination): its tangent at the span's middle, one division a row
+  const int64_t um = (ulo + uhi) >> 1;
+  const int64_t diff = c.at(um, v) - r.at(um, v);
+  const int64_t inv = inverseQ20(diff, minDiffQ16);
+  const bool clamped = diff < minDiffQ16 && diff > -minDiffQ16;
+  // d(2^36 / d)/du = -(dd 2^36 / d^2) = -dd inv^2 / 2^36 per px, Q16: -(dd inv^2) >> 20 (|inv| <= 2^36 / minDiff)
+  const int64_t step = clamped ? 0 : -int64_t((Int128(c.b - r.b) * inv * inv) >> 20);
+  return InverseLine{inv - int64_t((Int128(um - ulo) * step) >> 16), step};
+}
+
 namespace {
 
 template <class SpanOf>
@@ -125,7 +136,7 @@ void levelSumsWith(const LumaView& img, const Window& w, PlaneSums& centre, Plan
                 tSurHi = formThreshold(e, w.z.surroundHi);
   int ya, yb;
   if (!rowRange(e, w.z.surroundHi, img.height, ya, yb)) return;
-  for (int y = ya; y <= yb; ++y) {
+  for (int y = firstStrideRow(ya, w.y0, w.levelStride); y <= yb; y += w.levelStride) {
     int lo, hi;
     if (!spanOf(y, lo, hi)) continue;
     const uint8_t* row = img.row(y);
@@ -152,17 +163,14 @@ void weightSumsWith(const LumaView& img, const Window& w, const Plane& c, const 
   const int64_t tIn = formThreshold(e, w.z.inner), tOut = formThreshold(e, w.z.outer);
   int ya, yb;
   if (!rowRange(e, w.z.outer, img.height, ya, yb)) return;
-  for (int y = ya; y <= yb; ++y) {
+  for (int y = firstStrideRow(ya, w.y0, w.weightStride); y <= yb; y += w.weightStride) {
     int lo, hi;
     if (!spanOf(y, lo, hi)) continue;
     const int64_t v = y - w.y0;
-    // 1/(C - R) varies slowly (illumination): interpolate it linearly along the row between the span ends
-    const int64_t invLo = inverseQ20(c.at(lo - w.x0, v) - r.at(lo - w.x0, v), minDiffQ16);
-    const int64_t invHi = inverseQ20(c.at(hi - w.x0, v) - r.at(hi - w.x0, v), minDiffQ16);
-    const int64_t invStepQ16 = hi > lo ? ((invHi - invLo) * 65536) / (hi - lo) : 0;
+    const InverseLine inv = inverseLine(c, r, lo - w.x0, hi - w.x0, v, minDiffQ16);
     WeightSums row;
     weightRow(img.row(y), img.stepBytes, lo, hi, lo - w.x0,
-              WeightRow{RowForm(e, y, lo), c.at(lo - w.x0, v), c.b, invLo, invStepQ16}, tIn, tOut, row);
+              WeightRow{RowForm(e, y, lo), c.at(lo - w.x0, v), c.b, inv.invLo, inv.invStepQ16}, tIn, tOut, row);
     s.ring += row.ring;
     s.ringU += row.ringU;
     s.ringV += row.ring * v;

@@ -32,7 +32,16 @@ struct Window {
   Ellipse e;
   Zones z;
   int x0 = 0, y0 = 0;  ///< integer origin of the plane coordinates (u, v)
+  /// Rows summed: those with (y - y0) a multiple of the stride (levelSums; weightSums), >= 1. The level planes
+  /// need a bounded number of rows, not every row of a large CCC (refinement.cpp chooses the strides).
+  int levelStride = 1, weightStride = 1;
 };
+
+/// The first row >= ya that a stride >= 1 anchored at y0 visits: (y - y0) a multiple of the stride.
+inline int firstStrideRow(int ya, int y0, int stride) {
+  const int r = (y0 - ya) % stride;
+  return ya + (r < 0 ? r + stride : r);
+}
 
 /// Least-squares plane I = a + b u + c v over samples at integer offsets (u, v) from the window origin.
 struct PlaneSums {
@@ -98,16 +107,26 @@ struct SpanStepper {
 int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16);
 
 /// Level sums: `centre` over s <= core and surroundLo <= s <= surroundHi, `ring` over ringLo <= s <= ringHi
-/// (pixels of each row's rowSpan at surroundHi, zones by the exact form). Added into the caller's sums.
+/// (pixels of each row's rowSpan at surroundHi, zones by the exact form; rows by w.levelStride). Added into the
+/// caller's sums.
 void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
 void levelSumsReference(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
 /// The reference's per-pixel loop with the spans of SpanStepper (the same bits; refinement_sums.cpp uses it for
 /// windows too narrow for intervals).
 void levelSumsPerPixel(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
 
+/// 1/(C - R) along row v of a span [lo, hi] (u = x - x0): one reciprocal, inverseQ20 at the span's middle
+/// um = (ulo + uhi) >> 1, and its tangent along u (the slope of C - R is constant: -(db inv^2) >> 20 per px, Q16;
+/// 0 where the difference is clamped), so that inv(k) = invLo + ((k invStepQ16) >> 16) for x = lo + k and
+/// inv(um - ulo) is the reciprocal itself.
+struct InverseLine {
+  int64_t invLo, invStepQ16;
+};
+InverseLine inverseLine(const Plane& c, const Plane& r, int64_t ulo, int64_t uhi, int64_t v, int64_t minDiffQ16);
+
 /// Weight sums with ring-ness w = clamp((C - I) / (C - R), 0, 1) (Q12), C and R the planes, over s <= outer
-/// (ring sums) and s <= inner (inner sums); 1/(C - R) by inverseQ20(., minDiffQ16) at each row span's ends,
-/// interpolated linearly between them. Added into `s` (centre* untouched).
+/// (ring sums) and s <= inner (inner sums), rows by w.weightStride; 1/(C - R) by inverseLine on each row's span.
+/// Added into `s` (centre* untouched).
 void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
                 WeightSums& s);
 void weightSumsReference(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
