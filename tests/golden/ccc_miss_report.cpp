@@ -16,6 +16,7 @@
 #include "app/front_end.hpp"
 #include "fixed_double.hpp"
 #include "golden_scenes.hpp"
+#include "vision/refinement_budget.hpp"
 
 using namespace arreg;
 
@@ -46,6 +47,41 @@ void printErrorStats(const std::vector<CentreError>& all) {
   }
 }
 
+/// Refinement work per frame (refinement_budget.hpp, pixel equivalents): of all candidates refined, and up to the
+/// last candidate that became a CCC (the smallest budget that keeps this frame's output); candidates dropped.
+struct WorkTally {
+  std::vector<uint32_t> all, needed;
+  uint32_t dropped = 0;
+};
+
+template <class Out>
+void workOfFrame(const app::FrontEnd& fe, const Out& out, const vision::Params& params, const app::FrontEndStats& st,
+                 WorkTally& t) {
+  uint32_t sum = 0, needed = 0;
+  for (const auto& k : fe.candidates()) {
+    sum += vision::refinementPixels(k, params);
+    for (const auto& o : out) {
+      if (std::hypot(test::toDouble(o.x - k.x), test::toDouble(o.y - k.y)) < 2.0) needed = sum;
+    }
+  }
+  t.all.push_back(sum);
+  t.needed.push_back(needed);
+  t.dropped += st.refinementDropped;
+}
+
+void printWork(WorkTally t) {
+  if (t.all.empty()) return;
+  std::sort(t.all.begin(), t.all.end());
+  std::sort(t.needed.begin(), t.needed.end());
+  const auto at = [](const std::vector<uint32_t>& v, double q) {
+    return v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
+  };
+  std::printf("refinement work (pixel equivalents) per frame: all candidates median %u p95 %u max %u; up to the last "
+              "CCC median %u p95 %u max %u; candidates dropped by the budget %u\n",
+              at(t.all, 0.5), at(t.all, 0.95), t.all.back(), at(t.needed, 0.5), at(t.needed, 0.95), t.needed.back(),
+              t.dropped);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,12 +104,14 @@ int main(int argc, char** argv) {
   int truths = 0, found5 = 0, falses = 0;
   double sq = 0;
   std::vector<CentreError> errors;
+  WorkTally work;
   for (int i = 0; i < frames; ++i) {
     const auto f = test::renderGoldenFrame(20261214, i, true, cam);
     if (!f) continue;
     app::FrontEndStats st;
     const auto& img = f->render.image;
     (void)fe->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out, st);
+    workOfFrame(*fe, *out, params, st, work);
     const Eigen::Vector3d n = f->render.platePoses[0].R.col(2);
     const Eigen::Vector3d los = f->render.platePoses[0].t.normalized();
     const double view = std::acos(std::abs(n.dot(los))) * 180 / M_PI;
@@ -128,6 +166,7 @@ int main(int argc, char** argv) {
   }
   std::printf("recall %d/%d = %.4f rms %.4f\n", found5, truths, double(found5) / truths, std::sqrt(sq / found5));
   printErrorStats(errors);
+  printWork(work);
   if (std::getenv("CLUTTER")) {
     for (int i = 0; i < 100; ++i) {
       const auto f = test::renderGoldenFrame(20261214 + 1, i, false);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "vision/refinement_budget.hpp"
 #include "vision/refinement_sums.hpp"
 
 namespace arreg::vision {
@@ -15,9 +16,9 @@ using refine::Window;
 using refine::Zones;
 
 constexpr int64_t kOneQ12 = 4096;
-/// Largest filled-region variance refined, px^2 Q8: r2 <= 256 px (variance r2^2 / 4) keeps every product below
-/// within int64. Larger CCCs do not occur up to 1280x1024 at the 300 mm minimum distance (r2 ~ 50 px).
-constexpr int64_t kMaxVarianceQ8 = int64_t(256) * 256 / 4 * 256;
+/// Largest filled-region variance refined, px^2 Q8: r2 <= kMaxRefinedRadiusPx = 128 px (variance r2^2 / 4) keeps
+/// every product below within int64 and bounds a candidate's work (refinement_budget.hpp).
+constexpr int64_t kMaxVarianceQ8 = kMaxRefinedRadiusPx * kMaxRefinedRadiusPx / 4 * 256;
 
 /// Sets det and spanQ24 from the covariance; false when degenerate.
 bool finishEllipse(Ellipse& e) {
@@ -66,26 +67,20 @@ Q16 radiusFromAreaQ12(int64_t areaQ12) {
   return Q16::fromRaw(int32_t(detail::isqrtRound<uint64_t>(v)));
 }
 
-/// Rows summed across a zone (at least; every row of a smaller CCC). The first pass only places and scales the
-/// second pass's window, so its level planes (20 rows across the surround's outer edge) and its weights (16 rows
-/// across the outer zone) take a bounded number of rows at any size: its cost is O(r2) a candidate, not O(r2^2).
-/// The second pass sets the precision and sums every weight row; its level planes' slopes, taken over fewer rows,
-/// move the centre (20 rows: RMS 0.030 -> 0.036 px on CCCs of r2 > 20 px, ccc_miss_report FOCAL=550), 64 rows do
-/// not (0.0297 -> 0.0299 px), so the second pass keeps every level row up to r2 ~ 47 px.
-constexpr int64_t kLevelRowsFirst = 20;
-constexpr int64_t kLevelRowsSecond = 64;
-constexpr int64_t kFirstPassWeightRows = 16;
-
-/// The stride that leaves at least `rows` rows across the zone of normalised radius^2 s2 (its height 2 sqrt(4 s2
-/// cyy) px), >= 1.
+/// Row strides (refinement_budget.hpp: rows kept across each zone). The first pass only places and scales the
+/// second pass's window, so its level planes and weights take a bounded number of rows at any size. The second
+/// pass sets the precision: its level planes' slopes, taken over fewer rows, move the centre (20 rows: RMS 0.030 ->
+/// 0.036 px on CCCs of r2 > 20 px, ccc_miss_report FOCAL=550), 64 rows do not (0.0297 -> 0.0299 px); its weights
+/// keep every row up to r2 ~ 51 px (128 rows), past the largest CCC the board sees, so a candidate's work is bounded.
+/// The height of the zone of normalised radius^2 s2 is 2 sqrt(4 s2 cyy) px.
 int strideFor(const Ellipse& e, int64_t s2Q16, int64_t rows) {
   const int64_t heightQ8 = 2 * int64_t(detail::isqrtRound<uint64_t>(uint64_t((4 * s2Q16 * e.cyy) >> 8)));
-  return int(std::max<int64_t>(1, heightQ8 / (rows * 256)));
+  return rowStride(heightQ8 >> 8, rows);
 }
 
 void setStrides(Window& w, bool firstPass) {
   w.levelStride = strideFor(w.e, w.z.surroundHi, firstPass ? kLevelRowsFirst : kLevelRowsSecond);
-  w.weightStride = firstPass ? strideFor(w.e, w.z.outer, kFirstPassWeightRows) : 1;
+  w.weightStride = strideFor(w.e, w.z.outer, firstPass ? kWeightRowsFirst : kWeightRowsSecond);
 }
 
 /// Scales weight sums over every `stride`-th row to the whole window (each sampled row stands for `stride`).

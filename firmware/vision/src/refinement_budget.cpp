@@ -5,17 +5,31 @@
 #include "core/limits.hpp"
 
 namespace arreg::vision {
+namespace {
+
+/// Box of the ellipse x^T Cov^-1 x = 4 s^2 (s in Q16) along one axis of variance varQ8 (px^2 Q8): 2 s sqrt(var)
+/// each side, rounded up, plus a pixel of the span's slack each side.
+int64_t boxPx(int64_t varQ8, int64_t sQ16) {
+  const int64_t sdQ4 = int64_t(detail::isqrtRound<uint64_t>(uint64_t(varQ8)));  // px Q4
+  return 2 * ((2 * sQ16 * sdQ4 >> 20) + 1) + 3;
+}
+
+/// Rows x (width + per-row work) of one row walk over a zone `h` rows high and `w` wide, at a stride leaving at
+/// least `rows` rows.
+int64_t walkPx(int64_t h, int64_t w, int64_t rows) { return (h / rowStride(h, rows) + 1) * (w + kRowWorkPx); }
+
+}  // namespace
 
 uint32_t refinementPixels(const CccCandidate& c, const Params& params) {
   if (c.covXXQ8 <= 0 || c.covYYQ8 <= 0) return 0;
-  // half extent of the ellipse x^T Cov^-1 x = 4 s^2 along x: 2 s sqrt(cxx); s in Q16, cxx in px^2 Q8
-  const int64_t s = 65536 + 3 * (65536 - int64_t(params.radiusRatio.raw())) / 4;
-  auto halfExtent = [s](int64_t varQ8) {
-    const int64_t sdQ4 = int64_t(detail::isqrtRound<uint64_t>(uint64_t(varQ8)));  // px Q4
-    return (2 * s * sdQ4 >> 20) + 1;                                                // px, rounded up
-  };
-  const int64_t w = 2 * halfExtent(c.covXXQ8) + 3, h = 2 * halfExtent(c.covYYQ8) + 3;
-  return uint32_t(std::min<int64_t>(3 * w * h, int64_t(limits::kMaxRefinementPixels) + 1));
+  const int64_t ring = 65536 - int64_t(params.radiusRatio.raw());
+  const int64_t sLevel = 65536 + 3 * ring / 4, sWeight = 65536 + ring / 2;  // the walks' outermost zones
+  const int64_t hl = boxPx(c.covYYQ8, sLevel), wl = boxPx(c.covXXQ8, sLevel);
+  const int64_t hw = boxPx(c.covYYQ8, sWeight), ww = boxPx(c.covXXQ8, sWeight);
+  auto up = [](int64_t v) { return (17 * v + 11) / 12; };  // the second pass's window: up to 2x the area
+  const int64_t work = kCandidateWorkPx + walkPx(hl, wl, kLevelRowsFirst) + walkPx(hw, ww, kWeightRowsFirst) +
+                       walkPx(up(hl), up(wl), kLevelRowsSecond) + walkPx(up(hw), up(ww), kWeightRowsSecond);
+  return uint32_t(std::min<int64_t>(work, int64_t(limits::kMaxRefinementPixels) + 1));
 }
 
 uint32_t keepWithinRefinementBudget(IVector<CccCandidate>& candidates, const Params& params,

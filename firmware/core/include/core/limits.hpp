@@ -82,12 +82,14 @@ inline constexpr uint32_t kMaxBiasWindowPixels = 76800;
 /// rest of pairing is ~20 a component): as many as candidates may pass. Clutter rarely gets past the area ratio
 /// (the golden frames: <= 30); a frame of hundreds of rings stops at this many.
 inline constexpr uint32_t kMaxPairingShapeTests = uint32_t(kMaxCccCandidates);
-/// Pixels the refinement may read per frame (vision/refinement_budget.hpp: three times each candidate's widest zone
-/// box): half the frame's pixels plus 64 k, so that a small frame still refines a few large CCCs. 640x480: 219 k,
-/// while a typical golden frame needs 20-60 k (5-13 CCCs of r2 5-25 px), 42 CCCs (a full target file's 2 patterns
-/// + 32 fiducials) of r2 ~ 15 px fit, or 5 of r2 ~ 50 px at 1280x1024 (300 mm).
+/// Work the refinement may do per frame, in pixel equivalents (vision/refinement_budget.hpp: a candidate's rows
+/// walked x (box width + 120) + 1400; ~5 x86 instructions each): twice the frame's pixels plus 64 k, so that a
+/// small frame still refines a few large CCCs. 640x480: 680 k, while the 320 golden frames (ccc_miss_report) need
+/// 144 k median, 274 k p95, 428 k at most (5-13 CCCs of r2 5-25 px and the clutter's candidates), views as close
+/// as the tracked session's (FOCAL=550: r2 20-60 px) 551 k at most; 28 rings of r2 = 9 px (24 k each) fit, or 7
+/// CCCs of r2 = 50 px (~96 k each). A candidate's work is bounded (r2 <= 128 px: ~160 k).
 constexpr uint32_t refinementPixelBudget(int width, int height) {
-  return uint32_t(width) * uint32_t(height) / 2 + 65536;
+  return 2 * uint32_t(width) * uint32_t(height) + 65536;
 }
 inline constexpr uint32_t kMaxRefinementPixels = refinementPixelBudget(kMaxFrameWidth, kMaxFrameHeight);
 /// CCCs the front end reports per frame: every candidate can at most become one CCC.

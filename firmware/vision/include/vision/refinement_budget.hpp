@@ -1,11 +1,16 @@
 #pragma once
 /// @file refinement_budget.hpp
-/// The work bound of the refinement stage: its cost is proportional to the pixels its windows read, so the
-/// candidates of a frame are refined only while the sum of their window sizes fits limits::refinementPixelBudget.
-/// A candidate's size is the bounding box of its widest zone (the surround band's outer edge, normalised radius
-/// s = 1 + 3 (1 - rho) / 4, refinement.hpp) counted three times: the first pass reads it once, the second up to
-/// twice (its window is rescaled to the grey area, by at most 2x). Candidates beyond the budget are dropped in
-/// order (the mid-level mask's, in raster order, come first) and counted. No allocation; allowed in the frame loop.
+/// The work bound of the refinement stage. Its cost (refinement.cpp: two passes, each a level walk and a weight
+/// walk over the rows of the candidate's window) is a fixed part, a part per row walked (the interval ends of
+/// the zones, ~600 x86 instructions) and a part per pixel of those rows (~5): callgrind on single CCCs of outer
+/// radius 6..60 px fits 6.9 k + 600 rows + 5.1 pixels within 4 %. So a candidate's work is counted in pixel
+/// equivalents: kCandidateWorkPx + the sum over its row walks of rows x (box width + kRowWorkPx). The rows are
+/// those the strides below leave (a bounded number in the first pass; the second pass's level walk every row up
+/// to r2 ~ 47 px and its weight walk every row up to r2 ~ 51 px), so a candidate's work is bounded (r2 <= 128 px,
+/// kMaxRefinedRadiusPx: <= ~120 k pixel equivalents). The second pass's window is rescaled to the grey area, by at
+/// most 2x, so its rows and widths are counted at 3/2 (above sqrt 2). The candidates of a frame are refined only
+/// while the sum of their work fits limits::refinementPixelBudget; those beyond are dropped in order (the
+/// mid-level mask's, in raster order, come first) and counted. No allocation; allowed in the frame loop.
 #include <cstdint>
 
 #include "core/static_vector.hpp"
@@ -14,10 +19,30 @@
 
 namespace arreg::vision {
 
-/// Pixels candidate `c`'s refinement may read (see the file comment); 0 for a degenerate covariance.
+/// Rows each row walk keeps across its zone at least (every row of a smaller CCC): the first pass only places
+/// and scales the second pass's window (its level planes: 20 rows across the surround's outer edge; its weights: 16
+/// across the outer zone); the second pass sets the precision (refinement.cpp says what each costs in centre
+/// error).
+inline constexpr int64_t kLevelRowsFirst = 20;
+inline constexpr int64_t kWeightRowsFirst = 16;
+inline constexpr int64_t kLevelRowsSecond = 64;
+inline constexpr int64_t kWeightRowsSecond = 128;
+/// Largest outer radius refined, px (a larger filled region is rejected): 2.5x the largest CCC the board sees
+/// (r2 ~ 50 px at 300 mm from a 1280x1024 camera), and it keeps every product of the sums within int64.
+inline constexpr int64_t kMaxRefinedRadiusPx = 128;
+/// The cost model's fixed and per-row parts, in pixels of work (6.9 k and 600 instructions at 5.1 a pixel).
+inline constexpr int64_t kCandidateWorkPx = 1400;
+inline constexpr int64_t kRowWorkPx = 120;
+
+/// The stride that leaves at least `rows` rows across a zone `heightPx` rows high: max(1, heightPx / rows).
+inline int rowStride(int64_t heightPx, int64_t rows) {
+  return int(heightPx / rows > 1 ? heightPx / rows : 1);
+}
+
+/// Work (pixel equivalents, see the file comment) of refining candidate `c`; 0 for a degenerate covariance.
 uint32_t refinementPixels(const CccCandidate& c, const Params& params);
 
-/// Keeps the leading candidates whose refinement pixels fit `budgetPixels` (at most limits::kMaxRefinementPixels)
+/// Keeps the leading candidates whose refinement work fits `budgetPixels` (at most limits::kMaxRefinementPixels)
 /// and drops the rest; returns how many were dropped.
 uint32_t keepWithinRefinementBudget(IVector<CccCandidate>& candidates, const Params& params,
                                     uint32_t budgetPixels);
