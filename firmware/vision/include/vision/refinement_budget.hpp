@@ -7,7 +7,7 @@
 /// equivalents: kCandidateWorkPx + the sum over its row walks of rows x (box width + kRowWorkPx). The rows are
 /// those the strides below leave (a bounded number in the first pass; the second pass's level walk every row up
 /// to r2 ~ 47 px and its weight walk every row up to r2 ~ 51 px), so a candidate's work is bounded (r2 <= 128 px,
-/// kMaxRefinedRadiusPx: <= ~120 k pixel equivalents). The second pass's window is rescaled to the grey area, by at
+/// kMaxRefinedRadiusPx: <= ~155 k pixel equivalents). The second pass's window is rescaled to the grey area, by at
 /// most 2x, so its rows and widths are counted at 3/2 (above sqrt 2). The candidates of a frame are refined only
 /// while the sum of their work fits limits::refinementPixelBudget; those beyond are dropped in order (the
 /// mid-level mask's, in raster order, come first) and counted. No allocation; allowed in the frame loop.
