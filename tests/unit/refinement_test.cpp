@@ -12,6 +12,7 @@
 
 #include "fixed_double.hpp"
 #include "stage_chain.hpp"
+#include "vision/refinement_budget.hpp"
 
 namespace arreg {
 namespace {
@@ -135,6 +136,58 @@ TEST(Refinement, DropsLowContrastCandidates) {
   EXPECT_EQ(c->pairing.candidates.size(), 1u);
   EXPECT_EQ(c->cccs.size(), 0u);
   EXPECT_EQ(c->refineRejected, 1u);
+}
+
+// Large CCCs: the row walks sample rows (refinement_budget.hpp: the first pass always, the second pass's level
+// planes from r2 ~ 47 px, its weights from r2 ~ 51 px); the centre stays exact. Past kMaxRefinedRadiusPx the
+// candidate is rejected.
+TEST(Refinement, LargeCccsWithSampledRowsStayExact) {
+  auto c = std::make_unique<test::StageChain>();
+  for (double r2 : {48.0, 75.0, 110.0}) {
+    const double x = 200.3, y = 199.8;
+    const auto img = test::paint(400, 400, {test::cccShape(x, y, r2 / 2, r2, true)}, {.supersample = 4});
+    const Found f = refine(*c, img);
+    ASSERT_TRUE(f.ok) << "r2 " << r2 << ": " << c->pairing.candidates.size() << " candidates, "
+                      << c->refineRejected << " rejected, " << c->cccs.size() << " CCCs";
+    // every second-pass weight row up to r2 ~ 51 px; past it the rows sampled at y0 + k stride alias the
+    // centroid by a few hundredths of a pixel (r2 = 110 px: 0.031 px)
+    const double tol = r2 < 51 ? 0.02 : 0.04;
+    EXPECT_NEAR(f.x, x, tol) << "r2 " << r2;
+    EXPECT_NEAR(f.y, y, tol) << "r2 " << r2;
+    EXPECT_NEAR(f.r2, r2, 0.02 * r2) << "r2 " << r2;
+  }
+  const auto huge = test::paint(440, 440, {test::cccShape(220, 220, 70, 140, true)}, {.supersample = 2});
+  ASSERT_TRUE(c->all(huge));
+  EXPECT_EQ(c->cccs.size(), 0u) << "r2 140 px > kMaxRefinedRadiusPx";
+  EXPECT_GE(c->refineRejected, 1u);
+}
+
+vision::CccCandidate roundCandidate(double r2) {
+  vision::CccCandidate k;
+  k.x = Q16::fromRatio(320, 1);
+  k.y = Q16::fromRatio(240, 1);
+  k.covXXQ8 = k.covYYQ8 = std::llround(r2 * r2 / 4 * 256);
+  return k;
+}
+
+// The work bound (refinement_budget.hpp): a candidate's work grows with its size but is bounded (not monotone:
+// a stride's step can save ~20 %), and a frame's
+// budget keeps as many candidates as their work allows, in order.
+TEST(RefinementBudget, WorkPerCandidateIsBoundedAndTheBudgetKeepsWhatFits) {
+  const vision::Params p;
+  for (double r2 = 4; r2 <= double(vision::kMaxRefinedRadiusPx); r2 += 4) {
+    EXPECT_LE(vision::refinementPixels(roundCandidate(r2), p), 160000u) << "r2 " << r2;
+  }
+  const uint32_t nine = vision::refinementPixels(roundCandidate(9), p);
+  EXPECT_GT(nine, 15000u);
+  EXPECT_GT(vision::refinementPixels(roundCandidate(50), p), 3 * nine);
+  auto list = std::make_unique<StaticVector<vision::CccCandidate, limits::kMaxCccCandidates>>();
+  for (std::size_t i = 0; i < limits::kMaxCccCandidates; ++i) ASSERT_TRUE(list->push_back(roundCandidate(9)));
+  const uint32_t budget = limits::refinementPixelBudget(640, 480);
+  const uint32_t dropped = vision::keepWithinRefinementBudget(*list, p, budget);
+  EXPECT_EQ(list->size(), budget / nine);
+  EXPECT_EQ(dropped, limits::kMaxCccCandidates - budget / nine);
+  std::printf("work r2 9 px: %u, 640x480 budget %u: %zu kept\n", nine, budget, list->size());
 }
 
 }  // namespace
