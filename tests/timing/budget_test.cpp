@@ -128,9 +128,9 @@ TEST_F(TimingBudget, RingsFillTheCandidateAndRecogniserCapacities) {
   EXPECT_GT(run.fact("api.rings", "candidate_overflow"), 0);
   EXPECT_GT(run.fact("api.rings", "refinement_dropped"), 0) << "kMaxRefinementPixels ends the refinement";
   EXPECT_GT(run.fact("api.rings", "cccs"), 16) << "the candidates within the budget refined";
-  // the refinement's work bound now ends the rings frame at ~29 CCCs (~19 white, below kMaxTargetCccs): the
+  // the refinement's work bound now ends the rings frame at ~35 CCCs (~20 white, below kMaxTargetCccs): the
   // recogniser's white-CCC cap is exercised by the lattice (RecogniserCapsBoundItsSearch)
-  EXPECT_LE(run.fact("api.rings", "cccs"), 40) << "refinementPixelBudget bounds the CCCs refined";
+  EXPECT_LE(run.fact("api.rings", "cccs"), 45) << "refinementPixelBudget bounds the CCCs refined";
   EXPECT_EQ(run.fact("api.rings", "quad_cap_hit"), 1) << "the recogniser's search ended at kMaxQuadTests";
   EXPECT_GE(run.fact("loop.rings", "loop_candidate_overflows"), 1);
 }

@@ -85,9 +85,10 @@ inline constexpr uint32_t kMaxPairingShapeTests = uint32_t(kMaxCccCandidates);
 /// Work the refinement may do per frame, in pixel equivalents (vision/refinement_budget.hpp: a candidate's rows
 /// walked x (box width + 120) + 1400; ~5 x86 instructions each): twice the frame's pixels plus 64 k, so that a
 /// small frame still refines a few large CCCs. 640x480: 680 k, while the 320 golden frames (ccc_miss_report) need
-/// 144 k median, 274 k p95, 428 k at most (5-13 CCCs of r2 5-25 px and the clutter's candidates), views as close
-/// as the tracked session's (FOCAL=550: r2 20-60 px) 551 k at most; 28 rings of r2 = 9 px (24 k each) fit, or 7
-/// CCCs of r2 = 50 px (88 k each). A candidate's work is bounded (r2 <= 128 px: 155 k).
+/// 140 k median, 251 k p95, 399 k at most (5-13 CCCs of r2 5-25 px and the clutter's candidates), views as close
+/// as the tracked session's (FOCAL=550: r2 20-60 px) 521 k at most; 35 rings of r2 = 9 px (19 k each) fit, or 7
+/// CCCs of r2 = 50 px (85 k each), but not a full target file's 42 CCCs at r2 ~ 15 px (29 k each: 1.2 M). A
+/// candidate's work is bounded (r2 <= 128 px: 149 k).
 constexpr uint32_t refinementPixelBudget(int width, int height) {
   return 2 * uint32_t(width) * uint32_t(height) + 65536;
 }

@@ -7,8 +7,8 @@
 /// equivalents: kCandidateWorkPx + the sum over its row walks of rows x (box width + kRowWorkPx). The rows are
 /// those the strides below leave (a bounded number in the first pass; the second pass's level walk every row up
 /// to r2 ~ 47 px and its weight walk every row up to r2 ~ 51 px), so a candidate's work is bounded (r2 <= 128 px,
-/// kMaxRefinedRadiusPx: <= ~155 k pixel equivalents). The second pass's window is rescaled to the grey area, by at
-/// most 2x, so its rows and widths are counted at 3/2 (above sqrt 2). The candidates of a frame are refined only
+/// kMaxRefinedRadiusPx: <= 149 k pixel equivalents). The second pass's window is rescaled to the grey area, by at
+/// most 2x, so its rows and widths are counted at 17/12 (above sqrt 2). The candidates of a frame are refined only
 /// while the sum of their work fits limits::refinementPixelBudget; those beyond are dropped in order (the
 /// mid-level mask's, in raster order, come first) and counted. No allocation; allowed in the frame loop.
 #include <cstdint>
@@ -20,11 +20,12 @@
 namespace arreg::vision {
 
 /// Rows each row walk keeps across its zone at least (every row of a smaller CCC): the first pass only places
-/// and scales the second pass's window (its level planes: 20 rows across the surround's outer edge; its weights: 16
-/// across the outer zone); the second pass sets the precision (refinement.cpp says what each costs in centre
-/// error).
-inline constexpr int64_t kLevelRowsFirst = 20;
-inline constexpr int64_t kWeightRowsFirst = 16;
+/// and scales the second pass's window (its level planes: 12 rows across the surround's outer edge; its weights: 12
+/// across the outer zone; ccc_miss_report: centre RMS 0.0490 -> 0.0493 px on the golden frames, 0.0297 -> 0.0302
+/// px at FOCAL=550, where 20 and 16 rows give 0.0492 and 0.0299 at ~10 % more instructions); the second pass sets
+/// the precision (refinement.cpp says what each costs in centre error).
+inline constexpr int64_t kLevelRowsFirst = 12;
+inline constexpr int64_t kWeightRowsFirst = 12;
 inline constexpr int64_t kLevelRowsSecond = 64;
 inline constexpr int64_t kWeightRowsSecond = 128;
 /// Largest outer radius refined, px (a larger filled region is rejected): 2.5x the largest CCC the board sees
