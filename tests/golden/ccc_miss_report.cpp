@@ -3,17 +3,86 @@
 // "refinement"), then the recall and RMS over r2 >= 5 px. Usage: ccc_miss_report [frames]. Environment:
 // DUMP=<frame> prints the mask (MASK=0 mid-level, 1 white-CCC, 2 black-CCC) and grey levels around each miss;
 // WPCT, BPCT, AXIS, RTOLPX (percent), BIASED=0/1, WINDOWS=0/1 override Params; CLUTTER=1 also counts false CCCs on the 100
-// clutter-only frames.
+// clutter-only frames; FOCAL (percent) scales the camera's focal length (FOCAL=300: CCCs of r2 ~ 15-60 px, as the
+// tracked session's close views).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "app/front_end.hpp"
 #include "fixed_double.hpp"
 #include "golden_scenes.hpp"
+#include "vision/refinement_budget.hpp"
 
 using namespace arreg;
+
+namespace {
+
+struct CentreError {
+  double r2, errPx;
+};
+
+/// Centre error statistics of the found CCCs (r2 >= 5 px), all and by outer radius.
+void printErrorStats(const std::vector<CentreError>& all) {
+  const double bands[] = {5, 8, 12, 20, 1e9};
+  for (int b = -1; b < 4; ++b) {
+    std::vector<double> e;
+    for (const CentreError& c : all) {
+      if (b < 0 || (c.r2 >= bands[b] && c.r2 < bands[b + 1])) e.push_back(c.errPx);
+    }
+    if (e.empty()) continue;
+    std::sort(e.begin(), e.end());
+    double sq = 0;
+    for (double v : e) sq += v * v;
+    const auto at = [&](double q) { return e[std::min(e.size() - 1, std::size_t(q * double(e.size())))]; };
+    std::printf("centre error %s: n %zu rms %.4f median %.4f p95 %.4f max %.4f px\n",
+                b < 0 ? "r2 >= 5 px" : (std::string("r2 in [") + std::to_string(int(bands[b])) + ", " +
+                                        (b == 3 ? std::string("inf") : std::to_string(int(bands[b + 1]))) + ")")
+                                           .c_str(),
+                e.size(), std::sqrt(sq / double(e.size())), at(0.5), at(0.95), e.back());
+  }
+}
+
+/// Refinement work per frame (refinement_budget.hpp, pixel equivalents): of all candidates refined, and up to the
+/// last candidate that became a CCC (the smallest budget that keeps this frame's output); candidates dropped.
+struct WorkTally {
+  std::vector<uint32_t> all, needed;
+  uint32_t dropped = 0;
+};
+
+template <class Out>
+void workOfFrame(const app::FrontEnd& fe, const Out& out, const vision::Params& params, const app::FrontEndStats& st,
+                 WorkTally& t) {
+  uint32_t sum = 0, needed = 0;
+  for (const auto& k : fe.candidates()) {
+    sum += vision::refinementPixels(k, params);
+    for (const auto& o : out) {
+      if (std::hypot(test::toDouble(o.x - k.x), test::toDouble(o.y - k.y)) < 2.0) needed = sum;
+    }
+  }
+  t.all.push_back(sum);
+  t.needed.push_back(needed);
+  t.dropped += st.refinementDropped;
+}
+
+void printWork(WorkTally t) {
+  if (t.all.empty()) return;
+  std::sort(t.all.begin(), t.all.end());
+  std::sort(t.needed.begin(), t.needed.end());
+  const auto at = [](const std::vector<uint32_t>& v, double q) {
+    return v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
+  };
+  std::printf("refinement work (pixel equivalents) per frame: all candidates median %u p95 %u max %u; up to the last "
+              "CCC median %u p95 %u max %u; candidates dropped by the budget %u\n",
+              at(t.all, 0.5), at(t.all, 0.95), t.all.back(), at(t.needed, 0.5), at(t.needed, 0.95), t.needed.back(),
+              t.dropped);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const int frames = argc > 1 ? std::atoi(argv[1]) : 320;
@@ -27,14 +96,22 @@ int main(int argc, char** argv) {
   if (const char* e = std::getenv("BIASED")) params.kindBiasedMasks = std::atoi(e) != 0;
   if (const char* e = std::getenv("WINDOWS")) params.biasWindows = std::atoi(e) != 0;
   fe->setParams(params);
+  sim::CameraModel cam;  // FOCAL (percent) scales the focal length: larger CCCs (the pose sampler keeps them in view)
+  if (const char* e = std::getenv("FOCAL")) {
+    cam.fx *= std::atoi(e) / 100.0;
+    cam.fy *= std::atoi(e) / 100.0;
+  }
   int truths = 0, found5 = 0, falses = 0;
   double sq = 0;
+  std::vector<CentreError> errors;
+  WorkTally work;
   for (int i = 0; i < frames; ++i) {
-    const auto f = test::renderGoldenFrame(20261214, i, true);
+    const auto f = test::renderGoldenFrame(20261214, i, true, cam);
     if (!f) continue;
     app::FrontEndStats st;
     const auto& img = f->render.image;
     (void)fe->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out, st);
+    workOfFrame(*fe, *out, params, st, work);
     const Eigen::Vector3d n = f->render.platePoses[0].R.col(2);
     const Eigen::Vector3d los = f->render.platePoses[0].t.normalized();
     const double view = std::acos(std::abs(n.dot(los))) * 180 / M_PI;
@@ -64,6 +141,7 @@ int main(int argc, char** argv) {
         ++truths;
         found5 += found;
         if (found) sq += bestD * bestD;
+        if (found) errors.push_back({c.outerRadiusPx, bestD});
       }
       if (found) continue;
       for (const auto& k : fe->candidates()) {
@@ -87,6 +165,8 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("recall %d/%d = %.4f rms %.4f\n", found5, truths, double(found5) / truths, std::sqrt(sq / found5));
+  printErrorStats(errors);
+  printWork(work);
   if (std::getenv("CLUTTER")) {
     for (int i = 0; i < 100; ++i) {
       const auto f = test::renderGoldenFrame(20261214 + 1, i, false);

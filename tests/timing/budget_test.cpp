@@ -137,6 +137,9 @@ TEST_F(TimingBudget, RingsFillTheCandidateAndRecogniserCapacities) {
   EXPECT_GT(run.fact("api.rings", "candidate_overflow"), 0);
   EXPECT_GT(run.fact("api.rings", "refinement_dropped"), 0) << "kMaxRefinementPixels ends the refinement";
   EXPECT_GT(run.fact("api.rings", "cccs"), 16) << "the candidates within the budget refined";
+  // the refinement's work bound ends the rings frame at ~67 of its 300 CCCs (r2 = 9 px: 19 k pixel equivalents
+  // each), more than kMaxTargetCccs of them white
+  EXPECT_LE(run.fact("api.rings", "cccs"), 80) << "refinementPixelBudget bounds the CCCs refined";
   EXPECT_GT(run.fact("api.rings", "cccs_dropped"), 0) << "more than kMaxTargetCccs white CCCs";
   EXPECT_EQ(run.fact("api.rings", "quad_cap_hit"), 1) << "the recogniser's search ended at kMaxQuadTests";
   EXPECT_GE(run.fact("loop.rings", "loop_candidate_overflows"), 1);

@@ -99,12 +99,16 @@ inline constexpr uint32_t kMaxPairingShapeTests = uint32_t(kMaxCccCandidates);
 /// instructions at most). Without it a frame of long thin diagonal rings would make every walk read most of the
 /// frame's runs.
 inline constexpr uint32_t kMaxPairingMomentWork = 16384;
-/// Pixels the refinement may read per frame (vision/refinement_budget.hpp: three times each candidate's widest zone
-/// box): half the frame's pixels plus 64 k, so that a small frame still refines a few large CCCs. 640x480: 219 k,
-/// while a typical golden frame needs 20-60 k (5-13 CCCs of r2 5-25 px), 42 CCCs (a full target file's 2 patterns
-/// + 32 fiducials) of r2 ~ 15 px fit, or 5 of r2 ~ 50 px at 1280x1024 (300 mm).
+/// Work the refinement may do per frame, in pixel equivalents (vision/refinement_budget.hpp: a candidate's rows
+/// walked x (box width + 120) + 1400; ~5 x86 instructions each): four times the frame's pixels plus 64 k, so that
+/// a small frame still refines a few large CCCs and a full target file fits. 640x480: 1.29 M, while the 320 golden
+/// frames (ccc_miss_report) need 140 k median, 251 k p95, 399 k at most (5-13 CCCs of r2 5-25 px and the clutter's
+/// candidates), views as close as the tracked session's (FOCAL=550: r2 20-60 px) 521 k at most, and a full target
+/// file's 42 CCCs (2 patterns + 32 fiducials) at r2 ~ 15 px (29 k each) 1.2 M; 67 rings of r2 = 9 px (19 k each)
+/// or 15 CCCs of r2 = 50 px (85 k each). At twice the pixels (680 k) that target file would lose CCCs. A
+/// candidate's work is bounded (r2 <= 128 px: 149 k).
 constexpr uint32_t refinementPixelBudget(int width, int height) {
-  return uint32_t(width) * uint32_t(height) / 2 + 65536;
+  return 4 * uint32_t(width) * uint32_t(height) + 65536;
 }
 inline constexpr uint32_t kMaxRefinementPixels = refinementPixelBudget(kMaxFrameWidth, kMaxFrameHeight);
 /// CCCs the front end reports per frame: every candidate can at most become one CCC.
