@@ -103,7 +103,8 @@ def main():
                     us = sum(t for (f, s), t in times.items() if f == frame)
                 budget = stage_budget.get(stage)
                 flag = "" if budget is None or n <= budget else " **over**"
-                print(f"| {frame} | {stage} | {us:.1f} | {n:,} | {n * cpi:,.0f} | {n * cpi / hz * 1e3:.2f} | "
+                shown = "-" if us is None else f"{us:.1f}"  # counted but not timed natively (a probe mismatch)
+                print(f"| {frame} | {stage} | {shown} | {n:,} | {n * cpi:,.0f} | {n * cpi / hz * 1e3:.2f} | "
                       f"{'' if budget is None else f'{budget:,.0f}'}{flag} |")
         print()
     return 0
