@@ -45,14 +45,6 @@ bool pairRadiiFit(const vision::Ccc& c, Q32 rMean, Q32 ratioMax) {
   return r <= rMean * ratioMax && r * ratioMax >= rMean;
 }
 
-/// Both corners strictly on one side of the line, each between minOffset and maxOffset from it (in units of
-/// |cross| = distance * chord length), and within ratioMax of each other.
-bool sameSignAll(const std::array<IPoint, 4>& q, int sense) {
-  for (int i = 0; i < 4; ++i)
-    if (signOf(cross(q[i], q[(i + 1) % 4], q[(i + 2) % 4])) != sense) return false;
-  return true;
-}
-
 }  // namespace
 
 bool Recogniser::preparePatterns(const TargetModel& model) {
@@ -271,10 +263,15 @@ void Recogniser::searchPairs(int e0, int mid, int e1) {
       // The other corners lie on the side the model's turning sense puts them: that end of the chord is P0.
       const bool forward = signOf(ca.s) == sense_;
       const int i0 = forward ? e0 : e1, i1 = forward ? e1 : e0, a = ca.index, b = cb.index;
+      // Convex with the model's sense, as i0 i1 a b or i0 i1 b a. The turns at i0 and i1 have that sense already
+      // (both corners on the sense side of the chord, checked above); the two others are the signed areas of
+      // (i1, a, b) and (a, b, i0), and swapping a and b negates both exactly: two crosses decide both orders.
+      const int t1 = signOf(cross(ipt(cccs_[i1]), ipt(cccs_[a]), ipt(cccs_[b])));
+      const int t2 = signOf(cross(ipt(cccs_[a]), ipt(cccs_[b]), ipt(cccs_[i0])));
       std::array<int, 5> quad{};
-      if (sameSignAll({ipt(cccs_[i0]), ipt(cccs_[i1]), ipt(cccs_[a]), ipt(cccs_[b])}, sense_)) {
+      if (t1 == sense_ && t2 == sense_) {
         quad = {i0, i1, a, b, mid};
-      } else if (sameSignAll({ipt(cccs_[i0]), ipt(cccs_[i1]), ipt(cccs_[b]), ipt(cccs_[a])}, sense_)) {
+      } else if (t1 == -sense_ && t2 == -sense_) {
         quad = {i0, i1, b, a, mid};
       } else {
         ++stats_.convexRejected;
