@@ -25,22 +25,25 @@ bool squareToQuad(const std::array<Point2, 4>& q, SquareHomography& out) {
 
 // H^-1 is proportional to the adjugate of [[a b c] [d e f] [g h 1]]; the common factor cancels in u'/w', v'/w'.
 // With c = f = 0 (q0 at the origin, as the recogniser passes its quads) the terms with c or f vanish and the
-// products by one are exact, so the short form below gives the same bits with 12 products instead of 18.
-bool quadToSquare(const SquareHomography& m, const Point2& p, Point2& uv) {
+// products by one are exact, so the short form gives the same bits with 12 products instead of 18.
+bool projectToSquare(const SquareHomography& m, const Point2& p, SquarePoint& out) {
   if (m.c.raw() == 0 && m.f.raw() == 0) {
-    const Q32 u = m.e * p.x + (-m.b) * p.y;
-    const Q32 v = (-m.d) * p.x + m.a * p.y;
-    const Q32 w = (m.d * m.h - m.e * m.g) * p.x + (m.b * m.g - m.a * m.h) * p.y + (m.a * m.e - m.b * m.d);
-    if (w.raw() == 0) return false;
-    uv = Point2{u / w, v / w};
-    return true;
+    out.u = m.e * p.x + (-m.b) * p.y;
+    out.v = (-m.d) * p.x + m.a * p.y;
+    out.w = (m.d * m.h - m.e * m.g) * p.x + (m.b * m.g - m.a * m.h) * p.y + (m.a * m.e - m.b * m.d);
+    return out.w.raw() != 0;
   }
   const Q32 one = Q32(1);
-  const Q32 u = (m.e * one - m.f * m.h) * p.x + (m.c * m.h - m.b * one) * p.y + (m.b * m.f - m.c * m.e);
-  const Q32 v = (m.f * m.g - m.d * one) * p.x + (m.a * one - m.c * m.g) * p.y + (m.c * m.d - m.a * m.f);
-  const Q32 w = (m.d * m.h - m.e * m.g) * p.x + (m.b * m.g - m.a * m.h) * p.y + (m.a * m.e - m.b * m.d);
-  if (w.raw() == 0) return false;
-  uv = Point2{u / w, v / w};
+  out.u = (m.e * one - m.f * m.h) * p.x + (m.c * m.h - m.b * one) * p.y + (m.b * m.f - m.c * m.e);
+  out.v = (m.f * m.g - m.d * one) * p.x + (m.a * one - m.c * m.g) * p.y + (m.c * m.d - m.a * m.f);
+  out.w = (m.d * m.h - m.e * m.g) * p.x + (m.b * m.g - m.a * m.h) * p.y + (m.a * m.e - m.b * m.d);
+  return out.w.raw() != 0;
+}
+
+bool quadToSquare(const SquareHomography& m, const Point2& p, Point2& uv) {
+  SquarePoint h;
+  if (!projectToSquare(m, p, h)) return false;
+  uv = Point2{h.u / h.w, h.v / h.w};
   return true;
 }
 

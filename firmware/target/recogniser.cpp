@@ -292,11 +292,20 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx) {
   std::array<Point2, 4> quad;
   for (int i = 0; i < 4; ++i) quad[i] = localUnits(cccs_[idx[i]], origin);
   SquareHomography hom;
-  Point2 uv;
-  if (!squareToQuad(quad, hom) || !quadToSquare(hom, localUnits(cccs_[idx[4]], origin), uv)) {
+  SquarePoint h;
+  if (!squareToQuad(quad, hom) || !projectToSquare(hom, localUnits(cccs_[idx[4]], origin), h)) {
     ++stats_.patternRejected;
     return;
   }
+  // u first: most quads miss every pattern's u window, and then v's division is not needed.
+  const Q32 u = h.u / h.w;
+  bool uFits = false;
+  for (std::size_t p = 0; p < patterns_.size(); ++p) uFits = uFits || abs(u - patterns_[p].u) <= params_.sideTolU;
+  if (!uFits) {
+    ++stats_.patternRejected;
+    return;
+  }
+  const Point2 uv{u, h.v / h.w};
   int best = -1;
   Q32 bestScore = Q32::max();
   for (std::size_t p = 0; p < patterns_.size(); ++p) {

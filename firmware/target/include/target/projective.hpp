@@ -24,6 +24,15 @@ struct SquareHomography {
 /// The homography of the unit square onto quad q0..q3; false when q1, q2, q3 are (nearly) colinear.
 bool squareToQuad(const std::array<Point2, 4>& quad, SquareHomography& out);
 
+/// Homogeneous square coordinates of an image point under H^-1 (adjugate rows): (u, v) = (u / w, v / w).
+struct SquarePoint {
+  Q32 u, v, w;
+};
+
+/// The homogeneous (u, v, w) of image point p under H^-1; false when w = 0 (p maps to infinity). Callers that can
+/// reject on u alone divide v only for the survivors; the bits are those of quadToSquare.
+bool projectToSquare(const SquareHomography& hom, const Point2& p, SquarePoint& out);
+
 /// Projective coordinates (u, v) of image point p under H^-1; false when p maps to infinity.
 bool quadToSquare(const SquareHomography& hom, const Point2& p, Point2& uv);
 
