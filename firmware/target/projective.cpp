@@ -1,5 +1,7 @@
 #include "target/projective.hpp"
 
+#include <algorithm>
+
 namespace arreg::target {
 
 // Derivation: with (u,v) = (0,0) -> q0 the denominator is 1, so c = x0 and f = y0. (1,0) -> q1 gives
@@ -45,6 +47,40 @@ bool quadToSquare(const SquareHomography& m, const Point2& p, Point2& uv) {
   if (!projectToSquare(m, p, h)) return false;
   uv = Point2{h.u / h.w, h.v / h.w};
   return true;
+}
+
+namespace {
+using I128 = Int128;
+int64_t crossL(LocalQ16 a, LocalQ16 b) { return a.x * b.y - a.y * b.x; }
+LocalQ16 minus(LocalQ16 a, LocalQ16 b) { return {a.x - b.x, a.y - b.y}; }
+LocalQ16 toQ8(LocalQ16 a) { return {a.x >> 8, a.y >> 8}; }
+int64_t abs64(int64_t v) { return v < 0 ? -v : v; }
+/// a and b (|a|, |b| < 2^88) shifted right alike to fit 19 bits: their ratio kept to 2^-18.
+void fit19(I128& a, I128& b) {
+  const I128 m = (a < 0 ? -a : a) | (b < 0 ? -b : b);
+  const uint64_t hi = uint64_t(m >> 64), lo = uint64_t(m);
+  const int bits = hi != 0 ? 64 + int(std::bit_width(hi)) : int(std::bit_width(lo));
+  if (bits > 19) a >>= bits - 19, b >>= bits - 19;
+}
+}  // namespace
+
+// Coordinates at 1/256 px (|x| < 2^21 for the +-4096 px the recogniser allows): crosses < 2^43, A and B < 2^88
+// cut to 19 bits, so N = A l03 and D = B l12 + N stay below 2^63 and N 2^32, lo D (|lo| < 2^36) fit 2^127.
+bool sideUMayLieIn(const std::array<LocalQ16, 3>& q123, LocalQ16 p, const Q32* lo, const Q32* hi, int windows) {
+  const LocalQ16 q1 = toQ8(q123[0]), q2 = toQ8(q123[1]), q3 = toQ8(q123[2]), pp = toQ8(p);
+  const LocalQ16 d32 = minus(q2, q3), d21 = minus(q2, q1);
+  const int64_t sn = crossL(d32, q3), sd = crossL(d32, q1);
+  I128 a = I128(sd - sn) * crossL(d21, q1), b = I128(sn) * crossL(q3, q1);
+  fit19(a, b);
+  int64_t n = int64_t(a) * crossL(q3, pp);
+  const int64_t t = int64_t(b) * crossL(d21, minus(pp, q1));
+  int64_t d = t + n;
+  if (abs64(d) <= ((abs64(t) + abs64(n)) >> 16)) return true;  // near u = infinity (or degenerate): no estimate
+  if (d < 0) n = -n, d = -d;
+  const I128 n32 = I128(n) << 32;
+  for (int w = 0; w < windows; ++w)
+    if (n32 >= I128(lo[w].raw()) * d && n32 <= I128(hi[w].raw()) * d) return true;
+  return false;
 }
 
 }  // namespace arreg::target

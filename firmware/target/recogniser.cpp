@@ -7,6 +7,10 @@ namespace {
 
 using I128 = Int128;
 constexpr int kMaxCoordinatePx = 4096;
+/// Widening of each pattern's u window for the estimate of sideUMayLieIn (1/256 px inputs): over 350 k random
+/// convex quadrilaterals (recogniser_property_test) the estimate and the Q32 u differ by < 0.0125 but for one
+/// near-degenerate shape (< 0.025). The margin is an empirical bound, not a proof: that test guards it.
+const Q32 kUPrefilterMargin = Q32::fromRatio(5, 100);
 
 // Exact integer geometry on the Q16 raw centres (|raw| <= 2^28 for centres within kMaxCoordinatePx, so
 // differences fit 2^29, products 2^58 and squares of products 2^116: int64_t for first-order terms, __int128 for
@@ -74,6 +78,8 @@ bool Recogniser::preparePatterns(const TargetModel& model) {
     if (patterns_.empty() || lo < sideToRing2Lo_) sideToRing2Lo_ = lo;
     if (patterns_.empty() || hi > sideToRing2Hi_) sideToRing2Hi_ = hi;
     sense_ = sense;
+    uLo_[patterns_.size() % uLo_.size()] = uv.x - params_.sideTolU - kUPrefilterMargin;
+    uHi_[patterns_.size() % uHi_.size()] = uv.x + params_.sideTolU + kUPrefilterMargin;
     if (!patterns_.push_back(frame)) return false;
   }
   return true;
@@ -289,6 +295,11 @@ void Recogniser::searchPairs(int e0, int mid, int e1) {
 
 void Recogniser::tryQuad(const std::array<int, 5>& idx) {
   const IPoint origin = ipt(cccs_[idx[0]]);
+  const auto rel = [&](int i) { return LocalQ16{cccs_[idx[i]].x.raw() - origin.x, cccs_[idx[i]].y.raw() - origin.y}; };
+  if (!sideUMayLieIn({rel(1), rel(2), rel(3)}, rel(4), uLo_.data(), uHi_.data(), int(patterns_.size()))) {
+    ++stats_.patternRejected;  // P4 surely outside every pattern's u window: the homography below would say so
+    return;
+  }
   std::array<Point2, 4> quad;
   for (int i = 0; i < 4; ++i) quad[i] = localUnits(cccs_[idx[i]], origin);
   SquareHomography hom;

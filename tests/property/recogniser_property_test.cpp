@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "synth_target.hpp"
+#include "target/projective.hpp"
 #include "target/recogniser.hpp"
 
 namespace arreg::target {
@@ -126,6 +128,64 @@ TEST(RecogniserProperty, InputOrderNeverChangesTheResult) {
               static_cast<unsigned long long>(kSeed + 1), checked, bothFound);
   EXPECT_EQ(checked, 2000);
   EXPECT_GE(bothFound, 190);  // the scenes must exercise two targets, not just agree on finding nothing
+}
+
+// sideUMayLieIn, the recogniser's division-free rejection before the homography, must never reject a
+// quadrilateral whose Q32 homography puts P4 inside a window: over 350 k random convex quadrilaterals (any
+// perspective the corner search lets through, P4 up to 1.5 px off the side), a window of the recogniser's margin
+// (0.05) around the Q32 u is always accepted, one of a quarter of it nearly always, and one beside it rejected.
+TEST(RecogniserProperty, PrefilterNeverRejectsWhatTheHomographyAccepts) {
+  std::mt19937_64 rng(777020);
+  std::uniform_real_distribution<double> ux(0, 640), uy(0, 480), unit(0, 1), off(0.1, 3.0), noise(-1.5, 1.5);
+  const Q32 m = Q32::fromRatio(5, 100);  // the recogniser's kUPrefilterMargin
+  int tested = 0, missed = 0, missedQuarter = 0, sharp = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    const double x0 = ux(rng), y0 = uy(rng), x1 = ux(rng), y1 = uy(rng);
+    const double len = std::hypot(x1 - x0, y1 - y0);
+    if (len < 20) continue;
+    const double nx = -(y1 - y0) / len, ny = (x1 - x0) / len;  // sense side
+    const double o2 = off(rng) * len, o3 = off(rng) * len, s2 = unit(rng) * 1.6 - 0.3, s3 = unit(rng) * 1.6 - 0.3;
+    const double px[4] = {x0, x1, x0 + s2 * (x1 - x0) + o2 * nx, x0 + s3 * (x1 - x0) + o3 * nx};
+    const double py[4] = {y0, y1, y0 + s2 * (y1 - y0) + o2 * ny, y0 + s3 * (y1 - y0) + o3 * ny};
+    const double t = 0.1 + 0.8 * unit(rng), e = noise(rng);
+    const double p4x = x0 + t * (x1 - x0) + e * nx, p4y = y0 + t * (y1 - y0) + e * ny;
+    bool convex = true;
+    for (int k = 0; k < 4; ++k) {
+      const int a = k, b = (k + 1) % 4, c = (k + 2) % 4;
+      const double cr = (px[b] - px[a]) * (py[c] - py[b]) - (py[b] - py[a]) * (px[c] - px[b]);
+      convex = convex && cr > 0;
+    }
+    if (!convex) continue;
+    std::array<LocalQ16, 5> loc;  // Q16 raw relative to q0, as the recogniser passes them
+    const Q16 qx0 = test::fromDouble<Q16>(x0), qy0 = test::fromDouble<Q16>(y0);
+    for (int k = 0; k < 5; ++k) {
+      const double x = k < 4 ? px[k] : p4x, y = k < 4 ? py[k] : p4y;
+      loc[k] = {test::fromDouble<Q16>(x).raw() - qx0.raw(), test::fromDouble<Q16>(y).raw() - qy0.raw()};
+    }
+    std::array<Point2, 4> quad;
+    for (int k = 0; k < 4; ++k) quad[k] = {Q32::fromRaw(loc[k].x * 1024), Q32::fromRaw(loc[k].y * 1024)};
+    SquareHomography hom;
+    Point2 uv;
+    if (!squareToQuad(quad, hom) ||
+        !quadToSquare(hom, {Q32::fromRaw(loc[4].x * 1024), Q32::fromRaw(loc[4].y * 1024)}, uv))
+      continue;
+    ++tested;
+    const Q32 lo = uv.x - m, hi = uv.x + m, loQ = uv.x - m / Q32(4), hiQ = uv.x + m / Q32(4);
+    if (!sideUMayLieIn({loc[1], loc[2], loc[3]}, loc[4], &lo, &hi, 1)) {
+      ++missed;
+      std::printf("  quad %d: u %.6f rejected by the prefilter; side %.1f px, offsets %.2f %.2f, along %.2f %.2f\n", i,
+                  toDouble(uv.x), len, o2 / len, o3 / len, s2, s3);
+    }
+    missedQuarter += !sideUMayLieIn({loc[1], loc[2], loc[3]}, loc[4], &loQ, &hiQ, 1);
+    const Q32 lo2 = uv.x + m * Q32(3), hi2 = uv.x + m * Q32(5);
+    sharp += !sideUMayLieIn({loc[1], loc[2], loc[3]}, loc[4], &lo2, &hi2, 1);
+  }
+  std::printf("prefilter: %d quadrilaterals, %d wrongly rejected at the margin +-0.05, %d at +-0.0125, %d rejected "
+              "0.15 beside\n", tested, missed, missedQuarter, sharp);
+  EXPECT_GT(tested, 300000);
+  EXPECT_EQ(missed, 0);
+  EXPECT_LE(missedQuarter, 5);  // the margin is 4x the error seen but for a handful of near-degenerate shapes
+  EXPECT_GT(sharp, tested * 9 / 10);  // the estimate rejects (it is not a test that always says maybe)
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 /// Range: corner coordinates |q| < 1000 units (callers pass pixels or mm divided by 64 and centred), so that
 /// the adjugate's products (units^3) stay below 1e9.
 #include <array>
+#include <bit>
+#include <cstdint>
 
 #include "core/fixed.hpp"
 #include "core/geometry.hpp"
@@ -35,6 +37,20 @@ bool projectToSquare(const SquareHomography& hom, const Point2& p, SquarePoint& 
 
 /// Projective coordinates (u, v) of image point p under H^-1; false when p maps to infinity.
 bool quadToSquare(const SquareHomography& hom, const Point2& p, Point2& uv);
+
+/// An integer point: Q16 raw pixel coordinates relative to a quadrilateral's q0 (|x|, |y| < 2^29).
+struct LocalQ16 {
+  int64_t x, y;
+};
+
+/// A division-free estimate of p's u in the frame of q0 (the origin), q1, q2, q3, for rejecting a quadrilateral
+/// before its homography: u = A l03(p) / (B l12(p) + A l03(p)), where l03, l12 are the lines u = 0 (q0 q3) and
+/// u = 1 (q1 q2) and A : B puts u = infinity through the vanishing point of q0 q1 and q3 q2. Inputs are truncated
+/// to 1/256 px and the products renormalised, so the estimate is not the Q32 homography's u to the bit: callers
+/// widen their windows by a margin (tests/property/recogniser_property_test.cpp checks the margin never rejects a
+/// quadrilateral whose Q32 u is inside). True when u may lie in [lo, hi] (also when the estimate is
+/// ill-conditioned: p near the line u = infinity).
+bool sideUMayLieIn(const std::array<LocalQ16, 3>& q123, LocalQ16 p, const Q32* lo, const Q32* hi, int windows);
 
 /// The denominator w = g u + h v + 1 at (u, v): proportional to depth for the image of a parallelogram.
 inline Q32 depthFactor(const SquareHomography& hom, const Point2& uv) { return hom.g * uv.x + hom.h * uv.y + Q32(1); }

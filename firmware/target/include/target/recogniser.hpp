@@ -175,6 +175,8 @@ class Recogniser {
   std::array<std::array<int64_t, limits::kMaxTargetCccs>, limits::kMaxTargetCccs> dist2_{};  ///< Q16 raw squared
   std::array<uint32_t, limits::kMaxTargetCccs> alike_{};  ///< bit j of alike_[i]: radii i, j alike
   int sense_ = 0;
+  /// Each pattern's u window widened by kUPrefilterMargin: the division-free rejection before the homography.
+  std::array<Q32, limits::kMaxPatterns> uLo_{}, uHi_{};
   Q32 sideToRing2Lo_, sideToRing2Hi_;  ///< bounds on (side length / ring radius)^2 over the patterns
   int64_t colinearRelDen_ = 100;       ///< 1 / params_.colinearTolRel, once per run
 };
