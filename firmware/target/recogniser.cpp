@@ -142,23 +142,25 @@ bool Recogniser::colinear(int e0, int mid, int e1, int64_t len2) const {
   return along >= margin && along <= len2 - margin;
 }
 
-/// Outer radii of CCCs i and j within radiusRatioMax of each other (true when either is unknown). Three radii are
-/// alike (max/min within the ratio) exactly when each pair of them is.
-bool Recogniser::radiiAlike(int i, int j) const {
-  const int64_t r0 = cccs_[i].outerRadiusPx.raw(), r1 = cccs_[j].outerRadiusPx.raw();
+/// Outer radii r0, r1 (Q16 raw) within radiusRatioMax of each other (true when either is unknown). Three radii are
+/// alike (max/min within the ratio) exactly when each pair of them is. Q32::fromInt(lo) * ratio is lo * ratio.raw()
+/// exactly (the low 32 bits of lo << 32 are zero), wrapped to 64 bits as that product would be.
+bool Recogniser::radiiAlike(int64_t r0, int64_t r1) const {
   const int64_t lo = std::min(r0, r1), hi = std::max(r0, r1);
-  return lo <= 0 || Q32::fromInt(hi) <= Q32::fromInt(lo) * params_.radiusRatioMax;
+  return lo <= 0 || hi * (int64_t(1) << 32) <= int64_t(uint64_t(lo) * uint64_t(params_.radiusRatioMax.raw()));
 }
 
 /// Pairwise tables of one run, O(n^2) once instead of per triple: squared distances and the radii-alike bits.
 void Recogniser::preparePairTables() {
   const int n = int(cccs_.size());
-  for (int i = 0; i < n; ++i) alike_[i] = 0;
+  std::array<IPoint, limits::kMaxTargetCccs> pt;
+  std::array<int64_t, limits::kMaxTargetCccs> radius;
+  for (int i = 0; i < n; ++i) pt[i] = ipt(cccs_[i]), radius[i] = cccs_[i].outerRadiusPx.raw(), alike_[i] = 0;
   for (int i = 0; i < n; ++i) {
     dist2_[i][i] = 0;
     for (int j = i + 1; j < n; ++j) {  // both tables are symmetric
-      dist2_[i][j] = dist2_[j][i] = dist2(ipt(cccs_[i]), ipt(cccs_[j]));
-      if (radiiAlike(i, j)) {
+      dist2_[i][j] = dist2_[j][i] = dist2(pt[i], pt[j]);
+      if (radiiAlike(radius[i], radius[j])) {
         alike_[i] |= 1u << j;
         alike_[j] |= 1u << i;
       }

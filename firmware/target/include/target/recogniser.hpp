@@ -151,7 +151,7 @@ class Recogniser {
   void collectCccs(const IVector<vision::Ccc>& cccs, const TargetModel& model);
   void searchTriples();
   bool colinear(int e0, int mid, int e1, int64_t len2) const;
-  bool radiiAlike(int i, int j) const;
+  bool radiiAlike(int64_t r0, int64_t r1) const;
   void preparePairTables();
   bool searchTriple(int i, int j, int k);
   struct Corner {
