@@ -250,7 +250,7 @@ std::size_t Recogniser::sideCorners(int e0, int mid, int e1, std::array<Corner, 
       ++stats_.sideRejected;
       continue;
     }
-    out[count++] = Corner{a, s};
+    out[count++] = Corner{a, s, s < 0 ? -s : s, cccs_[a].x.raw(), cccs_[a].y.raw()};
   }
   return count;
 }
@@ -259,23 +259,26 @@ void Recogniser::searchPairs(int e0, int mid, int e1) {
   std::array<Corner, limits::kMaxTargetCccs> corners;
   const std::size_t m = sideCorners(e0, mid, e1, corners);
   const int64_t ratioMax = params_.cornerOffsetRatioMax.roundToInt();
+  const IPoint pe0 = ipt(cccs_[e0]), pe1 = ipt(cccs_[e1]);
   for (std::size_t x = 0; x < m; ++x) {
     for (std::size_t y = x + 1; y < m; ++y) {
-      const Corner ca = corners[x], cb = corners[y];
+      const Corner& ca = corners[x];
+      const Corner& cb = corners[y];
       ++stats_.pairsTested;
-      const I128 da = ca.s < 0 ? -I128(ca.s) : I128(ca.s), db = cb.s < 0 ? -I128(cb.s) : I128(cb.s);
-      if (signOf(ca.s) != signOf(cb.s) || da > db * ratioMax || db > da * ratioMax) {
+      if (signOf(ca.s) != signOf(cb.s) || I128(ca.absS) > I128(cb.absS) * ratioMax ||
+          I128(cb.absS) > I128(ca.absS) * ratioMax) {
         ++stats_.sideRejected;
         continue;
       }
       // The other corners lie on the side the model's turning sense puts them: that end of the chord is P0.
       const bool forward = signOf(ca.s) == sense_;
       const int i0 = forward ? e0 : e1, i1 = forward ? e1 : e0, a = ca.index, b = cb.index;
+      const IPoint p0 = forward ? pe0 : pe1, p1 = forward ? pe1 : pe0, pa{ca.x, ca.y}, pb{cb.x, cb.y};
       // Convex with the model's sense, as i0 i1 a b or i0 i1 b a. The turns at i0 and i1 have that sense already
       // (both corners on the sense side of the chord, checked above); the two others are the signed areas of
       // (i1, a, b) and (a, b, i0), and swapping a and b negates both exactly: two crosses decide both orders.
-      const int t1 = signOf(cross(ipt(cccs_[i1]), ipt(cccs_[a]), ipt(cccs_[b])));
-      const int t2 = signOf(cross(ipt(cccs_[a]), ipt(cccs_[b]), ipt(cccs_[i0])));
+      const int t1 = signOf(cross(p1, pa, pb));
+      const int t2 = signOf(cross(pa, pb, p0));
       std::array<int, 5> quad{};
       if (t1 == sense_ && t2 == sense_) {
         quad = {i0, i1, a, b, mid};

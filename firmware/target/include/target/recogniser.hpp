@@ -157,6 +157,8 @@ class Recogniser {
   struct Corner {
     int index;  ///< into cccs_
     int64_t s;  ///< signed offset from the side's line: cross(P0, P1, corner), Q16 raw squared
+    int64_t absS;  ///< |s| (< 2^60)
+    int64_t x, y;  ///< the corner's centre, Q16 raw
   };
   std::size_t sideCorners(int e0, int mid, int e1, std::array<Corner, limits::kMaxTargetCccs>& out);
   bool sideToRingFits(int e0, int mid, int e1, int64_t len2) const;
