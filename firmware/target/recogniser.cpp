@@ -155,7 +155,12 @@ void Recogniser::preparePairTables() {
   const int n = int(cccs_.size());
   std::array<IPoint, limits::kMaxTargetCccs> pt;
   std::array<int64_t, limits::kMaxTargetCccs> radius;
-  for (int i = 0; i < n; ++i) pt[i] = ipt(cccs_[i]), radius[i] = cccs_[i].outerRadiusPx.raw(), alike_[i] = 0;
+  const Q32 inv64 = Q32::fromRatio(1, 64);
+  for (int i = 0; i < n; ++i) {
+    pt[i] = ipt(cccs_[i]), radius[i] = cccs_[i].outerRadiusPx.raw(), alike_[i] = 0;
+    const Q32 rl = cccs_[i].outerRadiusPx.convert<32, int64_t>() * inv64;  // radius in 64 px units
+    measured2_[i] = rl * rl;
+  }
   for (int i = 0; i < n; ++i) {
     dist2_[i][i] = 0;
     for (int j = i + 1; j < n; ++j) {  // both tables are symmetric
@@ -355,21 +360,21 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx) {
 
 bool Recogniser::radiiFit(const std::array<int, 5>& idx, const std::array<Point2, 5>& local,
                           const SquareHomography& hom, const Point2& uv, const PatternFrame& pattern) {
-  const std::array<Point2, 5> square = {Point2{Q32(), Q32()}, Point2{Q32(1), Q32()}, Point2{Q32(1), Q32(1)},
-                                        Point2{Q32(), Q32(1)}, uv};
+  // w = g u + h v + 1 at the square's corners (0,0), (1,0), (1,1), (0,1): products by 0 and 1 are exact, so these
+  // are the bits depthFactor gives.
+  const std::array<Q32, 5> depth = {Q32(1), hom.g + Q32(1), (hom.g + hom.h) + Q32(1), hom.h + Q32(1),
+                                    depthFactor(hom, uv)};
   const Q32 tol2 = params_.ringScaleTol * params_.ringScaleTol;
-  const Q32 inv64 = Q32::fromRatio(1, 64);
   Q32 kMin = Q32::max(), kMax = Q32::min();
   for (int i = 0; i < 5; ++i) {
     const Q16 r = cccs_[idx[i]].outerRadiusPx;
     if (r.raw() <= 0) return true;  // radii unknown: nothing to check
-    const Q32 w = depthFactor(hom, square[i]);
+    const Q32 w = depth[i];
     // Local area scale of the homography at (u, v): |det J| with J = [[a - g x, b - h x], [d - g y, e - h y]] / w.
     const Q32 x = local[i].x, y = local[i].y;
     const Q32 det = (hom.a - hom.g * x) * (hom.e - hom.h * y) - (hom.b - hom.h * x) * (hom.d - hom.g * y);
     const Q32 expected2 = (abs(det) / (w * w)) * pattern.ringAreaRatio;  // (64 px)^2
-    const Q32 rl = r.convert<32, int64_t>() * inv64;
-    const Q32 measured2 = rl * rl;
+    const Q32 measured2 = measured2_[idx[i]];  // (r / 64)^2, once per run
     if (measured2 > expected2 * tol2 || measured2 * tol2 < expected2) {
       ++stats_.scaleRejected;
       return false;

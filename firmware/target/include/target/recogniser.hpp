@@ -176,6 +176,7 @@ class Recogniser {
   StaticVector<TargetMatch, limits::kMaxTargetCandidates> alternates_;
   std::array<std::array<int64_t, limits::kMaxTargetCccs>, limits::kMaxTargetCccs> dist2_{};  ///< Q16 raw squared
   std::array<uint32_t, limits::kMaxTargetCccs> alike_{};  ///< bit j of alike_[i]: radii i, j alike
+  std::array<Q32, limits::kMaxTargetCccs> measured2_{};  ///< (outer radius / 64 px)^2 per CCC, for radiiFit
   int sense_ = 0;
   /// Each pattern's u window widened by kUPrefilterMargin: the division-free rejection before the homography.
   std::array<Q32, limits::kMaxPatterns> uLo_{}, uHi_{};
