@@ -303,11 +303,23 @@ void Recogniser::searchPairs(int e0, int mid, int e1) {
   }
 }
 
+/// P4's u may lie in a pattern's widened window (the division-free estimate); false: the homography would reject.
+bool Recogniser::p4MayFit(const std::array<int, 5>& idx, LocalQ16 origin) const {
+  const auto rel = [&](int i) { return LocalQ16{cccs_[idx[i]].x.raw() - origin.x, cccs_[idx[i]].y.raw() - origin.y}; };
+  return sideUMayLieIn({rel(1), rel(2), rel(3)}, rel(4), uLo_.data(), uHi_.data(), int(patterns_.size()));
+}
+
+/// P4's u within sideTolU of some pattern's.
+bool Recogniser::uFitsAnyPattern(Q32 u) const {
+  for (const PatternFrame& p : patterns_)
+    if (abs(u - p.u) <= params_.sideTolU) return true;
+  return false;
+}
+
 void Recogniser::tryQuad(const std::array<int, 5>& idx) {
   const IPoint origin = ipt(cccs_[idx[0]]);
-  const auto rel = [&](int i) { return LocalQ16{cccs_[idx[i]].x.raw() - origin.x, cccs_[idx[i]].y.raw() - origin.y}; };
-  if (!sideUMayLieIn({rel(1), rel(2), rel(3)}, rel(4), uLo_.data(), uHi_.data(), int(patterns_.size()))) {
-    ++stats_.patternRejected;  // P4 surely outside every pattern's u window: the homography below would say so
+  if (!p4MayFit(idx, {origin.x, origin.y})) {
+    ++stats_.patternRejected;
     return;
   }
   std::array<Point2, 4> quad;
@@ -320,9 +332,7 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx) {
   }
   // u first: most quads miss every pattern's u window, and then v's division is not needed.
   const Q32 u = h.u / h.w;
-  bool uFits = false;
-  for (std::size_t p = 0; p < patterns_.size(); ++p) uFits = uFits || abs(u - patterns_[p].u) <= params_.sideTolU;
-  if (!uFits) {
+  if (!uFitsAnyPattern(u)) {
     ++stats_.patternRejected;
     return;
   }

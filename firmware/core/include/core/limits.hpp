@@ -133,7 +133,7 @@ inline constexpr std::size_t kMaxColinearTriples = 16;
 /// (golden frames), but every side meets the other target's rings and clutter as plausible corners: two targets and
 /// 6 clutter rings need up to ~240 before both are found (recogniser_property_test: 96 % at 256, 86 % at 160, 50 % at
 /// 96; it asks 95 %). 256 cost up to ~251 k (lattice frame: 92 of them pass P4's place and reach the radii), over the
-/// target stage's 200 k design budget; rows 121 k, rings 135 k: see docs/timing_budget.md. Beyond it the search
+/// target stage's 200 k design budget; rows 123 k, rings 137 k: see docs/timing_budget.md. Beyond it the search
 /// stops and the cap is reported (RecogniserStats::quadCapHit).
 inline constexpr std::size_t kMaxQuadTests = 256;
 /// Candidate 5-point matches collected before overlapping ones are resolved: 2 per target in view (the true one

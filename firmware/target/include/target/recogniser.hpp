@@ -163,6 +163,8 @@ class Recogniser {
   std::size_t sideCorners(int e0, int mid, int e1, std::array<Corner, limits::kMaxTargetCccs>& out);
   bool sideToRingFits(int e0, int mid, int e1, int64_t len2) const;
   void searchPairs(int e0, int mid, int e1);
+  bool p4MayFit(const std::array<int, 5>& idx, LocalQ16 origin) const;
+  bool uFitsAnyPattern(Q32 u) const;
   void tryQuad(const std::array<int, 5>& idx);
   bool radiiFit(const std::array<int, 5>& idx, const std::array<Point2, 5>& local, const SquareHomography& hom,
                 const Point2& uv, const PatternFrame& pattern);
