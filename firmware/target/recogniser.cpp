@@ -7,6 +7,10 @@ namespace {
 
 using I128 = Int128;
 constexpr int kMaxCoordinatePx = 4096;
+/// Widening of each pattern's u window for the estimate of sideUMayLieIn (1/256 px inputs): over 350 k random
+/// convex quadrilaterals (recogniser_property_test) the estimate and the Q32 u differ by < 0.0125 but for one
+/// near-degenerate shape (< 0.025). The margin is an empirical bound, not a proof: that test guards it.
+const Q32 kUPrefilterMargin = Q32::fromRatio(5, 100);
 
 // Exact integer geometry on the Q16 raw centres (|raw| <= 2^28 for centres within kMaxCoordinatePx, so
 // differences fit 2^29, products 2^58 and squares of products 2^116: int64_t for first-order terms, __int128 for
@@ -45,14 +49,6 @@ bool pairRadiiFit(const vision::Ccc& c, Q32 rMean, Q32 ratioMax) {
   return r <= rMean * ratioMax && r * ratioMax >= rMean;
 }
 
-/// Both corners strictly on one side of the line, each between minOffset and maxOffset from it (in units of
-/// |cross| = distance * chord length), and within ratioMax of each other.
-bool sameSignAll(const std::array<IPoint, 4>& q, int sense) {
-  for (int i = 0; i < 4; ++i)
-    if (signOf(cross(q[i], q[(i + 1) % 4], q[(i + 2) % 4])) != sense) return false;
-  return true;
-}
-
 }  // namespace
 
 bool Recogniser::preparePatterns(const TargetModel& model) {
@@ -82,6 +78,8 @@ bool Recogniser::preparePatterns(const TargetModel& model) {
     if (patterns_.empty() || lo < sideToRing2Lo_) sideToRing2Lo_ = lo;
     if (patterns_.empty() || hi > sideToRing2Hi_) sideToRing2Hi_ = hi;
     sense_ = sense;
+    uLo_[patterns_.size() % uLo_.size()] = uv.x - params_.sideTolU - kUPrefilterMargin;
+    uHi_[patterns_.size() % uHi_.size()] = uv.x + params_.sideTolU + kUPrefilterMargin;
     if (!patterns_.push_back(frame)) return false;
   }
   return true;
@@ -144,23 +142,30 @@ bool Recogniser::colinear(int e0, int mid, int e1, int64_t len2) const {
   return along >= margin && along <= len2 - margin;
 }
 
-/// Outer radii of CCCs i and j within radiusRatioMax of each other (true when either is unknown). Three radii are
-/// alike (max/min within the ratio) exactly when each pair of them is.
-bool Recogniser::radiiAlike(int i, int j) const {
-  const int64_t r0 = cccs_[i].outerRadiusPx.raw(), r1 = cccs_[j].outerRadiusPx.raw();
+/// Outer radii r0, r1 (Q16 raw) within radiusRatioMax of each other (true when either is unknown). Three radii are
+/// alike (max/min within the ratio) exactly when each pair of them is. Q32::fromInt(lo) * ratio is lo * ratio.raw()
+/// exactly (the low 32 bits of lo << 32 are zero), wrapped to 64 bits as that product would be.
+bool Recogniser::radiiAlike(int64_t r0, int64_t r1) const {
   const int64_t lo = std::min(r0, r1), hi = std::max(r0, r1);
-  return lo <= 0 || Q32::fromInt(hi) <= Q32::fromInt(lo) * params_.radiusRatioMax;
+  return lo <= 0 || hi * (int64_t(1) << 32) <= int64_t(uint64_t(lo) * uint64_t(params_.radiusRatioMax.raw()));
 }
 
 /// Pairwise tables of one run, O(n^2) once instead of per triple: squared distances and the radii-alike bits.
 void Recogniser::preparePairTables() {
   const int n = int(cccs_.size());
-  for (int i = 0; i < n; ++i) alike_[i] = 0;
+  std::array<IPoint, limits::kMaxTargetCccs> pt;
+  std::array<int64_t, limits::kMaxTargetCccs> radius;
+  const Q32 inv64 = Q32::fromRatio(1, 64);
+  for (int i = 0; i < n; ++i) {
+    pt[i] = ipt(cccs_[i]), radius[i] = cccs_[i].outerRadiusPx.raw(), alike_[i] = 0;
+    const Q32 rl = cccs_[i].outerRadiusPx.convert<32, int64_t>() * inv64;  // radius in 64 px units
+    measured2_[i] = rl * rl;
+  }
   for (int i = 0; i < n; ++i) {
     dist2_[i][i] = 0;
     for (int j = i + 1; j < n; ++j) {  // both tables are symmetric
-      dist2_[i][j] = dist2_[j][i] = dist2(ipt(cccs_[i]), ipt(cccs_[j]));
-      if (radiiAlike(i, j)) {
+      dist2_[i][j] = dist2_[j][i] = dist2(pt[i], pt[j]);
+      if (radiiAlike(radius[i], radius[j])) {
         alike_[i] |= 1u << j;
         alike_[j] |= 1u << i;
       }
@@ -250,7 +255,7 @@ std::size_t Recogniser::sideCorners(int e0, int mid, int e1, std::array<Corner, 
       ++stats_.sideRejected;
       continue;
     }
-    out[count++] = Corner{a, s};
+    out[count++] = Corner{a, s, s < 0 ? -s : s, cccs_[a].x.raw(), cccs_[a].y.raw()};
   }
   return count;
 }
@@ -259,22 +264,30 @@ void Recogniser::searchPairs(int e0, int mid, int e1) {
   std::array<Corner, limits::kMaxTargetCccs> corners;
   const std::size_t m = sideCorners(e0, mid, e1, corners);
   const int64_t ratioMax = params_.cornerOffsetRatioMax.roundToInt();
+  const IPoint pe0 = ipt(cccs_[e0]), pe1 = ipt(cccs_[e1]);
   for (std::size_t x = 0; x < m; ++x) {
     for (std::size_t y = x + 1; y < m; ++y) {
-      const Corner ca = corners[x], cb = corners[y];
+      const Corner& ca = corners[x];
+      const Corner& cb = corners[y];
       ++stats_.pairsTested;
-      const I128 da = ca.s < 0 ? -I128(ca.s) : I128(ca.s), db = cb.s < 0 ? -I128(cb.s) : I128(cb.s);
-      if (signOf(ca.s) != signOf(cb.s) || da > db * ratioMax || db > da * ratioMax) {
+      if (signOf(ca.s) != signOf(cb.s) || I128(ca.absS) > I128(cb.absS) * ratioMax ||
+          I128(cb.absS) > I128(ca.absS) * ratioMax) {
         ++stats_.sideRejected;
         continue;
       }
       // The other corners lie on the side the model's turning sense puts them: that end of the chord is P0.
       const bool forward = signOf(ca.s) == sense_;
       const int i0 = forward ? e0 : e1, i1 = forward ? e1 : e0, a = ca.index, b = cb.index;
+      const IPoint p0 = forward ? pe0 : pe1, p1 = forward ? pe1 : pe0, pa{ca.x, ca.y}, pb{cb.x, cb.y};
+      // Convex with the model's sense, as i0 i1 a b or i0 i1 b a. The turns at i0 and i1 have that sense already
+      // (both corners on the sense side of the chord, checked above); the two others are the signed areas of
+      // (i1, a, b) and (a, b, i0), and swapping a and b negates both exactly: two crosses decide both orders.
+      const int t1 = signOf(cross(p1, pa, pb));
+      const int t2 = signOf(cross(pa, pb, p0));
       std::array<int, 5> quad{};
-      if (sameSignAll({ipt(cccs_[i0]), ipt(cccs_[i1]), ipt(cccs_[a]), ipt(cccs_[b])}, sense_)) {
+      if (t1 == sense_ && t2 == sense_) {
         quad = {i0, i1, a, b, mid};
-      } else if (sameSignAll({ipt(cccs_[i0]), ipt(cccs_[i1]), ipt(cccs_[b]), ipt(cccs_[a])}, sense_)) {
+      } else if (t1 == -sense_ && t2 == -sense_) {
         quad = {i0, i1, b, a, mid};
       } else {
         ++stats_.convexRejected;
@@ -290,16 +303,40 @@ void Recogniser::searchPairs(int e0, int mid, int e1) {
   }
 }
 
+/// P4's u may lie in a pattern's widened window (the division-free estimate); false: the homography would reject.
+bool Recogniser::p4MayFit(const std::array<int, 5>& idx, LocalQ16 origin) const {
+  const auto rel = [&](int i) { return LocalQ16{cccs_[idx[i]].x.raw() - origin.x, cccs_[idx[i]].y.raw() - origin.y}; };
+  return sideUMayLieIn({rel(1), rel(2), rel(3)}, rel(4), uLo_.data(), uHi_.data(), int(patterns_.size()));
+}
+
+/// P4's u within sideTolU of some pattern's.
+bool Recogniser::uFitsAnyPattern(Q32 u) const {
+  for (const PatternFrame& p : patterns_)
+    if (abs(u - p.u) <= params_.sideTolU) return true;
+  return false;
+}
+
 void Recogniser::tryQuad(const std::array<int, 5>& idx) {
   const IPoint origin = ipt(cccs_[idx[0]]);
-  std::array<Point2, 4> quad;
-  for (int i = 0; i < 4; ++i) quad[i] = localUnits(cccs_[idx[i]], origin);
-  SquareHomography hom;
-  Point2 uv;
-  if (!squareToQuad(quad, hom) || !quadToSquare(hom, localUnits(cccs_[idx[4]], origin), uv)) {
+  if (!p4MayFit(idx, {origin.x, origin.y})) {
     ++stats_.patternRejected;
     return;
   }
+  std::array<Point2, 4> quad;
+  for (int i = 0; i < 4; ++i) quad[i] = localUnits(cccs_[idx[i]], origin);
+  SquareHomography hom;
+  SquarePoint h;
+  if (!squareToQuad(quad, hom) || !projectToSquare(hom, localUnits(cccs_[idx[4]], origin), h)) {
+    ++stats_.patternRejected;
+    return;
+  }
+  // u first: most quads miss every pattern's u window, and then v's division is not needed.
+  const Q32 u = h.u / h.w;
+  if (!uFitsAnyPattern(u)) {
+    ++stats_.patternRejected;
+    return;
+  }
+  const Point2 uv{u, h.v / h.w};
   int best = -1;
   Q32 bestScore = Q32::max();
   for (std::size_t p = 0; p < patterns_.size(); ++p) {
@@ -333,21 +370,21 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx) {
 
 bool Recogniser::radiiFit(const std::array<int, 5>& idx, const std::array<Point2, 5>& local,
                           const SquareHomography& hom, const Point2& uv, const PatternFrame& pattern) {
-  const std::array<Point2, 5> square = {Point2{Q32(), Q32()}, Point2{Q32(1), Q32()}, Point2{Q32(1), Q32(1)},
-                                        Point2{Q32(), Q32(1)}, uv};
+  // w = g u + h v + 1 at the square's corners (0,0), (1,0), (1,1), (0,1): products by 0 and 1 are exact, so these
+  // are the bits depthFactor gives.
+  const std::array<Q32, 5> depth = {Q32(1), hom.g + Q32(1), (hom.g + hom.h) + Q32(1), hom.h + Q32(1),
+                                    depthFactor(hom, uv)};
   const Q32 tol2 = params_.ringScaleTol * params_.ringScaleTol;
-  const Q32 inv64 = Q32::fromRatio(1, 64);
   Q32 kMin = Q32::max(), kMax = Q32::min();
   for (int i = 0; i < 5; ++i) {
     const Q16 r = cccs_[idx[i]].outerRadiusPx;
     if (r.raw() <= 0) return true;  // radii unknown: nothing to check
-    const Q32 w = depthFactor(hom, square[i]);
+    const Q32 w = depth[i];
     // Local area scale of the homography at (u, v): |det J| with J = [[a - g x, b - h x], [d - g y, e - h y]] / w.
     const Q32 x = local[i].x, y = local[i].y;
     const Q32 det = (hom.a - hom.g * x) * (hom.e - hom.h * y) - (hom.b - hom.h * x) * (hom.d - hom.g * y);
     const Q32 expected2 = (abs(det) / (w * w)) * pattern.ringAreaRatio;  // (64 px)^2
-    const Q32 rl = r.convert<32, int64_t>() * inv64;
-    const Q32 measured2 = rl * rl;
+    const Q32 measured2 = measured2_[idx[i]];  // (r / 64)^2, once per run
     if (measured2 > expected2 * tol2 || measured2 * tol2 < expected2) {
       ++stats_.scaleRejected;
       return false;

@@ -151,16 +151,20 @@ class Recogniser {
   void collectCccs(const IVector<vision::Ccc>& cccs, const TargetModel& model);
   void searchTriples();
   bool colinear(int e0, int mid, int e1, int64_t len2) const;
-  bool radiiAlike(int i, int j) const;
+  bool radiiAlike(int64_t r0, int64_t r1) const;
   void preparePairTables();
   bool searchTriple(int i, int j, int k);
   struct Corner {
     int index;  ///< into cccs_
     int64_t s;  ///< signed offset from the side's line: cross(P0, P1, corner), Q16 raw squared
+    int64_t absS;  ///< |s| (< 2^60)
+    int64_t x, y;  ///< the corner's centre, Q16 raw
   };
   std::size_t sideCorners(int e0, int mid, int e1, std::array<Corner, limits::kMaxTargetCccs>& out);
   bool sideToRingFits(int e0, int mid, int e1, int64_t len2) const;
   void searchPairs(int e0, int mid, int e1);
+  bool p4MayFit(const std::array<int, 5>& idx, LocalQ16 origin) const;
+  bool uFitsAnyPattern(Q32 u) const;
   void tryQuad(const std::array<int, 5>& idx);
   bool radiiFit(const std::array<int, 5>& idx, const std::array<Point2, 5>& local, const SquareHomography& hom,
                 const Point2& uv, const PatternFrame& pattern);
@@ -174,7 +178,10 @@ class Recogniser {
   StaticVector<TargetMatch, limits::kMaxTargetCandidates> alternates_;
   std::array<std::array<int64_t, limits::kMaxTargetCccs>, limits::kMaxTargetCccs> dist2_{};  ///< Q16 raw squared
   std::array<uint32_t, limits::kMaxTargetCccs> alike_{};  ///< bit j of alike_[i]: radii i, j alike
+  std::array<Q32, limits::kMaxTargetCccs> measured2_{};  ///< (outer radius / 64 px)^2 per CCC, for radiiFit
   int sense_ = 0;
+  /// Each pattern's u window widened by kUPrefilterMargin: the division-free rejection before the homography.
+  std::array<Q32, limits::kMaxPatterns> uLo_{}, uHi_{};
   Q32 sideToRing2Lo_, sideToRing2Hi_;  ///< bounds on (side length / ring radius)^2 over the patterns
   int64_t colinearRelDen_ = 100;       ///< 1 / params_.colinearTolRel, once per run
 };
