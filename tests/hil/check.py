@@ -158,6 +158,10 @@ def main():
             # The fault run ends searching (vivid's test pattern after the reload: blinking), where the last value
             # depends on when the sampler stopped; the session run ends registered, LED steady on (arreg-fw turns
             # it off, and logs that, as it exits, after the sampler stopped).
+            if not faults and len(sampled) > 1 and sampled[-1] == 0 and led_log and led_log[-1] == 0:
+                # the sampler outlived arreg-fw and saw its exit's "off" (logged last): the state before it counts
+                while len(sampled) > 1 and sampled[-1] == 0:
+                    sampled.pop()
             check(bool(led_log) and bool(sampled) and (faults or (sampled[-1] == 1 and 1 in led_log))
                   and 2 <= len(compress(sampled)) <= len(compress(led_log)) + 1,
                   f"LED line (sim side) follows the logged status: {len(compress(sampled))} vs "
