@@ -65,8 +65,7 @@ void FrontEnd::publishCounters(FrontEndStats& stats) const {
 Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool white, bool black,
                                          FrontEndStats& stats, uint64_t& t, bool& fatal, int x0, int y0) {
   fatal = false;
-  const auto labelled = vision::run(vision::LabellingInput{&mask, runsLeft_}, labelling_);
-  runsLeft_ -= std::min(runsLeft_, uint32_t(labelling_.runs.size()));
+  const auto labelled = runBudget_.label(mask, labelling_);
   const uint64_t t1 = now();
   stats.labellingNs += t1 - t;
   t = t1;
@@ -100,10 +99,10 @@ Status<FrontEndError> FrontEnd::pairBiased(const vision::LumaView& frameLuma, Fr
                                            bool& fatal) {
   const int width = frameLuma.width, height = frameLuma.height;
   if (!params_.biasWindows) {  // whole masks (a comparison mode): each gets the frame's run budget
-    runsLeft_ = limits::labellingRunBudget(width, height);
+    runBudget_.reset(width, height);
     const auto w = pairMask(threshold_.whiteCccMask, true, false, stats, t, fatal);
     if (fatal) return w;
-    runsLeft_ = limits::labellingRunBudget(width, height);
+    runBudget_.reset(width, height);
     const auto b = pairMask(threshold_.blackCccMask, false, true, stats, t, fatal);
     return !w ? w : b;
   }
@@ -149,7 +148,7 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   merge_.clear();
   shapeTestsLeft_ = limits::kMaxPairingShapeTests;
   momentWorkLeft_ = limits::kMaxPairingMomentWork;
-  runsLeft_ = limits::labellingRunBudget(frame.width, frame.height);  // the mid-level mask and the bias windows
+  runBudget_.reset(frame.width, frame.height);  // the mid-level mask and the bias windows
   // the mid-level mask first (its candidates are kept over duplicates), then each kind from its biased mask
   bool fatal = false;
   Status<FrontEndError> paired = pairMask(morphology_.mask, true, true, stats, t, fatal);

@@ -135,7 +135,7 @@ class FrontEnd {
   vision::PackedMask alignedMask_;  ///< workspace: that window widened left to the tile grid
   uint32_t shapeTestsLeft_ = 0;    ///< this frame's pairing budget (limits::kMaxPairingShapeTests) still unused
   uint32_t momentWorkLeft_ = 0;    ///< and its moment-walk budget (limits::kMaxPairingMomentWork)
-  uint32_t runsLeft_ = 0;          ///< this frame's run budget (limits::labellingRunBudget) still unused
+  vision::FrameRunBudget runBudget_;  ///< this frame's run budget, over the mid-level mask and the bias windows
 };
 
 }  // namespace arreg::app

@@ -34,7 +34,7 @@ struct StageRig {
   vision::PackedMask windowMask, alignedMask;
   uint32_t shapeTestsLeft = 0;  ///< the frame's pairing budget, as app::FrontEnd keeps it
   uint32_t momentWorkLeft = 0;  ///< and its moment-walk budget
-  uint32_t runsLeft = 0;        ///< the frame's run budget (limits::labellingRunBudget), as app::FrontEnd keeps it
+  vision::FrameRunBudget runs;  ///< the frame's run budget, as app::FrontEnd keeps it
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
   TargetModel model;
   CameraIntrinsics camera = test::DCamera{}.toFixed();

@@ -22,13 +22,12 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   long long runOverflow = 0, componentOverflow = 0, candidateOverflow = 0, labelFailures = 0;
   bool labelled = false;
   const uint32_t runBudget = limits::labellingRunBudget(img.width, img.height);
-  runsLeft = runBudget;  // as app::FrontEnd: one budget for the mask and the windows
+  runs.reset(img.width, img.height);  // as app::FrontEnd: one budget for the mask and the windows
   labelling.runs.resetOverflow();  // the counters of this frame
   labelling.components.resetOverflow();
   marks.section(frame + ":labelling.mid",
-                [&] { labelled = vision::run(vision::LabellingInput{&morphology.mask, runsLeft}, labelling).isOk(); });
+                [&] { labelled = runs.label(morphology.mask, labelling).isOk(); });
   maxRuns = labelling.runs.size();
-  runsLeft -= std::min(runsLeft, uint32_t(labelling.runs.size()));
   maxComponents = labelling.components.size();
   runOverflow += labelling.runs.overflowCount();
   componentOverflow += labelling.components.overflowCount();
@@ -56,7 +55,7 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
     fact(frame, "bias_window_pixels", (long long)biasWindows.pixels);
     fact(frame, "bias_suspects_dropped", (long long)biasWindows.dropped);
     marks.section(frame + ":labelling.windows", [&] { labelWindows(luma, maxRuns, runOverflow); });
-    labelFailures += runsLeft == 0 && labelling.runs.overflowCount() != 0 ? 1 : 0;  // the frame's budget ran out
+    labelFailures += runs.spent() && labelling.runs.overflowCount() != 0 ? 1 : 0;  // the frame's budget ran out
   }
   cccs.clear();
   if (labelFailures == 0) {
@@ -72,7 +71,7 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
     fact(frame, "refinement_candidates", (long long)merged);
   }
   fact(frame, "runs_max", (long long)maxRuns);
-  fact(frame, "runs_frame", (long long)(runBudget - runsLeft));
+  fact(frame, "runs_frame", (long long)(runBudget - runs.left()));
   fact(frame, "run_budget", (long long)runBudget);
   fact(frame, "label_failures", labelFailures);
   fact(frame, "run_overflow", runOverflow);
@@ -89,11 +88,10 @@ void StageRig::labelWindows(const vision::LumaView& luma, std::size_t& maxRuns, 
     // as app::FrontEnd: a spent pairing budget skips the window before its threshold and labelling
     if (shapeTestsLeft == 0 || momentWorkLeft == 0) continue;
     if (!vision::biasWindowMask(luma, threshold, w, alignedMask, windowMask)) continue;
-    const bool ok = vision::run(vision::LabellingInput{&windowMask, runsLeft}, labelling).isOk();
+    const bool ok = runs.label(windowMask, labelling).isOk();
     maxRuns = std::max(maxRuns, labelling.runs.size());
-    runsLeft -= std::min(runsLeft, uint32_t(labelling.runs.size()));
     overflows += ok ? 0 : 1;
-    if (!ok && runsLeft == 0) return;  // the frame's run budget is spent: app::FrontEnd ends the frame
+    if (!ok && runs.spent()) return;  // the frame's run budget is spent: app::FrontEnd ends the frame
     if (!ok) continue;
     (void)vision::run(vision::PairingInput{&labelling, &windowMask, &params, w.white != 0, w.white == 0,
                                            shapeTestsLeft, momentWorkLeft},

@@ -125,6 +125,33 @@ TEST(Labelling, StopsAtTheCallersRunBudget) {
   EXPECT_FALSE(vision::run(vision::LabellingInput{&b->mask, 0}, b->out).isOk());
 }
 
+TEST(Labelling, FrameRunBudgetIsSharedByTheMasksOfAFrame) {
+  auto b = std::make_unique<Buffers>();
+  // 60 x 60, one colour change every 5 px: 12 runs a row, 720 in all; the budget of 60 x 60 is 600 runs
+  std::vector<uint8_t> bin(std::size_t(60) * 60);
+  for (std::size_t i = 0; i < bin.size(); ++i) bin[i] = (i % 60) / 5 % 2;
+  test::toMask(bin, 60, 60, b->mask);
+  std::vector<uint8_t> half(std::size_t(60) * 30);  // 12 runs a row, 360 in all
+  for (std::size_t i = 0; i < half.size(); ++i) half[i] = (i % 60) / 5 % 2;
+  auto smallMask = std::make_unique<vision::PackedMask>();
+  vision::PackedMask& small = *smallMask;
+  test::toMask(half, 60, 30, small);
+  vision::FrameRunBudget budget;
+  budget.reset(60, 60);
+  ASSERT_EQ(budget.left(), limits::labellingRunBudget(60, 60));
+  ASSERT_EQ(budget.left(), 600u);
+  ASSERT_TRUE(budget.label(small, b->out).isOk());
+  EXPECT_EQ(budget.left(), 240u) << "charged the 360 runs produced";
+  const auto s = budget.label(small, b->out);  // 360 more do not fit in 240
+  ASSERT_FALSE(s.isOk());
+  EXPECT_EQ(s.error(), vision::VisionError::kRunOverflow);
+  EXPECT_TRUE(budget.spent());
+  EXPECT_FALSE(budget.label(small, b->out).isOk()) << "a spent budget labels nothing";
+  budget.reset(60, 60);  // the next frame
+  EXPECT_FALSE(budget.label(b->mask, b->out).isOk()) << "720 runs exceed the frame's 600";
+  EXPECT_EQ(b->out.runs.size(), 600u);
+}
+
 TEST(Labelling, ReportsComponentOverflow) {
   auto b = std::make_unique<Buffers>();
   // isolated white pixels every 3rd column and row: 427 * 342 = 146k components > kMaxComponents

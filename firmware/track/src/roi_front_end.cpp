@@ -41,8 +41,7 @@ uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bo
                                   bool& fatal) {
   ++stats.masksLabelled;
   const uint64_t t0 = now();
-  fatal = !vision::run(vision::LabellingInput{&mask, runsLeft_}, labelling_);
-  runsLeft_ -= std::min(runsLeft_, uint32_t(labelling_.runs.size()));
+  fatal = !runBudget_.label(mask, labelling_);
   const uint64_t t1 = now();
   stats.labellingNs += t1 - t0;
   if (fatal) return 0;
@@ -105,7 +104,7 @@ Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Cc
   if (in.params->openSize > 1 || in.params->closeSize > 1) return RoiError::kUnsupported;
   const uint64_t t0 = now();
   windowParams_ = *in.params;
-  runsLeft_ = limits::labellingRunBudget(in.frame.width, in.frame.height);  // the full frame's, over all windows
+  runBudget_.reset(in.frame.width, in.frame.height);  // the full frame's, over all windows
   for (const RoiWindow& w : *in.windows)
     if (!valid(w, in.frame)) return RoiError::kBadInput;
   for (const RoiWindow& w : *in.windows) {

@@ -87,7 +87,7 @@ class RoiFrontEnd {
 
   hal::Clock* clock_;
   vision::Params windowParams_{};
-  uint32_t runsLeft_ = 0;  ///< the frame's run budget (limits::labellingRunBudget) still unused by the windows
+  vision::FrameRunBudget runBudget_;  ///< the full frame's run budget, over all windows
   WindowThreshold threshold_;
   vision::LabellingOutput labelling_;
   vision::PairingOutput pairing_;

@@ -19,6 +19,7 @@
 /// CCC's centre disc it is the ring. Cost: linear in the number of runs plus the words of the mask (about 67-70 x86-64
 /// instructions a run on typical 640x480 frames, word scan and compaction included; 86-89 with the moments summed
 /// per run), and at most in.maxRuns runs.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -92,5 +93,26 @@ uint32_t componentMoments(const LabellingOutput& out, uint32_t a, uint32_t b, Mo
 /// `components` count the refused element; the output is then unusable).
 /// Allowed in the frame loop; no allocation.
 Status<VisionError> run(const LabellingInput& in, LabellingOutput& out);
+
+/// One frame's run budget (limits::labellingRunBudget), shared by every mask labelled in that frame (the mid-level
+/// mask and the bias windows of app::FrontEnd, the ROI windows of track::RoiFrontEnd): each labelling may produce
+/// what is left and is charged what it produced. Allowed in the frame loop.
+class FrameRunBudget {
+ public:
+  /// A new frame of width x height px.
+  void reset(int width, int height) { left_ = limits::labellingRunBudget(width, height); }
+  /// run(LabellingInput{&mask, left()}, out), then charges the runs it produced (after an overflow: what it
+  /// labelled, which spends the budget).
+  Status<VisionError> label(const PackedMask& mask, LabellingOutput& out) {
+    const Status<VisionError> s = run(LabellingInput{&mask, left_}, out);
+    left_ -= std::min(left_, uint32_t(out.runs.size()));
+    return s;
+  }
+  uint32_t left() const { return left_; }
+  bool spent() const { return left_ == 0; }
+
+ private:
+  uint32_t left_ = 0;
+};
 
 }  // namespace arreg::vision
