@@ -1,12 +1,15 @@
 // Properties of the run-length labelling on random masks (seeds printed): RLE encode/decode round trip, component
 // areas add up to the per-colour pixel counts and both colours to the frame, moments (summed on demand from the
 // runs, componentMoments) add up to the frame's, and every component field (order, area, box, enclosing, colour,
-// border flag) and the moments, of a component alone and paired with the one around it, equal a naive flood fill's.
+// border flag) and the moments, of a component alone and paired with the one around it, equal a naive flood fill's;
+// likewise on combs, where one run joins hundreds of runs above in one row.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <random>
+#include <tuple>
 
 #include "ccc_painter.hpp"
 #include "mask_util.hpp"
@@ -167,6 +170,61 @@ TEST_F(LabellingProperty, EveryComponentFieldMatchesAFloodFill) {
       for (uint32_t k = b->out.rowStart[std::size_t(y)]; k < b->out.rowStart[std::size_t(y) + 1]; ++k) {
         const vision::Run& r = b->out.runs[k];
         for (int x = r.x0; x < r.x1; ++x) ASSERT_EQ(int(vision::componentOf(b->out, r)), labels[std::size_t(y) * w + x]);
+      }
+    }
+  }
+}
+
+/// Combs: teeth of one colour, each from a random row down to a bar across the bottom rows, so that one run of
+/// the bar joins up to every other run of the row above (640 of them at 1280 px and pitch 2: the labelling defers
+/// those joins to the end of the row, rowJoins). Randomly inverted in colour and flipped upside down (then the
+/// gaps between the teeth are what joins).
+std::vector<uint8_t> combMask(std::mt19937& rng, int& w, int& h, bool widest) {
+  w = widest ? limits::kMaxFrameWidth : 2 + int(rng() % uint32_t(limits::kMaxFrameWidth - 1));
+  h = 3 + int(rng() % 40);
+  const int pitch = widest ? 2 : 2 + int(rng() % 7);
+  const int tooth = widest ? 1 : 1 + int(rng() % uint32_t(pitch - 1));
+  const int bar = 1 + int(rng() % 2);
+  const uint8_t on = uint8_t(rng() % 2), flip = uint8_t(rng() % 2);
+  std::vector<uint8_t> bin(std::size_t(w) * h, uint8_t(1 - on));
+  for (int x0 = int(rng() % uint32_t(pitch)); x0 < w; x0 += pitch) {
+    const int top = widest ? 0 : int(rng() % uint32_t(h - bar));
+    for (int y = top; y < h; ++y)
+      for (int x = x0; x < std::min(x0 + tooth, w); ++x) bin[std::size_t(y) * w + x] = on;
+  }
+  for (int y = h - bar; y < h; ++y)
+    for (int x = 0; x < w; ++x) bin[std::size_t(y) * w + x] = on;
+  if (flip)
+    for (int y = 0; y < h / 2; ++y)
+      std::swap_ranges(bin.begin() + std::ptrdiff_t(y) * w, bin.begin() + std::ptrdiff_t(y + 1) * w,
+                       bin.begin() + std::ptrdiff_t(h - 1 - y) * w);
+  return bin;
+}
+
+TEST_F(LabellingProperty, CombsJoinManyRunsInOneRowLikeAFloodFill) {
+  std::mt19937 rng(seed_ + 3);
+  auto b = std::make_unique<Buffers>();
+  for (int iter = 0; iter < 40; ++iter) {
+    int w, h;
+    const auto bin = combMask(rng, w, h, iter == 0);
+    test::toMask(bin, w, h, b->mask);
+    ASSERT_TRUE(vision::run(vision::LabellingInput{&b->mask}, b->out).isOk()) << "iteration " << iter;
+    std::vector<int> labels;
+    const auto ref = test::naiveLabel(bin, w, h, &labels);
+    ASSERT_EQ(b->out.components.size(), ref.size()) << "iteration " << iter << " (" << w << " x " << h << ")";
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      const vision::Component& c = b->out.components[i];
+      const test::NaiveComponent& r = ref[i];
+      const auto got = std::make_tuple(int(c.white), int64_t(c.area), int(c.minX), int(c.minY), int(c.maxX),
+                                       int(c.maxY), c.touchesBorder != 0);
+      ASSERT_EQ(got, std::make_tuple(r.white, r.area, r.minX, r.minY, r.maxX, r.maxY, r.touchesBorder))
+          << "iteration " << iter << " component " << i;
+      ASSERT_EQ(c.enclosing, r.enclosing < 0 ? vision::kNoComponent : uint32_t(r.enclosing)) << "iteration " << iter;
+    }
+    for (int y = 0; y < h; ++y) {
+      for (uint32_t k = b->out.rowStart[std::size_t(y)]; k < b->out.rowStart[std::size_t(y) + 1]; ++k) {
+        const vision::Run& r = b->out.runs[k];
+        ASSERT_EQ(int(vision::componentOf(b->out, r)), labels[std::size_t(y) * w + r.x0]) << "iteration " << iter;
       }
     }
   }

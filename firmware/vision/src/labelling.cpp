@@ -82,6 +82,7 @@ class Labeller {
         comps_(out.components.data()),
         parent_(out.labelComponent.data()),
         edges_(out.rowEdges.data()),
+        joins_(out.rowJoins.data()),
         runCap_(std::min(uint32_t(out.runs.capacity()), maxRuns)),
         compCap_(uint32_t(std::min(out.components.capacity(), out.labelComponent.capacity()))),
         mask_(m),
@@ -114,7 +115,10 @@ class Labeller {
     uint8_t white0;  ///< colour of the row's first run
   };
   uint32_t labelRuns(const RowRefs& r, uint32_t count, std::size_t k);
-
+  /// Unites the label pairs labelRuns() left in joins_ .. end.
+  [[gnu::noinline]] void uniteJoins(const uint32_t* end) {
+    for (const uint32_t* j = joins_; j != end; j += 2) (void)unite(j[0], j[1]);
+  }
   uint32_t findRoot(uint32_t x) {
     while (parent_[x] != x) {
       parent_[x] = parent_[parent_[x]];  // path halving keeps parent[x] < x
@@ -123,25 +127,20 @@ class Labeller {
     return x;
   }
   /// Joins the sets of a and b; the lower root wins so roots stay the first label in raster order.
-  [[gnu::noinline]] uint32_t unite(uint32_t a, uint32_t b) {
+  uint32_t unite(uint32_t a, uint32_t b) {
     const uint32_t ra = findRoot(a), rb = findRoot(b);
     if (ra < rb) parent_[rb] = ra;
     if (rb < ra) parent_[ra] = rb;
     return std::min(ra, rb);
   }
-  /// A new label for run j of the row, which touches no run of its colour above; its sums start from this run.
-  /// The run left of it (none at x0 = 0) surrounds the new region: its label is the new one's `enclosing`
-  /// (resolved to a component at the end). kNoComponent when the capacity is exhausted.
-  [[gnu::always_inline]] uint32_t open(const RowRefs& r, uint32_t j) {
-    if (nComps_ == compCap_) {
-      overflow_ = VisionError::kComponentOverflow;
-      return kNoComponent;
-    }
+  /// A new label for run [x0, x1) of the row, which touches no run of its colour above; its sums start from this
+  /// run. `left` is the label of the run left of it (kNoComponent at x0 = 0): the region around the new one, its
+  /// `enclosing` (resolved to a component at the end). The caller checked the capacity (nComps_ < compCap_).
+  [[gnu::always_inline]] uint32_t open(uint32_t x0, uint32_t x1, int16_t y, uint32_t left, uint32_t white) {
     const uint32_t label = nComps_++;
     parent_[label] = label;
-    const uint32_t x0 = r.edges[j], x1 = r.edges[j + 1];
-    comps_[label] = Component{int32_t(x1 - x0), int16_t(x0), int16_t(r.y), int16_t(x1), int16_t(r.y),  // x1: exclusive
-                              j > 0 ? r.out[j - 1].label : kNoComponent, uint8_t(r.white0 ^ (j & 1u)), 0};
+    comps_[label] = Component{int32_t(x1 - x0), int16_t(x0), y, int16_t(x1), y,  // x1: exclusive until compact()
+                              left, uint8_t(white), 0};
     return label;
   }
 
@@ -149,6 +148,7 @@ class Labeller {
   Component* comps_;
   uint32_t* parent_;
   uint32_t* edges_;  ///< rows y (even) and y (odd) at offsets 0 and kRowEdges
+  uint32_t* joins_;  ///< this row's label pairs to unite, two entries a pair
   uint32_t runCap_, compCap_;
   uint32_t nRuns_ = 0, nComps_ = 0;
   const PackedMask& mask_;
@@ -169,23 +169,37 @@ uint32_t Labeller::labelRuns(const RowRefs& r, uint32_t count, std::size_t k) {
   const Run* const up = r.up;
   Component* const comps = comps_;
   Run* o = r.out;
-  for (const uint32_t *ep = r.edges, *const end = ep + count; ep != end; ++ep) {
-    const uint32_t x0 = ep[0], x1 = ep[1];
+  uint32_t* join = joins_;
+  // carried along the row: x0 is the previous run's x1, `left` its label
+  uint32_t x0 = 0, left = kNoComponent;
+  for (const uint32_t *ep = r.edges + 1, *const end = ep + count; ep != end; ++ep) {
+    const uint32_t x1 = *ep;
+    uint32_t label;
     if (above[k] > x1) {  // no run of this colour above: a new label
-      const uint32_t label = open(r, uint32_t(ep - r.edges));
-      if (label == kNoComponent) return uint32_t(ep - r.edges);
-      --k;
-      *o++ = Run{uint16_t(x0), uint16_t(x1), label};
-      continue;
-    }
-    uint32_t label = up[k].label;
-    for (k += 2; above[k] <= x1; k += 2) {
-      if (up[k].label != label) label = unite(label, up[k].label);
+      if (nComps_ == compCap_) [[unlikely]] {
+        overflow_ = VisionError::kComponentOverflow;
+        uniteJoins(join);
+        return uint32_t(o - r.out);
+      }
+      label = open(x0, x1, y, left, r.white0 ^ uint32_t((o - r.out) & 1));
+    } else {
+      // the run keeps the first label above; the others it touches are joined to it after the row (no call in
+      // this loop: a third of the runs touch two runs above). Its sums go to that label's, merged in compact().
+      label = up[k].label;
+      for (k += 2; above[k] <= x1; k += 2) {
+        const uint32_t other = up[k].label;
+        join[0] = label;
+        join[1] = other;
+        join += other != label ? 2 : 0;
+      }
+      addRun(comps[label], x0, x1, y);
     }
     --k;
     *o++ = Run{uint16_t(x0), uint16_t(x1), label};
-    addRun(comps[label], x0, x1, y);
+    left = label;
+    x0 = x1;
   }
+  uniteJoins(join);
   return count;
 }
 

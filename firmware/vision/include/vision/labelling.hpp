@@ -75,6 +75,9 @@ struct LabellingOutput {
   StaticVector<uint32_t, limits::kMaxComponents> labelComponent;
   /// Workspace: where the runs of this row and of the row above start (two rows of kMaxFrameWidth + 3).
   std::array<uint32_t, 2 * (limits::kMaxFrameWidth + 3)> rowEdges{};
+  /// Workspace: the label pairs one row joins, united after the row. A run above is the second or later run of
+  /// the runs it joins at most once, so a row has at most one pair per run above: kMaxFrameWidth + 1 pairs.
+  std::array<uint32_t, 2 * (limits::kMaxFrameWidth + 1)> rowJoins{};
 };
 
 /// Index into `components` of the component run `r` (one of out.runs) belongs to; valid after a successful run.
