@@ -115,6 +115,7 @@ class Labeller {
     uint8_t white0;  ///< colour of the row's first run
   };
   uint32_t labelRuns(const RowRefs& r, uint32_t count, std::size_t k);
+  uint32_t scanRow(const RowRefs& r, uint32_t* e, const uint64_t* w, std::size_t k);
   /// Unites the label pairs labelRuns() left in joins_ .. end.
   [[gnu::noinline]] void uniteJoins(const uint32_t* end) {
     for (const uint32_t* j = joins_; j != end; j += 2) (void)unite(j[0], j[1]);
@@ -203,19 +204,90 @@ uint32_t Labeller::labelRuns(const RowRefs& r, uint32_t count, std::size_t k) {
   return count;
 }
 
-/// One row: its edges, then its runs. A row adds at most width runs: the run capacity is checked once per row.
+/// Runs a word in the row above from which row() takes the fused scanRow() (measured on the timing frames).
+constexpr uint32_t kFusedRunsPerWord = 4;
+
+/// findEdges() and labelRuns() fused, for a row with room for all its runs: each colour change found is at once
+/// the end of a run, labelled as in labelRuns() and stored once, in e (the next row's `above`). Saves reading the
+/// edges back and a loop (~10 x86 instructions a run). Returns the runs labelled (fewer after a component
+/// overflow).
+uint32_t Labeller::scanRow(const RowRefs& r, uint32_t* e, const uint64_t* w, std::size_t k) {
+  const int16_t y = int16_t(r.y);
+  const uint32_t* const above = r.above;
+  const Run* const up = r.up;
+  Component* const comps = comps_;
+  Run* o = r.out;
+  uint32_t* join = joins_;
+  uint32_t x0 = 0, left = kNoComponent;
+  *e = 0;
+  // first the colour changes of every word (bit i of word j: a run ends at x = 64 j + i), the row's end at x = width
+  // included, in one branch-free pass: the loop below then keeps only its cursor across words
+  std::array<uint64_t, limits::kMaskWordsPerRow + 1> changes;
+  const std::size_t words = std::size_t(mask_.wordsPerRow());
+  uint64_t before = w[0] & 1u;  // the pixel "left of x = 0" equals pixel 0: no change there
+  for (std::size_t i = 0; i < words; ++i) {
+    changes[i] = w[i] ^ ((w[i] << 1) | before);
+    before = w[i] >> 63;
+  }
+  const uint32_t width = uint32_t(mask_.width());
+  changes[words - 1] &= lastMask_;
+  changes[words] = 0;
+  changes[width / 64] |= uint64_t(1) << (width % 64);
+  for (std::size_t i = 0; i <= width / 64; ++i) {
+    uint64_t t = changes[i];
+    const uint32_t base = uint32_t(i * 64);
+    for (; t != 0; t &= t - 1) {
+      const uint32_t x1 = base + uint32_t(__builtin_ctzll(t));
+      uint32_t label;
+      if (above[k] > x1) {
+        if (nComps_ == compCap_) [[unlikely]] {
+          overflow_ = VisionError::kComponentOverflow;
+          uniteJoins(join);
+          return uint32_t(o - r.out);
+        }
+        label = open(x0, x1, y, left, r.white0 ^ uint32_t((o - r.out) & 1));
+      } else {
+        label = up[k].label;
+        for (k += 2; above[k] <= x1; k += 2) {
+          const uint32_t other = up[k].label;
+          join[0] = label;
+          join[1] = other;
+          join += other != label ? 2 : 0;
+        }
+        addRun(comps[label], x0, x1, y);
+      }
+      --k;
+      *o++ = Run{uint16_t(x0), uint16_t(x1), label};
+      *++e = x1;
+      left = label;
+      x0 = x1;
+    }
+  }
+  uniteJoins(join);
+  return uint32_t(o - r.out);
+}
+
+/// One row: its edges, then its runs. A row adds at most width runs: the run capacity is checked once per row;
+/// with room for them, the fused scanRow(), else findEdges() and labelRuns() up to the capacity.
 bool Labeller::row(int y, uint32_t prevBegin) {
   uint32_t* const e = edges_ + (y & 1 ? kRowEdges : 0);
   const uint64_t* const w = mask_.row(y);
-  const uint32_t m = findEdges(w, mask_.wordsPerRow(), lastMask_, mask_.width(), e);
-  const uint32_t count = std::min(m, runCap_ - nRuns_);
   const RowRefs refs{e, edges_ + (y & 1 ? 0 : kRowEdges), runs_ + prevBegin, runs_ + nRuns_, y, uint8_t(w[0] & 1u)};
   // row 0 has no runs above: its search index starts at width + 1 and counts down, over kNoEdge entries only
   const std::size_t k = y == 0 ? std::size_t(mask_.width()) + 1 : std::size_t(prevWhite_ ^ refs.white0);
   prevWhite_ = refs.white0;
-  const uint32_t done = labelRuns(refs, count, k);
-  nRuns_ += done;
-  if (done < count) return false;  // kComponentOverflow
+  uint32_t m = 0, count = 0;
+  // the fused scan pays on busy rows (noise, stripes: ~3 instructions a run less); on typical rows of ~10 runs
+  // over 10 words its word passes cost more than it saves: the row above's run count chooses (same output)
+  const uint32_t runsAbove = nRuns_ - prevBegin;
+  if (runsAbove >= kFusedRunsPerWord * uint32_t(mask_.wordsPerRow()) && runCap_ - nRuns_ >= uint32_t(mask_.width())) {
+    m = count = scanRow(refs, e, w, k);
+  } else {
+    m = findEdges(w, mask_.wordsPerRow(), lastMask_, mask_.width(), e);
+    count = labelRuns(refs, std::min(m, runCap_ - nRuns_), k);
+  }
+  nRuns_ += count;
+  if (overflow_ == VisionError::kComponentOverflow) return false;
   e[m] = e[m + 1] = kNoEdge;
   if (count < m) overflow_ = VisionError::kRunOverflow;
   return count == m;
