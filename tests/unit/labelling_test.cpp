@@ -164,5 +164,26 @@ TEST(Labelling, ReportsComponentOverflow) {
   EXPECT_EQ(s.error(), vision::VisionError::kComponentOverflow);
 }
 
+TEST(Labelling, ReportsComponentOverflowInABusyRow) {
+  auto b = std::make_unique<Buffers>();
+  // a white dot every 4th column, shifted by 2 on odd rows (no two touch under 6-connectivity): 640-641 runs in
+  // every row, so every row after the first takes the fused scan, and 320 new components a row exceed
+  // kMaxComponents
+  std::vector<uint8_t> bin(std::size_t(1280) * 1024, 0);
+  for (int y = 0; y < 1024; ++y)
+    for (int x = 2 * (y % 2); x < 1280; x += 4) bin[std::size_t(y) * 1280 + x] = 1;
+  test::toMask(bin, 1280, 1024, b->mask);
+  const uint32_t before = b->out.components.overflowCount();
+  const auto s = vision::run(vision::LabellingInput{&b->mask}, b->out);
+  ASSERT_FALSE(s.isOk());
+  EXPECT_EQ(s.error(), vision::VisionError::kComponentOverflow);
+  EXPECT_EQ(b->out.components.size(), limits::kMaxComponents) << "labelled up to the capacity";
+  EXPECT_EQ(b->out.components.overflowCount(), before + 1) << "the refused component is counted";
+  // the runs labelled so far are those of whole rows plus a prefix of the row that overflowed
+  const std::size_t rows = b->out.rowStart.size() - 1;
+  EXPECT_EQ(b->out.rowStart[rows], rows * 640 + rows / 2);  // 640 runs in even rows, 641 in odd ones
+  EXPECT_LT(b->out.runs.size() - b->out.rowStart[rows], 641u);
+}
+
 }  // namespace
 }  // namespace arreg
