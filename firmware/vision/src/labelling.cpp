@@ -25,8 +25,9 @@ constexpr ColumnSums kColumnSums{};
 /// makes it inclusive). touchesBorder is left to compact(): it follows from the box.
 [[gnu::always_inline]] inline void addRun(Component& c, uint32_t x0, uint32_t x1, int16_t y) {
   c.area += int32_t(x1 - x0);
-  c.minX = std::min(c.minX, int16_t(x0));  // branch-free: a blob's edge moves on about every other row
-  c.maxX = std::max(c.maxX, int16_t(x1));
+  // branch-free: a blob's edge moves on about every other row; in int32, so no register copies for the 16-bit cmov
+  c.minX = int16_t(std::min(int32_t(c.minX), int32_t(x0)));
+  c.maxX = int16_t(std::max(int32_t(c.maxX), int32_t(x1)));
   c.maxY = y;
 }
 
