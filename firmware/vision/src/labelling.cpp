@@ -118,7 +118,10 @@ class Labeller {
   uint32_t labelRuns(const RowRefs& r, uint32_t count, std::size_t k);
   uint32_t scanRow(const RowRefs& r, uint32_t* e, const uint64_t* w, std::size_t k);
   /// Unites the label pairs labelRuns() left in joins_ .. end.
-  [[gnu::noinline]] void uniteJoins(const uint32_t* end) {
+  void uniteJoins(const uint32_t* end) {
+    if (end != joins_) uniteJoinsOf(end);  // most rows of small windows join nothing: no call
+  }
+  [[gnu::noinline]] void uniteJoinsOf(const uint32_t* end) {
     for (const uint32_t* j = joins_; j != end; j += 2) (void)unite(j[0], j[1]);
   }
   uint32_t findRoot(uint32_t x) {
@@ -205,8 +208,10 @@ uint32_t Labeller::labelRuns(const RowRefs& r, uint32_t count, std::size_t k) {
   return count;
 }
 
-/// Runs a word in the row above from which row() takes the fused scanRow() (measured on the timing frames).
-constexpr uint32_t kFusedRunsPerWord = 4;
+/// row() takes the fused scanRow() when the row above has at least kFusedRunsPerWord runs a mask word plus
+/// kFusedRuns (measured on the timing frames: it pays on noise, stripes and dots, ~3 x86 instructions a run; on
+/// typical rows of ~10 runs over 10 words, and on the small bias windows, its word passes cost more than it saves).
+constexpr uint32_t kFusedRunsPerWord = 4, kFusedRuns = 16;
 
 /// findEdges() and labelRuns() fused, for a row with room for all its runs: each colour change found is at once
 /// the end of a run, labelled as in labelRuns() and stored once, in e (the next row's `above`). Saves reading the
@@ -278,10 +283,10 @@ bool Labeller::row(int y, uint32_t prevBegin) {
   const std::size_t k = y == 0 ? std::size_t(mask_.width()) + 1 : std::size_t(prevWhite_ ^ refs.white0);
   prevWhite_ = refs.white0;
   uint32_t m = 0, count = 0;
-  // the fused scan pays on busy rows (noise, stripes: ~3 instructions a run less); on typical rows of ~10 runs
-  // over 10 words its word passes cost more than it saves: the row above's run count chooses (same output)
+  // the row above's run count chooses the form (both give the same output; see kFusedRunsPerWord)
   const uint32_t runsAbove = nRuns_ - prevBegin;
-  if (runsAbove >= kFusedRunsPerWord * uint32_t(mask_.wordsPerRow()) && runCap_ - nRuns_ >= uint32_t(mask_.width())) {
+  if (runsAbove >= kFusedRunsPerWord * uint32_t(mask_.wordsPerRow()) + kFusedRuns &&
+      runCap_ - nRuns_ >= uint32_t(mask_.width())) {
     m = count = scanRow(refs, e, w, k);
   } else {
     m = findEdges(w, mask_.wordsPerRow(), lastMask_, mask_.width(), e);

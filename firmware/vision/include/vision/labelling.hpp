@@ -8,17 +8,19 @@
 /// (x+1, y), (x, y-1), (x+1, y-1), (x-1, y+1), (x, y+1). That is the hexagonal-grid topology, which, unlike 4 or 8
 /// connectivity, is its own dual: a closed ring of either colour separates its inside from its outside for the
 /// other colour too, so white and black CCCs are labelled alike. Labels are merged by union-find (the lower label
-/// wins, so a component's root is its first run in raster order); the area and the bounding box are summed per run
-/// into the run's provisional label (the moments are not: componentMoments() sums them from the runs for the few
-/// components pairing tests); a final pass folds labels into their roots, numbers the components 0..n-1 in raster
+/// wins, so a component's root is its first run in raster order): a run takes the label of the first run above it
+/// touches, and its joins with the further ones are united after its row; the area and the bounding box are summed
+/// per run into the run's provisional label (the moments are not: componentMoments() sums them from the runs for
+/// the few components pairing tests); a final pass folds labels into their roots, numbers the components 0..n-1 in raster
 /// order of their first run and sets touchesBorder from the boxes. Runs keep their provisional labels:
 /// labelComponent (componentOf) maps them to components.
 ///
 /// Each component also records `enclosing`: the component of the run just left of its first run. Nothing lies
 /// above that run's row in the component, so that neighbour is the region around it, not one of its holes: for a
-/// CCC's centre disc it is the ring. Cost: linear in the number of runs plus the words of the mask (about 67-70 x86-64
-/// instructions a run on typical 640x480 frames, word scan and compaction included; 86-89 with the moments summed
-/// per run), and at most in.maxRuns runs.
+/// CCC's centre disc it is the ring. Cost: linear in the number of runs plus the words of the mask (x86-64
+/// instructions a run, word scan and compaction included, session 5: 67.2 on the typical 640x480 timing frames,
+/// 46.4 on noise, 40.3 on stripes; 69.4 / 51.8 / 42.9 before; busy rows find and label their runs in one pass),
+/// and at most in.maxRuns runs.
 #include <algorithm>
 #include <array>
 #include <cstdint>
