@@ -11,8 +11,8 @@
 /// wins, so a component's root is its first run in raster order): a run takes the label of the first run above it
 /// touches, and its joins with the further ones are united after its row; the area and the bounding box are summed
 /// per run into the run's provisional label (the moments are not: componentMoments() sums them from the runs for
-/// the few components pairing tests); a final pass folds labels into their roots, numbers the components 0..n-1 in raster
-/// order of their first run and sets touchesBorder from the boxes. Runs keep their provisional labels:
+/// the few components pairing tests); a final pass folds labels into their roots, numbers the components 0..n-1 in
+/// raster order of their first run and sets touchesBorder from the boxes. Runs keep their provisional labels:
 /// labelComponent (componentOf) maps them to components.
 ///
 /// Each component also records `enclosing`: the component of the run just left of its first run. Nothing lies
