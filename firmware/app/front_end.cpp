@@ -80,6 +80,7 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
   shapeTestsLeft_ -= std::min(shapeTestsLeft_, pairing_.shapeTests);
   momentWorkLeft_ -= std::min(momentWorkLeft_, pairing_.momentWork);
   stats.momentWork += pairing_.momentWork;
+  stats.shapeTests += pairing_.shapeTests;
   addRejects(stats.pairingRejects, pairing_.rejects);
   vision::moveBy(pairing_.candidates, x0, y0);
   const auto merged = vision::run(vision::CandidateMergeInput{&pairing_.candidates, &params_}, merge_);
@@ -106,11 +107,19 @@ Status<FrontEndError> FrontEnd::pairBiased(const vision::LumaView& frameLuma, Fr
     const auto b = pairMask(threshold_.blackCccMask, false, true, stats, t, fatal);
     return !w ? w : b;
   }
-  vision::run(vision::BiasWindowInput{&labelling_.components, &pairing_.candidates, width, height, &params_},
-              biasWindows_);
+  // the mid-level mask spent the frame's pairing budgets: every window would be skipped, so none is chosen (the
+  // suspects x windows merge is then not paid for: docs/timing_budget.md, pairing)
+  if (shapeTestsLeft_ == 0 || momentWorkLeft_ == 0) {
+    biasWindows_.windows.clear();
+    biasWindows_.suspects = biasWindows_.pixels = biasWindows_.dropped = 0;
+  } else {
+    vision::run(vision::BiasWindowInput{&labelling_.components, &pairing_.candidates, width, height, &params_},
+                biasWindows_);
+  }
   stats.biasWindows = uint32_t(biasWindows_.windows.size());
   stats.biasWindowPixels = biasWindows_.pixels;
   stats.biasSuspectsDropped = biasWindows_.dropped;
+  stats.biasSuspects = biasWindows_.suspects;
   Status<FrontEndError> result = Status<FrontEndError>::ok();
   for (const vision::BiasWindow& w : biasWindows_.windows) {  // white-CCC windows first
     // the frame's pairing budgets are spent: the rest would be cut short anyway

@@ -48,6 +48,7 @@ struct FrontEndStats {
   uint32_t runs = 0;             ///< runs in the labelled masks and windows, both colours
   uint32_t components = 0;       ///< connected components of the labelled masks, both colours
   uint32_t momentWork = 0;       ///< rows and runs pairing's moment walks read (limits::kMaxPairingMomentWork)
+  uint32_t shapeTests = 0;       ///< centre/ring pairs through pairing's moment tests (limits::kMaxPairingShapeTests)
   uint32_t candidates = 0;       ///< centre/ring pairs that passed the mask tests, duplicates merged
   uint32_t duplicateCandidates = 0;  ///< candidates a kind-biased mask found again (merged away)
   uint32_t cccs = 0;             ///< CCCs reported
@@ -56,6 +57,7 @@ struct FrontEndStats {
   uint32_t noEdgeTiles = 0;      ///< threshold tiles without contrast (took a neighbour's threshold)
   uint32_t biasWindows = 0;      ///< windows the kind-biased masks were labelled in (Params::biasWindows)
   uint32_t biasWindowPixels = 0;
+  uint32_t biasSuspects = 0;         ///< components that qualified as suspects (limits::kMaxBiasSuspects)
   uint32_t biasSuspectsDropped = 0;  ///< suspects left out: the window capacities were full
   uint32_t biasWindowOverflows = 0;  ///< windows whose labelling hit a capacity (dropped)
   uint32_t biasWindowsSkipped = 0;   ///< windows not labelled: the frame's pairing budget was spent

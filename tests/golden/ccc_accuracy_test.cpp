@@ -37,7 +37,7 @@ using CccList = StaticVector<vision::Ccc, limits::kMaxCccs>;
 
 /// The most work one frame took (all masks and windows), against the frame budgets of limits.hpp.
 struct MaxWork {
-  uint32_t runs = 0, momentWork = 0;
+  uint32_t runs = 0, momentWork = 0, shapeTests = 0, biasSuspects = 0, biasWindows = 0;
 };
 MaxWork gMaxWork;
 
@@ -47,6 +47,9 @@ bool run(app::FrontEnd& fe, const sim::Image& img, CccList& out) {
       fe.run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, out, stats).isOk();
   gMaxWork.runs = std::max(gMaxWork.runs, stats.runs);
   gMaxWork.momentWork = std::max(gMaxWork.momentWork, stats.momentWork);
+  gMaxWork.shapeTests = std::max(gMaxWork.shapeTests, stats.shapeTests);
+  gMaxWork.biasSuspects = std::max(gMaxWork.biasSuspects, stats.biasSuspects);
+  gMaxWork.biasWindows = std::max(gMaxWork.biasWindows, stats.biasWindows);
   return ok;
 }
 
@@ -112,6 +115,10 @@ TEST_F(CccAccuracy, RecallRmsAndFalsePositives) {
               double(clutter.falses) / kClutterFrames);
   std::printf("most work a frame: %u runs labelled (budget %u), %u moment-walk rows and runs (budget %u)\n",
               gMaxWork.runs, limits::labellingRunBudget(640, 480), gMaxWork.momentWork, limits::kMaxPairingMomentWork);
+  std::printf("  %u pairs through the moment tests (budget %u), %u bias suspects (budget %zu), %u bias windows (budget "
+              "%zu)\n",
+              gMaxWork.shapeTests, limits::kMaxPairingShapeTests, gMaxWork.biasSuspects, limits::kMaxBiasSuspects,
+              gMaxWork.biasWindows, limits::kMaxBiasWindows);
   for (int b = 0; b < 8; ++b) {
     if (target.bins[b] == 0) continue;
     std::printf("  r2 %s%d px: %d/%d = %.3f\n", b == 7 ? ">= " : "in [", b, target.binsFound[b], target.bins[b],

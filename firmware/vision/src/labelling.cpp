@@ -319,10 +319,14 @@ uint32_t componentMoments(const LabellingOutput& out, uint32_t a, uint32_t b, Mo
     hint = std::size_t(r - begin);
     const Run* const first = r;
     RowSums ra, rb;
-    for (; r != end && r->x0 <= boxX1; ++r) {
+    // the runs up to the one that holds boxX1 (< width: the row's last run ends at width, so no end test)
+    bool more = true;
+    while (more) {
       const uint32_t c = comp[r->label];
       if (c == a) ra.add(r->x0, r->x1);
       else if (c == b) rb.add(r->x0, r->x1);
+      more = r->x1 <= boxX1;
+      ++r;
     }
     ra.addTo(sa, y);
     rb.addTo(sb, y);

@@ -89,16 +89,20 @@ inline constexpr std::size_t kMaxBiasSuspects = 128;
 /// Pixels of those windows per frame: a quarter of a 640x480 frame (the golden frames: 22 k median, 47 k p95).
 /// It bounds the biased masks' labelling (a run per pixel at worst, limits the runs of the windows).
 inline constexpr uint32_t kMaxBiasWindowPixels = 76800;
-/// Centre/ring pairs per frame that reach pairing's moment tests (centroids, shapes: ~1.5 k instructions each, the
-/// rest of pairing is ~20 a component): as many as candidates may pass. Clutter rarely gets past the area ratio
-/// (the golden frames: <= 30); a frame of hundreds of rings stops at this many.
-inline constexpr uint32_t kMaxPairingShapeTests = uint32_t(kMaxCccCandidates);
+/// Centre/ring pairs per frame that reach pairing's moment tests (centroids, shapes: ~1.1 k instructions each plus
+/// the moment walk, ~2.8 k on r2 = 9 px rings; the rest of pairing is ~20 a component). Clutter rarely gets past
+/// the area ratio: the 420 golden frames of the CCC accuracy test need 21 at most (mid-level mask and bias windows
+/// together), so 48 is 2.3x that and still holds a full target file's 42 CCCs (2 patterns + 32 fiducials) with 6
+/// clutter pairs. A frame of hundreds of rings stops at this many (48 x ~3.9 k = ~190 k instructions, inside the
+/// pairing stage's 200 k: docs/timing_budget.md), and then at most 48 candidates reach the merge and refinement.
+/// At 128 (kMaxCccCandidates) that frame cost 664 k.
+inline constexpr uint32_t kMaxPairingShapeTests = 48;
 /// Rows plus runs per frame that pairing's moment walks may read (labelling.hpp componentMoments: the rows of the
-/// ring's box and the runs overlapping it, ~35 instructions each on the golden frames). The golden frames need up
-/// to 3.3 k (~75 a tested pair), a frame of rings that fills kMaxPairingShapeTests 9.7 k: 16384 (~570 k
-/// instructions at most). Without it a frame of long thin diagonal rings would make every walk read most of the
-/// frame's runs.
-inline constexpr uint32_t kMaxPairingMomentWork = 16384;
+/// ring's box and the runs overlapping it, ~24 instructions each). The golden frames need up to 3.3 k (~75 a
+/// tested pair), a frame of r2 = 9 px rings that fills kMaxPairingShapeTests 5.7 k: 8192 (2.5x the golden frames'
+/// need; ~200 k instructions at most). Without it a frame of long thin diagonal rings would make every walk read
+/// most of the frame's runs.
+inline constexpr uint32_t kMaxPairingMomentWork = 8192;
 /// Work the refinement may do per frame, in pixel equivalents (vision/refinement_budget.hpp: a candidate's rows
 /// walked x (box width + 120) + 1400; ~5 x86 instructions each): four times the frame's pixels plus 64 k, so that
 /// a small frame still refines a few large CCCs and a full target file fits. 640x480: 1.29 M, while the 320 golden
