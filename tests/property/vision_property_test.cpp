@@ -4,6 +4,7 @@
 // border flag) and the moments, of a component alone and paired with the one around it, equal a naive flood fill's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <random>
@@ -170,6 +171,44 @@ TEST_F(LabellingProperty, EveryComponentFieldMatchesAFloodFill) {
       }
     }
   }
+}
+
+// componentMoments of any two components in one walk (pairing passes a centre and its ring, but the walk covers
+// the union of both boxes, so a pair side by side or apart tests its row range and column cut-offs too): each sum
+// against the flood fill's, which adds up the labelled pixels one by one (naive_label.hpp), not the runs.
+TEST_F(LabellingProperty, MomentsOfAnyTwoComponentsMatchTheFloodFill) {
+  std::mt19937 rng(seed_ + 3);
+  auto b = std::make_unique<Buffers>();
+  const auto moments = [](const test::NaiveComponent& r, const vision::Moments& m) {
+    return test::NaiveComponent{r.white, m.area, m.sumX, m.sumY, m.sumXX, m.sumXY, m.sumYY};
+  };
+  int pairs = 0;
+  for (int iter = 0; iter < 60; ++iter) {
+    int w, h;
+    const auto bin = randomMask(rng, w, h);
+    test::toMask(bin, w, h, b->mask);
+    ASSERT_TRUE(vision::run(vision::LabellingInput{&b->mask}, b->out).isOk());
+    const auto ref = test::naiveLabel(bin, w, h);
+    ASSERT_EQ(b->out.components.size(), ref.size()) << "iteration " << iter;
+    const uint32_t n = uint32_t(ref.size());
+    for (int k = 0; k < 40; ++k) {
+      const uint32_t i = uint32_t(rng() % n), j = uint32_t(rng() % n);
+      vision::Moments mi, mj;
+      const uint32_t work = vision::componentMoments(b->out, i, j, mi, mj);
+      ++pairs;
+      ASSERT_EQ(moments(ref[i], mi), ref[i]) << "iteration " << iter << " components " << i << ", " << j;
+      if (i == j) {
+        ASSERT_EQ(mj.area, 0) << "iteration " << iter << " component " << i << " twice";
+      } else {
+        ASSERT_EQ(moments(ref[j], mj), ref[j]) << "iteration " << iter << " components " << i << ", " << j;
+      }
+      // the work reported: at least a row per row of the union box and a run per pixel-row of each component read
+      const vision::Component& ci = b->out.components[i];
+      const vision::Component& cj = b->out.components[j];
+      ASSERT_GE(work, uint32_t(std::max(ci.maxY, cj.maxY) - std::min(ci.minY, cj.minY) + 1));
+    }
+  }
+  std::printf("%d pairs of components\n", pairs);
 }
 
 }  // namespace
