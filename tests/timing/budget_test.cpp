@@ -133,13 +133,16 @@ TEST_F(TimingBudget, DotsFillTheRunBudgetWithComponents) {
 
 TEST_F(TimingBudget, RingsFillTheCandidateAndRecogniserCapacities) {
   const ProbeRun run = measure("rings");
-  EXPECT_EQ(run.fact("api.rings", "candidates_max"), long(limits::kMaxCccCandidates));
+  // pairing's moment-test cap (limits::kMaxPairingShapeTests) ends the search at that many of the 300 CCCs, each
+  // a candidate; the spent budget chooses no bias window
+  EXPECT_EQ(run.fact("api.rings", "shape_tests_mid"), long(limits::kMaxPairingShapeTests));
+  EXPECT_EQ(run.fact("api.rings", "shape_test_cap_hit"), 1);
+  EXPECT_EQ(run.fact("api.rings", "candidates_max"), long(limits::kMaxPairingShapeTests));
   EXPECT_GT(run.fact("api.rings", "candidate_overflow"), 0);
-  EXPECT_GT(run.fact("api.rings", "refinement_dropped"), 0) << "kMaxRefinementPixels ends the refinement";
-  EXPECT_GT(run.fact("api.rings", "cccs"), 16) << "the candidates within the budget refined";
-  // the refinement's work bound ends the rings frame at ~67 of its 300 CCCs (r2 = 9 px: 19 k pixel equivalents
-  // each), more than kMaxTargetCccs of them white
-  EXPECT_LE(run.fact("api.rings", "cccs"), 80) << "refinementPixelBudget bounds the CCCs refined";
+  EXPECT_EQ(run.fact("api.rings", "bias_windows"), 0);
+  // 48 rings of r2 = 9 px (19 k pixel equivalents each) fit refinementPixelBudget (1.29 M): all refined
+  EXPECT_EQ(run.fact("api.rings", "refinement_dropped"), 0);
+  EXPECT_EQ(run.fact("api.rings", "cccs"), long(limits::kMaxPairingShapeTests));
   EXPECT_GT(run.fact("api.rings", "cccs_dropped"), 0) << "more than kMaxTargetCccs white CCCs";
   EXPECT_EQ(run.fact("api.rings", "quad_cap_hit"), 1) << "the recogniser's search ended at kMaxQuadTests";
   EXPECT_GE(run.fact("loop.rings", "loop_candidate_overflows"), 1);

@@ -117,6 +117,9 @@ void StageRig::targetAndPose(Marks& marks, const std::string& frame) {
   fact(frame, "pairs_tested", s.pairsTested);
   fact(frame, "quads_tested", s.quadsTested);
   fact(frame, "quad_cap_hit", s.quadCapHit ? 1 : 0);
+  fact(frame, "pattern_rejected", s.patternRejected);
+  fact(frame, "scale_rejected", s.scaleRejected);
+  fact(frame, "radius_rejected", s.radiusRejected);
   fact(frame, "candidate_cap_hit", s.candidateCapHit ? 1 : 0);
   fact(frame, "candidates_dropped", s.candidatesDropped);
   fact(frame, "matches", (long long)matches.size());

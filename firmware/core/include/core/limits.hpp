@@ -98,11 +98,12 @@ inline constexpr uint32_t kMaxBiasWindowPixels = 76800;
 /// At 128 (kMaxCccCandidates) that frame cost 664 k.
 inline constexpr uint32_t kMaxPairingShapeTests = 48;
 /// Rows plus runs per frame that pairing's moment walks may read (labelling.hpp componentMoments: the rows of the
-/// ring's box and the runs overlapping it, ~24 instructions each). The golden frames need up to 3.3 k (~75 a
-/// tested pair), a frame of r2 = 9 px rings that fills kMaxPairingShapeTests 5.7 k: 8192 (2.5x the golden frames'
-/// need; ~200 k instructions at most). Without it a frame of long thin diagonal rings would make every walk read
-/// most of the frame's runs.
-inline constexpr uint32_t kMaxPairingMomentWork = 8192;
+/// ring's box and the runs overlapping it, ~21 instructions each, ~45 a row and ~12 a run). The golden frames
+/// need up to 3264 (~75 a tested pair; the CCC accuracy test prints it), a frame of r2 = 9 px rings that fills
+/// kMaxPairingShapeTests 5.6 k: 6656 (2.04x the golden frames' need), so that walks and tests together stay near
+/// pairing's 200 k (6656 x 21 + 48 x 1.1 k = 193 k) whatever the rings' size. Without it a frame of long thin
+/// diagonal rings would make every walk read most of the frame's runs.
+inline constexpr uint32_t kMaxPairingMomentWork = 6656;
 /// Work the refinement may do per frame, in pixel equivalents (vision/refinement_budget.hpp: a candidate's rows
 /// walked x (box width + 120) + 1400; ~5 x86 instructions each): four times the frame's pixels plus 64 k, so that
 /// a small frame still refines a few large CCCs and a full target file fits. 640x480: 1.29 M, while the 320 golden
