@@ -62,18 +62,16 @@ void fit19(I128& a, I128& b) {
   const int bits = hi != 0 ? 64 + int(std::bit_width(hi)) : int(std::bit_width(lo));
   if (bits > 19) a >>= bits - 19, b >>= bits - 19;
 }
-}  // namespace
 
 // Coordinates at 1/256 px (|x| < 2^21 for the +-4096 px the recogniser allows): crosses < 2^43, A and B < 2^88
 // cut to 19 bits, so N = A l03 and D = B l12 + N stay below 2^63 and N 2^32, lo D (|lo| < 2^36) fit 2^127.
-bool sideUMayLieIn(const std::array<LocalQ16, 3>& q123, LocalQ16 p, const Q32* lo, const Q32* hi, int windows) {
-  const LocalQ16 q1 = toQ8(q123[0]), q2 = toQ8(q123[1]), q3 = toQ8(q123[2]), pp = toQ8(p);
-  const LocalQ16 d32 = minus(q2, q3), d21 = minus(q2, q1);
-  const int64_t sn = crossL(d32, q3), sd = crossL(d32, q1);
-  I128 a = I128(sd - sn) * crossL(d21, q1), b = I128(sn) * crossL(q3, q1);
+/// The estimate from the cross products of the truncated q1, q2, q3, p that sideUMayLieIn needs (see there).
+bool uEstimateIn(int64_t sn, int64_t sd, int64_t c21, int64_t c31, int64_t c3p, int64_t c2p1, const Q32* lo,
+                 const Q32* hi, int windows) {
+  I128 a = I128(sd - sn) * c21, b = I128(sn) * c31;
   fit19(a, b);
-  int64_t n = int64_t(a) * crossL(q3, pp);
-  const int64_t t = int64_t(b) * crossL(d21, minus(pp, q1));
+  int64_t n = int64_t(a) * c3p;
+  const int64_t t = int64_t(b) * c2p1;
   int64_t d = t + n;
   if (abs64(d) <= ((abs64(t) + abs64(n)) >> 16)) return true;  // near u = infinity (or degenerate): no estimate
   if (d < 0) n = -n, d = -d;
@@ -81,6 +79,27 @@ bool sideUMayLieIn(const std::array<LocalQ16, 3>& q123, LocalQ16 p, const Q32* l
   for (int w = 0; w < windows; ++w)
     if (n32 >= I128(lo[w].raw()) * d && n32 <= I128(hi[w].raw()) * d) return true;
   return false;
+}
+
+}  // namespace
+
+bool sideUMayLieIn(const std::array<LocalQ16, 3>& q123, LocalQ16 p, const Q32* lo, const Q32* hi, int windows) {
+  const LocalQ16 q1 = toQ8(q123[0]), q2 = toQ8(q123[1]), q3 = toQ8(q123[2]), pp = toQ8(p);
+  const LocalQ16 d32 = minus(q2, q3), d21 = minus(q2, q1);
+  return uEstimateIn(crossL(d32, q3), crossL(d32, q1), crossL(d21, q1), crossL(q3, q1), crossL(q3, pp),
+                     crossL(d21, minus(pp, q1)), lo, hi, windows);
+}
+
+UCornerTerms uCornerTerms(LocalQ16 q, LocalQ16 q1, LocalQ16 p) {
+  const LocalQ16 q8 = toQ8(q), q18 = toQ8(q1), p8 = toQ8(p);
+  return UCornerTerms{q8, crossL(q8, q18), crossL(q8, p8), crossL(minus(q8, q18), minus(p8, q18))};
+}
+
+bool sideUMayLieIn(const UCornerTerms& q2, const UCornerTerms& q3, const Q32* lo, const Q32* hi, int windows) {
+  // (q2 - q3) x q3 = q2 x q3, (q2 - q3) x q1 = q2 x q1 - q3 x q1 and (q2 - q1) x q1 = q2 x q1: integer identities
+  // (every product below 2^43), so the same values as sideUMayLieIn's
+  return uEstimateIn(crossL(q2.q8, q3.q8), q2.crossQ1 - q3.crossQ1, q2.crossQ1, q3.crossQ1, q3.crossP,
+                     q2.crossPFromQ1, lo, hi, windows);
 }
 
 }  // namespace arreg::target

@@ -255,7 +255,15 @@ std::size_t Recogniser::sideCorners(int e0, int mid, int e1, std::array<Corner, 
       ++stats_.sideRejected;
       continue;
     }
-    out[count++] = Corner{a, s, s < 0 ? -s : s, cccs_[a].x.raw(), cccs_[a].y.raw()};
+    out[count++] = Corner{a, s, s < 0 ? -s : s, cccs_[a].x.raw(), cccs_[a].y.raw(), {}};
+  }
+  // P4's u estimate in the frame of each corner's quadrilaterals: P0 is the chord end the model's turning sense
+  // puts on the corner's side (searchPairs); once per corner, not per pair
+  const IPoint pm = ipt(cccs_[mid]);
+  for (std::size_t k = 0; k < count; ++k) {
+    const bool forward = signOf(out[k].s) == sense_;
+    const IPoint o = forward ? p0 : p1, q1 = forward ? p1 : p0;
+    out[k].u = uCornerTerms({out[k].x - o.x, out[k].y - o.y}, {q1.x - o.x, q1.y - o.y}, {pm.x - o.x, pm.y - o.y});
   }
   return count;
 }
@@ -285,10 +293,13 @@ void Recogniser::searchPairs(int e0, int mid, int e1) {
       const int t1 = signOf(cross(p1, pa, pb));
       const int t2 = signOf(cross(pa, pb, p0));
       std::array<int, 5> quad{};
+      const UCornerTerms* u2 = &ca.u;
+      const UCornerTerms* u3 = &cb.u;
       if (t1 == sense_ && t2 == sense_) {
         quad = {i0, i1, a, b, mid};
       } else if (t1 == -sense_ && t2 == -sense_) {
         quad = {i0, i1, b, a, mid};
+        std::swap(u2, u3);
       } else {
         ++stats_.convexRejected;
         continue;
@@ -297,16 +308,10 @@ void Recogniser::searchPairs(int e0, int mid, int e1) {
         stats_.quadCapHit = true;
         return;
       }
-      tryQuad(quad);
+      tryQuad(quad, *u2, *u3);
       if (stats_.candidateCapHit) return;
     }
   }
-}
-
-/// P4's u may lie in a pattern's widened window (the division-free estimate); false: the homography would reject.
-bool Recogniser::p4MayFit(const std::array<int, 5>& idx, LocalQ16 origin) const {
-  const auto rel = [&](int i) { return LocalQ16{cccs_[idx[i]].x.raw() - origin.x, cccs_[idx[i]].y.raw() - origin.y}; };
-  return sideUMayLieIn({rel(1), rel(2), rel(3)}, rel(4), uLo_.data(), uHi_.data(), int(patterns_.size()));
 }
 
 /// P4's u within sideTolU of some pattern's.
@@ -316,9 +321,11 @@ bool Recogniser::uFitsAnyPattern(Q32 u) const {
   return false;
 }
 
-void Recogniser::tryQuad(const std::array<int, 5>& idx) {
+/// `u2`, `u3`: the terms of P4's u estimate of corners idx[2], idx[3] (sideCorners), so that the division-free
+/// estimate (sideUMayLieIn, P4's u in a pattern's widened window) costs a few products here.
+void Recogniser::tryQuad(const std::array<int, 5>& idx, const UCornerTerms& u2, const UCornerTerms& u3) {
   const IPoint origin = ipt(cccs_[idx[0]]);
-  if (!p4MayFit(idx, {origin.x, origin.y})) {
+  if (!sideUMayLieIn(u2, u3, uLo_.data(), uHi_.data(), int(patterns_.size()))) {
     ++stats_.patternRejected;
     return;
   }
@@ -383,7 +390,8 @@ bool Recogniser::radiiFit(const std::array<int, 5>& idx, const std::array<Point2
     // Local area scale of the homography at (u, v): |det J| with J = [[a - g x, b - h x], [d - g y, e - h y]] / w.
     const Q32 x = local[i].x, y = local[i].y;
     const Q32 det = (hom.a - hom.g * x) * (hom.e - hom.h * y) - (hom.b - hom.h * x) * (hom.d - hom.g * y);
-    const Q32 expected2 = (abs(det) / (w * w)) * pattern.ringAreaRatio;  // (64 px)^2
+    // at P0 w is exactly 1, and a division by 1 is exact: the bits without the division
+    const Q32 expected2 = (i == 0 ? abs(det) : abs(det) / (w * w)) * pattern.ringAreaRatio;  // (64 px)^2
     const Q32 measured2 = measured2_[idx[i]];  // (r / 64)^2, once per run
     if (measured2 > expected2 * tol2 || measured2 * tol2 < expected2) {
       ++stats_.scaleRejected;

@@ -138,7 +138,7 @@ TEST(RecogniserProperty, PrefilterNeverRejectsWhatTheHomographyAccepts) {
   std::mt19937_64 rng(777020);
   std::uniform_real_distribution<double> ux(0, 640), uy(0, 480), unit(0, 1), off(0.1, 3.0), noise(-1.5, 1.5);
   const Q32 m = Q32::fromRatio(5, 100);  // the recogniser's kUPrefilterMargin
-  int tested = 0, missed = 0, missedQuarter = 0, sharp = 0;
+  int tested = 0, missed = 0, missedQuarter = 0, sharp = 0, splitDiffers = 0;
   for (int i = 0; i < 1000000; ++i) {
     const double x0 = ux(rng), y0 = uy(rng), x1 = ux(rng), y1 = uy(rng);
     const double len = std::hypot(x1 - x0, y1 - y0);
@@ -178,7 +178,14 @@ TEST(RecogniserProperty, PrefilterNeverRejectsWhatTheHomographyAccepts) {
     }
     missedQuarter += !sideUMayLieIn({loc[1], loc[2], loc[3]}, loc[4], &loQ, &hiQ, 1);
     const Q32 lo2 = uv.x + m * Q32(3), hi2 = uv.x + m * Q32(5);
-    sharp += !sideUMayLieIn({loc[1], loc[2], loc[3]}, loc[4], &lo2, &hi2, 1);
+    const bool sharpFits = sideUMayLieIn({loc[1], loc[2], loc[3]}, loc[4], &lo2, &hi2, 1);
+    sharp += !sharpFits;
+    // the recogniser's form, from per-corner terms: the same verdict in each window (inside, just beside, far)
+    const UCornerTerms t2 = uCornerTerms(loc[2], loc[1], loc[4]), t3 = uCornerTerms(loc[3], loc[1], loc[4]);
+    const bool near = sideUMayLieIn({loc[1], loc[2], loc[3]}, loc[4], &loQ, &hiQ, 1);
+    splitDiffers += sideUMayLieIn(t2, t3, &lo2, &hi2, 1) != sharpFits;
+    splitDiffers += sideUMayLieIn(t2, t3, &loQ, &hiQ, 1) != near;
+    splitDiffers += sideUMayLieIn(t2, t3, &lo, &hi, 1) != sideUMayLieIn({loc[1], loc[2], loc[3]}, loc[4], &lo, &hi, 1);
   }
   std::printf("prefilter: %d quadrilaterals, %d wrongly rejected at the margin +-0.05, %d at +-0.0125, %d rejected "
               "0.15 beside\n", tested, missed, missedQuarter, sharp);
@@ -186,6 +193,7 @@ TEST(RecogniserProperty, PrefilterNeverRejectsWhatTheHomographyAccepts) {
   EXPECT_EQ(missed, 0);
   EXPECT_LE(missedQuarter, 5);  // the margin is 4x the error seen but for a handful of near-degenerate shapes
   EXPECT_GT(sharp, tested * 9 / 10);  // the estimate rejects (it is not a test that always says maybe)
+  EXPECT_EQ(splitDiffers, 0) << "the per-corner form of the estimate must give the same verdicts";
 }
 
 }  // namespace

@@ -52,6 +52,20 @@ struct LocalQ16 {
 /// ill-conditioned: p near the line u = infinity).
 bool sideUMayLieIn(const std::array<LocalQ16, 3>& q123, LocalQ16 p, const Q32* lo, const Q32* hi, int windows);
 
+/// The terms of sideUMayLieIn that depend on one of q2, q3 only, for a side (q0, q1, p fixed) searched against
+/// many corner pairs: once per corner instead of once per pair. Integers in 1/256 px (as sideUMayLieIn truncates).
+struct UCornerTerms {
+  LocalQ16 q8;                  ///< the corner, 1/256 px
+  int64_t crossQ1 = 0;          ///< q x q1
+  int64_t crossP = 0;           ///< q x p
+  int64_t crossPFromQ1 = 0;     ///< (q - q1) x (p - q1)
+};
+/// `q`, `q1`, `p` as sideUMayLieIn takes them (relative to q0, Q16 raw).
+UCornerTerms uCornerTerms(LocalQ16 q, LocalQ16 q1, LocalQ16 p);
+/// sideUMayLieIn({q1, q2, q3}, p, ...) from the terms of q2 and q3 (of the same q1, p): the same verdict, to the
+/// bit (the cross products it takes of differences are these terms' differences, exactly in integers).
+bool sideUMayLieIn(const UCornerTerms& q2, const UCornerTerms& q3, const Q32* lo, const Q32* hi, int windows);
+
 /// The denominator w = g u + h v + 1 at (u, v): proportional to depth for the image of a parallelogram.
 inline Q32 depthFactor(const SquareHomography& hom, const Point2& uv) { return hom.g * uv.x + hom.h * uv.y + Q32(1); }
 

@@ -159,13 +159,13 @@ class Recogniser {
     int64_t s;  ///< signed offset from the side's line: cross(P0, P1, corner), Q16 raw squared
     int64_t absS;  ///< |s| (< 2^60)
     int64_t x, y;  ///< the corner's centre, Q16 raw
+    UCornerTerms u;  ///< its terms of P4's u estimate, in the frame its offset's sign gives (P0 = e0 or e1)
   };
   std::size_t sideCorners(int e0, int mid, int e1, std::array<Corner, limits::kMaxTargetCccs>& out);
   bool sideToRingFits(int e0, int mid, int e1, int64_t len2) const;
   void searchPairs(int e0, int mid, int e1);
-  bool p4MayFit(const std::array<int, 5>& idx, LocalQ16 origin) const;
   bool uFitsAnyPattern(Q32 u) const;
-  void tryQuad(const std::array<int, 5>& idx);
+  void tryQuad(const std::array<int, 5>& idx, const UCornerTerms& u2, const UCornerTerms& u3);
   bool radiiFit(const std::array<int, 5>& idx, const std::array<Point2, 5>& local, const SquareHomography& hom,
                 const Point2& uv, const PatternFrame& pattern);
   void resolve(IVector<TargetMatch>& out);
