@@ -333,7 +333,18 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx, const UCornerTerms& u2, 
   for (int i = 0; i < 4; ++i) quad[i] = localUnits(cccs_[idx[i]], origin);
   SquareHomography hom;
   SquarePoint h;
-  if (!squareToQuad(quad, hom) || !projectToSquare(hom, localUnits(cccs_[idx[4]], origin), h)) {
+  if (!squareToQuad(quad, hom)) {
+    ++stats_.patternRejected;
+    return;
+  }
+  // P0's ring against the homography's scale there, before P4's place is worked out (most clutter and lattice
+  // quadrilaterals are at the wrong scale): radiiFit would reject it with the same bits, whichever pattern fits.
+  // Only P0: the other corners' tests need a division each, dearer than the u test they would save.
+  if (!p0ScaleFitsSomePattern(idx[0], hom)) {
+    ++stats_.scaleRejected;
+    return;
+  }
+  if (!projectToSquare(hom, localUnits(cccs_[idx[4]], origin), h)) {
     ++stats_.patternRejected;
     return;
   }
@@ -373,6 +384,20 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx, const UCornerTerms& u2, 
     ++stats_.candidatesDropped;
     stats_.candidateCapHit = true;
   }
+}
+
+/// P0's outer radius (CCC `i0`) within ringScaleTol of what pattern p's ring would measure there, for some p (true
+/// when it is unknown): radiiFit's first test (at P0 w = 1 and the local coordinates are 0, so J = [[a, b], [d, e]])
+/// with each pattern's ring-area ratio. False: radiiFit rejects the quadrilateral whichever pattern P4 picks.
+bool Recogniser::p0ScaleFitsSomePattern(int i0, const SquareHomography& hom) const {
+  if (cccs_[i0].outerRadiusPx.raw() <= 0) return true;
+  const Q32 tol2 = params_.ringScaleTol * params_.ringScaleTol;
+  const Q32 det = abs(hom.a * hom.e - hom.b * hom.d), measured2 = measured2_[i0];
+  for (const PatternFrame& p : patterns_) {
+    const Q32 expected2 = det * p.ringAreaRatio;
+    if (measured2 <= expected2 * tol2 && measured2 * tol2 >= expected2) return true;
+  }
+  return false;
 }
 
 bool Recogniser::radiiFit(const std::array<int, 5>& idx, const std::array<Point2, 5>& local,

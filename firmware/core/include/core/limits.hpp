@@ -133,12 +133,13 @@ inline constexpr std::size_t kMaxTargetCccs = 24;
 /// is reported (RecogniserStats::tripleCapHit).
 inline constexpr std::size_t kMaxColinearTriples = 16;
 /// Convex quadrilaterals (side + corner pair) whose homography the recogniser takes per frame, over all sides.
-/// Each costs ~0.13 k instructions when the division-free estimate of P4's u rejects it, ~0.55 k when the
-/// square-to-quad homography and P4's u are needed, ~0.9 k when the radii are checked too. A single target needs one
+/// Each costs ~0.13 k instructions when the division-free estimate of P4's u rejects it, ~0.4 k when the
+/// square-to-quad homography's scale at P0 does, ~0.55 k when P4's u is needed too, ~0.8 k with the radii. A single target needs one
 /// (golden frames), but every side meets the other target's rings and clutter as plausible corners: two targets and
 /// 6 clutter rings need up to ~240 before both are found (recogniser_property_test: 96 % at 256, 86 % at 160, 50 % at
-/// 96; it asks 95 %). 256 cost up to ~233 k (lattice frame: 92 of them pass P4's place and reach the radii), over the
-/// target stage's 200 k design budget; rows 107 k, rings 121 k: see docs/timing_budget.md. A cap on the
+/// 96; it asks 95 %). 256 cost up to ~213 k (lattice frame: 121 of them reach the homography), over the target
+/// stage's 200 k design budget (251 k before P4's estimate from per-corner terms and P0's scale test before
+/// P4's place); rows 107 k, rings 117 k: see docs/timing_budget.md. A cap on the
 /// homographies alone does not help: those scenes need ~120 of them (at 96 only 177/200 find both targets, at
 /// 128 the 192/200 of today), and the lattice frame takes 123. Beyond it the search
 /// stops and the cap is reported (RecogniserStats::quadCapHit).
