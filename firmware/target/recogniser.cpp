@@ -333,17 +333,7 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx, const UCornerTerms& u2, 
   for (int i = 0; i < 4; ++i) quad[i] = localUnits(cccs_[idx[i]], origin);
   SquareHomography hom;
   SquarePoint h;
-  if (!squareToQuad(quad, hom)) {
-    ++stats_.patternRejected;
-    return;
-  }
-  // P0's ring against the homography's scale there, before P4's place is worked out (most clutter and lattice
-  // quadrilaterals are at the wrong scale): radiiFit would reject it with the same bits, whichever pattern fits.
-  // Only P0: the other corners' tests need a division each, dearer than the u test they would save.
-  if (!p0ScaleFitsSomePattern(idx[0], hom)) {
-    ++stats_.scaleRejected;
-    return;
-  }
+  if (!homographyAtScale(idx[0], quad, hom)) return;
   if (!projectToSquare(hom, localUnits(cccs_[idx[4]], origin), h)) {
     ++stats_.patternRejected;
     return;
@@ -355,12 +345,8 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx, const UCornerTerms& u2, 
     return;
   }
   const Point2 uv{u, h.v / h.w};
-  int best = -1;
   Q32 bestScore = Q32::max();
-  for (std::size_t p = 0; p < patterns_.size(); ++p) {
-    const Q32 du = abs(uv.x - patterns_[p].u), dv = abs(uv.y - patterns_[p].v);
-    if (du <= params_.sideTolU && dv <= params_.sideTolV && du + dv < bestScore) best = int(p), bestScore = du + dv;
-  }
+  const int best = bestPattern(uv, bestScore);
   if (best < 0) {
     ++stats_.patternRejected;
     return;
@@ -384,6 +370,32 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx, const UCornerTerms& u2, 
     ++stats_.candidatesDropped;
     stats_.candidateCapHit = true;
   }
+}
+
+/// The square-to-quad homography, and P0's ring (CCC `i0`) against its scale there, before P4's place is worked out
+/// (most clutter and lattice quadrilaterals are at the wrong scale): radiiFit would reject those with the same bits,
+/// whichever pattern fits. Only P0: the other corners' tests need a division each, dearer than the u test they
+/// would save. False (counted) when either fails.
+bool Recogniser::homographyAtScale(int i0, const std::array<Point2, 4>& quad, SquareHomography& hom) {
+  if (!squareToQuad(quad, hom)) {
+    ++stats_.patternRejected;
+    return false;
+  }
+  if (!p0ScaleFitsSomePattern(i0, hom)) {
+    ++stats_.scaleRejected;
+    return false;
+  }
+  return true;
+}
+
+/// The pattern whose P4 place (u, v) is nearest `uv` (L1) within sideTolU, sideTolV, and that distance; -1: none.
+int Recogniser::bestPattern(const Point2& uv, Q32& bestScore) const {
+  int best = -1;
+  for (std::size_t p = 0; p < patterns_.size(); ++p) {
+    const Q32 du = abs(uv.x - patterns_[p].u), dv = abs(uv.y - patterns_[p].v);
+    if (du <= params_.sideTolU && dv <= params_.sideTolV && du + dv < bestScore) best = int(p), bestScore = du + dv;
+  }
+  return best;
 }
 
 /// P0's outer radius (CCC `i0`) within ringScaleTol of what pattern p's ring would measure there, for some p (true

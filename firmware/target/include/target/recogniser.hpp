@@ -166,6 +166,8 @@ class Recogniser {
   void searchPairs(int e0, int mid, int e1);
   bool uFitsAnyPattern(Q32 u) const;
   bool p0ScaleFitsSomePattern(int i0, const SquareHomography& hom) const;
+  int bestPattern(const Point2& uv, Q32& bestScore) const;
+  bool homographyAtScale(int i0, const std::array<Point2, 4>& quad, SquareHomography& hom);
   void tryQuad(const std::array<int, 5>& idx, const UCornerTerms& u2, const UCornerTerms& u3);
   bool radiiFit(const std::array<int, 5>& idx, const std::array<Point2, 5>& local, const SquareHomography& hom,
                 const Point2& uv, const PatternFrame& pattern);
