@@ -255,7 +255,15 @@ std::size_t Recogniser::sideCorners(int e0, int mid, int e1, std::array<Corner, 
       ++stats_.sideRejected;
       continue;
     }
-    out[count++] = Corner{a, s, s < 0 ? -s : s, cccs_[a].x.raw(), cccs_[a].y.raw()};
+    out[count++] = Corner{a, s, s < 0 ? -s : s, cccs_[a].x.raw(), cccs_[a].y.raw(), {}};
+  }
+  // P4's u estimate in the frame of each corner's quadrilaterals: P0 is the chord end the model's turning sense
+  // puts on the corner's side (searchPairs); once per corner, not per pair
+  const IPoint pm = ipt(cccs_[mid]);
+  for (std::size_t k = 0; k < count; ++k) {
+    const bool forward = signOf(out[k].s) == sense_;
+    const IPoint o = forward ? p0 : p1, q1 = forward ? p1 : p0;
+    out[k].u = uCornerTerms({out[k].x - o.x, out[k].y - o.y}, {q1.x - o.x, q1.y - o.y}, {pm.x - o.x, pm.y - o.y});
   }
   return count;
 }
@@ -285,10 +293,13 @@ void Recogniser::searchPairs(int e0, int mid, int e1) {
       const int t1 = signOf(cross(p1, pa, pb));
       const int t2 = signOf(cross(pa, pb, p0));
       std::array<int, 5> quad{};
+      const UCornerTerms* u2 = &ca.u;
+      const UCornerTerms* u3 = &cb.u;
       if (t1 == sense_ && t2 == sense_) {
         quad = {i0, i1, a, b, mid};
       } else if (t1 == -sense_ && t2 == -sense_) {
         quad = {i0, i1, b, a, mid};
+        std::swap(u2, u3);
       } else {
         ++stats_.convexRejected;
         continue;
@@ -297,16 +308,10 @@ void Recogniser::searchPairs(int e0, int mid, int e1) {
         stats_.quadCapHit = true;
         return;
       }
-      tryQuad(quad);
+      tryQuad(quad, *u2, *u3);
       if (stats_.candidateCapHit) return;
     }
   }
-}
-
-/// P4's u may lie in a pattern's widened window (the division-free estimate); false: the homography would reject.
-bool Recogniser::p4MayFit(const std::array<int, 5>& idx, LocalQ16 origin) const {
-  const auto rel = [&](int i) { return LocalQ16{cccs_[idx[i]].x.raw() - origin.x, cccs_[idx[i]].y.raw() - origin.y}; };
-  return sideUMayLieIn({rel(1), rel(2), rel(3)}, rel(4), uLo_.data(), uHi_.data(), int(patterns_.size()));
 }
 
 /// P4's u within sideTolU of some pattern's.
@@ -316,9 +321,11 @@ bool Recogniser::uFitsAnyPattern(Q32 u) const {
   return false;
 }
 
-void Recogniser::tryQuad(const std::array<int, 5>& idx) {
+/// `u2`, `u3`: the terms of P4's u estimate of corners idx[2], idx[3] (sideCorners), so that the division-free
+/// estimate (sideUMayLieIn, P4's u in a pattern's widened window) costs a few products here.
+void Recogniser::tryQuad(const std::array<int, 5>& idx, const UCornerTerms& u2, const UCornerTerms& u3) {
   const IPoint origin = ipt(cccs_[idx[0]]);
-  if (!p4MayFit(idx, {origin.x, origin.y})) {
+  if (!sideUMayLieIn(u2, u3, uLo_.data(), uHi_.data(), int(patterns_.size()))) {
     ++stats_.patternRejected;
     return;
   }
@@ -326,7 +333,8 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx) {
   for (int i = 0; i < 4; ++i) quad[i] = localUnits(cccs_[idx[i]], origin);
   SquareHomography hom;
   SquarePoint h;
-  if (!squareToQuad(quad, hom) || !projectToSquare(hom, localUnits(cccs_[idx[4]], origin), h)) {
+  if (!homographyAtScale(idx[0], quad, hom)) return;
+  if (!projectToSquare(hom, localUnits(cccs_[idx[4]], origin), h)) {
     ++stats_.patternRejected;
     return;
   }
@@ -337,12 +345,8 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx) {
     return;
   }
   const Point2 uv{u, h.v / h.w};
-  int best = -1;
   Q32 bestScore = Q32::max();
-  for (std::size_t p = 0; p < patterns_.size(); ++p) {
-    const Q32 du = abs(uv.x - patterns_[p].u), dv = abs(uv.y - patterns_[p].v);
-    if (du <= params_.sideTolU && dv <= params_.sideTolV && du + dv < bestScore) best = int(p), bestScore = du + dv;
-  }
+  const int best = bestPattern(uv, bestScore);
   if (best < 0) {
     ++stats_.patternRejected;
     return;
@@ -368,6 +372,46 @@ void Recogniser::tryQuad(const std::array<int, 5>& idx) {
   }
 }
 
+/// The square-to-quad homography, and P0's ring (CCC `i0`) against its scale there, before P4's place is worked out
+/// (most clutter and lattice quadrilaterals are at the wrong scale): radiiFit would reject those with the same bits,
+/// whichever pattern fits. Only P0: the other corners' tests need a division each, dearer than the u test they
+/// would save. False (counted) when either fails.
+bool Recogniser::homographyAtScale(int i0, const std::array<Point2, 4>& quad, SquareHomography& hom) {
+  if (!squareToQuad(quad, hom)) {
+    ++stats_.patternRejected;
+    return false;
+  }
+  if (!p0ScaleFitsSomePattern(i0, hom)) {
+    ++stats_.scaleRejected;
+    return false;
+  }
+  return true;
+}
+
+/// The pattern whose P4 place (u, v) is nearest `uv` (L1) within sideTolU, sideTolV, and that distance; -1: none.
+int Recogniser::bestPattern(const Point2& uv, Q32& bestScore) const {
+  int best = -1;
+  for (std::size_t p = 0; p < patterns_.size(); ++p) {
+    const Q32 du = abs(uv.x - patterns_[p].u), dv = abs(uv.y - patterns_[p].v);
+    if (du <= params_.sideTolU && dv <= params_.sideTolV && du + dv < bestScore) best = int(p), bestScore = du + dv;
+  }
+  return best;
+}
+
+/// P0's outer radius (CCC `i0`) within ringScaleTol of what pattern p's ring would measure there, for some p (true
+/// when it is unknown): radiiFit's first test (at P0 w = 1 and the local coordinates are 0, so J = [[a, b], [d, e]])
+/// with each pattern's ring-area ratio. False: radiiFit rejects the quadrilateral whichever pattern P4 picks.
+bool Recogniser::p0ScaleFitsSomePattern(int i0, const SquareHomography& hom) const {
+  if (cccs_[i0].outerRadiusPx.raw() <= 0) return true;
+  const Q32 tol2 = params_.ringScaleTol * params_.ringScaleTol;
+  const Q32 det = abs(hom.a * hom.e - hom.b * hom.d), measured2 = measured2_[i0];
+  for (const PatternFrame& p : patterns_) {
+    const Q32 expected2 = det * p.ringAreaRatio;
+    if (measured2 <= expected2 * tol2 && measured2 * tol2 >= expected2) return true;
+  }
+  return false;
+}
+
 bool Recogniser::radiiFit(const std::array<int, 5>& idx, const std::array<Point2, 5>& local,
                           const SquareHomography& hom, const Point2& uv, const PatternFrame& pattern) {
   // w = g u + h v + 1 at the square's corners (0,0), (1,0), (1,1), (0,1): products by 0 and 1 are exact, so these
@@ -383,7 +427,8 @@ bool Recogniser::radiiFit(const std::array<int, 5>& idx, const std::array<Point2
     // Local area scale of the homography at (u, v): |det J| with J = [[a - g x, b - h x], [d - g y, e - h y]] / w.
     const Q32 x = local[i].x, y = local[i].y;
     const Q32 det = (hom.a - hom.g * x) * (hom.e - hom.h * y) - (hom.b - hom.h * x) * (hom.d - hom.g * y);
-    const Q32 expected2 = (abs(det) / (w * w)) * pattern.ringAreaRatio;  // (64 px)^2
+    // at P0 w is exactly 1, and a division by 1 is exact: the bits without the division
+    const Q32 expected2 = (i == 0 ? abs(det) : abs(det) / (w * w)) * pattern.ringAreaRatio;  // (64 px)^2
     const Q32 measured2 = measured2_[idx[i]];  // (r / 64)^2, once per run
     if (measured2 > expected2 * tol2 || measured2 * tol2 < expected2) {
       ++stats_.scaleRejected;

@@ -48,8 +48,12 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   }
   if (labelled && threshold.kindBiased) {
     marks.section(frame + ":pairing.windows", [&] {
-      vision::run(vision::BiasWindowInput{&labelling.components, &pairing.candidates, img.width, img.height, &params},
-                  biasWindows);
+      // as app::FrontEnd: a spent pairing budget chooses no window
+      biasWindows.windows.clear();
+      biasWindows.suspects = biasWindows.pixels = biasWindows.dropped = 0;
+      if (shapeTestsLeft != 0 && momentWorkLeft != 0)
+        vision::run(vision::BiasWindowInput{&labelling.components, &pairing.candidates, img.width, img.height, &params},
+                    biasWindows);
     });
     fact(frame, "bias_windows", (long long)biasWindows.windows.size());
     fact(frame, "bias_window_pixels", (long long)biasWindows.pixels);
@@ -113,6 +117,9 @@ void StageRig::targetAndPose(Marks& marks, const std::string& frame) {
   fact(frame, "pairs_tested", s.pairsTested);
   fact(frame, "quads_tested", s.quadsTested);
   fact(frame, "quad_cap_hit", s.quadCapHit ? 1 : 0);
+  fact(frame, "pattern_rejected", s.patternRejected);
+  fact(frame, "scale_rejected", s.scaleRejected);
+  fact(frame, "radius_rejected", s.radiusRejected);
   fact(frame, "candidate_cap_hit", s.candidateCapHit ? 1 : 0);
   fact(frame, "candidates_dropped", s.candidatesDropped);
   fact(frame, "matches", (long long)matches.size());

@@ -89,16 +89,21 @@ inline constexpr std::size_t kMaxBiasSuspects = 128;
 /// Pixels of those windows per frame: a quarter of a 640x480 frame (the golden frames: 22 k median, 47 k p95).
 /// It bounds the biased masks' labelling (a run per pixel at worst, limits the runs of the windows).
 inline constexpr uint32_t kMaxBiasWindowPixels = 76800;
-/// Centre/ring pairs per frame that reach pairing's moment tests (centroids, shapes: ~1.5 k instructions each, the
-/// rest of pairing is ~20 a component): as many as candidates may pass. Clutter rarely gets past the area ratio
-/// (the golden frames: <= 30); a frame of hundreds of rings stops at this many.
-inline constexpr uint32_t kMaxPairingShapeTests = uint32_t(kMaxCccCandidates);
+/// Centre/ring pairs per frame that reach pairing's moment tests (centroids, shapes: ~1.1 k instructions each plus
+/// the moment walk, ~2.8 k on r2 = 9 px rings; the rest of pairing is ~20 a component). Clutter rarely gets past
+/// the area ratio: the 420 golden frames of the CCC accuracy test need 21 at most (mid-level mask and bias windows
+/// together), so 48 is 2.3x that and still holds a full target file's 42 CCCs (2 patterns + 32 fiducials) with 6
+/// clutter pairs. A frame of hundreds of rings stops at this many (48 x ~3.9 k = ~190 k instructions, inside the
+/// pairing stage's 200 k: docs/timing_budget.md), and then at most 48 candidates reach the merge and refinement.
+/// At 128 (kMaxCccCandidates) that frame cost 664 k.
+inline constexpr uint32_t kMaxPairingShapeTests = 48;
 /// Rows plus runs per frame that pairing's moment walks may read (labelling.hpp componentMoments: the rows of the
-/// ring's box and the runs overlapping it, ~35 instructions each on the golden frames). The golden frames need up
-/// to 3.3 k (~75 a tested pair), a frame of rings that fills kMaxPairingShapeTests 9.7 k: 16384 (~570 k
-/// instructions at most). Without it a frame of long thin diagonal rings would make every walk read most of the
-/// frame's runs.
-inline constexpr uint32_t kMaxPairingMomentWork = 16384;
+/// ring's box and the runs overlapping it, ~21 instructions each, ~45 a row and ~12 a run). The golden frames
+/// need up to 3264 (~75 a tested pair; the CCC accuracy test prints it), a frame of r2 = 9 px rings that fills
+/// kMaxPairingShapeTests 5.6 k: 6656 (2.04x the golden frames' need), so that walks and tests together stay near
+/// pairing's 200 k (6656 x 21 + 48 x 1.1 k = 193 k) whatever the rings' size. Without it a frame of long thin
+/// diagonal rings would make every walk read most of the frame's runs.
+inline constexpr uint32_t kMaxPairingMomentWork = 6656;
 /// Work the refinement may do per frame, in pixel equivalents (vision/refinement_budget.hpp: a candidate's rows
 /// walked x (box width + 120) + 1400; ~5 x86 instructions each): four times the frame's pixels plus 64 k, so that
 /// a small frame still refines a few large CCCs and a full target file fits. 640x480: 1.29 M, while the 320 golden
@@ -128,12 +133,15 @@ inline constexpr std::size_t kMaxTargetCccs = 24;
 /// is reported (RecogniserStats::tripleCapHit).
 inline constexpr std::size_t kMaxColinearTriples = 16;
 /// Convex quadrilaterals (side + corner pair) whose homography the recogniser takes per frame, over all sides.
-/// Each costs ~0.17 k instructions when the division-free estimate of P4's u rejects it, ~0.55 k when the
-/// square-to-quad homography and P4's u are needed, ~0.9 k when the radii are checked too. A single target needs one
+/// Each costs ~0.13 k instructions when the division-free estimate of P4's u rejects it, ~0.4 k when the
+/// square-to-quad homography's scale at P0 does, ~0.55 k when P4's u is needed too, ~0.8 k with the radii. A single target needs one
 /// (golden frames), but every side meets the other target's rings and clutter as plausible corners: two targets and
 /// 6 clutter rings need up to ~240 before both are found (recogniser_property_test: 96 % at 256, 86 % at 160, 50 % at
-/// 96; it asks 95 %). 256 cost up to ~251 k (lattice frame: 92 of them pass P4's place and reach the radii), over the
-/// target stage's 200 k design budget; rows 123 k, rings 137 k: see docs/timing_budget.md. Beyond it the search
+/// 96; it asks 95 %). 256 cost up to ~213 k (lattice frame: 121 of them reach the homography), over the target
+/// stage's 200 k design budget (251 k before P4's estimate from per-corner terms and P0's scale test before
+/// P4's place); rows 107 k, rings 117 k: see docs/timing_budget.md. A cap on the
+/// homographies alone does not help: those scenes need ~120 of them (at 96 only 177/200 find both targets, at
+/// 128 the 192/200 of today), and the lattice frame takes 123. Beyond it the search
 /// stops and the cap is reported (RecogniserStats::quadCapHit).
 inline constexpr std::size_t kMaxQuadTests = 256;
 /// Candidate 5-point matches collected before overlapping ones are resolved: 2 per target in view (the true one
