@@ -22,11 +22,12 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   long long runOverflow = 0, componentOverflow = 0, candidateOverflow = 0, labelFailures = 0;
   bool labelled = false;
   const uint32_t runBudget = limits::labellingRunBudget(img.width, img.height);
-  runs.reset(img.width, img.height);  // as app::FrontEnd: one budget for the mask and the windows
   labelling.runs.resetOverflow();  // the counters of this frame
   labelling.components.resetOverflow();
-  marks.section(frame + ":labelling.mid",
-                [&] { labelled = runs.label(morphology.mask, labelling).isOk(); });
+  marks.section(frame + ":labelling.mid", [&] {
+    runs.reset(img.width, img.height);  // as app::FrontEnd: one budget for the mask and the windows (each repeat)
+    labelled = runs.label(morphology.mask, labelling).isOk();
+  });
   maxRuns = labelling.runs.size();
   maxComponents = labelling.components.size();
   runOverflow += labelling.runs.overflowCount();
@@ -58,7 +59,15 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
     fact(frame, "bias_windows", (long long)biasWindows.windows.size());
     fact(frame, "bias_window_pixels", (long long)biasWindows.pixels);
     fact(frame, "bias_suspects_dropped", (long long)biasWindows.dropped);
-    marks.section(frame + ":labelling.windows", [&] { labelWindows(luma, maxRuns, runOverflow); });
+    // every timed repeat starts from the budgets the mid-level mask left
+    const vision::FrameRunBudget runsAfterMid = runs;
+    const uint32_t testsAfterMid = shapeTestsLeft, workAfterMid = momentWorkLeft;
+    marks.section(frame + ":labelling.windows", [&] {
+      runs = runsAfterMid;
+      shapeTestsLeft = testsAfterMid;
+      momentWorkLeft = workAfterMid;
+      labelWindows(luma, maxRuns, runOverflow);
+    });
     labelFailures += runs.spent() && labelling.runs.overflowCount() != 0 ? 1 : 0;  // the frame's budget ran out
   }
   cccs.clear();
