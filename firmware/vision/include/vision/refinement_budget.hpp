@@ -20,14 +20,12 @@
 namespace arreg::vision {
 
 /// Rows each row walk keeps across its zone at least (every row of a smaller CCC): the first pass only places
-/// and scales the second pass's window (its level planes: 8 rows across the surround's outer edge; its weights: 8
-/// across the outer zone). ccc_miss_report, centre RMS / median on the golden frames and at FOCAL=550: 12 rows
-/// 0.0493 / 0.0295 and 0.0297 / 0.0191 px, 10 rows 0.0487 / 0.0299 and 0.0301 / 0.0192, 8 rows 0.0495 / 0.0305
-/// and 0.0303 / 0.0191 (recall unchanged), for 13 % less refinement time in ROI tracking (tracking_bench 47.4 ->
-/// 41.2 us; 10 rows: 45.7 us); 20 and 16 rows gave 0.0492 and 0.0299 at ~10 % more instructions than 12. The
-/// second pass sets the precision (refinement.cpp says what each costs in centre error).
-inline constexpr int64_t kLevelRowsFirst = 8;
-inline constexpr int64_t kWeightRowsFirst = 8;
+/// and scales the second pass's window (its level planes: 12 rows across the surround's outer edge; its weights: 12
+/// across the outer zone; ccc_miss_report: centre RMS 0.0490 -> 0.0493 px on the golden frames, 0.0297 -> 0.0302
+/// px at FOCAL=550, where 20 and 16 rows give 0.0492 and 0.0299 at ~10 % more instructions); the second pass sets
+/// the precision (refinement.cpp says what each costs in centre error).
+inline constexpr int64_t kLevelRowsFirst = 12;
+inline constexpr int64_t kWeightRowsFirst = 12;
 inline constexpr int64_t kLevelRowsSecond = 64;
 inline constexpr int64_t kWeightRowsSecond = 128;
 /// Largest outer radius refined, px (a larger filled region is rejected): 2.5x the largest CCC the board sees
