@@ -12,11 +12,13 @@ status=0
 # The sanitizer build runs everything but the golden label: those are the long rendered-frame runs, already run
 # by the host build; under ASan they take about ten times as long and find nothing the unit tests do not reach.
 # Nor the timing label: its instruction counts come from valgrind, which does not run ASan builds (and counts an
-# instrumented binary's instructions, not the firmware's).
+# instrumented binary's instructions, not the firmware's). Nor the arm64 HIL VMs: they boot the board build's
+# package, the same bytes the host run's arm64 VMs boot, so under host-asan they repeated ~4 minutes of work; the
+# x86 VMs run the sanitizer build's own arreg-fw and stay.
 log "ctest: host"
 ctest --preset host -j "$(nproc)" || status=1
-log "ctest: host-asan (all but golden and timing)"
-ctest --preset host-asan -j "$(nproc)" -LE "golden|timing" || status=1
+log "ctest: host-asan (all but golden, timing and the arm64 HIL VMs)"
+ctest --preset host-asan -j "$(nproc)" -LE "golden|timing" -E '^hil[.]arm64_' || status=1
 log "ctest: board-aarch64 (under qemu-aarch64, with the host/board identity check)"
 ctest --preset board-aarch64 -j "$(nproc)" || status=1
 log "package: armhf (arreg-fw .deb built with CPack, contents checked)"
