@@ -216,7 +216,8 @@ constexpr uint32_t kFusedRunsPerWord = 4, kFusedRuns = 16;
 /// findEdges() and labelRuns() fused, for a row with room for all its runs: each colour change found is at once
 /// the end of a run, labelled as in labelRuns() and stored once, in e (the next row's `above`). Saves reading the
 /// edges back and a loop (~10 x86 instructions a run). Returns the runs labelled (fewer after a component
-/// overflow).
+/// overflow). Its per-run body repeats labelRuns()'s on purpose: one always-inline function with the carried state
+/// in a local struct, called from both loops, measured 1.4-2.3 % more instructions on every timing frame (session 5).
 uint32_t Labeller::scanRow(const RowRefs& r, uint32_t* e, const uint64_t* w, std::size_t k) {
   const int16_t y = int16_t(r.y);
   const uint32_t* const above = r.above;
