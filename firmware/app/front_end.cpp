@@ -107,15 +107,10 @@ Status<FrontEndError> FrontEnd::pairBiased(const vision::LumaView& frameLuma, Fr
     const auto b = pairMask(threshold_.blackCccMask, false, true, stats, t, fatal);
     return !w ? w : b;
   }
-  // the mid-level mask spent the frame's pairing budgets: every window would be skipped, so none is chosen (the
-  // suspects x windows merge is then not paid for: docs/timing_budget.md, pairing)
-  if (shapeTestsLeft_ == 0 || momentWorkLeft_ == 0) {
-    biasWindows_.windows.clear();
-    biasWindows_.suspects = biasWindows_.pixels = biasWindows_.dropped = 0;
-  } else {
-    vision::run(vision::BiasWindowInput{&labelling_.components, &pairing_.candidates, width, height, &params_},
-                biasWindows_);
-  }
+  // none is chosen when the mid-level mask spent the frame's pairing budgets (docs/timing_budget.md, pairing)
+  vision::run(vision::BiasWindowInput{&labelling_.components, &pairing_.candidates, width, height, &params_,
+                                      shapeTestsLeft_ == 0 || momentWorkLeft_ == 0},
+              biasWindows_);
   stats.biasWindows = uint32_t(biasWindows_.windows.size());
   stats.biasWindowPixels = biasWindows_.pixels;
   stats.biasSuspectsDropped = biasWindows_.dropped;

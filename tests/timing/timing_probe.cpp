@@ -50,11 +50,9 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   if (labelled && threshold.kindBiased) {
     marks.section(frame + ":pairing.windows", [&] {
       // as app::FrontEnd: a spent pairing budget chooses no window
-      biasWindows.windows.clear();
-      biasWindows.suspects = biasWindows.pixels = biasWindows.dropped = 0;
-      if (shapeTestsLeft != 0 && momentWorkLeft != 0)
-        vision::run(vision::BiasWindowInput{&labelling.components, &pairing.candidates, img.width, img.height, &params},
-                    biasWindows);
+      vision::run(vision::BiasWindowInput{&labelling.components, &pairing.candidates, img.width, img.height, &params,
+                                          shapeTestsLeft == 0 || momentWorkLeft == 0},
+                  biasWindows);
     });
     fact(frame, "bias_windows", (long long)biasWindows.windows.size());
     fact(frame, "bias_window_pixels", (long long)biasWindows.pixels);

@@ -23,10 +23,22 @@ struct Rig {
   StaticVector<vision::CccCandidate, 8> found;
   vision::Params params;
   std::unique_ptr<vision::BiasWindowOutput> out = std::make_unique<vision::BiasWindowOutput>();
-  void run(int width = 640, int height = 480) {
-    vision::run(vision::BiasWindowInput{&comps, &found, width, height, &params}, *out);
+  void run(int width = 640, int height = 480, bool pairingSpent = false) {
+    vision::run(vision::BiasWindowInput{&comps, &found, width, height, &params, pairingSpent}, *out);
   }
 };
+
+TEST(BiasWindows, NoneWhenTheFramesPairingBudgetIsSpent) {
+  Rig r;
+  (void)r.comps.push_back(box(100, 200, 109, 205, false));  // a suspect: an arc
+  r.run();
+  ASSERT_EQ(r.out->windows.size(), 1u);
+  r.run(640, 480, true);  // the same frame once the mid-level mask spent the pairing budgets
+  EXPECT_EQ(r.out->windows.size(), 0u);
+  EXPECT_EQ(r.out->suspects, 0u);
+  EXPECT_EQ(r.out->pixels, 0u);
+  EXPECT_EQ(r.out->dropped, 0u);
+}
 
 TEST(BiasWindows, AnArcGetsAWindowOfTheOtherKindHoldingItsWholeRing) {
   Rig r;

@@ -89,7 +89,7 @@ void markFound(const BiasWindowInput& in, BiasWindowOutput& out, uint8_t value) 
 void run(const BiasWindowInput& in, BiasWindowOutput& out) {
   out.windows.clear();
   out.suspects = out.pixels = out.dropped = 0;
-  if (in.components == nullptr || in.params == nullptr || in.width <= 0 || in.height <= 0) return;
+  if (in.pairingSpent || in.components == nullptr || in.params == nullptr || in.width <= 0 || in.height <= 0) return;
   markFound(in, out, 1);
   const Params& p = *in.params;
   const IVector<Component>& comps = *in.components;

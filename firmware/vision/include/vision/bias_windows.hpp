@@ -54,6 +54,9 @@ struct BiasWindowInput {
   const IVector<CccCandidate>* found = nullptr;    ///< the mid-level mask's candidates (not suspects)
   int width = 0, height = 0;                       ///< the frame
   const Params* params = nullptr;
+  /// The frame's pairing budgets (limits::kMaxPairingShapeTests, kMaxPairingMomentWork) are spent: every window
+  /// would be skipped unlabelled, so none is chosen and the suspects x windows search is not paid for.
+  bool pairingSpent = false;
 };
 
 struct BiasWindowOutput {
