@@ -1,5 +1,5 @@
-// The refinement's interval sums against the per-pixel reference (refinement_sums.hpp), and every weight-kernel
-// implementation this CPU runs (AVX2 on x86-64, NEON on aarch64, also under qemu-aarch64) against the scalar one,
+// The refinement's interval and row-kernel sums against the per-pixel reference (refinement_sums.hpp), and every
+// weight- and level-kernel implementation this CPU runs (AVX2 on x86-64, NEON on aarch64, also under qemu-aarch64) against the scalar one,
 // bit for bit: random windows (centres, covariances from round to very elongated and tilted, radius ratios, frame
 // edges cutting the window, grey and YUYV frames), random and extreme level planes (the kernels' lane-range checks
 // on both sides), and random rows for the kernels (every range, inner ranges, row ends).
@@ -138,12 +138,19 @@ TEST(RefinementSums, IntervalsEqualThePerPixelReference) {
     vision::refine::levelSums(f.view, w, c1, r1);
     expectSame(c0, c1, t);
     expectSame(r0, r1, t);
+    PlaneSums c2, r2;  // the interval ends, what levelSums runs where no kernel tests the form
+    vision::refine::levelSumsByIntervals(f.view, w, c2, r2);
+    expectSame(c0, c2, t);
+    expectSame(r0, r2, t);
     const Plane pc = makePlane(rng, rng() % 10 == 0), pr = makePlane(rng, false);
     const int64_t minDiff = int64_t(1 + rng() % 20) << 15;
     WeightSums s0, s1;
     vision::refine::weightSumsReference(f.view, w, pc, pr, minDiff, s0);
     vision::refine::weightSums(f.view, w, pc, pr, minDiff, s1);
     expectSame(s0, s1, t);
+    WeightSums s2;
+    vision::refine::weightSumsByIntervals(f.view, w, pc, pr, minDiff, s2);
+    expectSame(s0, s2, t);
     ++trials;
     if (c0.n > 0 && s0.inN > 0) ++nonEmpty;
     if (::testing::Test::HasFailure()) break;
@@ -185,6 +192,106 @@ TEST(RefinementKernels, EveryImplementationEqualsScalar) {
       ASSERT_EQ(got.inWK, ref.inWK) << all[i].name << " trial " << t;
     }
   }
+}
+
+/// A level line whose zones cross the row: the form's minimum somewhere near the row (or off it), thresholds
+/// from round numbers of the form's own values (nested, or shuffled: the classification's else-if decides).
+vision::LevelLine makeLevelLine(std::mt19937& rng, int n) {
+  const int64_t cyy = 1 + int64_t(rng() % (1u << 20)), ddq = cyy << 17;
+  const int64_t m = int64_t(rng() % uint32_t(n + 40)) - 20;  // the minimum's pixel
+  // q(k) = qm + ddq (k - m)^2 / 2 + a linear part of under a pixel's worth: dq0 = q(1) - q(0)
+  const int64_t qm = int64_t(rng() % (1u << 30)) - (1 << 29), lin = int64_t(rng() % uint32_t(ddq)) - ddq / 2;
+  vision::LevelLine l{};
+  l.ddq = ddq;
+  l.q0 = qm + ddq / 2 * m * m - lin * m;
+  l.dq0 = ddq / 2 * (1 - 2 * m) + lin;
+  auto at = [&](int64_t k) { return l.q0 + k * l.dq0 + k * (k - 1) / 2 * ddq; };
+  std::vector<int64_t> t;
+  for (int i = 0; i < 5; ++i) t.push_back(at(int64_t(rng() % uint32_t(n + 1))) + int64_t(rng() % 3) - 1);
+  std::sort(t.begin(), t.end());
+  if (rng() % 8 == 0) std::shuffle(t.begin(), t.end(), rng);
+  l.tCore = t[0];
+  l.tRingLo = t[1];
+  l.tRingHi = t[2];
+  l.tSurLo = t[3];
+  l.tSurHi = t[4];
+  return l;
+}
+
+TEST(RefinementKernels, EveryLevelRowEqualsScalar) {
+  std::mt19937 rng(uint32_t(seed()) + 2);
+  int count = 0;
+  const vision::RefinementKernels* all = vision::availableRefinementKernels(count);
+  ASSERT_GE(count, 1);
+  std::vector<uint8_t> row(2 * 1280);
+  int64_t centrePixels = 0, ringPixels = 0;
+  for (int t = 0; t < 4000; ++t) {
+    const int width = 1 + int(rng() % (t % 4 == 0 ? 1280 : 90)), step = 1 + int(rng() % 2);
+    for (auto& b : row) b = uint8_t(rng() % 4 == 0 ? (rng() % 2) * 255 : rng());
+    const int lo = int(rng() % uint32_t(width)), hi = lo + int(rng() % uint32_t(width - lo));
+    const int64_t u0 = int64_t(rng() % 2000) - 1000;
+    const vision::LevelLine line = makeLevelLine(rng, hi - lo + 1);
+    // the row buffer holds width pixels (a shorter one: the kernels must not read past it)
+    const std::vector<uint8_t> exact(row.begin(), row.begin() + std::ptrdiff_t(width) * step);
+    vision::LevelTotals c0, r0;
+    all[0].levelRow(exact.data(), step, width, lo, hi, u0, line, c0, r0);
+    centrePixels += c0.n;
+    ringPixels += r0.n;
+    for (int i = 1; i < count; ++i) {
+      vision::LevelTotals c1, r1;
+      all[i].levelRow(exact.data(), step, width, lo, hi, u0, line, c1, r1);
+      for (auto [a, b] : {std::pair{&c0, &c1}, std::pair{&r0, &r1}}) {
+        ASSERT_EQ(a->n, b->n) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->su, b->su) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->suu, b->suu) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->si, b->si) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->sui, b->sui) << all[i].name << " trial " << t;
+      }
+    }
+  }
+  std::printf("%lld centre and %lld ring pixels\n", (long long)centrePixels, (long long)ringPixels);
+  EXPECT_GT(centrePixels, 10000);  // the zones cross the rows: not vacuous
+  EXPECT_GT(ringPixels, 10000);
+}
+
+TEST(RefinementKernels, EveryWeightRowByFormEqualsScalar) {
+  std::mt19937 rng(uint32_t(seed()) + 3);
+  int count = 0;
+  const vision::RefinementKernels* all = vision::availableRefinementKernels(count);
+  ASSERT_GE(count, 1);
+  std::vector<uint8_t> row(2 * 1280);
+  int64_t outerPixels = 0, innerPixels = 0;
+  for (int t = 0; t < 4000; ++t) {
+    const int width = 1 + int(rng() % (t % 4 == 0 ? 1280 : 90)), step = 1 + int(rng() % 2);
+    for (auto& b : row) b = uint8_t(rng() % 4 == 0 ? (rng() % 2) * 255 : rng());
+    const int lo = int(rng() % uint32_t(width)), hi = lo + int(rng() % uint32_t(width - lo));
+    const vision::LevelLine zones = makeLevelLine(rng, hi - lo + 1);  // its form and two of its thresholds
+    vision::WeightForm form{zones.q0, zones.dq0, zones.ddq, zones.tRingHi, zones.tSurHi};
+    if (rng() % 8 == 0) std::swap(form.tIn, form.tOut);  // an inner zone past the outer one: only its part inside
+    std::uniform_int_distribution<int64_t> level(-(40 << 16), 300 << 16), slope(-(4 << 16), 4 << 16);
+    vision::WeightLine line{level(rng), slope(rng), int64_t(rng() % 400000) - 200000,
+                            int64_t(rng() % 40000000) - 20000000};
+    if (t % 7 == 0) line.invLo = (rng() % 2 ? 1 : -1) * (int64_t(1) << (21 + rng() % 4));  // lanes too narrow
+    // the row buffer holds width pixels (a shorter one: the kernels must not read past it)
+    const std::vector<uint8_t> exact(row.begin(), row.begin() + std::ptrdiff_t(width) * step);
+    vision::WeightTotals ref;
+    all[0].weightRowByForm(exact.data(), step, width, lo, hi, line, form, ref);
+    outerPixels += ref.w != 0 ? 1 : 0;
+    innerPixels += ref.inN;
+    for (int i = 1; i < count; ++i) {
+      vision::WeightTotals got;
+      all[i].weightRowByForm(exact.data(), step, width, lo, hi, line, form, got);
+      ASSERT_EQ(got.w, ref.w) << all[i].name << " trial " << t;
+      ASSERT_EQ(got.wk, ref.wk) << all[i].name << " trial " << t;
+      ASSERT_EQ(got.inW, ref.inW) << all[i].name << " trial " << t;
+      ASSERT_EQ(got.inWK, ref.inWK) << all[i].name << " trial " << t;
+      ASSERT_EQ(got.inN, ref.inN) << all[i].name << " trial " << t;
+      ASSERT_EQ(got.inK, ref.inK) << all[i].name << " trial " << t;
+    }
+  }
+  std::printf("%lld rows with weight, %lld inner pixels\n", (long long)outerPixels, (long long)innerPixels);
+  EXPECT_GT(outerPixels, 1000);  // not vacuous
+  EXPECT_GT(innerPixels, 10000);
 }
 
 }  // namespace

@@ -38,7 +38,47 @@ void weightRowScalar(const uint8_t* row, int stepBytes, int /*width*/, int lo, i
   weightRangeScalar(row, stepBytes, lo, a, b, ia, ib, line, out);
 }
 
-const RefinementKernels kScalarRefinementKernels{"scalar", weightRowScalar};
+void levelRowScalar(const uint8_t* row, int stepBytes, int /*width*/, int lo, int hi, int64_t u0,
+                    const LevelLine& line, LevelTotals& centre, LevelTotals& ring) {
+  centre = LevelTotals{};
+  ring = LevelTotals{};
+  uint64_t q = uint64_t(line.q0), dq = uint64_t(line.dq0);
+  for (int x = lo; x <= hi; ++x, q += dq, dq += uint64_t(line.ddq)) {
+    const int64_t qs = int64_t(q), u = u0 + (x - lo), grey = row[std::ptrdiff_t(x) * stepBytes];
+    LevelTotals* s = nullptr;
+    if (qs <= line.tCore || (qs >= line.tSurLo && qs <= line.tSurHi)) {
+      s = &centre;
+    } else if (qs >= line.tRingLo && qs <= line.tRingHi) {
+      s = &ring;
+    }
+    if (s == nullptr) continue;
+    ++s->n;
+    s->su += u;
+    s->suu += u * u;
+    s->si += grey;
+    s->sui += u * grey;
+  }
+}
+
+void weightRowByFormScalar(const uint8_t* row, int stepBytes, int /*width*/, int lo, int hi, const WeightLine& line,
+                           const WeightForm& form, WeightTotals& out) {
+  out = WeightTotals{};
+  uint64_t q = uint64_t(form.q0), dq = uint64_t(form.dq0);
+  for (int x = lo; x <= hi; ++x, q += dq, dq += uint64_t(form.ddq)) {
+    if (int64_t(q) > form.tOut) continue;
+    const int64_t k = x - lo, wr = weightAt(line, k, row[std::ptrdiff_t(x) * stepBytes]);
+    out.w += wr;
+    out.wk += wr * k;
+    if (int64_t(q) > form.tIn) continue;
+    ++out.inN;
+    out.inK += k;
+    out.inW += wr;
+    out.inWK += wr * k;
+  }
+}
+
+const RefinementKernels kScalarRefinementKernels{"scalar", weightRowScalar, levelRowScalar, weightRowByFormScalar,
+                                                 false};
 
 }  // namespace detail
 

@@ -5,6 +5,8 @@
 #if defined(__x86_64__)
 #include <immintrin.h>
 
+#include <algorithm>
+
 #include "refinement_kernels_impl.hpp"
 
 #define ARREG_AVX2 __attribute__((target("avx2")))
@@ -89,9 +91,167 @@ ARREG_AVX2 void weightRowAvx2(const uint8_t* row, int stepBytes, int width, int 
   if (x <= b) weightRangeScalar(row, stepBytes, lo, x, b, ia, ib, line, out);
 }
 
+/// Pixels x..x+7 of a row as eight 32-bit lanes; those past the row read as 0 (the caller masks them out).
+ARREG_AVX2 inline __m256i loadLuma8Safe(const uint8_t* row, int stepBytes, int width, int x) {
+  if (x + 8 <= width) return loadLuma8(row, stepBytes, x);
+  alignas(32) int32_t g[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (int j = 0; j < 8 && x + j < width; ++j) g[j] = row[std::ptrdiff_t(x + j) * stepBytes];
+  return _mm256_load_si256(reinterpret_cast<const __m256i*>(g));
+}
+
+/// The low halves of the 64-bit lanes of a (pixels 0, 1, 4, 5 of eight) and b (2, 3, 6, 7) as eight 32-bit lanes
+/// in pixel order.
+ARREG_AVX2 inline __m256i packLow(__m256i a, __m256i b) {
+  return _mm256_castps_si256(_mm256_shuffle_ps(_mm256_castsi256_ps(a), _mm256_castsi256_ps(b), 0x88));
+}
+
+/// A zone's sums in eight 32-bit lanes: a lane sees at most kMaxFrameWidth / 8 = 160 pixels of a row, and with
+/// |u| <= kMaxLaneU, u^2 160 < 2^31.
+struct LevelLanes {
+  __m256i n, su, suu, si, sui;
+  ARREG_AVX2 void add(__m256i m, __m256i u, __m256i uu, __m256i g, __m256i ug) {
+    n = _mm256_sub_epi32(n, m);  // m is 0 or all ones
+    su = _mm256_add_epi32(su, _mm256_and_si256(u, m));
+    suu = _mm256_add_epi32(suu, _mm256_and_si256(uu, m));
+    si = _mm256_add_epi32(si, _mm256_and_si256(g, m));
+    sui = _mm256_add_epi32(sui, _mm256_and_si256(ug, m));
+  }
+  ARREG_AVX2 void store(LevelTotals& t) const {
+    t = LevelTotals{sumLanes(n), sumLanes(su), sumLanes(suu), sumLanes(si), sumLanes(sui)};
+  }
+};
+constexpr int64_t kMaxLaneU = 3000;
+
+/// The quadratic form of eight pixels k..k+7 of a row in two vectors of 64-bit lanes, pixels 0, 1, 4, 5 and 2, 3,
+/// 6, 7 of the eight (so that their masks pack to pixel order), each lane stepped by its own difference over eight
+/// pixels: q(k + 8) - q(k) = 8 dq(k) + 28 ddq, which grows by 64 ddq. Wrapping adds: the true values' bits.
+struct FormLanes {
+  __m256i qa, qb, da, db, dd64;
+  ARREG_AVX2 FormLanes(int64_t q0s, int64_t d0, int64_t dd0) {
+    const uint64_t q0 = uint64_t(q0s), d = uint64_t(d0), dd = uint64_t(dd0);
+    auto qAt = [&](uint64_t k) { return int64_t(q0 + k * d + k * (k - 1) / 2 * dd); };
+    auto d8At = [&](uint64_t k) { return int64_t(8 * (d + k * dd) + 28 * dd); };
+    qa = _mm256_setr_epi64x(qAt(0), qAt(1), qAt(4), qAt(5));
+    qb = _mm256_setr_epi64x(qAt(2), qAt(3), qAt(6), qAt(7));
+    da = _mm256_setr_epi64x(d8At(0), d8At(1), d8At(4), d8At(5));
+    db = _mm256_setr_epi64x(d8At(2), d8At(3), d8At(6), d8At(7));
+    dd64 = _mm256_set1_epi64x(int64_t(64 * dd));
+  }
+  /// Eight 32-bit masks, pixel order: q > t.
+  ARREG_AVX2 __m256i above(__m256i t) const {
+    return packLow(_mm256_cmpgt_epi64(qa, t), _mm256_cmpgt_epi64(qb, t));
+  }
+  ARREG_AVX2 void step() {
+    qa = _mm256_add_epi64(qa, da);
+    qb = _mm256_add_epi64(qb, db);
+    da = _mm256_add_epi64(da, dd64);
+    db = _mm256_add_epi64(db, dd64);
+  }
+};
+
+/// The zones of four pixels, one per 64-bit lane of q: notCentre (q > tCore and q outside [tSurLo, tSurHi]) and
+/// notRing (q outside [tRingLo, tRingHi]).
+struct ZoneCompare {
+  __m256i tCore, tRingLo, tRingHi, tSurLo, tSurHi;
+  ARREG_AVX2 void classify(__m256i q, __m256i& notCentre, __m256i& notRing) const {
+    const __m256i outSur = _mm256_or_si256(_mm256_cmpgt_epi64(tSurLo, q), _mm256_cmpgt_epi64(q, tSurHi));
+    notCentre = _mm256_and_si256(_mm256_cmpgt_epi64(q, tCore), outSur);
+    notRing = _mm256_or_si256(_mm256_cmpgt_epi64(tRingLo, q), _mm256_cmpgt_epi64(q, tRingHi));
+  }
+};
+
+/// The level row eight pixels a step: the form in FormLanes, the sums in 32-bit lanes. The pixels past hi in the
+/// last step are masked out. No branch depends on a pixel.
+ARREG_AVX2 void levelRowAvx2(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
+                             const LevelLine& l, LevelTotals& centre, LevelTotals& ring) {
+  if (u0 < -kMaxLaneU || u0 + (hi - lo) > kMaxLaneU) {
+    levelRowScalar(row, stepBytes, width, lo, hi, u0, l, centre, ring);
+    return;
+  }
+  FormLanes f(l.q0, l.dq0, l.ddq);
+  const ZoneCompare z{_mm256_set1_epi64x(l.tCore), _mm256_set1_epi64x(l.tRingLo), _mm256_set1_epi64x(l.tRingHi),
+                      _mm256_set1_epi64x(l.tSurLo), _mm256_set1_epi64x(l.tSurHi)};
+  const __m256i eight = _mm256_set1_epi32(8), sixtyFour = _mm256_set1_epi32(64), kEnd = _mm256_set1_epi32(hi - lo + 1);
+  __m256i k = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  __m256i u = _mm256_add_epi32(k, _mm256_set1_epi32(int32_t(u0)));
+  __m256i uu = _mm256_mullo_epi32(u, u);
+  const __m256i zero = _mm256_setzero_si256();
+  LevelLanes c{zero, zero, zero, zero, zero}, r{zero, zero, zero, zero, zero};
+  for (int x = lo; x <= hi; x += 8) {
+    __m256i ncA, nrA, ncB, nrB;
+    z.classify(f.qa, ncA, nrA);
+    z.classify(f.qb, ncB, nrB);
+    const __m256i valid = _mm256_cmpgt_epi32(kEnd, k), notCentre = packLow(ncA, ncB);
+    // centre: valid and not notCentre; ring: valid, notCentre (the reference's else) and not notRing
+    const __m256i cm = _mm256_andnot_si256(notCentre, valid);
+    const __m256i rm = _mm256_andnot_si256(packLow(nrA, nrB), _mm256_and_si256(notCentre, valid));
+    const __m256i g = loadLuma8Safe(row, stepBytes, width, x), ug = _mm256_mullo_epi32(u, g);
+    c.add(cm, u, uu, g, ug);
+    r.add(rm, u, uu, g, ug);
+    f.step();
+    uu = _mm256_add_epi32(uu, _mm256_add_epi32(_mm256_slli_epi32(u, 4), sixtyFour));  // (u + 8)^2
+    u = _mm256_add_epi32(u, eight);
+    k = _mm256_add_epi32(k, eight);
+  }
+  c.store(centre);
+  r.store(ring);
+}
+
+/// weightRowByForm eight pixels a step from lo: the ranges by the form (FormLanes), the weights as weightVectors'
+/// (the pixels past hi in the last step masked out). No branch depends on a pixel.
+ARREG_AVX2 void weightByFormVectors(const uint8_t* row, int stepBytes, int width, int lo, int hi,
+                                    const WeightLine& l, const WeightForm& form, WeightTotals& out) {
+  FormLanes f(form.q0, form.dq0, form.ddq);
+  const __m256i tOut = _mm256_set1_epi64x(form.tOut), tIn = _mm256_set1_epi64x(std::min(form.tIn, form.tOut));
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), eight = _mm256_set1_epi32(8);
+  const uint32_t cStep = uint32_t(uint64_t(l.cStep));  // 32-bit lanes: fitsLanes holds for the row
+  __m256i k = lane;
+  __m256i cAt = _mm256_add_epi32(_mm256_set1_epi32(int32_t(uint32_t(uint64_t(l.cLo)))),
+                                 _mm256_mullo_epi32(lane, _mm256_set1_epi32(int32_t(cStep))));
+  const __m256i cStep8 = _mm256_set1_epi32(int32_t(cStep * 8u));
+  const __m256i vA = _mm256_set1_epi32(int32_t(uint32_t(uint64_t(l.invStepQ16 >> 16))));
+  const __m256i vB = _mm256_set1_epi32(int32_t(l.invStepQ16 & 0xFFFF));
+  const __m256i invLo = _mm256_set1_epi32(int32_t(l.invLo)), kEnd = _mm256_set1_epi32(hi - lo + 1);
+  const __m256i zero = _mm256_setzero_si256();
+  __m256i sw = zero, swk = zero, sinW = zero, sinWK = zero, sinN = zero, sinK = zero;
+  for (int x = lo; x <= hi; x += 8) {
+    const __m256i valid = _mm256_cmpgt_epi32(kEnd, k);
+    const __m256i outM = _mm256_andnot_si256(f.above(tOut), valid), inM = _mm256_andnot_si256(f.above(tIn), valid);
+    const __m256i inv = _mm256_add_epi32(_mm256_add_epi32(invLo, _mm256_mullo_epi32(k, vA)),
+                                         _mm256_srli_epi32(_mm256_mullo_epi32(k, vB), 16));
+    const __m256i w = _mm256_and_si256(weights8(loadLuma8Safe(row, stepBytes, width, x), cAt, inv), outM);
+    const __m256i wk = _mm256_mullo_epi32(w, k);
+    sw = _mm256_add_epi32(sw, w);
+    swk = _mm256_add_epi32(swk, wk);
+    sinW = _mm256_add_epi32(sinW, _mm256_and_si256(w, inM));
+    sinWK = _mm256_add_epi32(sinWK, _mm256_and_si256(wk, inM));
+    sinN = _mm256_sub_epi32(sinN, inM);
+    sinK = _mm256_add_epi32(sinK, _mm256_and_si256(k, inM));
+    f.step();
+    k = _mm256_add_epi32(k, eight);
+    cAt = _mm256_add_epi32(cAt, cStep8);
+  }
+  out.w = sumLanes(sw);
+  out.wk = sumLanes(swk);
+  out.inW = sumLanes(sinW);
+  out.inWK = sumLanes(sinWK);
+  out.inN = sumLanes(sinN);
+  out.inK = sumLanes(sinK);
+}
+
+ARREG_AVX2 void weightRowByFormAvx2(const uint8_t* row, int stepBytes, int width, int lo, int hi,
+                                    const WeightLine& line, const WeightForm& form, WeightTotals& out) {
+  out = WeightTotals{};
+  if (!fitsLanes(line, 0, hi - lo)) {
+    weightRowByFormScalar(row, stepBytes, width, lo, hi, line, form, out);
+    return;
+  }
+  weightByFormVectors(row, stepBytes, width, lo, hi, line, form, out);
+}
+
 }  // namespace
 
-const RefinementKernels kAvx2RefinementKernels{"avx2", weightRowAvx2};
+const RefinementKernels kAvx2RefinementKernels{"avx2", weightRowAvx2, levelRowAvx2, weightRowByFormAvx2, true};
 
 }  // namespace arreg::vision::detail
 #endif

@@ -1,11 +1,17 @@
-// The refinement's sums by intervals (refinement_sums.hpp). Along a row the quadratic form q(x) of a window's
-// ellipse is a convex parabola, so each zone {q <= t} of the row is one interval of pixels and each annulus
-// {t0 <= q <= t1} is one or two. The interval ends are found exactly with the same integer form as the reference
-// (stepped from the previous row's ends, which move by about a pixel per row), then whole intervals are summed: the
-// pixel count and the sums of u and u^2 in closed form, the grey sums by a short loop, the ring-ness weights by the
-// row kernel (refinement_kernels.hpp: AVX2, NEON). Integer sums do not depend on the order of their terms, so every
-// total is the reference's, bit for bit; tests/property/refinement_sums_property_test.cpp checks it on random
-// windows. Windows too narrow for the bookkeeping to pay run the reference's per-pixel loop.
+// The refinement's sums (refinement_sums.hpp), two ways that give the reference's bits.
+// - By rows, where the kernels test the form themselves (refinement_kernels.hpp, rowsByForm: AVX2): each row's
+//   pixels are classified by the exact integer form in vector lanes and summed, with no branch on a pixel.
+// - By intervals (NEON and scalar builds): along a row the quadratic form q(x) of a window's ellipse is a convex
+//   parabola, so each zone {q <= t} of the row is one interval of pixels and each annulus {t0 <= q <= t1} is one or
+//   two. The interval ends are found exactly with the same integer form as the reference (stepped from the previous
+//   row's ends, which move by about a pixel per row), then whole intervals are summed: the pixel count and the sums
+//   of u and u^2 in closed form, the grey sums by a short loop, the ring-ness weights by the row kernel.
+// The ends' short walks exit unpredictably: callgrind's branch model counts 3 008 mispredicted branches in the
+// level pass of a tracked frame by intervals and 599 by rows (tests/timing: timing_probe tracking), for 17 % more
+// instructions; a single pass over each frame (tracking_bench --reps 1) spends ~16 % less time refining by rows.
+// Integer sums do not depend on the order of their terms, so every total is the reference's, bit for bit;
+// tests/property/refinement_sums_property_test.cpp checks both ways on random windows. Windows too narrow for
+// either to pay run the reference's per-pixel loop.
 #include <algorithm>
 
 #include "core/fixed.hpp"
@@ -157,6 +163,10 @@ void addRow(PlaneSums& p, const RowSums& r, int64_t v) {
 /// on detect_bench: 24/12 beat 16/8, 12/6 and 32/8).
 constexpr int64_t kMinIntervalWidthPx = 24;
 constexpr int64_t kMinIntervalWidthPxW = 12;
+/// Windows narrower than this (px) are summed per pixel rather than by the vector level-row kernel, whose per-row
+/// set-up and sums cost more than a row of scalar pixels there (timed on windows of r2 = 6..40 px: at 16.5 px the
+/// kernel took 1.25x the per-pixel loop's time, at 27.5 px 0.8x).
+constexpr int64_t kMinRowWidthPx = 24;
 
 /// True when the widest row of the ellipse at normalised radius^2 s2 (2 sqrt(4 s2 cxx), px) is below `px`.
 bool narrow(const Ellipse& e, int64_t s2Q16, int64_t px) {
@@ -188,7 +198,56 @@ void forEachSpanRow(const Ellipse& e, int64_t s2, const LumaView& img, int y0, i
   }
 }
 
+namespace {
+
+void addRow(PlaneSums& p, const LevelTotals& r, int64_t v) {
+  addRow(p, RowSums{r.n, r.su, r.suu, r.si, r.sui}, v);
+}
+
+/// The reference's RowForm of row y at x (q, its step along x; the step's own step is cyy << 17), wrapping.
+void formAt(const Ellipse& e, int y, int x, int64_t& q, int64_t& dq) {
+  const uint64_t dy = uint64_t(int64_t(y) * 256 - e.myQ8), dx = uint64_t(int64_t(x) * 256 - e.mxQ8);
+  const uint64_t cyy = uint64_t(e.cyy), lin = uint64_t(-2 * e.cxy) * dy;
+  q = int64_t(cyy * dx * dx + lin * dx + uint64_t(e.cxx) * dy * dy);
+  dq = int64_t(cyy * (512 * dx + 65536) + 256 * lin);
+}
+
+/// The level sums a whole row at a time, by the kernel's per-pixel classification (a vector kernel: no branch on
+/// a pixel, where the interval ends' short walks mispredict).
+void levelSumsByRows(const LumaView& img, const Window& w, const RefinementKernels& kernels, PlaneSums& centre,
+                     PlaneSums& ring) {
+  const Ellipse& e = w.e;
+  LevelLine line{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.core), formThreshold(e, w.z.ringLo),
+                 formThreshold(e, w.z.ringHi), formThreshold(e, w.z.surroundLo), formThreshold(e, w.z.surroundHi)};
+  int ya, yb;
+  if (!rowRange(e, w.z.surroundHi, img.height, ya, yb)) return;
+  SpanStepper spans(e, w.z.surroundHi, img.width);
+  for (int y = firstStrideRow(ya, w.y0, w.levelStride); y <= yb; y += w.levelStride) {
+    int lo, hi;
+    int64_t floorXy;
+    if (!spans.span(y, lo, hi, floorXy)) continue;
+    formAt(e, y, lo, line.q0, line.dq0);
+    LevelTotals c, r;
+    kernels.levelRow(img.row(y), img.stepBytes, img.width, lo, hi, lo - w.x0, line, c, r);
+    addRow(centre, c, y - w.y0);
+    addRow(ring, r, y - w.y0);
+  }
+}
+
+}  // namespace
+
 void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring) {
+  const RefinementKernels& kernels = refinementKernels();
+  if (!kernels.rowsByForm) {
+    levelSumsByIntervals(img, w, centre, ring);
+  } else if (narrow(w.e, w.z.surroundHi, kMinRowWidthPx)) {
+    levelSumsPerPixel(img, w, centre, ring);
+  } else {
+    levelSumsByRows(img, w, kernels, centre, ring);
+  }
+}
+
+void levelSumsByIntervals(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring) {
   const Ellipse& e = w.e;
   const int64_t t[kLevelZones] = {formThreshold(e, w.z.surroundHi), formThreshold(e, w.z.surroundLo) - 1,
                                   formThreshold(e, w.z.ringHi), formThreshold(e, w.z.ringLo) - 1,
@@ -213,8 +272,60 @@ void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSum
   });
 }
 
+namespace {
+
+void addWeightRow(WeightSums& s, const WeightTotals& t, int64_t u0, int64_t v) {
+  const int64_t ringU = t.wk + u0 * t.w, inU = t.inK + u0 * t.inN, inWU = t.inWK + u0 * t.inW;
+  s.ring += t.w;
+  s.ringU += ringU;
+  s.ringV += t.w * v;
+  s.inN += t.inN;
+  s.inU += inU;
+  s.inV += t.inN * v;
+  s.inW += t.inW;
+  s.inWU += inWU;
+  s.inWV += t.inW * v;
+}
+
+/// The weight sums a whole row at a time, the zones by the kernel's per-pixel test of the form (as
+/// levelSumsByRows).
+void weightSumsByRows(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
+                      const RefinementKernels& kernels, WeightSums& s) {
+  const Ellipse& e = w.e;
+  WeightForm form{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.inner), formThreshold(e, w.z.outer)};
+  int ya, yb;
+  if (!rowRange(e, w.z.outer, img.height, ya, yb)) return;
+  SpanStepper spans(e, w.z.outer, img.width);
+  for (int y = firstStrideRow(ya, w.y0, w.weightStride); y <= yb; y += w.weightStride) {
+    int lo, hi;
+    int64_t floorXy;
+    if (!spans.span(y, lo, hi, floorXy)) continue;
+    const int64_t v = y - w.y0, u0 = lo - w.x0;
+    const InverseLine inv = inverseLine(c, r, u0, hi - w.x0, v, minDiffQ16);
+    const WeightLine line{c.at(u0, v), c.b, inv.invLo, inv.invStepQ16};
+    formAt(e, y, lo, form.q0, form.dq0);
+    WeightTotals t;
+    kernels.weightRowByForm(img.row(y), img.stepBytes, img.width, lo, hi, line, form, t);
+    addWeightRow(s, t, u0, v);
+  }
+}
+
+}  // namespace
+
 void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
                 WeightSums& s) {
+  const RefinementKernels& kernels = refinementKernels();
+  if (narrow(w.e, w.z.outer, kMinIntervalWidthPxW)) {
+    weightSumsPerPixel(img, w, c, r, minDiffQ16, s);
+  } else if (kernels.rowsByForm) {
+    weightSumsByRows(img, w, c, r, minDiffQ16, kernels, s);
+  } else {
+    weightSumsByIntervals(img, w, c, r, minDiffQ16, s);
+  }
+}
+
+void weightSumsByIntervals(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
+                           WeightSums& s) {
   const Ellipse& e = w.e;
   const int64_t tIn = formThreshold(e, w.z.inner), tOut = formThreshold(e, w.z.outer);
   if (narrow(e, w.z.outer, kMinIntervalWidthPxW)) {

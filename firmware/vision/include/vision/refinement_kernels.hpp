@@ -1,8 +1,9 @@
 #pragma once
 /// @file refinement_kernels.hpp
-/// The per-pixel kernel of the grey-level refinement's interval sums (refinement_sums.cpp), the ring-ness weights
-/// of a row, in implementations that give identical bits: the scalar reference (the definition), AVX2 on x86-64
-/// (chosen at run time), NEON on aarch64. Luma is read as grey (stepBytes 1) or from packed YUYV (stepBytes 2).
+/// The per-pixel kernels of the grey-level refinement's sums (refinement_sums.cpp), the ring-ness weights of a row
+/// and the level zones of a row, in implementations that give identical bits: the scalar reference (the
+/// definition), AVX2 on x86-64 (chosen at run time), NEON on aarch64 (weights; its level rows are the scalar ones,
+/// and the refinement sums those by intervals instead). Luma is read as grey (stepBytes 1) or from packed YUYV (stepBytes 2).
 /// Integer only, no allocation, allowed in the frame loop; tests/property/refinement_sums_property_test.cpp runs
 /// every implementation against the scalar one.
 #include <cstddef>
@@ -20,15 +21,48 @@ struct WeightLine {
 struct WeightTotals {
   int64_t w = 0, wk = 0;      ///< over [a, b]: sum w (Q12), sum w k
   int64_t inW = 0, inWK = 0;  ///< over [ia, ib]: the same
+  int64_t inN = 0, inK = 0;   ///< over [ia, ib]: the count and sum k (weightRowByForm only; weightRow leaves 0)
 };
 /// Sets `out` to the weight sums of the pixels a..b of a row of `width` pixels (lo <= a <= b < width, b - lo <
 /// kMaxFrameWidth), and of ia..ib (empty when ia > ib, else a <= ia <= ib <= b). Reads no pixel past the row.
 using WeightRowFn = void (*)(const uint8_t* row, int stepBytes, int width, int lo, int a, int b, int ia, int ib,
                              const WeightLine& line, WeightTotals& out);
 
+/// One row of the level pass: pixel lo + k has the quadratic form q(k) = q0 + k dq0 + k (k - 1) / 2 ddq (px^4 Q24,
+/// wrapping 64-bit; the true values fit int64) and joins the centre sums when q <= tCore or tSurLo <= q <= tSurHi,
+/// else the ring sums when tRingLo <= q <= tRingHi (the classification of refinement_sums_reference.cpp).
+struct LevelLine {
+  int64_t q0, dq0, ddq;
+  int64_t tCore, tRingLo, tRingHi, tSurLo, tSurHi;
+};
+/// The sums over one row's pixels of a zone, u = x - x0: count, sum u, sum u^2, sum grey, sum u grey.
+struct LevelTotals {
+  int64_t n = 0, su = 0, suu = 0, si = 0, sui = 0;
+};
+/// Sets `centre` and `ring` to the sums of pixels lo..hi of a row of `width` pixels (0 <= lo <= hi < width), u0 =
+/// lo - x0 (|u| < 2^31). Reads no pixel past the row.
+using LevelRowFn = void (*)(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
+                            const LevelLine& line, LevelTotals& centre, LevelTotals& ring);
+
+/// The zones of a row of the weight pass by the form (as LevelLine's q): pixel lo + k is in the outer range when
+/// q(k) <= tOut and in the inner one when also q(k) <= tIn.
+struct WeightForm {
+  int64_t q0, dq0, ddq, tIn, tOut;
+};
+/// Sets `out` to the weight sums (WeightRowFn's, with inN and inK) of the pixels of lo..hi of a row of `width`
+/// pixels (0 <= lo <= hi < width, hi - lo < kMaxFrameWidth) in the outer and inner ranges of `form`. Reads no
+/// pixel past the row.
+using WeightRowByFormFn = void (*)(const uint8_t* row, int stepBytes, int width, int lo, int hi,
+                                   const WeightLine& line, const WeightForm& form, WeightTotals& out);
+
 struct RefinementKernels {
   const char* name;  ///< "scalar", "avx2", "neon"
   WeightRowFn weightRow;
+  LevelRowFn levelRow;
+  WeightRowByFormFn weightRowByForm;
+  /// True when levelRow and weightRowByForm classify several pixels at once, so that both passes pay by whole
+  /// rows; else they find the zones' interval ends (refinement_sums.cpp), cheaper than a scalar test per pixel.
+  bool rowsByForm;
 };
 
 /// The implementations this build has and this CPU can run, the scalar reference first; `count` gets how many.

@@ -110,6 +110,8 @@ int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16);
 /// (pixels of each row's rowSpan at surroundHi, zones by the exact form; rows by w.levelStride). Added into the
 /// caller's sums.
 void levelSums(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
+/// levelSums by the zones' interval ends (what it runs without kernels that test the form; the same bits).
+void levelSumsByIntervals(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
 void levelSumsReference(const LumaView& img, const Window& w, PlaneSums& centre, PlaneSums& ring);
 /// The reference's per-pixel loop with the spans of SpanStepper (the same bits; refinement_sums.cpp uses it for
 /// windows too narrow for intervals).
@@ -129,6 +131,9 @@ InverseLine inverseLine(const Plane& c, const Plane& r, int64_t ulo, int64_t uhi
 /// Added into `s` (centre* untouched).
 void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
                 WeightSums& s);
+/// weightSums by the zones' interval ends (what it runs without kernels that test the form; the same bits).
+void weightSumsByIntervals(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
+                           WeightSums& s);
 void weightSumsReference(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
                          WeightSums& s);
 void weightSumsPerPixel(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
