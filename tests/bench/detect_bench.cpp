@@ -104,6 +104,7 @@ struct Bench {
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
   StaticVector<app::TargetJson, limits::kMaxTargetPoses> targets;
   std::vector<double> perStage[kStages];  ///< per-frame medians, us
+  std::vector<double> firstRun[kStages];  ///< per frame, its first run (cold caches and branch history), us
   Fnv digest;
   uint64_t cccTotal = 0, targetTotal = 0;
   std::vector<double> runs, windows, windowPixels;  ///< per frame: runs labelled, bias windows and their pixels
@@ -122,6 +123,9 @@ struct Bench {
       const uint64_t ns[kStages] = {fs.thresholdNs, fs.morphologyNs, fs.labellingNs, fs.pairingNs,
                                     fs.refinementNs, fs.totalNs, (t1 - t0) - fs.totalNs, t1 - t0};
       for (int k = 0; k < kStages; ++k) t[k].push_back(double(ns[k]) / 1000.0);
+      if (r == 0) {
+        for (int k = 0; k < kStages; ++k) firstRun[k].push_back(double(ns[k]) / 1000.0);
+      }
       perRun.push_back(double(fs.labellingNs) / double(std::max<uint32_t>(fs.runs, 1)));
     }
     nsPerRun.push_back(percentile(perRun, 0.5));
@@ -165,10 +169,12 @@ int main(int argc, char** argv) {
               frames.size(), int(frames.size()) - o.clutterOnly, o.clutterOnly, o.repeat,
               static_cast<unsigned long long>(b.cccTotal),
               static_cast<unsigned long long>(b.targetTotal));
-  std::printf("%-22s %10s %10s\n", "stage", "median us", "p95 us");
+  // the median of a frame's runs: its caches and branch history warm from the runs before. A frame loop sees each
+  // frame once, fresh from the camera: the first run's column is that case (the frames were rendered up front)
+  std::printf("%-22s %10s %10s %12s\n", "stage", "median us", "p95 us", "first run us");
   for (int k = 0; k < kStages; ++k) {
-    std::printf("%-22s %10.1f %10.1f\n", kStageNames[k], percentile(b.perStage[k], 0.5),
-                percentile(b.perStage[k], 0.95));
+    std::printf("%-22s %10.1f %10.1f %12.1f\n", kStageNames[k], percentile(b.perStage[k], 0.5),
+                percentile(b.perStage[k], 0.95), percentile(b.firstRun[k], 0.5));
   }
   std::printf("%-22s %10s %10s\n", "work per frame", "median", "p95");
   std::printf("%-22s %10.0f %10.0f\n", "runs labelled", percentile(b.runs, 0.5), percentile(b.runs, 0.95));
