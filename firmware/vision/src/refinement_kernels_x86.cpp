@@ -116,11 +116,26 @@ struct LevelLanes {
     si = _mm256_add_epi32(si, _mm256_and_si256(g, m));
     sui = _mm256_add_epi32(sui, _mm256_and_si256(ug, m));
   }
-  ARREG_AVX2 void store(LevelTotals& t) const {
-    t = LevelTotals{sumLanes(n), sumLanes(su), sumLanes(suu), sumLanes(si), sumLanes(sui)};
-  }
 };
-constexpr int64_t kMaxLaneU = 3000;
+/// |u| <= kMaxLaneU keeps a row's totals within int32 too (u^2 1280 < 2^31), so they are summed in 32 bits.
+constexpr int64_t kMaxLaneU = 1000;
+
+/// The sums of the eight 32-bit lanes of each of v[0..7], as eight 32-bit lanes (horizontal adds in a tree).
+ARREG_AVX2 inline __m256i sumEach8(const __m256i v[8]) {
+  const __m256i a = _mm256_hadd_epi32(v[0], v[1]), b = _mm256_hadd_epi32(v[2], v[3]);
+  const __m256i c = _mm256_hadd_epi32(v[4], v[5]), d = _mm256_hadd_epi32(v[6], v[7]);
+  const __m256i e = _mm256_hadd_epi32(a, b), f = _mm256_hadd_epi32(c, d);  // per 128-bit half: the four sums
+  return _mm256_add_epi32(_mm256_permute2x128_si256(e, f, 0x20), _mm256_permute2x128_si256(e, f, 0x31));
+}
+
+/// A row's totals of both zones.
+ARREG_AVX2 inline void storeTotals(const LevelLanes& c, const LevelLanes& r, LevelTotals& centre, LevelTotals& ring) {
+  const __m256i v[8] = {c.n, c.su, c.suu, c.si, c.sui, r.n, r.su, r.suu};
+  alignas(32) int32_t t[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(t), sumEach8(v));
+  centre = LevelTotals{t[0], t[1], t[2], t[3], t[4]};
+  ring = LevelTotals{t[5], t[6], t[7], sumLanes(r.si), sumLanes(r.sui)};
+}
 
 /// The quadratic form of eight pixels k..k+7 of a row in two vectors of 64-bit lanes, pixels 0, 1, 4, 5 and 2, 3,
 /// 6, 7 of the eight (so that their masks pack to pixel order), each lane stepped by its own difference over eight
@@ -193,8 +208,7 @@ ARREG_AVX2 void levelRowAvx2(const uint8_t* row, int stepBytes, int width, int l
     u = _mm256_add_epi32(u, eight);
     k = _mm256_add_epi32(k, eight);
   }
-  c.store(centre);
-  r.store(ring);
+  storeTotals(c, r, centre, ring);
 }
 
 /// weightRowByForm eight pixels a step from lo: the ranges by the form (FormLanes), the weights as weightVectors'
