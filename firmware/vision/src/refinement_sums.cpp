@@ -163,10 +163,12 @@ void addRow(PlaneSums& p, const RowSums& r, int64_t v) {
 /// on detect_bench: 24/12 beat 16/8, 12/6 and 32/8).
 constexpr int64_t kMinIntervalWidthPx = 24;
 constexpr int64_t kMinIntervalWidthPxW = 12;
-/// Windows narrower than this (px) are summed per pixel rather than by the vector level-row kernel, whose per-row
-/// set-up and sums cost more than a row of scalar pixels there (timed on windows of r2 = 6..40 px: at 16.5 px the
-/// kernel took 1.25x the per-pixel loop's time, at 27.5 px 0.8x).
-constexpr int64_t kMinRowWidthPx = 24;
+/// Windows narrower than this (px; level pass, weight pass) are summed per pixel rather than by the kernels' rows,
+/// whose per-row set-up and sums cost more than a row of scalar pixels there. Timed on 3000 distinct windows, each
+/// summed once (a frame's CCCs are each seen once): rows took 0.71-0.83x the per-pixel loop's time from r2 = 4 px
+/// (level zone 11 px wide) and 0.82-0.93x from r2 = 4 (weight zone 10 px); at r2 = 3 they tie.
+constexpr int64_t kMinRowWidthPx = 10;
+constexpr int64_t kMinRowWidthPxW = 8;
 
 /// True when the widest row of the ellipse at normalised radius^2 s2 (2 sqrt(4 s2 cxx), px) is below `px`.
 bool narrow(const Ellipse& e, int64_t s2Q16, int64_t px) {
@@ -315,12 +317,12 @@ void weightSumsByRows(const LumaView& img, const Window& w, const Plane& c, cons
 void weightSums(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
                 WeightSums& s) {
   const RefinementKernels& kernels = refinementKernels();
-  if (narrow(w.e, w.z.outer, kMinIntervalWidthPxW)) {
-    weightSumsPerPixel(img, w, c, r, minDiffQ16, s);
-  } else if (kernels.rowsByForm) {
-    weightSumsByRows(img, w, c, r, minDiffQ16, kernels, s);
-  } else {
+  if (!kernels.rowsByForm) {
     weightSumsByIntervals(img, w, c, r, minDiffQ16, s);
+  } else if (narrow(w.e, w.z.outer, kMinRowWidthPxW)) {
+    weightSumsPerPixel(img, w, c, r, minDiffQ16, s);
+  } else {
+    weightSumsByRows(img, w, c, r, minDiffQ16, kernels, s);
   }
 }
 
