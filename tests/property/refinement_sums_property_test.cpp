@@ -218,28 +218,38 @@ vision::LevelLine makeLevelLine(std::mt19937& rng, int n) {
   return l;
 }
 
+/// A random row for the kernels that test the form: width pixels (mostly short rows, a quarter up to 1280), grey
+/// or YUYV, its span [lo, hi], in a buffer of exactly the row (the kernels must not read past it).
+struct FormRow {
+  int width = 0, step = 0, lo = 0, hi = 0;
+  std::vector<uint8_t> bytes;
+  FormRow(std::mt19937& rng, int trial) {
+    width = 1 + int(rng() % (trial % 4 == 0 ? 1280 : 90));
+    step = 1 + int(rng() % 2);
+    bytes.resize(std::size_t(width) * std::size_t(step));
+    for (auto& b : bytes) b = uint8_t(rng() % 4 == 0 ? (rng() % 2) * 255 : rng());
+    lo = int(rng() % uint32_t(width));
+    hi = lo + int(rng() % uint32_t(width - lo));
+  }
+};
+
 TEST(RefinementKernels, EveryLevelRowEqualsScalar) {
   std::mt19937 rng(uint32_t(seed()) + 2);
   int count = 0;
   const vision::RefinementKernels* all = vision::availableRefinementKernels(count);
   ASSERT_GE(count, 1);
-  std::vector<uint8_t> row(2 * 1280);
   int64_t centrePixels = 0, ringPixels = 0;
   for (int t = 0; t < 4000; ++t) {
-    const int width = 1 + int(rng() % (t % 4 == 0 ? 1280 : 90)), step = 1 + int(rng() % 2);
-    for (auto& b : row) b = uint8_t(rng() % 4 == 0 ? (rng() % 2) * 255 : rng());
-    const int lo = int(rng() % uint32_t(width)), hi = lo + int(rng() % uint32_t(width - lo));
+    const FormRow row(rng, t);
     const int64_t u0 = int64_t(rng() % 2000) - 1000;
-    const vision::LevelLine line = makeLevelLine(rng, hi - lo + 1);
-    // the row buffer holds width pixels (a shorter one: the kernels must not read past it)
-    const std::vector<uint8_t> exact(row.begin(), row.begin() + std::ptrdiff_t(width) * step);
+    const vision::LevelLine line = makeLevelLine(rng, row.hi - row.lo + 1);
     vision::LevelTotals c0, r0;
-    all[0].levelRow(exact.data(), step, width, lo, hi, u0, line, c0, r0);
+    all[0].levelRow(row.bytes.data(), row.step, row.width, row.lo, row.hi, u0, line, c0, r0);
     centrePixels += c0.n;
     ringPixels += r0.n;
     for (int i = 1; i < count; ++i) {
       vision::LevelTotals c1, r1;
-      all[i].levelRow(exact.data(), step, width, lo, hi, u0, line, c1, r1);
+      all[i].levelRow(row.bytes.data(), row.step, row.width, row.lo, row.hi, u0, line, c1, r1);
       for (auto [a, b] : {std::pair{&c0, &c1}, std::pair{&r0, &r1}}) {
         ASSERT_EQ(a->n, b->n) << all[i].name << " trial " << t;
         ASSERT_EQ(a->su, b->su) << all[i].name << " trial " << t;
@@ -259,28 +269,23 @@ TEST(RefinementKernels, EveryWeightRowByFormEqualsScalar) {
   int count = 0;
   const vision::RefinementKernels* all = vision::availableRefinementKernels(count);
   ASSERT_GE(count, 1);
-  std::vector<uint8_t> row(2 * 1280);
   int64_t outerPixels = 0, innerPixels = 0;
   for (int t = 0; t < 4000; ++t) {
-    const int width = 1 + int(rng() % (t % 4 == 0 ? 1280 : 90)), step = 1 + int(rng() % 2);
-    for (auto& b : row) b = uint8_t(rng() % 4 == 0 ? (rng() % 2) * 255 : rng());
-    const int lo = int(rng() % uint32_t(width)), hi = lo + int(rng() % uint32_t(width - lo));
-    const vision::LevelLine zones = makeLevelLine(rng, hi - lo + 1);  // its form and two of its thresholds
+    const FormRow row(rng, t);
+    const vision::LevelLine zones = makeLevelLine(rng, row.hi - row.lo + 1);  // its form and two of its thresholds
     vision::WeightForm form{zones.q0, zones.dq0, zones.ddq, zones.tRingHi, zones.tSurHi};
     if (rng() % 8 == 0) std::swap(form.tIn, form.tOut);  // an inner zone past the outer one: only its part inside
     std::uniform_int_distribution<int64_t> level(-(40 << 16), 300 << 16), slope(-(4 << 16), 4 << 16);
     vision::WeightLine line{level(rng), slope(rng), int64_t(rng() % 400000) - 200000,
                             int64_t(rng() % 40000000) - 20000000};
     if (t % 7 == 0) line.invLo = (rng() % 2 ? 1 : -1) * (int64_t(1) << (21 + rng() % 4));  // lanes too narrow
-    // the row buffer holds width pixels (a shorter one: the kernels must not read past it)
-    const std::vector<uint8_t> exact(row.begin(), row.begin() + std::ptrdiff_t(width) * step);
     vision::WeightTotals ref;
-    all[0].weightRowByForm(exact.data(), step, width, lo, hi, line, form, ref);
+    all[0].weightRowByForm(row.bytes.data(), row.step, row.width, row.lo, row.hi, line, form, ref);
     outerPixels += ref.w != 0 ? 1 : 0;
     innerPixels += ref.inN;
     for (int i = 1; i < count; ++i) {
       vision::WeightTotals got;
-      all[i].weightRowByForm(exact.data(), step, width, lo, hi, line, form, got);
+      all[i].weightRowByForm(row.bytes.data(), row.step, row.width, row.lo, row.hi, line, form, got);
       ASSERT_EQ(got.w, ref.w) << all[i].name << " trial " << t;
       ASSERT_EQ(got.wk, ref.wk) << all[i].name << " trial " << t;
       ASSERT_EQ(got.inW, ref.inW) << all[i].name << " trial " << t;

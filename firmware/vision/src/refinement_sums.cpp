@@ -7,8 +7,9 @@
 //   row's ends, which move by about a pixel per row), then whole intervals are summed: the pixel count and the sums
 //   of u and u^2 in closed form, the grey sums by a short loop, the ring-ness weights by the row kernel.
 // The ends' short walks exit unpredictably: callgrind's branch model counts 3 008 mispredicted branches in the
-// level pass of a tracked frame by intervals and 599 by rows (tests/timing: timing_probe tracking), for 17 % more
-// instructions; a single pass over each frame (tracking_bench --reps 1) spends ~16 % less time refining by rows.
+// level pass of a tracked frame by intervals and ~620 by rows (timing_probe tracking), for ~9 % more instructions.
+// In time (session 6, interleaved runs against the intervals): detect_bench's refinement 47 -> 36 us median, 63 ->
+// 46 us on a frame's first run; tracking_bench --reps 1 (each frame once) ~16 % less.
 // Integer sums do not depend on the order of their terms, so every total is the reference's, bit for bit;
 // tests/property/refinement_sums_property_test.cpp checks both ways on random windows. Windows too narrow for
 // either to pay run the reference's per-pixel loop.
@@ -214,6 +215,20 @@ void formAt(const Ellipse& e, int y, int x, int64_t& q, int64_t& dq) {
   dq = int64_t(cyy * (512 * dx + 65536) + 256 * lin);
 }
 
+/// Calls fn(y, lo, hi) for every row of the stride (anchored at y0) that the zone of normalised radius^2 s2 reaches,
+/// with its span [lo, hi].
+template <class Fn>
+void forEachSpan(const Ellipse& e, int64_t s2, const LumaView& img, int y0, int stride, Fn&& fn) {
+  int ya, yb;
+  if (!rowRange(e, s2, img.height, ya, yb)) return;
+  SpanStepper spans(e, s2, img.width);
+  for (int y = firstStrideRow(ya, y0, stride); y <= yb; y += stride) {
+    int lo, hi;
+    int64_t floorXy;
+    if (spans.span(y, lo, hi, floorXy)) fn(y, lo, hi);
+  }
+}
+
 /// The level sums a whole row at a time, by the kernel's per-pixel classification (a vector kernel: no branch on
 /// a pixel, where the interval ends' short walks mispredict).
 void levelSumsByRows(const LumaView& img, const Window& w, const RefinementKernels& kernels, PlaneSums& centre,
@@ -221,19 +236,13 @@ void levelSumsByRows(const LumaView& img, const Window& w, const RefinementKerne
   const Ellipse& e = w.e;
   LevelLine line{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.core), formThreshold(e, w.z.ringLo),
                  formThreshold(e, w.z.ringHi), formThreshold(e, w.z.surroundLo), formThreshold(e, w.z.surroundHi)};
-  int ya, yb;
-  if (!rowRange(e, w.z.surroundHi, img.height, ya, yb)) return;
-  SpanStepper spans(e, w.z.surroundHi, img.width);
-  for (int y = firstStrideRow(ya, w.y0, w.levelStride); y <= yb; y += w.levelStride) {
-    int lo, hi;
-    int64_t floorXy;
-    if (!spans.span(y, lo, hi, floorXy)) continue;
+  forEachSpan(e, w.z.surroundHi, img, w.y0, w.levelStride, [&](int y, int lo, int hi) {
     formAt(e, y, lo, line.q0, line.dq0);
     LevelTotals c, r;
     kernels.levelRow(img.row(y), img.stepBytes, img.width, lo, hi, lo - w.x0, line, c, r);
     addRow(centre, c, y - w.y0);
     addRow(ring, r, y - w.y0);
-  }
+  });
 }
 
 }  // namespace
@@ -295,13 +304,7 @@ void weightSumsByRows(const LumaView& img, const Window& w, const Plane& c, cons
                       const RefinementKernels& kernels, WeightSums& s) {
   const Ellipse& e = w.e;
   WeightForm form{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.inner), formThreshold(e, w.z.outer)};
-  int ya, yb;
-  if (!rowRange(e, w.z.outer, img.height, ya, yb)) return;
-  SpanStepper spans(e, w.z.outer, img.width);
-  for (int y = firstStrideRow(ya, w.y0, w.weightStride); y <= yb; y += w.weightStride) {
-    int lo, hi;
-    int64_t floorXy;
-    if (!spans.span(y, lo, hi, floorXy)) continue;
+  forEachSpan(e, w.z.outer, img, w.y0, w.weightStride, [&](int y, int lo, int hi) {
     const int64_t v = y - w.y0, u0 = lo - w.x0;
     const InverseLine inv = inverseLine(c, r, u0, hi - w.x0, v, minDiffQ16);
     const WeightLine line{c.at(u0, v), c.b, inv.invLo, inv.invStepQ16};
@@ -309,7 +312,7 @@ void weightSumsByRows(const LumaView& img, const Window& w, const Plane& c, cons
     WeightTotals t;
     kernels.weightRowByForm(img.row(y), img.stepBytes, img.width, lo, hi, line, form, t);
     addWeightRow(s, t, u0, v);
-  }
+  });
 }
 
 }  // namespace
