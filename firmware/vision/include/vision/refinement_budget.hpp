@@ -5,8 +5,8 @@
 /// the zones, ~600 x86 instructions) and a part per pixel of those rows (~5): callgrind on single CCCs of outer
 /// radius 6..60 px fits 6.9 k + 600 rows + 5.1 pixels within 4 % (by intervals, session 4; the AVX2 rows of
 /// session 6 spend more a pixel and less a row, about the same a CCC: the rings frame 3.27 M -> 3.31 M). So a
-/// candidate's work is counted in pixel equivalents: kCandidateWorkPx + the sum over its row walks of rows x (box width + kRowWorkPx). The rows are
-/// those the strides below leave (a bounded number in the first pass; the second pass's level walk every row up
+/// candidate's work is counted in pixel equivalents: kCandidateWorkPx + the sum over its row walks of rows x
+/// (box width + kRowWorkPx). The rows are those the strides below leave (a bounded number in the first pass; the second pass's level walk every row up
 /// to r2 ~ 47 px and its weight walk every row up to r2 ~ 51 px), so a candidate's work is bounded (r2 <= 128 px,
 /// kMaxRefinedRadiusPx: <= 149 k pixel equivalents). The second pass's window is rescaled to the grey area, by at
 /// most 2x, so its rows and widths are counted at 17/12 (above sqrt 2). The candidates of a frame are refined only
