@@ -39,61 +39,84 @@ void mergeInto(Component& dst, const Component& src) {
   dst.maxY = std::max(dst.maxY, src.maxY);
 }
 
-/// Where the runs of one row start: edge[0] = 0, edge[j] = the j-th colour change, edge[m] = width for a row of
-/// m runs; then two entries past any column (kNoEdge) so that the row, as the row above of the next one, needs no
-/// bounds check: kMaxFrameWidth + 3 entries a row.
-constexpr uint32_t kNoEdge = 0xFFFFFFFFu;
-constexpr std::size_t kRowEdges = limits::kMaxFrameWidth + 3;
-static_assert(2 * kRowEdges <= std::tuple_size_v<decltype(LabellingOutput::rowEdges)>);
+/// A row's colour changes, listed by the mask words that hold any: bit i of bits[j] is the end of a run at
+/// x = base[j] + i, the row's end at x = width included; bits[n] = 0 closes the list of n words, so the walk reads
+/// one entry ahead without a check.
+struct ChangeWords {
+  std::array<uint64_t, limits::kMaskWordsPerRow + 2> bits;
+  std::array<uint32_t, limits::kMaskWordsPerRow + 2> base;
+};
 
-/// Appends base + i for every set bit i of t (the colour changes of one mask word).
-[[gnu::always_inline]] inline uint32_t* appendEdges(uint64_t t, uint32_t base, uint32_t* p) {
-  for (; t != 0; t &= t - 1) *p++ = base + uint32_t(__builtin_ctzll(t));
-  return p;
-}
-
-/// Fills `e` for one mask row of `words` words (the last one masked by lastMask); returns its number of runs m.
-/// Two words in three hold no colour change on typical frames: a word equal to `fill` (64 copies of the pixel
-/// before it) is skipped with one compare.
-[[gnu::always_inline]] inline uint32_t findEdges(const uint64_t* w, int words, uint64_t lastMask, int width,
-                                                 uint32_t* e) {
-  e[0] = 0;
-  uint32_t* p = e + 1;
-  uint64_t fill = 0 - (w[0] & 1u);  // the pixel "left of x = 0" equals pixel 0: no change there
-  const std::size_t last = std::size_t(words) - 1;
+/// Fills `c` for mask row w (`words` words, the last one masked by lastMask) of `width` px, with no branch on the
+/// data: on typical frames two words in three hold no change, in no order a predictor learns.
+[[gnu::always_inline]] inline void changeWords(const uint64_t* w, std::size_t words, uint64_t lastMask,
+                                               uint32_t width, ChangeWords& c) {
+  std::size_t n = 0;
+  uint64_t before = w[0] & 1u;  // the pixel "left of x = 0" equals pixel 0: no change there
+  const std::size_t last = words - 1;
   for (std::size_t i = 0; i < last; ++i) {
-    const uint64_t v = w[i];
-    if (v == fill) continue;
-    // (v << 1) - fill shifts in the previous pixel: fill is 0 or ~0
-    p = appendEdges(v ^ ((v << 1) - fill), uint32_t(i * 64), p);
-    fill = uint64_t(int64_t(v) >> 63);
+    const uint64_t t = w[i] ^ ((w[i] << 1) | before);
+    before = w[i] >> 63;
+    c.bits[n] = t;
+    c.base[n] = uint32_t(i * 64);
+    n += t != 0;
   }
-  p = appendEdges((w[last] ^ ((w[last] << 1) - fill)) & lastMask, uint32_t(last * 64), p);
-  *p = uint32_t(width);
-  return uint32_t(p - e);
+  // the last word, and the row's end: in that word, or bit 0 of one past it when the width is a multiple of 64
+  const uint32_t endBit = width % 64;
+  const uint64_t t = ((w[last] ^ ((w[last] << 1) | before)) & lastMask) | (uint64_t(endBit != 0) << endBit);
+  c.bits[n] = t;
+  c.base[n] = uint32_t(last * 64);
+  n += t != 0;
+  c.bits[n] = 1;  // kept when endBit is 0 (the list then closes one further)
+  c.base[n] = width;
+  n += endBit == 0;
+  c.bits[n] = 0;
 }
+
+/// Walks the changes of one ChangeWords in order, one a call while more(): the next word is or-ed in, not
+/// branched to, when the current one is spent (a third of the runs end a word).
+struct ChangeCursor {
+  const ChangeWords& c;
+  uint64_t t;
+  std::size_t j = 0;
+  [[gnu::always_inline]] uint32_t next() {
+    const uint32_t x = c.base[j] + uint32_t(__builtin_ctzll(t));
+    t &= t - 1;
+    const uint64_t spent = t == 0;
+    t |= c.bits[j + 1] & (0 - spent);  // t is 0 when spent
+    j += spent;
+    return x;
+  }
+  bool more() const { return t != 0; }
+};
+
+/// A row's RunStart entries: up to width runs, then kNoEdge twice (past any column), so that the row, as the row
+/// above of the next one, needs no bounds check: kMaxFrameWidth + 3 entries a row (row 0's row above: width + 2).
+constexpr uint32_t kNoEdge = 0xFFFFFFFFu;
+constexpr std::size_t kRowStarts = limits::kMaxFrameWidth + 3;
+static_assert(2 * kRowStarts <= std::tuple_size_v<decltype(LabellingOutput::rowRuns)>);
 
 /// The labelling of one mask over raw pointers into the output's storage (the IVector bookkeeping, re-read after
 /// every store through a uint8_t member, cost a third of the stage); sizes are committed once at the end. The
-/// per-run state lives in locals of labelRuns() so that stores into the runs and components cannot alias it.
+/// per-run state lives in locals of labelRow() so that stores into the runs and components cannot alias it.
 class Labeller {
  public:
   Labeller(LabellingOutput& out, const PackedMask& m, uint32_t maxRuns)
       : runs_(out.runs.data()),
         comps_(out.components.data()),
         parent_(out.labelComponent.data()),
-        edges_(out.rowEdges.data()),
+        starts_(out.rowRuns.data()),
         joins_(out.rowJoins.data()),
         runCap_(std::min(uint32_t(out.runs.capacity()), maxRuns)),
         compCap_(uint32_t(std::min(out.components.capacity(), out.labelComponent.capacity()))),
         mask_(m),
         lastMask_(m.lastWordMask()) {
     // the "row above" row 0: no run, only kNoEdge, wide enough for the search index to count down from width + 1
-    std::fill(edges_ + kRowEdges, edges_ + 2 * kRowEdges, kNoEdge);
+    std::fill(starts_ + kRowStarts, starts_ + kRowStarts + m.width() + 2, RunStart{kNoEdge, 0});
   }
 
-  /// Labels row y against the row above (its runs start at prevBegin); false on an overflow.
-  bool row(int y, uint32_t prevBegin);
+  /// Labels row y against the row above; false on an overflow.
+  bool row(int y);
   uint32_t runCount() const { return nRuns_; }
   VisionError overflow() const { return overflow_; }
   /// Sets the output's sizes (and, after an overflow, counts the refused element in its IVector).
@@ -108,16 +131,15 @@ class Labeller {
  private:
   /// Where one row's runs are read and written.
   struct RowRefs {
-    const uint32_t* edges;  ///< this row's edges
-    const uint32_t* above;  ///< the row above's edges (x0 of its runs, then kNoEdge)
-    const Run* up;          ///< the row above's runs
+    const RunStart* above;  ///< the row above's runs (x0 and label), then kNoEdge
+    RunStart* starts;       ///< this row's, for the next row
     Run* out;               ///< this row's runs
     int y;
     uint8_t white0;  ///< colour of the row's first run
   };
-  uint32_t labelRuns(const RowRefs& r, uint32_t count, std::size_t k);
-  uint32_t scanRow(const RowRefs& r, uint32_t* e, const uint64_t* w, std::size_t k);
-  /// Unites the label pairs labelRuns() left in joins_ .. end.
+  template <bool kChecked>
+  uint32_t labelRow(const RowRefs& r, ChangeCursor edges, std::size_t k);
+  /// Unites the label pairs labelRow() left in joins_ .. end.
   void uniteJoins(const uint32_t* end) {
     if (end != joins_) uniteJoinsOf(end);  // most rows of small windows join nothing: no call
   }
@@ -138,166 +160,92 @@ class Labeller {
     if (rb < ra) parent_[ra] = rb;
     return std::min(ra, rb);
   }
-  /// A new label for run [x0, x1) of the row, which touches no run of its colour above; its sums start from this
-  /// run. `left` is the label of the run left of it (kNoComponent at x0 = 0): the region around the new one, its
-  /// `enclosing` (resolved to a component at the end). The caller checked the capacity (nComps_ < compCap_).
-  [[gnu::always_inline]] uint32_t open(uint32_t x0, uint32_t x1, int16_t y, uint32_t left, uint32_t white) {
-    const uint32_t label = nComps_++;
-    parent_[label] = label;
-    comps_[label] = Component{int32_t(x1 - x0), int16_t(x0), y, int16_t(x1), y,  // x1: exclusive until compact()
-                              left, uint8_t(white), 0};
-    return label;
-  }
 
   Run* runs_;
   Component* comps_;
   uint32_t* parent_;
-  uint32_t* edges_;  ///< rows y (even) and y (odd) at offsets 0 and kRowEdges
-  uint32_t* joins_;  ///< this row's label pairs to unite, two entries a pair
+  RunStart* starts_;  ///< rows y (even) and y (odd) at offsets 0 and kRowStarts
+  uint32_t* joins_;   ///< this row's label pairs to unite, two entries a pair
   uint32_t runCap_, compCap_;
   uint32_t nRuns_ = 0, nComps_ = 0;
   const PackedMask& mask_;
   uint64_t lastMask_;
   uint8_t prevWhite_ = 0;  ///< colour of the first run of the row above
-  VisionError overflow_ = VisionError::kBadInput;
+  VisionError overflow_ = VisionError::kBadInput;  ///< kBadInput: no overflow yet
 };
 
-/// Runs 0 .. count-1 of a row; returns how many were labelled (< count after a component overflow). For a run
-/// [x0, x1) of colour c the same-colour runs above that touch it under 6-connectivity are those overlapping columns
-/// [x0, x1] (one to the right included). Colours alternate along both rows, so they are every other run above from
-/// the first one (k) that ends right of x0, up to the first that starts right of x1. The run of the other colour
-/// just before that one is where the next run's search starts (it ends right of x1, and the earlier ones of that
-/// colour end at or before x1): one pass over the row above in all, no rescan.
-uint32_t Labeller::labelRuns(const RowRefs& r, uint32_t count, std::size_t k) {
+/// The runs of one row; returns how many were labelled. For a run [x0, x1) of colour c the same-colour runs above
+/// that touch it under 6-connectivity are those overlapping columns [x0, x1] (one to the right included). Colours
+/// alternate along both rows, so they are every other run above from the first one (k) that ends right of x0, up
+/// to the first that starts right of x1. The run of the other colour just before that one is where the next run's
+/// search starts: one pass over the row above in all. A run keeps the first label above it touches; the others
+/// are joined to it after the row (no call in this loop: a third of the runs touch two runs above), and its sums
+/// go to that label's, merged in compact(). Unchecked (kChecked false), the caller has made room for width runs
+/// and width labels; checked, the row stops at either capacity and says so in overflow_.
+template <bool kChecked>
+uint32_t Labeller::labelRow(const RowRefs& r, ChangeCursor edges, std::size_t k) {
   const int16_t y = int16_t(r.y);
-  const uint32_t* const above = r.above;
-  const Run* const up = r.up;
+  const RunStart* a = r.above + k;  // the search position
   Component* const comps = comps_;
+  RunStart* starts = r.starts;
   Run* o = r.out;
   uint32_t* join = joins_;
-  // carried along the row: x0 is the previous run's x1, `left` its label
-  uint32_t x0 = 0, left = kNoComponent;
-  for (const uint32_t *ep = r.edges + 1, *const end = ep + count; ep != end; ++ep) {
-    const uint32_t x1 = *ep;
+  uint32_t nComps = nComps_, x0 = 0, colour = r.white0;
+  uint32_t left = kNoComponent;
+  do {
+    if (kChecked && o == r.out + (runCap_ - nRuns_)) {  // a run more than the budget allows
+      overflow_ = VisionError::kRunOverflow;
+      break;
+    }
+    const uint32_t x1 = edges.next();
     uint32_t label;
-    if (above[k] > x1) {  // no run of this colour above: a new label
-      if (nComps_ == compCap_) [[unlikely]] {
+    if (a->x0 > x1) {
+      if (kChecked && nComps == compCap_) [[unlikely]] {
         overflow_ = VisionError::kComponentOverflow;
-        uniteJoins(join);
-        return uint32_t(o - r.out);
+        break;
       }
-      label = open(x0, x1, y, left, r.white0 ^ uint32_t((o - r.out) & 1));
+      label = nComps++;
+      parent_[label] = label;
+      comps[label] = Component{int32_t(x1 - x0), int16_t(x0), y, int16_t(x1), y, left, uint8_t(colour), 0};
     } else {
-      // the run keeps the first label above; the others it touches are joined to it after the row (no call in
-      // this loop: a third of the runs touch two runs above). Its sums go to that label's, merged in compact().
-      label = up[k].label;
-      for (k += 2; above[k] <= x1; k += 2) {
-        const uint32_t other = up[k].label;
+      label = a->label;
+      for (a += 2; a->x0 <= x1; a += 2) {  // a second run above or more
         join[0] = label;
-        join[1] = other;
-        join += other != label ? 2 : 0;
+        join[1] = a->label;
+        join += a->label != label ? 2 : 0;
       }
       addRun(comps[label], x0, x1, y);
     }
-    --k;
-    *o++ = Run{uint16_t(x0), uint16_t(x1), label};
+    --a;
+    colour ^= 1u;
     left = label;
+    *starts++ = RunStart{x0, label};
+    *o++ = Run{uint16_t(x0), uint16_t(x1), label};
     x0 = x1;
-  }
-  uniteJoins(join);
-  return count;
-}
-
-/// row() takes the fused scanRow() when the row above has at least kFusedRunsPerWord runs a mask word plus
-/// kFusedRuns (measured on the timing frames: it pays on noise, stripes and dots, ~3 x86 instructions a run; on
-/// typical rows of ~10 runs over 10 words, and on the small bias windows, its word passes cost more than it saves).
-constexpr uint32_t kFusedRunsPerWord = 4, kFusedRuns = 16;
-
-/// findEdges() and labelRuns() fused, for a row with room for all its runs: each colour change found is at once
-/// the end of a run, labelled as in labelRuns() and stored once, in e (the next row's `above`). Saves reading the
-/// edges back and a loop (~10 x86 instructions a run). Returns the runs labelled (fewer after a component
-/// overflow). Its per-run body repeats labelRuns()'s on purpose: one always-inline function with the carried state
-/// in a local struct, called from both loops, measured 1.4-2.3 % more instructions on every timing frame (session 5).
-uint32_t Labeller::scanRow(const RowRefs& r, uint32_t* e, const uint64_t* w, std::size_t k) {
-  const int16_t y = int16_t(r.y);
-  const uint32_t* const above = r.above;
-  const Run* const up = r.up;
-  Component* const comps = comps_;
-  Run* o = r.out;
-  uint32_t* join = joins_;
-  uint32_t x0 = 0, left = kNoComponent;
-  *e = 0;
-  // first the colour changes of every word (bit i of word j: a run ends at x = 64 j + i), the row's end at x = width
-  // included, in one branch-free pass: the loop below then keeps only its cursor across words
-  std::array<uint64_t, limits::kMaskWordsPerRow + 1> changes;
-  const std::size_t words = std::size_t(mask_.wordsPerRow());
-  uint64_t before = w[0] & 1u;  // the pixel "left of x = 0" equals pixel 0: no change there
-  for (std::size_t i = 0; i < words; ++i) {
-    changes[i] = w[i] ^ ((w[i] << 1) | before);
-    before = w[i] >> 63;
-  }
-  const uint32_t width = uint32_t(mask_.width());
-  changes[words - 1] &= lastMask_;
-  changes[words] = 0;
-  changes[width / 64] |= uint64_t(1) << (width % 64);
-  for (std::size_t i = 0; i <= width / 64; ++i) {
-    uint64_t t = changes[i];
-    const uint32_t base = uint32_t(i * 64);
-    for (; t != 0; t &= t - 1) {
-      const uint32_t x1 = base + uint32_t(__builtin_ctzll(t));
-      uint32_t label;
-      if (above[k] > x1) {
-        if (nComps_ == compCap_) [[unlikely]] {
-          overflow_ = VisionError::kComponentOverflow;
-          uniteJoins(join);
-          return uint32_t(o - r.out);
-        }
-        label = open(x0, x1, y, left, r.white0 ^ uint32_t((o - r.out) & 1));
-      } else {
-        label = up[k].label;
-        for (k += 2; above[k] <= x1; k += 2) {
-          const uint32_t other = up[k].label;
-          join[0] = label;
-          join[1] = other;
-          join += other != label ? 2 : 0;
-        }
-        addRun(comps[label], x0, x1, y);
-      }
-      --k;
-      *o++ = Run{uint16_t(x0), uint16_t(x1), label};
-      *++e = x1;
-      left = label;
-      x0 = x1;
-    }
-  }
+  } while (edges.more());
+  nComps_ = nComps;
+  starts[0] = starts[1] = RunStart{kNoEdge, 0};
   uniteJoins(join);
   return uint32_t(o - r.out);
 }
 
-/// One row: its edges, then its runs. A row adds at most width runs: the run capacity is checked once per row;
-/// with room for them, the fused scanRow(), else findEdges() and labelRuns() up to the capacity.
-bool Labeller::row(int y, uint32_t prevBegin) {
-  uint32_t* const e = edges_ + (y & 1 ? kRowEdges : 0);
+/// One row: its colour changes, then its runs, unchecked when the row cannot reach a capacity (width runs and
+/// width labels left: every row but the last ones of a frame near its budget), else checked.
+bool Labeller::row(int y) {
   const uint64_t* const w = mask_.row(y);
-  const RowRefs refs{e, edges_ + (y & 1 ? 0 : kRowEdges), runs_ + prevBegin, runs_ + nRuns_, y, uint8_t(w[0] & 1u)};
+  const uint32_t width = uint32_t(mask_.width());
+  const std::size_t odd = std::size_t(y & 1);
+  const RowRefs refs{starts_ + (odd ^ 1) * kRowStarts, starts_ + odd * kRowStarts, runs_ + nRuns_, y,
+                     uint8_t(w[0] & 1u)};
   // row 0 has no runs above: its search index starts at width + 1 and counts down, over kNoEdge entries only
-  const std::size_t k = y == 0 ? std::size_t(mask_.width()) + 1 : std::size_t(prevWhite_ ^ refs.white0);
+  const std::size_t k = y == 0 ? std::size_t(width) + 1 : std::size_t(prevWhite_ ^ refs.white0);
   prevWhite_ = refs.white0;
-  uint32_t m = 0, count = 0;
-  // the row above's run count chooses the form (both give the same output; see kFusedRunsPerWord)
-  const uint32_t runsAbove = nRuns_ - prevBegin;
-  if (runsAbove >= kFusedRunsPerWord * uint32_t(mask_.wordsPerRow()) + kFusedRuns &&
-      runCap_ - nRuns_ >= uint32_t(mask_.width())) {
-    m = count = scanRow(refs, e, w, k);
-  } else {
-    m = findEdges(w, mask_.wordsPerRow(), lastMask_, mask_.width(), e);
-    count = labelRuns(refs, std::min(m, runCap_ - nRuns_), k);
-  }
-  nRuns_ += count;
-  if (overflow_ == VisionError::kComponentOverflow) return false;
-  e[m] = e[m + 1] = kNoEdge;
-  if (count < m) overflow_ = VisionError::kRunOverflow;
-  return count == m;
+  const bool room = runCap_ - nRuns_ >= width && compCap_ - nComps_ >= width;
+  ChangeWords cw;
+  changeWords(w, std::size_t(mask_.wordsPerRow()), lastMask_, width, cw);
+  const ChangeCursor edges{cw, cw.bits[0]};
+  nRuns_ += room ? labelRow<false>(refs, edges, k) : labelRow<true>(refs, edges, k);
+  return overflow_ == VisionError::kBadInput;
 }
 
 /// Folds every provisional label into its root and numbers the roots 0..n-1; afterwards labelComponent[label] is
@@ -337,16 +285,14 @@ Status<VisionError> run(const LabellingInput& in, LabellingOutput& out) {
   out.labelComponent.clear();
   Labeller labeller(out, m, in.maxRuns);
   uint32_t* rowStart = out.rowStart.data();  // capacity kMaxFrameHeight + 1 >= height + 1
-  uint32_t prevBegin = 0;
   for (int y = 0; y < m.height(); ++y) {
     rowStart[y] = labeller.runCount();
-    if (!labeller.row(y, prevBegin)) {
+    if (!labeller.row(y)) {
       // the output after an overflow in row y: what was labelled, the overflow counted; unusable for pairing
       out.rowStart.commitSize(std::size_t(y) + 1);
       labeller.commit(out);
       return labeller.overflow();
     }
-    prevBegin = rowStart[y];
   }
   rowStart[m.height()] = labeller.runCount();
   out.rowStart.commitSize(std::size_t(m.height()) + 1);

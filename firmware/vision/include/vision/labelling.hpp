@@ -44,6 +44,13 @@ static_assert(sizeof(Run) == 8);
 
 inline constexpr uint32_t kNoComponent = 0xFFFFFFFFu;
 
+/// Labelling workspace: where one run starts and its provisional label, read as the row above by the next row
+/// (8 bytes, one load for both).
+struct RunStart {
+  uint32_t x0 = 0;
+  uint32_t label = 0;
+};
+
 /// One connected region: its area and bounding box. Its moments are not summed while labelling (pairing needs
 /// them for a few components a frame): componentMoments() sums them from the runs on demand. 20 bytes.
 struct Component {
@@ -75,8 +82,9 @@ struct LabellingOutput {
   StaticVector<Component, limits::kMaxComponents> components;
   /// Per provisional label: the union-find parent while the stage runs, afterwards the label's component index.
   StaticVector<uint32_t, limits::kMaxComponents> labelComponent;
-  /// Workspace: where the runs of this row and of the row above start (two rows of kMaxFrameWidth + 3).
-  std::array<uint32_t, 2 * (limits::kMaxFrameWidth + 3)> rowEdges{};
+  /// Workspace: where the runs of this row and of the row above start, with their labels (two rows of
+  /// kMaxFrameWidth + 3 entries: up to kMaxFrameWidth runs, then two past any column).
+  std::array<RunStart, 2 * (limits::kMaxFrameWidth + 3)> rowRuns{};
   /// Workspace: the label pairs one row joins, united after the row. A run above is the second or later run of
   /// the runs it joins at most once, so a row has at most one pair per run above: kMaxFrameWidth + 1 pairs.
   std::array<uint32_t, 2 * (limits::kMaxFrameWidth + 1)> rowJoins{};
