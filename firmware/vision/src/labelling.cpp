@@ -90,6 +90,25 @@ struct ChangeCursor {
   bool more() const { return t != 0; }
 };
 
+/// ChangeCursor's walk with a branch to the next word: for busy rows (see kBusyRunsPerWord), where a word holds
+/// many changes and the branch is taken once for them all, it saves ~5 x86 instructions a run.
+struct BusyCursor {
+  const ChangeWords& c;
+  uint64_t t;
+  std::size_t j = 0;
+  [[gnu::always_inline]] uint32_t next() {
+    const uint32_t x = c.base[j] + uint32_t(__builtin_ctzll(t));
+    t &= t - 1;
+    if (t == 0) t = c.bits[++j];
+    return x;
+  }
+  bool more() const { return t != 0; }
+};
+
+/// row() takes BusyCursor when the row above has at least kBusyRunsPerWord runs a mask word plus kBusyRuns (as
+/// session 5 chose its fused scan: noise, stripes and dots, not typical rows of ~10 runs over 10 words).
+constexpr uint32_t kBusyRunsPerWord = 4, kBusyRuns = 16;
+
 /// A row's RunStart entries: up to width runs, then kNoEdge twice (past any column), so that the row, as the row
 /// above of the next one, needs no bounds check: kMaxFrameWidth + 3 entries a row (row 0's row above: width + 2).
 constexpr uint32_t kNoEdge = 0xFFFFFFFFu;
@@ -137,8 +156,12 @@ class Labeller {
     int y;
     uint8_t white0;  ///< colour of the row's first run
   };
-  template <bool kChecked>
-  uint32_t labelRow(const RowRefs& r, ChangeCursor edges, std::size_t k);
+  template <bool kChecked, class Cursor>
+  uint32_t labelRow(const RowRefs& r, Cursor edges, std::size_t k);
+  template <class Cursor>
+  void labelRow(const RowRefs& r, Cursor edges, std::size_t k, bool room) {
+    nRuns_ += room ? labelRow<false>(r, edges, k) : labelRow<true>(r, edges, k);
+  }
   /// Unites the label pairs labelRow() left in joins_ .. end.
   void uniteJoins(const uint32_t* end) {
     if (end != joins_) uniteJoinsOf(end);  // most rows of small windows join nothing: no call
@@ -170,7 +193,8 @@ class Labeller {
   uint32_t nRuns_ = 0, nComps_ = 0;
   const PackedMask& mask_;
   uint64_t lastMask_;
-  uint8_t prevWhite_ = 0;  ///< colour of the first run of the row above
+  uint32_t runsAbove_ = 0;  ///< runs of the row above
+  uint8_t prevWhite_ = 0;   ///< colour of the first run of the row above
   VisionError overflow_ = VisionError::kBadInput;  ///< kBadInput: no overflow yet
 };
 
@@ -182,8 +206,8 @@ class Labeller {
 /// are joined to it after the row (no call in this loop: a third of the runs touch two runs above), and its sums
 /// go to that label's, merged in compact(). Unchecked (kChecked false), the caller has made room for width runs
 /// and width labels; checked, the row stops at either capacity and says so in overflow_.
-template <bool kChecked>
-uint32_t Labeller::labelRow(const RowRefs& r, ChangeCursor edges, std::size_t k) {
+template <bool kChecked, class Cursor>
+uint32_t Labeller::labelRow(const RowRefs& r, Cursor edges, std::size_t k) {
   const int16_t y = int16_t(r.y);
   const RunStart* a = r.above + k;  // the search position
   Component* const comps = comps_;
@@ -243,8 +267,13 @@ bool Labeller::row(int y) {
   const bool room = runCap_ - nRuns_ >= width && compCap_ - nComps_ >= width;
   ChangeWords cw;
   changeWords(w, std::size_t(mask_.wordsPerRow()), lastMask_, width, cw);
-  const ChangeCursor edges{cw, cw.bits[0]};
-  nRuns_ += room ? labelRow<false>(refs, edges, k) : labelRow<true>(refs, edges, k);
+  const uint32_t before = nRuns_;
+  if (runsAbove_ >= kBusyRunsPerWord * uint32_t(mask_.wordsPerRow()) + kBusyRuns) {
+    labelRow(refs, BusyCursor{cw, cw.bits[0]}, k, room);
+  } else {
+    labelRow(refs, ChangeCursor{cw, cw.bits[0]}, k, room);
+  }
+  runsAbove_ = nRuns_ - before;
   return overflow_ == VisionError::kBadInput;
 }
 
