@@ -105,6 +105,17 @@ struct BusyCursor {
   bool more() const { return t != 0; }
 };
 
+/// The walk for a mask narrower than one word (most bias and ROI windows): its changes and its end in one word.
+struct WordCursor {
+  uint64_t t;
+  [[gnu::always_inline]] uint32_t next() {
+    const uint32_t x = uint32_t(__builtin_ctzll(t));
+    t &= t - 1;
+    return x;
+  }
+  bool more() const { return t != 0; }
+};
+
 /// row() takes BusyCursor when the row above has at least kBusyRunsPerWord runs a mask word plus kBusyRuns (as
 /// session 5 chose its fused scan: noise, stripes and dots, not typical rows of ~10 runs over 10 words).
 constexpr uint32_t kBusyRunsPerWord = 4, kBusyRuns = 16;
@@ -129,9 +140,14 @@ class Labeller {
         runCap_(std::min(uint32_t(out.runs.capacity()), maxRuns)),
         compCap_(uint32_t(std::min(out.components.capacity(), out.labelComponent.capacity()))),
         mask_(m),
-        lastMask_(m.lastWordMask()) {
+        lastMask_(m.lastWordMask()),
+        width_(uint32_t(m.width())),
+        words_(uint32_t(m.wordsPerRow())),
+        busyRuns_(kBusyRunsPerWord * words_ + kBusyRuns),
+        roomRuns_(runCap_ >= width_ ? runCap_ - width_ + 1 : 0),
+        roomComps_(compCap_ >= width_ ? compCap_ - width_ + 1 : 0) {
     // the "row above" row 0: no run, only kNoEdge, wide enough for the search index to count down from width + 1
-    std::fill(starts_ + kRowStarts, starts_ + kRowStarts + m.width() + 2, RunStart{kNoEdge, 0});
+    std::fill(starts_ + kRowStarts, starts_ + kRowStarts + width_ + 2, RunStart{kNoEdge, 0});
   }
 
   /// Labels row y against the row above; false on an overflow.
@@ -193,6 +209,9 @@ class Labeller {
   uint32_t nRuns_ = 0, nComps_ = 0;
   const PackedMask& mask_;
   uint64_t lastMask_;
+  uint32_t width_, words_;
+  uint32_t busyRuns_;              ///< a row above with this many runs makes a busy row (BusyCursor)
+  uint32_t roomRuns_, roomComps_;  ///< below these counts a row cannot overflow (width more fit)
   uint32_t runsAbove_ = 0;  ///< runs of the row above
   uint8_t prevWhite_ = 0;   ///< colour of the first run of the row above
   VisionError overflow_ = VisionError::kBadInput;  ///< kBadInput: no overflow yet
@@ -257,18 +276,24 @@ uint32_t Labeller::labelRow(const RowRefs& r, Cursor edges, std::size_t k) {
 /// width labels left: every row but the last ones of a frame near its budget), else checked.
 bool Labeller::row(int y) {
   const uint64_t* const w = mask_.row(y);
-  const uint32_t width = uint32_t(mask_.width());
   const std::size_t odd = std::size_t(y & 1);
   const RowRefs refs{starts_ + (odd ^ 1) * kRowStarts, starts_ + odd * kRowStarts, runs_ + nRuns_, y,
                      uint8_t(w[0] & 1u)};
   // row 0 has no runs above: its search index starts at width + 1 and counts down, over kNoEdge entries only
-  const std::size_t k = y == 0 ? std::size_t(width) + 1 : std::size_t(prevWhite_ ^ refs.white0);
+  const std::size_t k = y == 0 ? std::size_t(width_) + 1 : std::size_t(prevWhite_ ^ refs.white0);
   prevWhite_ = refs.white0;
-  const bool room = runCap_ - nRuns_ >= width && compCap_ - nComps_ >= width;
+  const bool room = nRuns_ < roomRuns_ && nComps_ < roomComps_;
+  if (width_ < 64) {  // one word, and the row's end in it
+    const uint64_t t = ((w[0] ^ ((w[0] << 1) | (w[0] & 1u))) & lastMask_) | uint64_t(1) << width_;
+    const uint32_t before = nRuns_;
+    labelRow(refs, WordCursor{t}, k, room);
+    runsAbove_ = nRuns_ - before;
+    return overflow_ == VisionError::kBadInput;
+  }
   ChangeWords cw;
-  changeWords(w, std::size_t(mask_.wordsPerRow()), lastMask_, width, cw);
+  changeWords(w, words_, lastMask_, width_, cw);
   const uint32_t before = nRuns_;
-  if (runsAbove_ >= kBusyRunsPerWord * uint32_t(mask_.wordsPerRow()) + kBusyRuns) {
+  if (runsAbove_ >= busyRuns_) {
     labelRow(refs, BusyCursor{cw, cw.bits[0]}, k, room);
   } else {
     labelRow(refs, ChangeCursor{cw, cw.bits[0]}, k, room);
