@@ -2,13 +2,16 @@
 // areas add up to the per-colour pixel counts and both colours to the frame, moments (summed on demand from the
 // runs, componentMoments) add up to the frame's, and every component field (order, area, box, enclosing, colour,
 // border flag) and the moments, of a component alone and paired with the one around it, equal a naive flood fill's;
-// likewise on combs, where one run joins hundreds of runs above in one row.
+// likewise on combs, where one run joins hundreds of runs above in one row, on widths around the mask's word
+// boundaries with rows of mixed busyness, and under a run budget of exactly the mask's runs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <random>
+#include <string>
 #include <tuple>
 
 #include "ccc_painter.hpp"
@@ -226,6 +229,88 @@ TEST_F(LabellingProperty, CombsJoinManyRunsInOneRowLikeAFloodFill) {
         const vision::Run& r = b->out.runs[k];
         ASSERT_EQ(int(vision::componentOf(b->out, r)), labels[std::size_t(y) * w + r.x0]) << "iteration " << iter;
       }
+    }
+  }
+}
+
+/// Every component field of `out` and every run's component against the flood fill of `bin` (w x h).
+void expectFloodFill(const vision::LabellingOutput& out, const std::vector<uint8_t>& bin, int w, int h,
+                     const std::string& where) {
+  std::vector<int> labels;
+  const auto ref = test::naiveLabel(bin, w, h, &labels);
+  ASSERT_EQ(out.components.size(), ref.size()) << where << " (" << w << " x " << h << ")";
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    const vision::Component& c = out.components[i];
+    const test::NaiveComponent& r = ref[i];
+    ASSERT_EQ(std::make_tuple(int(c.white), int64_t(c.area), int(c.minX), int(c.minY), int(c.maxX), int(c.maxY),
+                              c.touchesBorder != 0),
+              std::make_tuple(r.white, r.area, r.minX, r.minY, r.maxX, r.maxY, r.touchesBorder))
+        << where << " component " << i;
+    ASSERT_EQ(c.enclosing, r.enclosing < 0 ? vision::kNoComponent : uint32_t(r.enclosing)) << where;
+  }
+  for (int y = 0; y < h; ++y) {
+    for (uint32_t k = out.rowStart[std::size_t(y)]; k < out.rowStart[std::size_t(y) + 1]; ++k) {
+      const vision::Run& r = out.runs[k];
+      for (int x = r.x0; x < r.x1; ++x) ASSERT_EQ(int(vision::componentOf(out, r)), labels[std::size_t(y) * w + x]);
+    }
+  }
+}
+
+/// Widths at and around the mask's word boundaries (under one word the rows are walked in one word; at a multiple
+/// of 64 the row's end is a word of its own), and rows of very different busyness, row by row: quiet rows (one
+/// change a word at most) and busy ones (a run every pixel or two) after each other, so that the walk switches
+/// between its branch-free and its busy form (the row above's run count chooses) in both directions.
+TEST_F(LabellingProperty, WordBoundaryWidthsAndMixedBusyRowsMatchAFloodFill) {
+  std::mt19937 rng(seed_ + 5);
+  auto b = std::make_unique<Buffers>();
+  const int widths[] = {1, 2, 3, 62, 63, 64, 65, 127, 128, 129, 191, 192, 640, limits::kMaxFrameWidth};
+  const double densities[] = {0.0, 1.0, 0.003, 0.997, 0.5, 0.3};
+  for (int iter = 0; iter < 70; ++iter) {
+    const int w = iter < 2 * int(std::size(widths)) ? widths[iter / 2] : 1 + int(rng() % 300);
+    const int h = 1 + int(rng() % 40);
+    std::vector<uint8_t> bin(std::size_t(w) * h);
+    for (int y = 0; y < h; ++y) {
+      const double d = densities[rng() % std::size(densities)];
+      std::bernoulli_distribution on(d);
+      for (int x = 0; x < w; ++x) bin[std::size_t(y) * w + x] = on(rng) ? 1 : 0;
+    }
+    test::toMask(bin, w, h, b->mask);
+    ASSERT_TRUE(vision::run(vision::LabellingInput{&b->mask}, b->out).isOk()) << "iteration " << iter;
+    expectFloodFill(b->out, bin, w, h, "iteration " + std::to_string(iter));
+  }
+}
+
+/// A run budget of exactly the mask's runs labels the last rows with their capacity checks (fewer than a row's
+/// width left): the same runs, labels and components as without a budget. One run fewer stops at that run: the
+/// runs before it are the same, and the refused one is counted.
+TEST_F(LabellingProperty, ABudgetOfExactlyTheRunsGivesTheSameLabels) {
+  std::mt19937 rng(seed_ + 6);
+  auto b = std::make_unique<Buffers>();
+  auto tight = std::make_unique<vision::LabellingOutput>();
+  for (int iter = 0; iter < 40; ++iter) {
+    int w, h;
+    const auto bin = randomMask(rng, w, h);
+    test::toMask(bin, w, h, b->mask);
+    ASSERT_TRUE(vision::run(vision::LabellingInput{&b->mask}, b->out).isOk());
+    const uint32_t n = uint32_t(b->out.runs.size());
+    ASSERT_TRUE(vision::run(vision::LabellingInput{&b->mask, n}, *tight).isOk()) << "iteration " << iter;
+    const auto same = [](const auto& u, const auto& v) {
+      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(*u.data())) == 0;
+    };
+    EXPECT_TRUE(same(tight->runs, b->out.runs)) << "iteration " << iter;
+    EXPECT_TRUE(same(tight->rowStart, b->out.rowStart)) << "iteration " << iter;
+    EXPECT_TRUE(same(tight->labelComponent, b->out.labelComponent)) << "iteration " << iter;
+    expectFloodFill(*tight, bin, w, h, "iteration " + std::to_string(iter));
+    if (n < 2) continue;
+    const uint32_t refused = tight->runs.overflowCount();
+    const auto s = vision::run(vision::LabellingInput{&b->mask, n - 1}, *tight);
+    ASSERT_FALSE(s.isOk()) << "iteration " << iter;
+    EXPECT_EQ(s.error(), vision::VisionError::kRunOverflow);
+    EXPECT_EQ(tight->runs.overflowCount(), refused + 1) << "iteration " << iter;
+    ASSERT_EQ(tight->runs.size(), n - 1) << "iteration " << iter;
+    for (uint32_t k = 0; k + 1 < n; ++k) {
+      ASSERT_EQ(tight->runs[k].x0, b->out.runs[k].x0) << "iteration " << iter << " run " << k;
+      ASSERT_EQ(tight->runs[k].x1, b->out.runs[k].x1) << "iteration " << iter << " run " << k;
     }
   }
 }
