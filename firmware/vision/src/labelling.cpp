@@ -174,9 +174,11 @@ class Labeller {
   };
   template <bool kChecked, class Cursor>
   uint32_t labelRow(const RowRefs& r, Cursor edges, std::size_t k);
+  /// Labels the row unchecked if `room`, else checked, and counts its runs.
   template <class Cursor>
   void labelRow(const RowRefs& r, Cursor edges, std::size_t k, bool room) {
-    nRuns_ += room ? labelRow<false>(r, edges, k) : labelRow<true>(r, edges, k);
+    runsAbove_ = room ? labelRow<false>(r, edges, k) : labelRow<true>(r, edges, k);
+    nRuns_ += runsAbove_;
   }
   /// Unites the label pairs labelRow() left in joins_ .. end.
   void uniteJoins(const uint32_t* end) {
@@ -212,7 +214,7 @@ class Labeller {
   uint32_t width_, words_;
   uint32_t busyRuns_;              ///< a row above with this many runs makes a busy row (BusyCursor)
   uint32_t roomRuns_, roomComps_;  ///< below these counts a row cannot overflow (width more fit)
-  uint32_t runsAbove_ = 0;  ///< runs of the row above
+  uint32_t runsAbove_ = 0;  ///< runs of the row above (labelled)
   uint8_t prevWhite_ = 0;   ///< colour of the first run of the row above
   VisionError overflow_ = VisionError::kBadInput;  ///< kBadInput: no overflow yet
 };
@@ -284,21 +286,16 @@ bool Labeller::row(int y) {
   prevWhite_ = refs.white0;
   const bool room = nRuns_ < roomRuns_ && nComps_ < roomComps_;
   if (width_ < 64) {  // one word, and the row's end in it
-    const uint64_t t = ((w[0] ^ ((w[0] << 1) | (w[0] & 1u))) & lastMask_) | uint64_t(1) << width_;
-    const uint32_t before = nRuns_;
-    labelRow(refs, WordCursor{t}, k, room);
-    runsAbove_ = nRuns_ - before;
+    labelRow(refs, WordCursor{((w[0] ^ ((w[0] << 1) | (w[0] & 1u))) & lastMask_) | uint64_t(1) << width_}, k, room);
     return overflow_ == VisionError::kBadInput;
   }
   ChangeWords cw;
   changeWords(w, words_, lastMask_, width_, cw);
-  const uint32_t before = nRuns_;
   if (runsAbove_ >= busyRuns_) {
     labelRow(refs, BusyCursor{cw, cw.bits[0]}, k, room);
   } else {
     labelRow(refs, ChangeCursor{cw, cw.bits[0]}, k, room);
   }
-  runsAbove_ = nRuns_ - before;
   return overflow_ == VisionError::kBadInput;
 }
 

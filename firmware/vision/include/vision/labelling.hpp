@@ -17,10 +17,12 @@
 ///
 /// Each component also records `enclosing`: the component of the run just left of its first run. Nothing lies
 /// above that run's row in the component, so that neighbour is the region around it, not one of its holes: for a
-/// CCC's centre disc it is the ring. Cost: linear in the number of runs plus the words of the mask (x86-64
-/// instructions a run, word scan and compaction included, session 5: 67.2 on the typical 640x480 timing frames,
-/// 46.4 on noise, 40.3 on stripes; 69.4 / 51.8 / 42.9 before; busy rows find and label their runs in one pass),
-/// and at most in.maxRuns runs.
+/// CCC's centre disc it is the ring. Cost: linear in the number of runs plus the words of the mask, and at most
+/// in.maxRuns runs. A row's run ends are found without a branch on the data (the words holding a colour change are
+/// listed, then walked by a select; busy rows by a branch per word; masks under 64 px in one word), which trades
+/// instructions for mispredicted branches: x86-64 instructions a run on the 640x480 timing frames' mid-level masks,
+/// session 6, 77.2 typical, 47.7 noise, 43.0 stripes (session 5: 67.1 / 46.4 / 40.3), callgrind's simulated
+/// mispredicts a run 0.67 / 0.57 / 0.04 (0.88 / 0.57 / 0.04), wall time 0.8 of session 5's on detect_bench's masks.
 #include <algorithm>
 #include <array>
 #include <cstdint>
