@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <utility>
 
 namespace arreg::vision {
 namespace {
@@ -121,7 +122,7 @@ struct WordCursor {
 constexpr uint32_t kBusyRunsPerWord = 4, kBusyRuns = 16;
 
 /// A row's RunStart entries: up to width runs, then kNoEdge twice (past any column), so that the row, as the row
-/// above of the next one, needs no bounds check: kMaxFrameWidth + 3 entries a row (row 0's row above: width + 2).
+/// above of the next one, needs no bounds check: kMaxFrameWidth + 3 entries a row (row 0's row above: width + 3).
 constexpr uint32_t kNoEdge = 0xFFFFFFFFu;
 constexpr std::size_t kRowStarts = limits::kMaxFrameWidth + 3;
 static_assert(2 * kRowStarts <= std::tuple_size_v<decltype(LabellingOutput::rowRuns)>);
@@ -135,7 +136,8 @@ class Labeller {
       : runs_(out.runs.data()),
         comps_(out.components.data()),
         parent_(out.labelComponent.data()),
-        starts_(out.rowRuns.data()),
+        cur_(out.rowRuns.data()),
+        above_(out.rowRuns.data() + kRowStarts),
         joins_(out.rowJoins.data()),
         runCap_(std::min(uint32_t(out.runs.capacity()), maxRuns)),
         compCap_(uint32_t(std::min(out.components.capacity(), out.labelComponent.capacity()))),
@@ -145,9 +147,10 @@ class Labeller {
         words_(uint32_t(m.wordsPerRow())),
         busyRuns_(kBusyRunsPerWord * words_ + kBusyRuns),
         roomRuns_(runCap_ >= width_ ? runCap_ - width_ + 1 : 0),
-        roomComps_(compCap_ >= width_ ? compCap_ - width_ + 1 : 0) {
-    // the "row above" row 0: no run, only kNoEdge, wide enough for the search index to count down from width + 1
-    std::fill(starts_ + kRowStarts, starts_ + kRowStarts + width_ + 2, RunStart{kNoEdge, 0});
+        roomComps_(compCap_ >= width_ ? compCap_ - width_ + 1 : 0),
+        rowZeroK_(width_ + 1) {
+    // the "row above" row 0: no run, only kNoEdge, wide enough for the search index to count down from width + 2
+    std::fill(above_, above_ + width_ + 3, RunStart{kNoEdge, 0});
   }
 
   /// Labels row y against the row above; false on an overflow.
@@ -205,7 +208,8 @@ class Labeller {
   Run* runs_;
   Component* comps_;
   uint32_t* parent_;
-  RunStart* starts_;  ///< rows y (even) and y (odd) at offsets 0 and kRowStarts
+  RunStart* cur_;          ///< this row's RunStart entries (rowRuns at offset 0 or kRowStarts)
+  RunStart* above_;        ///< the row above's (the other half)
   uint32_t* joins_;   ///< this row's label pairs to unite, two entries a pair
   uint32_t runCap_, compCap_;
   uint32_t nRuns_ = 0, nComps_ = 0;
@@ -215,6 +219,7 @@ class Labeller {
   uint32_t busyRuns_;              ///< a row above with this many runs makes a busy row (BusyCursor)
   uint32_t roomRuns_, roomComps_;  ///< below these counts a row cannot overflow (width more fit)
   uint32_t runsAbove_ = 0;  ///< runs of the row above (labelled)
+  std::size_t rowZeroK_;    ///< width + 1 for row 0 (see row()), then 0
   uint8_t prevWhite_ = 0;   ///< colour of the first run of the row above
   VisionError overflow_ = VisionError::kBadInput;  ///< kBadInput: no overflow yet
 };
@@ -278,12 +283,12 @@ uint32_t Labeller::labelRow(const RowRefs& r, Cursor edges, std::size_t k) {
 /// width labels left: every row but the last ones of a frame near its budget), else checked.
 bool Labeller::row(int y) {
   const uint64_t* const w = mask_.row(y);
-  const std::size_t odd = std::size_t(y & 1);
-  const RowRefs refs{starts_ + (odd ^ 1) * kRowStarts, starts_ + odd * kRowStarts, runs_ + nRuns_, y,
-                     uint8_t(w[0] & 1u)};
-  // row 0 has no runs above: its search index starts at width + 1 and counts down, over kNoEdge entries only
-  const std::size_t k = y == 0 ? std::size_t(width_) + 1 : std::size_t(prevWhite_ ^ refs.white0);
+  const RowRefs refs{above_, cur_, runs_ + nRuns_, y, uint8_t(w[0] & 1u)};
+  std::swap(cur_, above_);  // for the next row
+  // row 0 has no runs above: its search index starts at width + 1 or 2 and counts down, over kNoEdge entries only
+  const std::size_t k = rowZeroK_ + (prevWhite_ ^ refs.white0);
   prevWhite_ = refs.white0;
+  rowZeroK_ = 0;
   const bool room = nRuns_ < roomRuns_ && nComps_ < roomComps_;
   if (width_ < 64) {  // one word, and the row's end in it
     labelRow(refs, WordCursor{((w[0] ^ ((w[0] << 1) | (w[0] & 1u))) & lastMask_) | uint64_t(1) << width_}, k, room);
