@@ -167,7 +167,7 @@ TEST(Labelling, ReportsComponentOverflow) {
 TEST(Labelling, ReportsComponentOverflowInABusyRow) {
   auto b = std::make_unique<Buffers>();
   // a white dot every 4th column, shifted by 2 on odd rows (no two touch under 6-connectivity): 640-641 runs in
-  // every row, so every row after the first takes the fused scan, and 320 new components a row exceed
+  // every row, so every row after the first is a busy row (BusyCursor), and 320 new components a row exceed
   // kMaxComponents
   std::vector<uint8_t> bin(std::size_t(1280) * 1024, 0);
   for (int y = 0; y < 1024; ++y)
