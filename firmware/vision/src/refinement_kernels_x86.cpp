@@ -41,38 +41,52 @@ struct Lanes {
   __m256i w, wk, inW, inWK;
 };
 
+/// The ring-ness weights of eight pixels k..k+7 of a row (WeightLine), k stepped by eight: C(k) and 1/(C - R)(k) in
+/// 32-bit lanes, which wrap as their true values do mod 2^32 (fitsLanes keeps those in range).
+struct WeightLanes {
+  __m256i k, cAt, cStep8, vA, vB, invLo;
+  ARREG_AVX2 WeightLanes(const WeightLine& l, int64_t k0) {
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const uint32_t cStep = uint32_t(uint64_t(l.cStep));
+    k = _mm256_add_epi32(_mm256_set1_epi32(int32_t(k0)), lane);
+    cAt = _mm256_add_epi32(_mm256_set1_epi32(int32_t(uint32_t(uint64_t(l.cLo + k0 * l.cStep)))),
+                           _mm256_mullo_epi32(lane, _mm256_set1_epi32(int32_t(cStep))));
+    cStep8 = _mm256_set1_epi32(int32_t(cStep * 8u));
+    // (k invStep) >> 16 = k A + ((k B) >> 16) with invStep = 65536 A + B, 0 <= B < 65536 (k B < 2^27)
+    vA = _mm256_set1_epi32(int32_t(uint32_t(uint64_t(l.invStepQ16 >> 16))));
+    vB = _mm256_set1_epi32(int32_t(l.invStepQ16 & 0xFFFF));
+    invLo = _mm256_set1_epi32(int32_t(l.invLo));
+  }
+  ARREG_AVX2 __m256i weights(__m256i grey) const {
+    const __m256i inv = _mm256_add_epi32(_mm256_add_epi32(invLo, _mm256_mullo_epi32(k, vA)),
+                                         _mm256_srli_epi32(_mm256_mullo_epi32(k, vB), 16));
+    return weights8(grey, cAt, inv);
+  }
+  ARREG_AVX2 void step() {
+    k = _mm256_add_epi32(k, _mm256_set1_epi32(8));
+    cAt = _mm256_add_epi32(cAt, cStep8);
+  }
+};
+
 /// The vector part of a row from x = a while eight pixels fit in the row; returns the first pixel not done.
 ARREG_AVX2 int weightVectors(const uint8_t* row, int stepBytes, int width, int lo, int a, int b, int ia, int ib,
                              const WeightLine& l, WeightTotals& out) {
-  const int64_t ka = a - lo;
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  // 32-bit lanes: C and 1/(C - R) wrap as their true values do mod 2^32, and fitsLanes keeps those in range
-  const uint32_t cStep = uint32_t(uint64_t(l.cStep));
-  __m256i k = _mm256_add_epi32(_mm256_set1_epi32(int32_t(ka)), lane);
-  __m256i cAt = _mm256_add_epi32(_mm256_set1_epi32(int32_t(uint32_t(uint64_t(l.cLo + ka * l.cStep)))),
-                                 _mm256_mullo_epi32(lane, _mm256_set1_epi32(int32_t(cStep))));
-  const __m256i cStep8 = _mm256_set1_epi32(int32_t(cStep * 8u));
-  // (k invStep) >> 16 = k A + ((k B) >> 16) with invStep = 65536 A + B, 0 <= B < 65536 (k B < 2^27)
-  const __m256i vA = _mm256_set1_epi32(int32_t(uint32_t(uint64_t(l.invStepQ16 >> 16))));
-  const __m256i vB = _mm256_set1_epi32(int32_t(l.invStepQ16 & 0xFFFF));
-  const __m256i invLo = _mm256_set1_epi32(int32_t(l.invLo));
+  WeightLanes wl(l, a - lo);
   const __m256i kEnd = _mm256_set1_epi32(b - lo + 1);
   const bool hasIn = ia <= ib;
   const __m256i inLo = _mm256_set1_epi32(hasIn ? ia - lo - 1 : 0x7FFFFFFF), inHi = _mm256_set1_epi32(ib - lo + 1);
   Lanes s{_mm256_setzero_si256(), _mm256_setzero_si256(), _mm256_setzero_si256(), _mm256_setzero_si256()};
   int x = a;
   for (; x <= b && x + 8 <= width; x += 8) {
-    const __m256i inv = _mm256_add_epi32(_mm256_add_epi32(invLo, _mm256_mullo_epi32(k, vA)),
-                                         _mm256_srli_epi32(_mm256_mullo_epi32(k, vB), 16));
-    const __m256i w = _mm256_and_si256(weights8(loadLuma8(row, stepBytes, x), cAt, inv), _mm256_cmpgt_epi32(kEnd, k));
+    const __m256i k = wl.k;
+    const __m256i w = _mm256_and_si256(wl.weights(loadLuma8(row, stepBytes, x)), _mm256_cmpgt_epi32(kEnd, k));
     const __m256i wk = _mm256_mullo_epi32(w, k);
     const __m256i inM = _mm256_and_si256(_mm256_cmpgt_epi32(k, inLo), _mm256_cmpgt_epi32(inHi, k));
     s.w = _mm256_add_epi32(s.w, w);
     s.wk = _mm256_add_epi32(s.wk, wk);
     s.inW = _mm256_add_epi32(s.inW, _mm256_and_si256(w, inM));
     s.inWK = _mm256_add_epi32(s.inWK, _mm256_and_si256(wk, inM));
-    k = _mm256_add_epi32(k, _mm256_set1_epi32(8));
-    cAt = _mm256_add_epi32(cAt, cStep8);
+    wl.step();
   }
   out.w += sumLanes(s.w);
   out.wk += sumLanes(s.wk);
@@ -217,23 +231,13 @@ ARREG_AVX2 void weightByFormVectors(const uint8_t* row, int stepBytes, int width
                                     const WeightLine& l, const WeightForm& form, WeightTotals& out) {
   FormLanes f(form.q0, form.dq0, form.ddq);
   const __m256i tOut = _mm256_set1_epi64x(form.tOut), tIn = _mm256_set1_epi64x(std::min(form.tIn, form.tOut));
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), eight = _mm256_set1_epi32(8);
-  const uint32_t cStep = uint32_t(uint64_t(l.cStep));  // 32-bit lanes: fitsLanes holds for the row
-  __m256i k = lane;
-  __m256i cAt = _mm256_add_epi32(_mm256_set1_epi32(int32_t(uint32_t(uint64_t(l.cLo)))),
-                                 _mm256_mullo_epi32(lane, _mm256_set1_epi32(int32_t(cStep))));
-  const __m256i cStep8 = _mm256_set1_epi32(int32_t(cStep * 8u));
-  const __m256i vA = _mm256_set1_epi32(int32_t(uint32_t(uint64_t(l.invStepQ16 >> 16))));
-  const __m256i vB = _mm256_set1_epi32(int32_t(l.invStepQ16 & 0xFFFF));
-  const __m256i invLo = _mm256_set1_epi32(int32_t(l.invLo)), kEnd = _mm256_set1_epi32(hi - lo + 1);
-  const __m256i zero = _mm256_setzero_si256();
+  WeightLanes wl(l, 0);  // fitsLanes holds for the row
+  const __m256i kEnd = _mm256_set1_epi32(hi - lo + 1), zero = _mm256_setzero_si256();
   __m256i sw = zero, swk = zero, sinW = zero, sinWK = zero, sinN = zero, sinK = zero;
   for (int x = lo; x <= hi; x += 8) {
-    const __m256i valid = _mm256_cmpgt_epi32(kEnd, k);
+    const __m256i k = wl.k, valid = _mm256_cmpgt_epi32(kEnd, k);
     const __m256i outM = _mm256_andnot_si256(f.above(tOut), valid), inM = _mm256_andnot_si256(f.above(tIn), valid);
-    const __m256i inv = _mm256_add_epi32(_mm256_add_epi32(invLo, _mm256_mullo_epi32(k, vA)),
-                                         _mm256_srli_epi32(_mm256_mullo_epi32(k, vB), 16));
-    const __m256i w = _mm256_and_si256(weights8(loadLuma8Safe(row, stepBytes, width, x), cAt, inv), outM);
+    const __m256i w = _mm256_and_si256(wl.weights(loadLuma8Safe(row, stepBytes, width, x)), outM);
     const __m256i wk = _mm256_mullo_epi32(w, k);
     sw = _mm256_add_epi32(sw, w);
     swk = _mm256_add_epi32(swk, wk);
@@ -242,8 +246,7 @@ ARREG_AVX2 void weightByFormVectors(const uint8_t* row, int stepBytes, int width
     sinN = _mm256_sub_epi32(sinN, inM);
     sinK = _mm256_add_epi32(sinK, _mm256_and_si256(k, inM));
     f.step();
-    k = _mm256_add_epi32(k, eight);
-    cAt = _mm256_add_epi32(cAt, cStep8);
+    wl.step();
   }
   out.w = sumLanes(sw);
   out.wk = sumLanes(swk);

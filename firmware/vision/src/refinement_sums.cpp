@@ -207,14 +207,6 @@ void addRow(PlaneSums& p, const LevelTotals& r, int64_t v) {
   addRow(p, RowSums{r.n, r.su, r.suu, r.si, r.sui}, v);
 }
 
-/// The reference's RowForm of row y at x (q, its step along x; the step's own step is cyy << 17), wrapping.
-void formAt(const Ellipse& e, int y, int x, int64_t& q, int64_t& dq) {
-  const uint64_t dy = uint64_t(int64_t(y) * 256 - e.myQ8), dx = uint64_t(int64_t(x) * 256 - e.mxQ8);
-  const uint64_t cyy = uint64_t(e.cyy), lin = uint64_t(-2 * e.cxy) * dy;
-  q = int64_t(cyy * dx * dx + lin * dx + uint64_t(e.cxx) * dy * dy);
-  dq = int64_t(cyy * (512 * dx + 65536) + 256 * lin);
-}
-
 /// Calls fn(y, lo, hi) for every row of the stride (anchored at y0) that the zone of normalised radius^2 s2 reaches,
 /// with its span [lo, hi].
 template <class Fn>
@@ -237,7 +229,7 @@ void levelSumsByRows(const LumaView& img, const Window& w, const RefinementKerne
   LevelLine line{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.core), formThreshold(e, w.z.ringLo),
                  formThreshold(e, w.z.ringHi), formThreshold(e, w.z.surroundLo), formThreshold(e, w.z.surroundHi)};
   forEachSpan(e, w.z.surroundHi, img, w.y0, w.levelStride, [&](int y, int lo, int hi) {
-    formAt(e, y, lo, line.q0, line.dq0);
+    rowFormAt(e, y, lo, line.q0, line.dq0);
     LevelTotals c, r;
     kernels.levelRow(img.row(y), img.stepBytes, img.width, lo, hi, lo - w.x0, line, c, r);
     addRow(centre, c, y - w.y0);
@@ -308,7 +300,7 @@ void weightSumsByRows(const LumaView& img, const Window& w, const Plane& c, cons
     const int64_t v = y - w.y0, u0 = lo - w.x0;
     const InverseLine inv = inverseLine(c, r, u0, hi - w.x0, v, minDiffQ16);
     const WeightLine line{c.at(u0, v), c.b, inv.invLo, inv.invStepQ16};
-    formAt(e, y, lo, form.q0, form.dq0);
+    rowFormAt(e, y, lo, form.q0, form.dq0);
     WeightTotals t;
     kernels.weightRowByForm(img.row(y), img.stepBytes, img.width, lo, hi, line, form, t);
     addWeightRow(s, t, u0, v);

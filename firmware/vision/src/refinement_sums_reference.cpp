@@ -16,13 +16,7 @@ int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) 
 /// step is 2^17 cyy. Integer adds only: the same values as evaluating the form at each pixel.
 struct RowForm {
   int64_t q, dq, ddq;
-  RowForm(const Ellipse& e, int y, int x) {
-    const int64_t dy = int64_t(y) * 256 - e.myQ8;
-    const int64_t lin = -2 * e.cxy * dy, dx = int64_t(x) * 256 - e.mxQ8;
-    q = e.cyy * dx * dx + lin * dx + e.cxx * dy * dy;
-    dq = e.cyy * (512 * dx + 65536) + 256 * lin;
-    ddq = e.cyy * 131072;
-  }
+  RowForm(const Ellipse& e, int y, int x) : ddq(e.cyy * 131072) { rowFormAt(e, y, x, q, dq); }
   void step() {
     q += dq;
     dq += ddq;
@@ -84,6 +78,13 @@ void weightRow(const uint8_t* row, int stepBytes, int lo, int hi, int64_t u0, We
 }
 
 }  // namespace
+
+void rowFormAt(const Ellipse& e, int y, int x, int64_t& q, int64_t& dq) {
+  const uint64_t dy = uint64_t(int64_t(y) * 256 - e.myQ8), dx = uint64_t(int64_t(x) * 256 - e.mxQ8);
+  const uint64_t cyy = uint64_t(e.cyy), lin = uint64_t(-2 * e.cxy) * dy;
+  q = int64_t(cyy * dx * dx + lin * dx + uint64_t(e.cxx) * dy * dy);
+  dq = int64_t(cyy * (512 * dx + 65536) + 256 * lin);
+}
 
 int64_t formThreshold(const Ellipse& e, int64_t s2Q16) { return int64_t((Int128(4 * s2Q16) * e.det) >> 8); }
 

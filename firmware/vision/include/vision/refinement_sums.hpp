@@ -63,6 +63,10 @@ struct WeightSums {
 
 /// Threshold on the quadratic form (px^4 Q24) for normalised radius^2 s2 (Q16).
 int64_t formThreshold(const Ellipse& e, int64_t s2Q16);
+/// The quadratic form of row y at pixel x, q(x) = cyy dx^2 - 2 cxy dy dx + cxx dy^2 (dx = 256 x - mx, dy = 256 y -
+/// my; px^4 Q24), and its step q(x+1) - q(x) (whose own step is cyy << 17), in wrapping 64-bit arithmetic: the
+/// true values' bits where they fit int64, as they do for every refined window.
+void rowFormAt(const Ellipse& e, int y, int x, int64_t& q, int64_t& dq);
 
 /// Rows [y0, y1] the ellipse of normalised radius^2 s2 can reach, clipped to the frame.
 bool rowRange(const Ellipse& e, int64_t s2Q16, int height, int& y0, int& y1);
