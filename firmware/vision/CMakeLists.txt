@@ -18,6 +18,7 @@ add_library(arreg_vision STATIC
   src/refinement_sums_reference.cpp
   src/refinement_kernels.cpp
   src/refinement_kernels_x86.cpp
+  src/refinement_kernels_avx512.cpp
   src/refinement_kernels_neon.cpp
 )
 target_include_directories(arreg_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -46,6 +46,7 @@ void weightRowByFormScalar(const uint8_t* row, int stepBytes, int width, int lo,
 extern const RefinementKernels kScalarRefinementKernels;
 #if defined(__x86_64__)
 extern const RefinementKernels kAvx2RefinementKernels;
+extern const RefinementKernels kAvx512RefinementKernels;
 #endif
 #if defined(__aarch64__)
 extern const RefinementKernels kNeonRefinementKernels;

@@ -7,9 +7,7 @@
 
 #include <algorithm>
 
-#include "refinement_kernels_impl.hpp"
-
-#define ARREG_AVX2 __attribute__((target("avx2")))
+#include "refinement_kernels_x86.hpp"
 
 namespace arreg::vision::detail {
 namespace {
@@ -18,13 +16,6 @@ ARREG_AVX2 inline __m256i loadLuma8(const uint8_t* row, int stepBytes, int x) {
   if (stepBytes == 1) return _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row + x)));
   const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 2 * x));  // Y0 U Y1 V ...
   return _mm256_cvtepu16_epi32(_mm_and_si128(v, _mm_set1_epi16(0xFF)));
-}
-
-ARREG_AVX2 inline int64_t sumLanes(__m256i v) {
-  const __m256i s = _mm256_add_epi64(_mm256_cvtepi32_epi64(_mm256_castsi256_si128(v)),
-                                     _mm256_cvtepi32_epi64(_mm256_extracti128_si256(v, 1)));
-  const __m128i t = _mm_add_epi64(_mm256_castsi256_si128(s), _mm256_extracti128_si256(s, 1));
-  return _mm_cvtsi128_si64(t) + _mm_extract_epi64(t, 1);
 }
 
 /// w for eight pixels: clamp(((C >> 8) - (I << 8)) * inv >> 16, 0, 4096), the product in 64 bits per lane pair.
@@ -95,6 +86,8 @@ ARREG_AVX2 int weightVectors(const uint8_t* row, int stepBytes, int width, int l
   return x;
 }
 
+}  // namespace
+
 ARREG_AVX2 void weightRowAvx2(const uint8_t* row, int stepBytes, int width, int lo, int a, int b, int ia, int ib,
                               const WeightLine& line, WeightTotals& out) {
   out = WeightTotals{};
@@ -104,6 +97,8 @@ ARREG_AVX2 void weightRowAvx2(const uint8_t* row, int stepBytes, int width, int 
   }
   if (x <= b) weightRangeScalar(row, stepBytes, lo, x, b, ia, ib, line, out);
 }
+
+namespace {
 
 /// Pixels x..x+7 of a row as eight 32-bit lanes; those past the row read as 0 (the caller masks them out).
 ARREG_AVX2 inline __m256i loadLuma8Safe(const uint8_t* row, int stepBytes, int width, int x) {
@@ -133,14 +128,6 @@ struct LevelLanes {
 };
 /// |u| <= kMaxLaneU keeps a row's totals within int32 too (u^2 1280 < 2^31), so they are summed in 32 bits.
 constexpr int64_t kMaxLaneU = 1000;
-
-/// The sums of the eight 32-bit lanes of each of v[0..7], as eight 32-bit lanes (horizontal adds in a tree).
-ARREG_AVX2 inline __m256i sumEach8(const __m256i v[8]) {
-  const __m256i a = _mm256_hadd_epi32(v[0], v[1]), b = _mm256_hadd_epi32(v[2], v[3]);
-  const __m256i c = _mm256_hadd_epi32(v[4], v[5]), d = _mm256_hadd_epi32(v[6], v[7]);
-  const __m256i e = _mm256_hadd_epi32(a, b), f = _mm256_hadd_epi32(c, d);  // per 128-bit half: the four sums
-  return _mm256_add_epi32(_mm256_permute2x128_si256(e, f, 0x20), _mm256_permute2x128_si256(e, f, 0x31));
-}
 
 /// A row's totals of both zones.
 ARREG_AVX2 inline void storeTotals(const LevelLanes& c, const LevelLanes& r, LevelTotals& centre, LevelTotals& ring) {

@@ -1,0 +1,209 @@
+// The AVX-512 rows by the form of refinement_kernels.hpp: sixteen pixels a step, the form in two vectors of eight
+// 64-bit lanes, the zones as mask registers, the sums in sixteen 32-bit lanes by masked adds. With 32 vector
+// registers nothing spills (the AVX2 level loop keeps 25 vectors live in 16 registers). The functions carry their
+// target, so the rest of the program stays baseline x86-64; refinementKernels() uses them only when the CPU and
+// the OS report AVX-512 F, BW, VL and DQ. Masked loads read no byte past a row's last pixel. The same bits as the
+// scalar reference (tests/property/refinement_sums_property_test.cpp, where the CPU has them).
+#if defined(__x86_64__)
+// GCC 12's avx512fintrin.h seeds its "undefined" vectors from themselves, which -Wmaybe-uninitialized reports at
+// every inlined intrinsic (GCC bug 105593, fixed in GCC 13): not a read of anything uninitialised here.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <algorithm>
+
+#include "refinement_kernels_x86.hpp"
+
+#define ARREG_AVX512 __attribute__((target("avx2,avx512f,avx512bw,avx512vl,avx512dq")))
+
+namespace arreg::vision::detail {
+namespace {
+
+/// The pixels k..k+15 (k = x - lo) of a row that exist: n - k of them, at most 16.
+ARREG_AVX512 inline __mmask16 validLanes(int k, int n) {
+  return n - k >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - k)) - 1);
+}
+
+/// Pixels x..x+15 of a row as sixteen 32-bit lanes; lanes outside `m` read no memory and are 0.
+ARREG_AVX512 inline __m512i loadLuma16(const uint8_t* row, int stepBytes, int x, __mmask16 m) {
+  if (stepBytes == 1) return _mm512_cvtepu8_epi32(_mm_maskz_loadu_epi8(m, row + x));
+  const __m256i v = _mm256_maskz_loadu_epi16(m, row + 2 * std::ptrdiff_t(x));  // Y0 U Y1 V ...
+  return _mm512_cvtepu16_epi32(_mm256_and_si256(v, _mm256_set1_epi16(0xFF)));
+}
+
+/// Sixteen 32-bit lanes summed into eight (the high half onto the low).
+ARREG_AVX512 inline __m256i fold(__m512i v) {
+  return _mm256_add_epi32(_mm512_castsi512_si256(v), _mm512_extracti64x4_epi64(v, 1));
+}
+
+/// The quadratic form of sixteen pixels k..k+15 of a row, pixels 0..7 in qa and 8..15 in qb, each lane stepped by
+/// its own difference over sixteen pixels: q(k + 16) - q(k) = 16 dq(k) + 120 ddq, which grows by 256 ddq. Wrapping
+/// 64-bit products and adds: the true values' bits.
+struct FormLanes16 {
+  __m512i qa, qb, da, db, dd256;
+  ARREG_AVX512 FormLanes16(int64_t q0, int64_t dq0, int64_t ddq) {
+    const __m512i k = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7), half = _mm512_setr_epi64(0, 0, 1, 3, 6, 10, 15, 21);
+    const __m512i dd = _mm512_set1_epi64(ddq), kd = _mm512_mullo_epi64(k, _mm512_set1_epi64(dq0));
+    const __m512i kdd = _mm512_mullo_epi64(k, dd);
+    qa = _mm512_add_epi64(_mm512_set1_epi64(q0), _mm512_add_epi64(kd, _mm512_mullo_epi64(half, dd)));
+    // q(k + 8) = q(k) + 8 dq0 + (8 k + 28) ddq
+    qb = _mm512_add_epi64(qa, _mm512_add_epi64(_mm512_set1_epi64(int64_t(8 * uint64_t(dq0) + 28 * uint64_t(ddq))),
+                                               _mm512_slli_epi64(kdd, 3)));
+    da = _mm512_add_epi64(_mm512_set1_epi64(int64_t(16 * uint64_t(dq0) + 120 * uint64_t(ddq))),
+                          _mm512_slli_epi64(kdd, 4));
+    db = _mm512_add_epi64(da, _mm512_set1_epi64(int64_t(128 * uint64_t(ddq))));
+    dd256 = _mm512_set1_epi64(int64_t(256 * uint64_t(ddq)));
+  }
+  /// The sixteen pixels with q <= t, and with lo <= q <= hi.
+  ARREG_AVX512 __mmask16 atMost(__m512i t) const {
+    return _mm512_kunpackb(_mm512_cmple_epi64_mask(qb, t), _mm512_cmple_epi64_mask(qa, t));
+  }
+  ARREG_AVX512 __mmask16 within(__m512i lo, __m512i hi) const {
+    const __mmask8 a = _mm512_mask_cmple_epi64_mask(_mm512_cmpge_epi64_mask(qa, lo), qa, hi);
+    const __mmask8 b = _mm512_mask_cmple_epi64_mask(_mm512_cmpge_epi64_mask(qb, lo), qb, hi);
+    return _mm512_kunpackb(b, a);
+  }
+  ARREG_AVX512 void step() {
+    qa = _mm512_add_epi64(qa, da);
+    qb = _mm512_add_epi64(qb, db);
+    da = _mm512_add_epi64(da, dd256);
+    db = _mm512_add_epi64(db, dd256);
+  }
+};
+
+/// A zone's level sums in sixteen 32-bit lanes: a lane sees at most kMaxFrameWidth / 16 = 80 pixels of a row.
+struct LevelLanes16 {
+  __m512i n, su, suu, si, sui;
+  ARREG_AVX512 void add(__mmask16 m, __m512i u, __m512i uu, __m512i g, __m512i ug) {
+    n = _mm512_sub_epi32(n, _mm512_movm_epi32(m));  // all ones in the lanes of m
+    su = _mm512_add_epi32(su, _mm512_maskz_mov_epi32(m, u));
+    suu = _mm512_add_epi32(suu, _mm512_maskz_mov_epi32(m, uu));
+    si = _mm512_add_epi32(si, _mm512_maskz_mov_epi32(m, g));
+    sui = _mm512_add_epi32(sui, _mm512_maskz_mov_epi32(m, ug));
+  }
+};
+
+/// |u| <= kMaxLaneU keeps a row's totals within int32 (u^2 1280 < 2^31), as in the AVX2 kernel.
+constexpr int64_t kMaxLaneU = 1000;
+
+ARREG_AVX512 void storeTotals(const LevelLanes16& c, const LevelLanes16& r, LevelTotals& centre, LevelTotals& ring) {
+  const __m256i v[8] = {fold(c.n), fold(c.su), fold(c.suu), fold(c.si), fold(c.sui), fold(r.n), fold(r.su),
+                        fold(r.suu)};
+  alignas(32) int32_t t[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(t), sumEach8(v));
+  centre = LevelTotals{t[0], t[1], t[2], t[3], t[4]};
+  ring = LevelTotals{t[5], t[6], t[7], sumLanes(fold(r.si)), sumLanes(fold(r.sui))};
+}
+
+/// The level row sixteen pixels a step (levelRowScalar's classification: centre when q <= tCore or tSurLo <= q <=
+/// tSurHi, else ring when tRingLo <= q <= tRingHi). No branch depends on a pixel.
+ARREG_AVX512 void levelRowAvx512(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
+                                 const LevelLine& l, LevelTotals& centre, LevelTotals& ring) {
+  if (u0 < -kMaxLaneU || u0 + (hi - lo) > kMaxLaneU) {
+    levelRowScalar(row, stepBytes, width, lo, hi, u0, l, centre, ring);
+    return;
+  }
+  FormLanes16 f(l.q0, l.dq0, l.ddq);
+  const __m512i tCore = _mm512_set1_epi64(l.tCore), tRingLo = _mm512_set1_epi64(l.tRingLo),
+                tRingHi = _mm512_set1_epi64(l.tRingHi), tSurLo = _mm512_set1_epi64(l.tSurLo),
+                tSurHi = _mm512_set1_epi64(l.tSurHi);
+  const __m512i sixteen = _mm512_set1_epi32(16), c256 = _mm512_set1_epi32(256), zero = _mm512_setzero_si512();
+  __m512i u = _mm512_add_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+                               _mm512_set1_epi32(int32_t(u0)));
+  __m512i uu = _mm512_mullo_epi32(u, u);
+  LevelLanes16 c{zero, zero, zero, zero, zero}, r{zero, zero, zero, zero, zero};
+  const int n = hi - lo + 1;
+  for (int k = 0; k < n; k += 16) {
+    const __mmask16 valid = validLanes(k, n);
+    const __mmask16 cm = __mmask16(valid & (f.atMost(tCore) | f.within(tSurLo, tSurHi)));
+    const __mmask16 rm = __mmask16(valid & ~cm & f.within(tRingLo, tRingHi));
+    const __m512i g = loadLuma16(row, stepBytes, lo + k, valid), ug = _mm512_mullo_epi32(u, g);
+    c.add(cm, u, uu, g, ug);
+    r.add(rm, u, uu, g, ug);
+    f.step();
+    uu = _mm512_add_epi32(uu, _mm512_add_epi32(_mm512_slli_epi32(u, 5), c256));  // (u + 16)^2
+    u = _mm512_add_epi32(u, sixteen);
+  }
+  storeTotals(c, r, centre, ring);
+}
+
+/// The ring-ness weights of sixteen pixels k..k+15 of a row (WeightLine) in 32-bit lanes, k stepped by sixteen, as
+/// the AVX2 kernel's WeightLanes (the true values mod 2^32, which fitsLanes keeps in range).
+struct WeightLanes16 {
+  __m512i k, cAt, cStep16, vA, vB, invLo;
+  ARREG_AVX512 explicit WeightLanes16(const WeightLine& l) {
+    const uint32_t cStep = uint32_t(uint64_t(l.cStep));
+    k = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    cAt = _mm512_add_epi32(_mm512_set1_epi32(int32_t(uint32_t(uint64_t(l.cLo)))),
+                           _mm512_mullo_epi32(k, _mm512_set1_epi32(int32_t(cStep))));
+    cStep16 = _mm512_set1_epi32(int32_t(cStep * 16u));
+    // (k invStep) >> 16 = k A + ((k B) >> 16) with invStep = 65536 A + B, 0 <= B < 65536 (k B < 2^27)
+    vA = _mm512_set1_epi32(int32_t(uint32_t(uint64_t(l.invStepQ16 >> 16))));
+    vB = _mm512_set1_epi32(int32_t(l.invStepQ16 & 0xFFFF));
+    invLo = _mm512_set1_epi32(int32_t(l.invLo));
+  }
+  /// clamp(((C >> 8) - (I << 8)) * inv >> 16, 0, 4096), the product in 64 bits per lane pair.
+  ARREG_AVX512 __m512i weights(__m512i grey) const {
+    const __m512i inv = _mm512_add_epi32(_mm512_add_epi32(invLo, _mm512_mullo_epi32(k, vA)),
+                                         _mm512_srli_epi32(_mm512_mullo_epi32(k, vB), 16));
+    const __m512i num = _mm512_sub_epi32(_mm512_srai_epi32(cAt, 8), _mm512_slli_epi32(grey, 8));
+    const __m512i pe = _mm512_mul_epi32(num, inv);
+    const __m512i po = _mm512_mul_epi32(_mm512_srli_epi64(num, 32), _mm512_srli_epi64(inv, 32));
+    const __m512i p = _mm512_mask_blend_epi32(0xAAAA, _mm512_srli_epi64(pe, 16), _mm512_slli_epi64(po, 16));
+    return _mm512_min_epi32(_mm512_max_epi32(p, _mm512_setzero_si512()), _mm512_set1_epi32(4096));
+  }
+  ARREG_AVX512 void step() {
+    k = _mm512_add_epi32(k, _mm512_set1_epi32(16));
+    cAt = _mm512_add_epi32(cAt, cStep16);
+  }
+};
+
+/// The sum of sixteen signed 32-bit lanes in 64 bits.
+ARREG_AVX512 inline int64_t sumLanes16(__m512i v) {
+  const __m512i wide = _mm512_add_epi64(_mm512_cvtepi32_epi64(_mm512_castsi512_si256(v)),
+                                        _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(v, 1)));
+  return _mm512_reduce_add_epi64(wide);
+}
+
+/// weightRowByForm sixteen pixels a step from lo (a lane sees at most 80 pixels: sum w k <= 80 * 4096 * 1280 <
+/// 2^31). No branch depends on a pixel.
+ARREG_AVX512 void weightRowByFormAvx512(const uint8_t* row, int stepBytes, int width, int lo, int hi,
+                                        const WeightLine& line, const WeightForm& form, WeightTotals& out) {
+  out = WeightTotals{};
+  if (!fitsLanes(line, 0, hi - lo)) {
+    weightRowByFormScalar(row, stepBytes, width, lo, hi, line, form, out);
+    return;
+  }
+  FormLanes16 f(form.q0, form.dq0, form.ddq);
+  const __m512i tOut = _mm512_set1_epi64(form.tOut), tIn = _mm512_set1_epi64(std::min(form.tIn, form.tOut));
+  WeightLanes16 wl(line);
+  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
+  __m512i sw = zero, swk = zero, sinW = zero, sinWK = zero, sinN = zero, sinK = zero;
+  const int n = hi - lo + 1;
+  for (int k = 0; k < n; k += 16) {
+    const __mmask16 valid = validLanes(k, n);
+    const __mmask16 outM = __mmask16(valid & f.atMost(tOut)), inM = __mmask16(valid & f.atMost(tIn));
+    const __m512i w = _mm512_maskz_mov_epi32(outM, wl.weights(loadLuma16(row, stepBytes, lo + k, valid)));
+    const __m512i wk = _mm512_mullo_epi32(w, wl.k);
+    sw = _mm512_add_epi32(sw, w);
+    swk = _mm512_add_epi32(swk, wk);
+    sinW = _mm512_mask_add_epi32(sinW, inM, sinW, w);
+    sinWK = _mm512_mask_add_epi32(sinWK, inM, sinWK, wk);
+    sinN = _mm512_mask_add_epi32(sinN, inM, sinN, one);
+    sinK = _mm512_mask_add_epi32(sinK, inM, sinK, wl.k);
+    f.step();
+    wl.step();
+  }
+  out.w = sumLanes16(sw);
+  out.wk = sumLanes16(swk);
+  out.inW = sumLanes16(sinW);
+  out.inWK = sumLanes16(sinWK);
+  out.inN = sumLanes16(sinN);
+  out.inK = sumLanes16(sinK);
+}
+
+}  // namespace
+
+const RefinementKernels kAvx512RefinementKernels{"avx512", weightRowAvx2, levelRowAvx512, weightRowByFormAvx512,
+                                                 true};
+
+}  // namespace arreg::vision::detail
+#endif
