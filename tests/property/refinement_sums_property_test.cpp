@@ -200,7 +200,9 @@ vision::LevelLine makeLevelLine(std::mt19937& rng, int n) {
   const int64_t cyy = 1 + int64_t(rng() % (1u << 20)), ddq = cyy << 17;
   const int64_t m = int64_t(rng() % uint32_t(n + 40)) - 20;  // the minimum's pixel
   // q(k) = qm + ddq (k - m)^2 / 2 + a linear part of under a pixel's worth: dq0 = q(1) - q(0)
-  const int64_t qm = int64_t(rng() % (1u << 30)) - (1 << 29), lin = int64_t(rng() % uint32_t(ddq)) - ddq / 2;
+  const int64_t qm = int64_t(rng() % (1u << 30)) - (1 << 29);
+  const uint64_t hiBits = rng(), wide = hiBits << 32 | rng();  // ddq is up to 2^37: a 64-bit draw
+  const int64_t lin = int64_t(wide % uint64_t(ddq)) - ddq / 2;
   vision::LevelLine l{};
   l.ddq = ddq;
   l.q0 = qm + ddq / 2 * m * m - lin * m;
@@ -223,9 +225,9 @@ vision::LevelLine makeLevelLine(std::mt19937& rng, int n) {
 struct FormRow {
   int width = 0, step = 0, lo = 0, hi = 0;
   std::vector<uint8_t> bytes;
-  FormRow(std::mt19937& rng, int trial) {
+  FormRow(std::mt19937& rng, int trial, int stepBytes = 0) {
     width = 1 + int(rng() % (trial % 4 == 0 ? 1280 : 90));
-    step = 1 + int(rng() % 2);
+    step = stepBytes != 0 ? stepBytes : 1 + int(rng() % 2);
     bytes.resize(std::size_t(width) * std::size_t(step));
     for (auto& b : bytes) b = uint8_t(rng() % 4 == 0 ? (rng() % 2) * 255 : rng());
     lo = int(rng() % uint32_t(width));
@@ -261,6 +263,60 @@ TEST(RefinementKernels, EveryLevelRowEqualsScalar) {
   }
   std::printf("%lld centre and %lld ring pixels\n", (long long)centrePixels, (long long)ringPixels);
   EXPECT_GT(centrePixels, 10000);  // the zones cross the rows: not vacuous
+  EXPECT_GT(ringPixels, 10000);
+}
+
+TEST(RefinementKernels, EveryLevelRowsEqualsScalar) {
+  std::mt19937 rng(uint32_t(seed()) + 4);
+  int count = 0;
+  const vision::RefinementKernels* all = vision::availableRefinementKernels(count);
+  ASSERT_GE(count, 1);
+  int64_t centrePixels = 0, ringPixels = 0;
+  for (int t = 0; t < 400; ++t) {
+    // a window's rows: one zone set, each row its own span, form, u0 and v (mostly within the lanes' bounds of
+    // |u|, |v| <= 200, sometimes past them, so that both ways of a kernel run)
+    // a window's rows: the zones of one line; each row the same parabola shifted by a few pixels, with its own
+    // span, u0 and v (mostly within the lanes' bounds of |u|, |v| <= 200, sometimes past them: both ways run)
+    const int rowsInWindow = 1 + int(rng() % 40), limit = t % 5 == 0 ? 400 : 200, step = 1 + int(rng() % 2);
+    const vision::LevelLine zones = makeLevelLine(rng, 60);
+    std::vector<FormRow> rows;
+    std::vector<vision::LevelRowSpan> spans;
+    int width = 0;
+    for (int i = 0; i < rowsInWindow; ++i) {
+      rows.emplace_back(rng, t + i, step);
+      width = std::max(width, rows.back().width);
+    }
+    for (const FormRow& row : rows) {
+      const int64_t shift = int64_t(rng() % 61) - 30;
+      const uint64_t q = uint64_t(zones.q0) + uint64_t(shift) * uint64_t(zones.dq0) +
+                         uint64_t(shift * (shift - 1) / 2) * uint64_t(zones.ddq);
+      const int64_t dq = int64_t(uint64_t(zones.dq0) + uint64_t(shift) * uint64_t(zones.ddq));
+      const int32_t u0 = int32_t(rng() % uint32_t(2 * limit + 1)) - limit;
+      const int32_t v = int32_t(rng() % uint32_t(2 * limit + 1)) - limit;
+      spans.push_back(vision::LevelRowSpan{row.bytes.data(), int64_t(q), dq, row.lo, row.hi, u0, v});
+    }
+    vision::refine::PlaneSums c0, r0;
+    all[0].levelRows(step, width, zones, spans.data(), int(spans.size()), c0, r0);
+    centrePixels += c0.n;
+    ringPixels += r0.n;
+    for (int i = 1; i < count; ++i) {
+      vision::refine::PlaneSums c1, r1;
+      all[i].levelRows(step, width, zones, spans.data(), int(spans.size()), c1, r1);
+      for (auto [a, b] : {std::pair{&c0, &c1}, std::pair{&r0, &r1}}) {
+        ASSERT_EQ(a->n, b->n) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->su, b->su) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->sv, b->sv) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->suu, b->suu) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->suv, b->suv) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->svv, b->svv) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->si, b->si) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->sui, b->sui) << all[i].name << " trial " << t;
+        ASSERT_EQ(a->svi, b->svi) << all[i].name << " trial " << t;
+      }
+    }
+  }
+  std::printf("%lld centre and %lld ring pixels\n", (long long)centrePixels, (long long)ringPixels);
+  EXPECT_GT(centrePixels, 10000);  // not vacuous
   EXPECT_GT(ringPixels, 10000);
 }
 

@@ -77,8 +77,9 @@ void weightRowByFormScalar(const uint8_t* row, int stepBytes, int /*width*/, int
   }
 }
 
-const RefinementKernels kScalarRefinementKernels{"scalar", weightRowScalar, levelRowScalar, weightRowByFormScalar,
-                                                 false};
+const RefinementKernels kScalarRefinementKernels{"scalar",       weightRowScalar,
+                                                 levelRowScalar, weightRowByFormScalar,
+                                                 false,          levelRowsEach<levelRowScalar>};
 
 }  // namespace detail
 

@@ -5,32 +5,35 @@
 // the OS report AVX-512 F, BW, VL and DQ. Masked loads read no byte past a row's last pixel. The same bits as the
 // scalar reference (tests/property/refinement_sums_property_test.cpp, where the CPU has them).
 #if defined(__x86_64__)
-// GCC 12's avx512fintrin.h seeds its "undefined" vectors from themselves, which -Wmaybe-uninitialized reports at
+// GCC 12's avx512fintrin.h seeds its "undefined" vectors from themselves, which -Wmaybe-uninitialized and -Wuninitialized report at
 // every inlined intrinsic (GCC bug 105593, fixed in GCC 13): not a read of anything uninitialised here.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <algorithm>
 
 #include "refinement_kernels_x86.hpp"
 
 #define ARREG_AVX512 __attribute__((target("avx2,avx512f,avx512bw,avx512vl,avx512dq")))
+/// The helpers inside the loops: gcc otherwise keeps a row's lane sums in memory across a call.
+#define ARREG_AVX512_INLINE inline __attribute__((always_inline, target("avx2,avx512f,avx512bw,avx512vl,avx512dq")))
 
 namespace arreg::vision::detail {
 namespace {
 
 /// The pixels k..k+15 (k = x - lo) of a row that exist: n - k of them, at most 16.
-ARREG_AVX512 inline __mmask16 validLanes(int k, int n) {
+ARREG_AVX512_INLINE __mmask16 validLanes(int k, int n) {
   return n - k >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - k)) - 1);
 }
 
 /// Pixels x..x+15 of a row as sixteen 32-bit lanes; lanes outside `m` read no memory and are 0.
-ARREG_AVX512 inline __m512i loadLuma16(const uint8_t* row, int stepBytes, int x, __mmask16 m) {
+ARREG_AVX512_INLINE __m512i loadLuma16(const uint8_t* row, int stepBytes, int x, __mmask16 m) {
   if (stepBytes == 1) return _mm512_cvtepu8_epi32(_mm_maskz_loadu_epi8(m, row + x));
   const __m256i v = _mm256_maskz_loadu_epi16(m, row + 2 * std::ptrdiff_t(x));  // Y0 U Y1 V ...
   return _mm512_cvtepu16_epi32(_mm256_and_si256(v, _mm256_set1_epi16(0xFF)));
 }
 
 /// Sixteen 32-bit lanes summed into eight (the high half onto the low).
-ARREG_AVX512 inline __m256i fold(__m512i v) {
+ARREG_AVX512_INLINE __m256i fold(__m512i v) {
   return _mm256_add_epi32(_mm512_castsi512_si256(v), _mm512_extracti64x4_epi64(v, 1));
 }
 
@@ -39,7 +42,7 @@ ARREG_AVX512 inline __m256i fold(__m512i v) {
 /// 64-bit products and adds: the true values' bits.
 struct FormLanes16 {
   __m512i qa, qb, da, db, dd256;
-  ARREG_AVX512 FormLanes16(int64_t q0, int64_t dq0, int64_t ddq) {
+  ARREG_AVX512_INLINE FormLanes16(int64_t q0, int64_t dq0, int64_t ddq) {
     const __m512i k = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7), half = _mm512_setr_epi64(0, 0, 1, 3, 6, 10, 15, 21);
     const __m512i dd = _mm512_set1_epi64(ddq), kd = _mm512_mullo_epi64(k, _mm512_set1_epi64(dq0));
     const __m512i kdd = _mm512_mullo_epi64(k, dd);
@@ -53,15 +56,15 @@ struct FormLanes16 {
     dd256 = _mm512_set1_epi64(int64_t(256 * uint64_t(ddq)));
   }
   /// The sixteen pixels with q <= t, and with lo <= q <= hi.
-  ARREG_AVX512 __mmask16 atMost(__m512i t) const {
+  ARREG_AVX512_INLINE __mmask16 atMost(__m512i t) const {
     return _mm512_kunpackb(_mm512_cmple_epi64_mask(qb, t), _mm512_cmple_epi64_mask(qa, t));
   }
-  ARREG_AVX512 __mmask16 within(__m512i lo, __m512i hi) const {
+  ARREG_AVX512_INLINE __mmask16 within(__m512i lo, __m512i hi) const {
     const __mmask8 a = _mm512_mask_cmple_epi64_mask(_mm512_cmpge_epi64_mask(qa, lo), qa, hi);
     const __mmask8 b = _mm512_mask_cmple_epi64_mask(_mm512_cmpge_epi64_mask(qb, lo), qb, hi);
     return _mm512_kunpackb(b, a);
   }
-  ARREG_AVX512 void step() {
+  ARREG_AVX512_INLINE void step() {
     qa = _mm512_add_epi64(qa, da);
     qb = _mm512_add_epi64(qb, db);
     da = _mm512_add_epi64(da, dd256);
@@ -72,7 +75,7 @@ struct FormLanes16 {
 /// A zone's level sums in sixteen 32-bit lanes: a lane sees at most kMaxFrameWidth / 16 = 80 pixels of a row.
 struct LevelLanes16 {
   __m512i n, su, suu, si, sui;
-  ARREG_AVX512 void add(__mmask16 m, __m512i u, __m512i uu, __m512i g, __m512i ug) {
+  ARREG_AVX512_INLINE void add(__mmask16 m, __m512i u, __m512i uu, __m512i g, __m512i ug) {
     n = _mm512_sub_epi32(n, _mm512_movm_epi32(m));  // all ones in the lanes of m
     su = _mm512_add_epi32(su, _mm512_maskz_mov_epi32(m, u));
     suu = _mm512_add_epi32(suu, _mm512_maskz_mov_epi32(m, uu));
@@ -93,28 +96,30 @@ ARREG_AVX512 void storeTotals(const LevelLanes16& c, const LevelLanes16& r, Leve
   ring = LevelTotals{t[5], t[6], t[7], sumLanes(fold(r.si)), sumLanes(fold(r.sui))};
 }
 
-/// The level row sixteen pixels a step (levelRowScalar's classification: centre when q <= tCore or tSurLo <= q <=
-/// tSurHi, else ring when tRingLo <= q <= tRingHi). No branch depends on a pixel.
-ARREG_AVX512 void levelRowAvx512(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
-                                 const LevelLine& l, LevelTotals& centre, LevelTotals& ring) {
-  if (u0 < -kMaxLaneU || u0 + (hi - lo) > kMaxLaneU) {
-    levelRowScalar(row, stepBytes, width, lo, hi, u0, l, centre, ring);
-    return;
-  }
-  FormLanes16 f(l.q0, l.dq0, l.ddq);
-  const __m512i tCore = _mm512_set1_epi64(l.tCore), tRingLo = _mm512_set1_epi64(l.tRingLo),
-                tRingHi = _mm512_set1_epi64(l.tRingHi), tSurLo = _mm512_set1_epi64(l.tSurLo),
-                tSurHi = _mm512_set1_epi64(l.tSurHi);
-  const __m512i sixteen = _mm512_set1_epi32(16), c256 = _mm512_set1_epi32(256), zero = _mm512_setzero_si512();
+/// The zones' thresholds as vectors.
+struct ZoneThresholds16 {
+  __m512i tCore, tRingLo, tRingHi, tSurLo, tSurHi;
+  ARREG_AVX512_INLINE explicit ZoneThresholds16(const LevelLine& l)
+      : tCore(_mm512_set1_epi64(l.tCore)), tRingLo(_mm512_set1_epi64(l.tRingLo)),
+        tRingHi(_mm512_set1_epi64(l.tRingHi)), tSurLo(_mm512_set1_epi64(l.tSurLo)),
+        tSurHi(_mm512_set1_epi64(l.tSurHi)) {}
+};
+
+/// Adds pixels lo..hi of a row into the lanes c and r (levelRowScalar's classification: centre when q <= tCore or
+/// tSurLo <= q <= tSurHi, else ring when tRingLo <= q <= tRingHi), sixteen a step. No branch depends on a pixel.
+ARREG_AVX512_INLINE void levelRowLanes(const uint8_t* row, int stepBytes, int lo, int hi, int64_t u0, int64_t q0,
+                                       int64_t dq0, int64_t ddq, const ZoneThresholds16& t, LevelLanes16& c,
+                                       LevelLanes16& r) {
+  FormLanes16 f(q0, dq0, ddq);
+  const __m512i sixteen = _mm512_set1_epi32(16), c256 = _mm512_set1_epi32(256);
   __m512i u = _mm512_add_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
                                _mm512_set1_epi32(int32_t(u0)));
   __m512i uu = _mm512_mullo_epi32(u, u);
-  LevelLanes16 c{zero, zero, zero, zero, zero}, r{zero, zero, zero, zero, zero};
   const int n = hi - lo + 1;
   for (int k = 0; k < n; k += 16) {
     const __mmask16 valid = validLanes(k, n);
-    const __mmask16 cm = __mmask16(valid & (f.atMost(tCore) | f.within(tSurLo, tSurHi)));
-    const __mmask16 rm = __mmask16(valid & ~cm & f.within(tRingLo, tRingHi));
+    const __mmask16 cm = __mmask16(valid & (f.atMost(t.tCore) | f.within(t.tSurLo, t.tSurHi)));
+    const __mmask16 rm = __mmask16(valid & ~cm & f.within(t.tRingLo, t.tRingHi));
     const __m512i g = loadLuma16(row, stepBytes, lo + k, valid), ug = _mm512_mullo_epi32(u, g);
     c.add(cm, u, uu, g, ug);
     r.add(rm, u, uu, g, ug);
@@ -122,14 +127,105 @@ ARREG_AVX512 void levelRowAvx512(const uint8_t* row, int stepBytes, int width, i
     uu = _mm512_add_epi32(uu, _mm512_add_epi32(_mm512_slli_epi32(u, 5), c256));  // (u + 16)^2
     u = _mm512_add_epi32(u, sixteen);
   }
+}
+
+ARREG_AVX512_INLINE LevelLanes16 zeroLevelLanes() {
+  const __m512i z = _mm512_setzero_si512();
+  return LevelLanes16{z, z, z, z, z};
+}
+
+ARREG_AVX512 void levelRowAvx512(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
+                                 const LevelLine& l, LevelTotals& centre, LevelTotals& ring) {
+  if (u0 < -kMaxLaneU || u0 + (hi - lo) > kMaxLaneU) {
+    levelRowScalar(row, stepBytes, width, lo, hi, u0, l, centre, ring);
+    return;
+  }
+  LevelLanes16 c = zeroLevelLanes(), r = zeroLevelLanes();
+  levelRowLanes(row, stepBytes, lo, hi, u0, l.q0, l.dq0, l.ddq, ZoneThresholds16(l), c, r);
   storeTotals(c, r, centre, ring);
+}
+
+/// The sum of sixteen signed 32-bit lanes in 64 bits.
+ARREG_AVX512_INLINE int64_t sumLanes16(__m512i v) {
+  const __m512i wide = _mm512_add_epi64(_mm512_cvtepi32_epi64(_mm512_castsi512_si256(v)),
+                                        _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(v, 1)));
+  return _mm512_reduce_add_epi64(wide);
+}
+
+/// Rows with |u| <= kMaxWindowUV and |v| <= kMaxWindowUV, at most kMaxWindowRows of them, keep a zone's plane sums
+/// in sixteen 32-bit lanes from row to row: a row is at most 401 pixels, 26 a lane, so a lane's sum of u^2, u v,
+/// v^2 is at most 26 * 200^2 * 400 < 2^29 and of u grey, v grey 26 * 200 * 255 * 400 < 2^30.
+constexpr int64_t kMaxWindowUV = 200;
+constexpr int kMaxWindowRows = 400;
+
+/// A zone's plane sums in lanes; a row's lanes are folded in with its v.
+struct PlaneLanes16 {
+  __m512i n, su, sv, suu, suv, svv, si, sui, svi;
+  ARREG_AVX512_INLINE static PlaneLanes16 zero() {
+    const __m512i z = _mm512_setzero_si512();
+    return PlaneLanes16{z, z, z, z, z, z, z, z, z};
+  }
+  ARREG_AVX512_INLINE void addRow(const LevelLanes16& r, __m512i v, __m512i vv) {
+    n = _mm512_add_epi32(n, r.n);
+    su = _mm512_add_epi32(su, r.su);
+    sv = _mm512_add_epi32(sv, _mm512_mullo_epi32(r.n, v));
+    suu = _mm512_add_epi32(suu, r.suu);
+    suv = _mm512_add_epi32(suv, _mm512_mullo_epi32(r.su, v));
+    svv = _mm512_add_epi32(svv, _mm512_mullo_epi32(r.n, vv));
+    si = _mm512_add_epi32(si, r.si);
+    sui = _mm512_add_epi32(sui, r.sui);
+    svi = _mm512_add_epi32(svi, _mm512_mullo_epi32(r.si, v));
+  }
+  ARREG_AVX512 void addTo(refine::PlaneSums& p) const {
+    p.n += sumLanes16(n);
+    p.su += sumLanes16(su);
+    p.sv += sumLanes16(sv);
+    p.suu += sumLanes16(suu);
+    p.suv += sumLanes16(suv);
+    p.svv += sumLanes16(svv);
+    p.si += sumLanes16(si);
+    p.sui += sumLanes16(sui);
+    p.svi += sumLanes16(svi);
+  }
+};
+
+/// True when every row fits PlaneLanes16's bounds.
+bool fitWindowLanes(const LevelRowSpan* rows, int count) {
+  if (count > kMaxWindowRows) return false;
+  for (int i = 0; i < count; ++i) {
+    const LevelRowSpan& r = rows[i];
+    const int64_t uHi = int64_t(r.u0) + (r.hi - r.lo);
+    if (r.u0 < -kMaxWindowUV || uHi > kMaxWindowUV || r.v < -kMaxWindowUV || r.v > kMaxWindowUV) return false;
+  }
+  return true;
+}
+
+/// The level rows of a window with their sums in lanes throughout: no reduction and no scalar sums a row.
+ARREG_AVX512 void levelRowsAvx512(int stepBytes, int width, const LevelLine& zones, const LevelRowSpan* rows,
+                                  int count, refine::PlaneSums& centre, refine::PlaneSums& ring) {
+  if (!fitWindowLanes(rows, count)) {
+    levelRowsEach<levelRowAvx512>(stepBytes, width, zones, rows, count, centre, ring);
+    return;
+  }
+  const ZoneThresholds16 t(zones);
+  PlaneLanes16 pc = PlaneLanes16::zero(), pr = PlaneLanes16::zero();
+  for (int i = 0; i < count; ++i) {
+    const LevelRowSpan& s = rows[i];
+    LevelLanes16 c = zeroLevelLanes(), r = zeroLevelLanes();
+    levelRowLanes(s.row, stepBytes, s.lo, s.hi, s.u0, s.q0, s.dq0, zones.ddq, t, c, r);
+    const __m512i v = _mm512_set1_epi32(s.v), vv = _mm512_set1_epi32(s.v * s.v);
+    pc.addRow(c, v, vv);
+    pr.addRow(r, v, vv);
+  }
+  pc.addTo(centre);
+  pr.addTo(ring);
 }
 
 /// The ring-ness weights of sixteen pixels k..k+15 of a row (WeightLine) in 32-bit lanes, k stepped by sixteen, as
 /// the AVX2 kernel's WeightLanes (the true values mod 2^32, which fitsLanes keeps in range).
 struct WeightLanes16 {
   __m512i k, cAt, cStep16, vA, vB, invLo;
-  ARREG_AVX512 explicit WeightLanes16(const WeightLine& l) {
+  ARREG_AVX512_INLINE explicit WeightLanes16(const WeightLine& l) {
     const uint32_t cStep = uint32_t(uint64_t(l.cStep));
     k = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     cAt = _mm512_add_epi32(_mm512_set1_epi32(int32_t(uint32_t(uint64_t(l.cLo)))),
@@ -141,7 +237,7 @@ struct WeightLanes16 {
     invLo = _mm512_set1_epi32(int32_t(l.invLo));
   }
   /// clamp(((C >> 8) - (I << 8)) * inv >> 16, 0, 4096), the product in 64 bits per lane pair.
-  ARREG_AVX512 __m512i weights(__m512i grey) const {
+  ARREG_AVX512_INLINE __m512i weights(__m512i grey) const {
     const __m512i inv = _mm512_add_epi32(_mm512_add_epi32(invLo, _mm512_mullo_epi32(k, vA)),
                                          _mm512_srli_epi32(_mm512_mullo_epi32(k, vB), 16));
     const __m512i num = _mm512_sub_epi32(_mm512_srai_epi32(cAt, 8), _mm512_slli_epi32(grey, 8));
@@ -150,18 +246,11 @@ struct WeightLanes16 {
     const __m512i p = _mm512_mask_blend_epi32(0xAAAA, _mm512_srli_epi64(pe, 16), _mm512_slli_epi64(po, 16));
     return _mm512_min_epi32(_mm512_max_epi32(p, _mm512_setzero_si512()), _mm512_set1_epi32(4096));
   }
-  ARREG_AVX512 void step() {
+  ARREG_AVX512_INLINE void step() {
     k = _mm512_add_epi32(k, _mm512_set1_epi32(16));
     cAt = _mm512_add_epi32(cAt, cStep16);
   }
 };
-
-/// The sum of sixteen signed 32-bit lanes in 64 bits.
-ARREG_AVX512 inline int64_t sumLanes16(__m512i v) {
-  const __m512i wide = _mm512_add_epi64(_mm512_cvtepi32_epi64(_mm512_castsi512_si256(v)),
-                                        _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(v, 1)));
-  return _mm512_reduce_add_epi64(wide);
-}
 
 /// weightRowByForm sixteen pixels a step from lo (a lane sees at most 80 pixels: sum w k <= 80 * 4096 * 1280 <
 /// 2^31). No branch depends on a pixel.
@@ -203,7 +292,7 @@ ARREG_AVX512 void weightRowByFormAvx512(const uint8_t* row, int stepBytes, int w
 }  // namespace
 
 const RefinementKernels kAvx512RefinementKernels{"avx512", weightRowAvx2, levelRowAvx512, weightRowByFormAvx512,
-                                                 true};
+                                                 true,     levelRowsAvx512};
 
 }  // namespace arreg::vision::detail
 #endif

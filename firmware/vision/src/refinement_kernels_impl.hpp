@@ -43,6 +43,35 @@ void levelRowScalar(const uint8_t* row, int stepBytes, int width, int lo, int hi
 void weightRowByFormScalar(const uint8_t* row, int stepBytes, int width, int lo, int hi, const WeightLine& line,
                            const WeightForm& form, WeightTotals& out);
 
+/// Adds one row's totals into a zone's plane sums (v folded in).
+inline void addLevelRow(refine::PlaneSums& p, const LevelTotals& r, int64_t v) {
+  p.n += r.n;
+  p.su += r.su;
+  p.sv += r.n * v;
+  p.suu += r.suu;
+  p.suv += r.su * v;
+  p.svv += r.n * v * v;
+  p.si += r.si;
+  p.sui += r.sui;
+  p.svi += r.si * v;
+}
+
+/// LevelRowsFn a row at a time with a LevelRowFn (the definition the vector forms are tested against).
+template <LevelRowFn Row>
+void levelRowsEach(int stepBytes, int width, const LevelLine& zones, const LevelRowSpan* rows, int count,
+                   refine::PlaneSums& centre, refine::PlaneSums& ring) {
+  LevelLine line = zones;
+  for (int i = 0; i < count; ++i) {
+    const LevelRowSpan& r = rows[i];
+    line.q0 = r.q0;
+    line.dq0 = r.dq0;
+    LevelTotals c, g;
+    Row(r.row, stepBytes, width, r.lo, r.hi, r.u0, line, c, g);
+    addLevelRow(centre, c, r.v);
+    addLevelRow(ring, g, r.v);
+  }
+}
+
 extern const RefinementKernels kScalarRefinementKernels;
 #if defined(__x86_64__)
 extern const RefinementKernels kAvx2RefinementKernels;

@@ -98,7 +98,9 @@ void weightRowNeon(const uint8_t* row, int stepBytes, int width, int lo, int a, 
 }  // namespace
 
 // no NEON rows by the form yet (rowsByForm false): on aarch64 the refinement finds the zones' interval ends
-const RefinementKernels kNeonRefinementKernels{"neon", weightRowNeon, levelRowScalar, weightRowByFormScalar, false};
+const RefinementKernels kNeonRefinementKernels{"neon",         weightRowNeon,
+                                               levelRowScalar, weightRowByFormScalar,
+                                               false,          levelRowsEach<levelRowScalar>};
 
 }  // namespace arreg::vision::detail
 #endif

@@ -203,10 +203,6 @@ void forEachSpanRow(const Ellipse& e, int64_t s2, const LumaView& img, int y0, i
 
 namespace {
 
-void addRow(PlaneSums& p, const LevelTotals& r, int64_t v) {
-  addRow(p, RowSums{r.n, r.su, r.suu, r.si, r.sui}, v);
-}
-
 /// Calls fn(y, lo, hi) for every row of the stride (anchored at y0) that the zone of normalised radius^2 s2 reaches,
 /// with its span [lo, hi].
 template <class Fn>
@@ -222,19 +218,27 @@ void forEachSpan(const Ellipse& e, int64_t s2, const LumaView& img, int y0, int 
 }
 
 /// The level sums a whole row at a time, by the kernel's per-pixel classification (a vector kernel: no branch on
-/// a pixel, where the interval ends' short walks mispredict).
+/// a pixel, where the interval ends' short walks mispredict). The rows go to the kernel in batches, so that it can
+/// keep their sums in vector lanes from row to row.
 void levelSumsByRows(const LumaView& img, const Window& w, const RefinementKernels& kernels, PlaneSums& centre,
                      PlaneSums& ring) {
   const Ellipse& e = w.e;
-  LevelLine line{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.core), formThreshold(e, w.z.ringLo),
-                 formThreshold(e, w.z.ringHi), formThreshold(e, w.z.surroundLo), formThreshold(e, w.z.surroundHi)};
+  const LevelLine zones{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.core),
+                        formThreshold(e, w.z.ringLo), formThreshold(e, w.z.ringHi), formThreshold(e, w.z.surroundLo),
+                        formThreshold(e, w.z.surroundHi)};
+  constexpr int kBatchRows = 32;
+  LevelRowSpan batch[kBatchRows];
+  int count = 0;
   forEachSpan(e, w.z.surroundHi, img, w.y0, w.levelStride, [&](int y, int lo, int hi) {
-    rowFormAt(e, y, lo, line.q0, line.dq0);
-    LevelTotals c, r;
-    kernels.levelRow(img.row(y), img.stepBytes, img.width, lo, hi, lo - w.x0, line, c, r);
-    addRow(centre, c, y - w.y0);
-    addRow(ring, r, y - w.y0);
+    LevelRowSpan& r = batch[count++];
+    r = LevelRowSpan{img.row(y), 0, 0, lo, hi, lo - w.x0, y - w.y0};
+    rowFormAt(e, y, lo, r.q0, r.dq0);
+    if (count == kBatchRows) {
+      kernels.levelRows(img.stepBytes, img.width, zones, batch, count, centre, ring);
+      count = 0;
+    }
   });
+  if (count > 0) kernels.levelRows(img.stepBytes, img.width, zones, batch, count, centre, ring);
 }
 
 }  // namespace

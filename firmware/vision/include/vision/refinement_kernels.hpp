@@ -10,6 +10,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "vision/refinement_sums.hpp"
+
 namespace arreg::vision {
 
 /// One row of the ring-ness weights, for the pixels x >= lo of the row (k = x - lo): C(k) = cLo + k cStep (grey
@@ -45,6 +47,18 @@ struct LevelTotals {
 using LevelRowFn = void (*)(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
                             const LevelLine& line, LevelTotals& centre, LevelTotals& ring);
 
+/// One row of a window's level pass: its pixels [lo, hi] (0 <= lo <= hi < width), u0 = lo - x0, v = y - y0, and
+/// the form at lo (LevelLine's q0 and dq0).
+struct LevelRowSpan {
+  const uint8_t* row;
+  int64_t q0, dq0;
+  int32_t lo, hi, u0, v;
+};
+/// Adds into `centre` and `ring` the plane sums (refine::PlaneSums, u = x - x0 and v = y - y0) of `count` rows,
+/// each classified as levelRow does with `zones` (its ddq and thresholds; q0, dq0 from the row). |u0|, |v| < 2^31.
+using LevelRowsFn = void (*)(int stepBytes, int width, const LevelLine& zones, const LevelRowSpan* rows, int count,
+                             refine::PlaneSums& centre, refine::PlaneSums& ring);
+
 /// The zones of a row of the weight pass by the form (as LevelLine's q): pixel lo + k is in the outer range when
 /// q(k) <= tOut and in the inner one when also q(k) <= tIn.
 struct WeightForm {
@@ -64,6 +78,9 @@ struct RefinementKernels {
   /// True when levelRow and weightRowByForm classify several pixels at once, so that both passes pay by whole
   /// rows; else they find the zones' interval ends (refinement_sums.cpp), cheaper than a scalar test per pixel.
   bool rowsByForm;
+  /// levelRow over several rows with their plane sums: a row at a time with levelRow, or (AVX-512) the rows' sums
+  /// kept in vector lanes from row to row and reduced once.
+  LevelRowsFn levelRows;
 };
 
 /// The implementations this build has and this CPU can run, the scalar reference first; `count` gets how many.
