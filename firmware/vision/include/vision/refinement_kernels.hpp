@@ -2,9 +2,9 @@
 /// @file refinement_kernels.hpp
 /// The per-pixel kernels of the grey-level refinement's sums (refinement_sums.cpp): the ring-ness weights of a row,
 /// and the rows of both passes classified by the form, in implementations that give identical bits: the scalar
-/// reference (the definition), AVX2 on x86-64 (chosen at run time), NEON on aarch64 (the weights only: its rows by
-/// the form are the scalar ones, which the refinement does not use there). Luma is read as grey (stepBytes 1) or
-/// from packed YUYV (stepBytes 2).
+/// reference (the definition), AVX2 and AVX-512 on x86-64 (chosen at run time; the last the CPU can run), NEON on
+/// aarch64 (the weights only: its rows by the form are the scalar ones, which the refinement does not use there).
+/// Luma is read as grey (stepBytes 1) or from packed YUYV (stepBytes 2).
 /// Integer only, no allocation, allowed in the frame loop; tests/property/refinement_sums_property_test.cpp runs
 /// every implementation against the scalar one.
 #include <cstddef>
