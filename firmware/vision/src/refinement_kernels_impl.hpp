@@ -43,19 +43,6 @@ void levelRowScalar(const uint8_t* row, int stepBytes, int width, int lo, int hi
 void weightRowByFormScalar(const uint8_t* row, int stepBytes, int width, int lo, int hi, const WeightLine& line,
                            const WeightForm& form, WeightTotals& out);
 
-/// Adds one row's totals into a zone's plane sums (v folded in).
-inline void addLevelRow(refine::PlaneSums& p, const LevelTotals& r, int64_t v) {
-  p.n += r.n;
-  p.su += r.su;
-  p.sv += r.n * v;
-  p.suu += r.suu;
-  p.suv += r.su * v;
-  p.svv += r.n * v * v;
-  p.si += r.si;
-  p.sui += r.sui;
-  p.svi += r.si * v;
-}
-
 /// LevelRowsFn a row at a time with a LevelRowFn (the definition the vector forms are tested against).
 template <LevelRowFn Row>
 void levelRowsEach(int stepBytes, int width, const LevelLine& zones, const LevelRowSpan* rows, int count,
@@ -67,8 +54,8 @@ void levelRowsEach(int stepBytes, int width, const LevelLine& zones, const Level
     line.dq0 = r.dq0;
     LevelTotals c, g;
     Row(r.row, stepBytes, width, r.lo, r.hi, r.u0, line, c, g);
-    addLevelRow(centre, c, r.v);
-    addLevelRow(ring, g, r.v);
+    refine::addRow(centre, c, r.v);
+    refine::addRow(ring, g, r.v);
   }
 }
 

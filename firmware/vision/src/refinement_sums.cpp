@@ -102,11 +102,6 @@ struct ZoneTrack {
   }
 };
 
-/// The sums over u of one row's samples (v is folded in once by addRow).
-struct RowSums {
-  int64_t n = 0, su = 0, suu = 0, si = 0, sui = 0;
-};
-
 /// sum_{u=a}^{b} u and u^2 for a <= b (n = b - a + 1): n (a + b) / 2 and n (2 (a^2 + a b + b^2) + b - a) / 6, both
 /// exact (the numerators are 2 and 6 times integers; the second is non-negative).
 int64_t spanSum1(int64_t a, int64_t b, int64_t n) { return (n * (a + b)) >> 1; }
@@ -145,18 +140,6 @@ ARREG_INLINE void addAnnulus(const uint8_t* row, int stepBytes, const ZoneTrack&
   }
   addSpan(row, stepBytes, hi.l, lo.l - 1, spanLo, spanHi, x0, s);
   addSpan(row, stepBytes, lo.r + 1, hi.r, spanLo, spanHi, x0, s);
-}
-
-void addRow(PlaneSums& p, const RowSums& r, int64_t v) {
-  p.n += r.n;
-  p.su += r.su;
-  p.sv += r.n * v;
-  p.suu += r.suu;
-  p.suv += r.su * v;
-  p.svv += r.n * v * v;
-  p.si += r.si;
-  p.sui += r.sui;
-  p.svi += r.si * v;
 }
 
 /// Windows whose widest row of a zone is narrower than this (px; level pass, weight pass) are summed per pixel: on

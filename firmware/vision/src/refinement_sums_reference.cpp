@@ -23,30 +23,6 @@ struct RowForm {
   }
 };
 
-/// The sums over u of one row's samples; v is constant along the row and folded in once by addRow.
-struct RowSums {
-  int64_t n = 0, su = 0, suu = 0, si = 0, sui = 0;
-  void add(int64_t u, int64_t i) {
-    ++n;
-    su += u;
-    suu += u * u;
-    si += i;
-    sui += u * i;
-  }
-};
-
-void addRow(PlaneSums& p, const RowSums& r, int64_t v) {
-  p.n += r.n;
-  p.su += r.su;
-  p.sv += r.n * v;
-  p.suu += r.suu;
-  p.suv += r.su * v;
-  p.svv += r.n * v * v;
-  p.si += r.si;
-  p.sui += r.sui;
-  p.svi += r.si * v;
-}
-
 /// The 1/(C - R) interpolation and C along one row of weightSums.
 struct WeightRow {
   RowForm f;

@@ -39,9 +39,7 @@ struct LevelLine {
   int64_t tCore, tRingLo, tRingHi, tSurLo, tSurHi;
 };
 /// The sums over one row's pixels of a zone, u = x - x0: count, sum u, sum u^2, sum grey, sum u grey.
-struct LevelTotals {
-  int64_t n = 0, su = 0, suu = 0, si = 0, sui = 0;
-};
+using LevelTotals = refine::RowSums;
 /// Sets `centre` and `ring` to the sums of pixels lo..hi of a row of `width` pixels (0 <= lo <= hi < width), u0 =
 /// lo - x0 (|u| < 2^31). Reads no pixel past the row.
 using LevelRowFn = void (*)(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,

@@ -48,6 +48,32 @@ struct PlaneSums {
   int64_t n = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, si = 0, sui = 0, svi = 0;
 };
 
+/// The sums over u of one row's samples of a zone (count, sum u, sum u^2, sum grey, sum u grey); v is constant
+/// along the row and folded in once by addRow.
+struct RowSums {
+  int64_t n = 0, su = 0, suu = 0, si = 0, sui = 0;
+  void add(int64_t u, int64_t i) {
+    ++n;
+    su += u;
+    suu += u * u;
+    si += i;
+    sui += u * i;
+  }
+};
+
+/// Adds one row's sums into a zone's plane sums.
+inline void addRow(PlaneSums& p, const RowSums& r, int64_t v) {
+  p.n += r.n;
+  p.su += r.su;
+  p.sv += r.n * v;
+  p.suu += r.suu;
+  p.suv += r.su * v;
+  p.svv += r.n * v * v;
+  p.si += r.si;
+  p.sui += r.sui;
+  p.svi += r.si * v;
+}
+
 struct Plane {
   int64_t a = 0, b = 0, c = 0;  ///< grey Q16 at (0, 0), grey per px Q16 along u and v
   int64_t at(int64_t u, int64_t v) const { return a + b * u + c * v; }
