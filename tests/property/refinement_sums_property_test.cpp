@@ -1,5 +1,6 @@
 // The refinement's interval and row-kernel sums against the per-pixel reference (refinement_sums.hpp), and every
-// weight- and level-kernel implementation this CPU runs (AVX2 on x86-64, NEON on aarch64, also under qemu-aarch64) against the scalar one,
+// weight- and level-kernel implementation this CPU runs (AVX2 and AVX-512 on x86-64, NEON on aarch64, also under
+// qemu-aarch64) against the scalar one,
 // bit for bit: random windows (centres, covariances from round to very elongated and tilted, radius ratios, frame
 // edges cutting the window, grey and YUYV frames), random and extreme level planes (the kernels' lane-range checks
 // on both sides), and random rows for the kernels (every range, inner ranges, row ends).
@@ -302,22 +303,68 @@ TEST(RefinementKernels, EveryLevelRowsEqualsScalar) {
     for (int i = 1; i < count; ++i) {
       vision::refine::PlaneSums c1, r1;
       all[i].levelRows(step, width, zones, spans.data(), int(spans.size()), c1, r1);
-      for (auto [a, b] : {std::pair{&c0, &c1}, std::pair{&r0, &r1}}) {
-        ASSERT_EQ(a->n, b->n) << all[i].name << " trial " << t;
-        ASSERT_EQ(a->su, b->su) << all[i].name << " trial " << t;
-        ASSERT_EQ(a->sv, b->sv) << all[i].name << " trial " << t;
-        ASSERT_EQ(a->suu, b->suu) << all[i].name << " trial " << t;
-        ASSERT_EQ(a->suv, b->suv) << all[i].name << " trial " << t;
-        ASSERT_EQ(a->svv, b->svv) << all[i].name << " trial " << t;
-        ASSERT_EQ(a->si, b->si) << all[i].name << " trial " << t;
-        ASSERT_EQ(a->sui, b->sui) << all[i].name << " trial " << t;
-        ASSERT_EQ(a->svi, b->svi) << all[i].name << " trial " << t;
-      }
+      SCOPED_TRACE(all[i].name);
+      expectSame(c0, c1, t);
+      expectSame(r0, r1, t);
+      if (::testing::Test::HasFailure()) return;
     }
   }
   std::printf("%lld centre and %lld ring pixels\n", (long long)centrePixels, (long long)ringPixels);
   EXPECT_GT(centrePixels, 10000);  // not vacuous
   EXPECT_GT(ringPixels, 10000);
+}
+
+TEST(RefinementKernels, EveryWeightRowsEqualsScalar) {
+  std::mt19937 rng(uint32_t(seed()) + 5);
+  int count = 0;
+  const vision::RefinementKernels* all = vision::availableRefinementKernels(count);
+  ASSERT_GE(count, 1);
+  int64_t innerPixels = 0, weighted = 0;
+  for (int t = 0; t < 400; ++t) {
+    // as EveryLevelRowsEqualsScalar: one parabola shifted from row to row, u0 and v mostly within the lanes'
+    // bounds, lines whose 1/(C - R) or C are too wide for the lanes, batches past 32 rows now and then
+    const int rowsInWindow = 1 + int(rng() % (t % 9 == 0 ? 40 : 32)), limit = t % 5 == 0 ? 400 : 200;
+    const int step = 1 + int(rng() % 2);
+    const vision::LevelLine shape = makeLevelLine(rng, 60);
+    vision::WeightForm zones{0, 0, shape.ddq, shape.tRingHi, shape.tSurHi};
+    if (rng() % 8 == 0) std::swap(zones.tIn, zones.tOut);
+    std::vector<FormRow> rows;
+    int width = 0;
+    for (int i = 0; i < rowsInWindow; ++i) {
+      rows.emplace_back(rng, t + i, step);
+      width = std::max(width, rows.back().width);
+    }
+    std::vector<vision::WeightRowSpan> spans;
+    std::uniform_int_distribution<int64_t> level(-(40 << 16), 300 << 16), slope(-(4 << 16), 4 << 16);
+    for (const FormRow& row : rows) {
+      const int64_t shift = int64_t(rng() % 61) - 30;
+      const uint64_t q = uint64_t(shape.q0) + uint64_t(shift) * uint64_t(shape.dq0) +
+                         uint64_t(shift * (shift - 1) / 2) * uint64_t(shape.ddq);
+      const int64_t dq = int64_t(uint64_t(shape.dq0) + uint64_t(shift) * uint64_t(shape.ddq));
+      vision::WeightLine line{level(rng), slope(rng), int64_t(rng() % 400000) - 200000,
+                              int64_t(rng() % 40000000) - 20000000};
+      if (t % 7 == 0) line.invLo = (rng() % 2 ? 1 : -1) * (int64_t(1) << (21 + rng() % 4));
+      // C past int32
+      if (t % 11 == 0) line.cLo = (rng() % 2 ? 1 : -1) * ((int64_t(1) << 31) + int64_t(rng() % 1000000));
+      const int32_t u0 = int32_t(rng() % uint32_t(2 * limit + 1)) - limit;
+      const int32_t v = int32_t(rng() % uint32_t(2 * limit + 1)) - limit;
+      spans.push_back(vision::WeightRowSpan{row.bytes.data(), line, int64_t(q), dq, row.lo, row.hi, u0, v});
+    }
+    vision::refine::WeightSums s0;
+    all[0].weightRows(step, width, zones, spans.data(), int(spans.size()), s0);
+    innerPixels += s0.inN;
+    weighted += s0.ring != 0 ? 1 : 0;
+    for (int i = 1; i < count; ++i) {
+      vision::refine::WeightSums s1;
+      all[i].weightRows(step, width, zones, spans.data(), int(spans.size()), s1);
+      SCOPED_TRACE(all[i].name);
+      expectSame(s0, s1, t);
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  std::printf("%lld batches with weight, %lld inner pixels\n", (long long)weighted, (long long)innerPixels);
+  EXPECT_GT(weighted, 200);  // not vacuous
+  EXPECT_GT(innerPixels, 10000);
 }
 
 TEST(RefinementKernels, EveryWeightRowByFormEqualsScalar) {

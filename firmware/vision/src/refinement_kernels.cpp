@@ -79,7 +79,8 @@ void weightRowByFormScalar(const uint8_t* row, int stepBytes, int /*width*/, int
 
 const RefinementKernels kScalarRefinementKernels{"scalar",       weightRowScalar,
                                                  levelRowScalar, weightRowByFormScalar,
-                                                 false,          levelRowsEach<levelRowScalar>};
+                                                 false,          levelRowsEach<levelRowScalar>,
+                                                 weightRowsEach<weightRowByFormScalar>};
 
 }  // namespace detail
 

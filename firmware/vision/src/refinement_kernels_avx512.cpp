@@ -289,10 +289,91 @@ ARREG_AVX512 void weightRowByFormAvx512(const uint8_t* row, int stepBytes, int w
   out.inK = sumLanes16(sinK);
 }
 
+/// A batch of at most kMaxWeightBatchRows rows with |u|, |v| <= kMaxWindowUV keeps its weight sums in 32-bit lanes:
+/// a lane sees at most 26 pixels a row, so a lane's sum of w u or v w is at most 4096 * 200 * 26 * 32 < 2^30.
+constexpr int kMaxWeightBatchRows = 32;
+
+/// A batch's weight sums (refine::WeightSums' nine) in lanes.
+struct WeightSumLanes16 {
+  __m512i ring, ringU, ringV, inN, inU, inV, inW, inWU, inWV;
+  ARREG_AVX512_INLINE static WeightSumLanes16 zero() {
+    const __m512i z = _mm512_setzero_si512();
+    return WeightSumLanes16{z, z, z, z, z, z, z, z, z};
+  }
+  ARREG_AVX512 void addTo(refine::WeightSums& s) const {
+    s.ring += sumLanes16(ring);
+    s.ringU += sumLanes16(ringU);
+    s.ringV += sumLanes16(ringV);
+    s.inN += sumLanes16(inN);
+    s.inU += sumLanes16(inU);
+    s.inV += sumLanes16(inV);
+    s.inW += sumLanes16(inW);
+    s.inWU += sumLanes16(inWU);
+    s.inWV += sumLanes16(inWV);
+  }
+};
+
+/// True when every row of the batch fits WeightSumLanes16's bounds and its weights fit the lanes (fitsLanes).
+bool fitWeightLanes(const WeightRowSpan* rows, int count) {
+  if (count > kMaxWeightBatchRows) return false;
+  for (int i = 0; i < count; ++i) {
+    const WeightRowSpan& r = rows[i];
+    const int64_t uHi = int64_t(r.u0) + (r.hi - r.lo);
+    if (r.u0 < -kMaxWindowUV || uHi > kMaxWindowUV || r.v < -kMaxWindowUV || r.v > kMaxWindowUV) return false;
+    if (!fitsLanes(r.line, 0, r.hi - r.lo)) return false;
+  }
+  return true;
+}
+
+/// The weight rows of a batch with their sums in lanes throughout: w u and the inner sums of u by pixel, the v sums
+/// from each row's lanes of w, inner count and inner w. No reduction and no scalar sums a row.
+ARREG_AVX512 void weightRowsAvx512(int stepBytes, int width, const WeightForm& zones, const WeightRowSpan* rows,
+                                   int count, refine::WeightSums& s) {
+  if (!fitWeightLanes(rows, count)) {
+    weightRowsEach<weightRowByFormAvx512>(stepBytes, width, zones, rows, count, s);
+    return;
+  }
+  const __m512i tOut = _mm512_set1_epi64(zones.tOut), tIn = _mm512_set1_epi64(std::min(zones.tIn, zones.tOut));
+  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1), sixteen = _mm512_set1_epi32(16);
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  WeightSumLanes16 a = WeightSumLanes16::zero();
+  for (int i = 0; i < count; ++i) {
+    const WeightRowSpan& r = rows[i];
+    FormLanes16 f(r.q0, r.dq0, zones.ddq);
+    WeightLanes16 wl(r.line);
+    __m512i u = _mm512_add_epi32(lane, _mm512_set1_epi32(r.u0));
+    __m512i rowW = zero, rowInN = zero, rowInW = zero;
+    const int n = r.hi - r.lo + 1;
+    for (int k = 0; k < n; k += 16) {
+      const __mmask16 valid = validLanes(k, n);
+      const __mmask16 outM = __mmask16(valid & f.atMost(tOut)), inM = __mmask16(valid & f.atMost(tIn));
+      const __m512i w = _mm512_maskz_mov_epi32(outM, wl.weights(loadLuma16(r.row, stepBytes, r.lo + k, valid)));
+      const __m512i wu = _mm512_mullo_epi32(w, u);
+      rowW = _mm512_add_epi32(rowW, w);
+      a.ringU = _mm512_add_epi32(a.ringU, wu);
+      rowInW = _mm512_mask_add_epi32(rowInW, inM, rowInW, w);
+      a.inWU = _mm512_mask_add_epi32(a.inWU, inM, a.inWU, wu);
+      rowInN = _mm512_mask_add_epi32(rowInN, inM, rowInN, one);
+      a.inU = _mm512_mask_add_epi32(a.inU, inM, a.inU, u);
+      f.step();
+      wl.step();
+      u = _mm512_add_epi32(u, sixteen);
+    }
+    const __m512i v = _mm512_set1_epi32(r.v);
+    a.ring = _mm512_add_epi32(a.ring, rowW);
+    a.ringV = _mm512_add_epi32(a.ringV, _mm512_mullo_epi32(rowW, v));
+    a.inN = _mm512_add_epi32(a.inN, rowInN);
+    a.inV = _mm512_add_epi32(a.inV, _mm512_mullo_epi32(rowInN, v));
+    a.inW = _mm512_add_epi32(a.inW, rowInW);
+    a.inWV = _mm512_add_epi32(a.inWV, _mm512_mullo_epi32(rowInW, v));
+  }
+  a.addTo(s);
+}
+
 }  // namespace
 
 const RefinementKernels kAvx512RefinementKernels{"avx512", weightRowAvx2, levelRowAvx512, weightRowByFormAvx512,
-                                                 true,     levelRowsAvx512};
+                                                 true,     levelRowsAvx512,        weightRowsAvx512};
 
 }  // namespace arreg::vision::detail
 #endif

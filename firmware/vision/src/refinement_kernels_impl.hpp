@@ -59,6 +59,34 @@ void levelRowsEach(int stepBytes, int width, const LevelLine& zones, const Level
   }
 }
 
+/// Adds one row's weight totals (k = x - lo) into a window's weight sums (u = u0 + k, v).
+inline void addWeightRow(refine::WeightSums& s, const WeightTotals& t, int64_t u0, int64_t v) {
+  s.ring += t.w;
+  s.ringU += t.wk + u0 * t.w;
+  s.ringV += t.w * v;
+  s.inN += t.inN;
+  s.inU += t.inK + u0 * t.inN;
+  s.inV += t.inN * v;
+  s.inW += t.inW;
+  s.inWU += t.inWK + u0 * t.inW;
+  s.inWV += t.inW * v;
+}
+
+/// WeightRowsFn a row at a time with a WeightRowByFormFn (the definition the vector forms are tested against).
+template <WeightRowByFormFn Row>
+void weightRowsEach(int stepBytes, int width, const WeightForm& zones, const WeightRowSpan* rows, int count,
+                    refine::WeightSums& s) {
+  WeightForm form = zones;
+  for (int i = 0; i < count; ++i) {
+    const WeightRowSpan& r = rows[i];
+    form.q0 = r.q0;
+    form.dq0 = r.dq0;
+    WeightTotals t;
+    Row(r.row, stepBytes, width, r.lo, r.hi, r.line, form, t);
+    addWeightRow(s, t, r.u0, r.v);
+  }
+}
+
 extern const RefinementKernels kScalarRefinementKernels;
 #if defined(__x86_64__)
 extern const RefinementKernels kAvx2RefinementKernels;

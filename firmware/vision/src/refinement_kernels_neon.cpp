@@ -100,7 +100,8 @@ void weightRowNeon(const uint8_t* row, int stepBytes, int width, int lo, int a, 
 // no NEON rows by the form yet (rowsByForm false): on aarch64 the refinement finds the zones' interval ends
 const RefinementKernels kNeonRefinementKernels{"neon",         weightRowNeon,
                                                levelRowScalar, weightRowByFormScalar,
-                                               false,          levelRowsEach<levelRowScalar>};
+                                               false,          levelRowsEach<levelRowScalar>,
+                                               weightRowsEach<weightRowByFormScalar>};
 
 }  // namespace arreg::vision::detail
 #endif

@@ -256,7 +256,7 @@ ARREG_AVX2 void weightRowByFormAvx2(const uint8_t* row, int stepBytes, int width
 }  // namespace
 
 const RefinementKernels kAvx2RefinementKernels{"avx2", weightRowAvx2, levelRowAvx2, weightRowByFormAvx2, true,
-                                               levelRowsEach<levelRowAvx2>};
+                                               levelRowsEach<levelRowAvx2>, weightRowsEach<weightRowByFormAvx2>};
 
 }  // namespace arreg::vision::detail
 #endif

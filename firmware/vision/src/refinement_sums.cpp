@@ -264,34 +264,29 @@ void levelSumsByIntervals(const LumaView& img, const Window& w, PlaneSums& centr
 
 namespace {
 
-void addWeightRow(WeightSums& s, const WeightTotals& t, int64_t u0, int64_t v) {
-  const int64_t ringU = t.wk + u0 * t.w, inU = t.inK + u0 * t.inN, inWU = t.inWK + u0 * t.inW;
-  s.ring += t.w;
-  s.ringU += ringU;
-  s.ringV += t.w * v;
-  s.inN += t.inN;
-  s.inU += inU;
-  s.inV += t.inN * v;
-  s.inW += t.inW;
-  s.inWU += inWU;
-  s.inWV += t.inW * v;
-}
-
-/// The weight sums a whole row at a time, the zones by the kernel's per-pixel test of the form (as
-/// levelSumsByRows).
+/// The weight sums a whole row at a time, the zones by the kernel's per-pixel test of the form, the rows in
+/// batches (as levelSumsByRows).
 void weightSumsByRows(const LumaView& img, const Window& w, const Plane& c, const Plane& r, int64_t minDiffQ16,
                       const RefinementKernels& kernels, WeightSums& s) {
   const Ellipse& e = w.e;
-  WeightForm form{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.inner), formThreshold(e, w.z.outer)};
+  const WeightForm zones{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.inner),
+                         formThreshold(e, w.z.outer)};
+  constexpr int kBatchRows = 32;
+  WeightRowSpan batch[kBatchRows];
+  int count = 0;
   forEachSpan(e, w.z.outer, img, w.y0, w.weightStride, [&](int y, int lo, int hi) {
     const int64_t v = y - w.y0, u0 = lo - w.x0;
     const InverseLine inv = inverseLine(c, r, u0, hi - w.x0, v, minDiffQ16);
-    const WeightLine line{c.at(u0, v), c.b, inv.invLo, inv.invStepQ16};
-    rowFormAt(e, y, lo, form.q0, form.dq0);
-    WeightTotals t;
-    kernels.weightRowByForm(img.row(y), img.stepBytes, img.width, lo, hi, line, form, t);
-    addWeightRow(s, t, u0, v);
+    WeightRowSpan& row = batch[count++];
+    row = WeightRowSpan{img.row(y), WeightLine{c.at(u0, v), c.b, inv.invLo, inv.invStepQ16}, 0, 0, lo, hi,
+                        int32_t(u0), int32_t(v)};
+    rowFormAt(e, y, lo, row.q0, row.dq0);
+    if (count == kBatchRows) {
+      kernels.weightRows(img.stepBytes, img.width, zones, batch, count, s);
+      count = 0;
+    }
   });
+  if (count > 0) kernels.weightRows(img.stepBytes, img.width, zones, batch, count, s);
 }
 
 }  // namespace

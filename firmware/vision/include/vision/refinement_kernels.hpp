@@ -68,6 +68,19 @@ struct WeightForm {
 using WeightRowByFormFn = void (*)(const uint8_t* row, int stepBytes, int width, int lo, int hi,
                                    const WeightLine& line, const WeightForm& form, WeightTotals& out);
 
+/// One row of a window's weight pass: its pixels [lo, hi] (0 <= lo <= hi < width, hi - lo < kMaxFrameWidth), u0 =
+/// lo - x0, v = y - y0, its WeightLine and the form at lo (WeightForm's q0 and dq0).
+struct WeightRowSpan {
+  const uint8_t* row;
+  WeightLine line;
+  int64_t q0, dq0;
+  int32_t lo, hi, u0, v;
+};
+/// Adds into `s` the weight sums (refine::WeightSums' ring* and in*; u = x - x0, v = y - y0) of `count` rows, each
+/// as weightRowByForm with `zones` (its ddq, tIn, tOut; q0, dq0 from the row). |u0|, |v| < 2^31.
+using WeightRowsFn = void (*)(int stepBytes, int width, const WeightForm& zones, const WeightRowSpan* rows,
+                              int count, refine::WeightSums& s);
+
 struct RefinementKernels {
   const char* name;  ///< "scalar", "avx2", "neon"
   WeightRowFn weightRow;
@@ -79,6 +92,8 @@ struct RefinementKernels {
   /// levelRow over several rows with their plane sums: a row at a time with levelRow, or (AVX-512) the rows' sums
   /// kept in vector lanes from row to row and reduced once.
   LevelRowsFn levelRows;
+  /// weightRowByForm over several rows, in the same two ways.
+  WeightRowsFn weightRows;
 };
 
 /// The implementations this build has and this CPU can run, the scalar reference first; `count` gets how many.
