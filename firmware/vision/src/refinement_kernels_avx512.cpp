@@ -76,11 +76,11 @@ struct FormLanes16 {
 struct LevelLanes16 {
   __m512i n, su, suu, si, sui;
   ARREG_AVX512_INLINE void add(__mmask16 m, __m512i u, __m512i uu, __m512i g, __m512i ug) {
-    n = _mm512_sub_epi32(n, _mm512_movm_epi32(m));  // all ones in the lanes of m
-    su = _mm512_add_epi32(su, _mm512_maskz_mov_epi32(m, u));
-    suu = _mm512_add_epi32(suu, _mm512_maskz_mov_epi32(m, uu));
-    si = _mm512_add_epi32(si, _mm512_maskz_mov_epi32(m, g));
-    sui = _mm512_add_epi32(sui, _mm512_maskz_mov_epi32(m, ug));
+    n = _mm512_mask_add_epi32(n, m, n, _mm512_set1_epi32(1));
+    su = _mm512_mask_add_epi32(su, m, su, u);
+    suu = _mm512_mask_add_epi32(suu, m, suu, uu);
+    si = _mm512_mask_add_epi32(si, m, si, g);
+    sui = _mm512_mask_add_epi32(sui, m, sui, ug);
   }
 };
 
@@ -103,13 +103,19 @@ struct ZoneThresholds16 {
       : tCore(_mm512_set1_epi64(l.tCore)), tRingLo(_mm512_set1_epi64(l.tRingLo)),
         tRingHi(_mm512_set1_epi64(l.tRingHi)), tSurLo(_mm512_set1_epi64(l.tSurLo)),
         tSurHi(_mm512_set1_epi64(l.tSurHi)) {}
+  /// The valid pixels of the centre zone (cm) and of the ring zone (rm) of the form's sixteen.
+  ARREG_AVX512_INLINE void classify(const FormLanes16& f, __mmask16 valid, __mmask16& cm, __mmask16& rm) const {
+    cm = __mmask16(valid & (f.atMost(tCore) | f.within(tSurLo, tSurHi)));
+    rm = __mmask16(valid & ~cm & f.within(tRingLo, tRingHi));
+  }
 };
 
-/// Adds pixels lo..hi of a row into the lanes c and r (levelRowScalar's classification: centre when q <= tCore or
-/// tSurLo <= q <= tSurHi, else ring when tRingLo <= q <= tRingHi), sixteen a step. No branch depends on a pixel.
+/// Adds pixels lo..hi of a row into the zones c and r (LevelLanes16, or a batch's ZoneBatch16), with
+/// levelRowScalar's classification (centre when q <= tCore or tSurLo <= q <= tSurHi, else ring when tRingLo <= q
+/// <= tRingHi), sixteen a step. No branch depends on a pixel.
+template <class Zone>
 ARREG_AVX512_INLINE void levelRowLanes(const uint8_t* row, int stepBytes, int lo, int hi, int64_t u0, int64_t q0,
-                                       int64_t dq0, int64_t ddq, const ZoneThresholds16& t, LevelLanes16& c,
-                                       LevelLanes16& r) {
+                                       int64_t dq0, int64_t ddq, const ZoneThresholds16& t, Zone& c, Zone& r) {
   FormLanes16 f(q0, dq0, ddq);
   const __m512i sixteen = _mm512_set1_epi32(16), c256 = _mm512_set1_epi32(256);
   __m512i u = _mm512_add_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
@@ -118,8 +124,8 @@ ARREG_AVX512_INLINE void levelRowLanes(const uint8_t* row, int stepBytes, int lo
   const int n = hi - lo + 1;
   for (int k = 0; k < n; k += 16) {
     const __mmask16 valid = validLanes(k, n);
-    const __mmask16 cm = __mmask16(valid & (f.atMost(t.tCore) | f.within(t.tSurLo, t.tSurHi)));
-    const __mmask16 rm = __mmask16(valid & ~cm & f.within(t.tRingLo, t.tRingHi));
+    __mmask16 cm, rm;
+    t.classify(f, valid, cm, rm);
     const __m512i g = loadLuma16(row, stepBytes, lo + k, valid), ug = _mm512_mullo_epi32(u, g);
     c.add(cm, u, uu, g, ug);
     r.add(rm, u, uu, g, ug);
@@ -158,38 +164,51 @@ ARREG_AVX512_INLINE int64_t sumLanes16(__m512i v) {
 constexpr int64_t kMaxWindowUV = 200;
 constexpr int kMaxWindowRows = 400;
 
-/// A zone's plane sums in lanes; a row's lanes are folded in with its v.
-struct PlaneLanes16 {
-  __m512i n, su, sv, suu, suv, svv, si, sui, svi;
-  ARREG_AVX512_INLINE static PlaneLanes16 zero() {
-    const __m512i z = _mm512_setzero_si512();
-    return PlaneLanes16{z, z, z, z, z, z, z, z, z};
+/// A zone's plane sums over a batch: the pixel count and its v sums in scalars (a popcount a step), u^2 and u grey
+/// in lanes straight from the pixels, u and grey in a row's lanes, folded in with the row's v at its end.
+struct ZoneBatch16 {
+  __m512i su, suv, suu, si, sui, svi;  ///< the batch's lanes
+  __m512i rowSu, rowSi;                ///< the row's
+  int64_t n = 0, sv = 0, svv = 0;
+  int32_t rowN = 0;
+  ARREG_AVX512_INLINE void add(__mmask16 m, __m512i u, __m512i uu, __m512i g, __m512i ug) {
+    rowN += __builtin_popcount(uint32_t(m));
+    rowSu = _mm512_mask_add_epi32(rowSu, m, rowSu, u);
+    suu = _mm512_mask_add_epi32(suu, m, suu, uu);
+    rowSi = _mm512_mask_add_epi32(rowSi, m, rowSi, g);
+    sui = _mm512_mask_add_epi32(sui, m, sui, ug);
   }
-  ARREG_AVX512_INLINE void addRow(const LevelLanes16& r, __m512i v, __m512i vv) {
-    n = _mm512_add_epi32(n, r.n);
-    su = _mm512_add_epi32(su, r.su);
-    sv = _mm512_add_epi32(sv, _mm512_mullo_epi32(r.n, v));
-    suu = _mm512_add_epi32(suu, r.suu);
-    suv = _mm512_add_epi32(suv, _mm512_mullo_epi32(r.su, v));
-    svv = _mm512_add_epi32(svv, _mm512_mullo_epi32(r.n, vv));
-    si = _mm512_add_epi32(si, r.si);
-    sui = _mm512_add_epi32(sui, r.sui);
-    svi = _mm512_add_epi32(svi, _mm512_mullo_epi32(r.si, v));
+  ARREG_AVX512_INLINE void endRow(int32_t v) {
+    const __m512i vv = _mm512_set1_epi32(v);
+    su = _mm512_add_epi32(su, rowSu);
+    suv = _mm512_add_epi32(suv, _mm512_mullo_epi32(rowSu, vv));
+    si = _mm512_add_epi32(si, rowSi);
+    svi = _mm512_add_epi32(svi, _mm512_mullo_epi32(rowSi, vv));
+    n += rowN;
+    sv += int64_t(rowN) * v;
+    svv += int64_t(rowN) * v * v;
+    rowSu = rowSi = _mm512_setzero_si512();
+    rowN = 0;
   }
   ARREG_AVX512 void addTo(refine::PlaneSums& p) const {
-    p.n += sumLanes16(n);
+    p.n += n;
     p.su += sumLanes16(su);
-    p.sv += sumLanes16(sv);
+    p.sv += sv;
     p.suu += sumLanes16(suu);
     p.suv += sumLanes16(suv);
-    p.svv += sumLanes16(svv);
+    p.svv += svv;
     p.si += sumLanes16(si);
     p.sui += sumLanes16(sui);
     p.svi += sumLanes16(svi);
   }
 };
 
-/// True when every row fits PlaneLanes16's bounds.
+ARREG_AVX512_INLINE ZoneBatch16 zeroZoneBatch() {
+  const __m512i z = _mm512_setzero_si512();
+  return ZoneBatch16{z, z, z, z, z, z, z, z};
+}
+
+/// True when every row fits ZoneBatch16's bounds.
 bool fitWindowLanes(const LevelRowSpan* rows, int count) {
   if (count > kMaxWindowRows) return false;
   for (int i = 0; i < count; ++i) {
@@ -200,7 +219,8 @@ bool fitWindowLanes(const LevelRowSpan* rows, int count) {
   return true;
 }
 
-/// The level rows of a window with their sums in lanes throughout: no reduction and no scalar sums a row.
+/// The level rows of a batch with their sums in lanes throughout: no reduction a row, and per row only the two
+/// v-weighted lane sums of each zone and three scalar sums. No branch depends on a pixel.
 ARREG_AVX512 void levelRowsAvx512(int stepBytes, int width, const LevelLine& zones, const LevelRowSpan* rows,
                                   int count, refine::PlaneSums& centre, refine::PlaneSums& ring) {
   if (!fitWindowLanes(rows, count)) {
@@ -208,17 +228,15 @@ ARREG_AVX512 void levelRowsAvx512(int stepBytes, int width, const LevelLine& zon
     return;
   }
   const ZoneThresholds16 t(zones);
-  PlaneLanes16 pc = PlaneLanes16::zero(), pr = PlaneLanes16::zero();
+  ZoneBatch16 c = zeroZoneBatch(), r = zeroZoneBatch();
   for (int i = 0; i < count; ++i) {
     const LevelRowSpan& s = rows[i];
-    LevelLanes16 c = zeroLevelLanes(), r = zeroLevelLanes();
     levelRowLanes(s.row, stepBytes, s.lo, s.hi, s.u0, s.q0, s.dq0, zones.ddq, t, c, r);
-    const __m512i v = _mm512_set1_epi32(s.v), vv = _mm512_set1_epi32(s.v * s.v);
-    pc.addRow(c, v, vv);
-    pr.addRow(r, v, vv);
+    c.endRow(s.v);
+    r.endRow(s.v);
   }
-  pc.addTo(centre);
-  pr.addTo(ring);
+  c.addTo(centre);
+  r.addTo(ring);
 }
 
 /// The ring-ness weights of sixteen pixels k..k+15 of a row (WeightLine) in 32-bit lanes, k stepped by sixteen, as
@@ -295,18 +313,19 @@ constexpr int kMaxWeightBatchRows = 32;
 
 /// A batch's weight sums (refine::WeightSums' nine) in lanes.
 struct WeightSumLanes16 {
-  __m512i ring, ringU, ringV, inN, inU, inV, inW, inWU, inWV;
+  __m512i ring, ringU, ringV, inU, inW, inWU, inWV;
+  int64_t inN = 0, inV = 0;  ///< the inner count by a popcount a step
   ARREG_AVX512_INLINE static WeightSumLanes16 zero() {
     const __m512i z = _mm512_setzero_si512();
-    return WeightSumLanes16{z, z, z, z, z, z, z, z, z};
+    return WeightSumLanes16{z, z, z, z, z, z, z};
   }
   ARREG_AVX512 void addTo(refine::WeightSums& s) const {
     s.ring += sumLanes16(ring);
     s.ringU += sumLanes16(ringU);
     s.ringV += sumLanes16(ringV);
-    s.inN += sumLanes16(inN);
+    s.inN += inN;
     s.inU += sumLanes16(inU);
-    s.inV += sumLanes16(inV);
+    s.inV += inV;
     s.inW += sumLanes16(inW);
     s.inWU += sumLanes16(inWU);
     s.inWV += sumLanes16(inWV);
@@ -326,7 +345,7 @@ bool fitWeightLanes(const WeightRowSpan* rows, int count) {
 }
 
 /// The weight rows of a batch with their sums in lanes throughout: w u and the inner sums of u by pixel, the v sums
-/// from each row's lanes of w, inner count and inner w. No reduction and no scalar sums a row.
+/// from each row's lanes of w and inner w, the inner count by popcounts. No reduction a row.
 ARREG_AVX512 void weightRowsAvx512(int stepBytes, int width, const WeightForm& zones, const WeightRowSpan* rows,
                                    int count, refine::WeightSums& s) {
   if (!fitWeightLanes(rows, count)) {
@@ -334,7 +353,7 @@ ARREG_AVX512 void weightRowsAvx512(int stepBytes, int width, const WeightForm& z
     return;
   }
   const __m512i tOut = _mm512_set1_epi64(zones.tOut), tIn = _mm512_set1_epi64(std::min(zones.tIn, zones.tOut));
-  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1), sixteen = _mm512_set1_epi32(16);
+  const __m512i zero = _mm512_setzero_si512(), sixteen = _mm512_set1_epi32(16);
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   WeightSumLanes16 a = WeightSumLanes16::zero();
   for (int i = 0; i < count; ++i) {
@@ -342,7 +361,8 @@ ARREG_AVX512 void weightRowsAvx512(int stepBytes, int width, const WeightForm& z
     FormLanes16 f(r.q0, r.dq0, zones.ddq);
     WeightLanes16 wl(r.line);
     __m512i u = _mm512_add_epi32(lane, _mm512_set1_epi32(r.u0));
-    __m512i rowW = zero, rowInN = zero, rowInW = zero;
+    __m512i rowW = zero, rowInW = zero;
+    int32_t rowInN = 0;
     const int n = r.hi - r.lo + 1;
     for (int k = 0; k < n; k += 16) {
       const __mmask16 valid = validLanes(k, n);
@@ -353,7 +373,7 @@ ARREG_AVX512 void weightRowsAvx512(int stepBytes, int width, const WeightForm& z
       a.ringU = _mm512_add_epi32(a.ringU, wu);
       rowInW = _mm512_mask_add_epi32(rowInW, inM, rowInW, w);
       a.inWU = _mm512_mask_add_epi32(a.inWU, inM, a.inWU, wu);
-      rowInN = _mm512_mask_add_epi32(rowInN, inM, rowInN, one);
+      rowInN += __builtin_popcount(uint32_t(inM));
       a.inU = _mm512_mask_add_epi32(a.inU, inM, a.inU, u);
       f.step();
       wl.step();
@@ -362,8 +382,8 @@ ARREG_AVX512 void weightRowsAvx512(int stepBytes, int width, const WeightForm& z
     const __m512i v = _mm512_set1_epi32(r.v);
     a.ring = _mm512_add_epi32(a.ring, rowW);
     a.ringV = _mm512_add_epi32(a.ringV, _mm512_mullo_epi32(rowW, v));
-    a.inN = _mm512_add_epi32(a.inN, rowInN);
-    a.inV = _mm512_add_epi32(a.inV, _mm512_mullo_epi32(rowInN, v));
+    a.inN += rowInN;
+    a.inV += int64_t(rowInN) * r.v;
     a.inW = _mm512_add_epi32(a.inW, rowInW);
     a.inWV = _mm512_add_epi32(a.inWV, _mm512_mullo_epi32(rowInW, v));
   }
