@@ -6,6 +6,7 @@ add_library(arreg_vision STATIC
   src/pixel_kernels.cpp
   src/pixel_kernels_sse2.cpp
   src/pixel_kernels_avx2.cpp
+  src/pixel_kernels_avx512.cpp
   src/pixel_kernels_neon.cpp
   src/morphology.cpp
   src/labelling.cpp

@@ -142,7 +142,10 @@ TEST(PixelKernels, VectorImplementationsArePresent) {
 #if defined(__x86_64__)
   ASSERT_GE(n, 2);
   EXPECT_STREQ(all[1].name, "sse2");
-  if (__builtin_cpu_supports("avx2")) {
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl")) {
+    EXPECT_STREQ(all[n - 1].name, "avx512");
+    EXPECT_STREQ(all[n - 2].name, "avx2");
+  } else if (__builtin_cpu_supports("avx2")) {
     EXPECT_STREQ(all[n - 1].name, "avx2");
   }
 #elif defined(__aarch64__)

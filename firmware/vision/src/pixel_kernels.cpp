@@ -63,13 +63,21 @@ const PixelKernels kScalarKernels{"scalar", tileStatsBandScalar, compareBandScal
 namespace {
 
 struct KernelTable {
-  PixelKernels all[4];
+  PixelKernels all[5];
   int count = 0;
-  KernelTable() : all{detail::kScalarKernels, detail::kScalarKernels, detail::kScalarKernels, detail::kScalarKernels} {
+  KernelTable() : all{detail::kScalarKernels, detail::kScalarKernels, detail::kScalarKernels, detail::kScalarKernels,
+                      detail::kScalarKernels} {
     all[count++] = detail::kScalarKernels;
 #if defined(__x86_64__)
     all[count++] = detail::kSse2Kernels;  // SSE2 is part of x86-64
-    if (__builtin_cpu_supports("avx2")) all[count++] = detail::kAvx2Kernels;
+    const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2) all[count++] = detail::kAvx2Kernels;
+    // libgcc's feature bits include the OS's support for the 512-bit register state (XGETBV)
+    if (avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+        __builtin_cpu_supports("avx512vl")) {
+      all[count] = detail::kAvx512Kernels;
+      all[count++].tileStatsBand = detail::kAvx2Kernels.tileStatsBand;  // AVX-512 has the mask compare only
+    }
 #endif
 #if defined(__aarch64__)
     all[count++] = detail::kNeonKernels;  // Advanced SIMD is mandatory on AArch64

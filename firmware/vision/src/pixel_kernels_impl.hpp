@@ -10,6 +10,8 @@ extern const PixelKernels kScalarKernels;
 #if defined(__x86_64__)
 extern const PixelKernels kSse2Kernels;
 extern const PixelKernels kAvx2Kernels;  ///< only to be called when the CPU has AVX2
+/// Only to be called when the CPU has AVX-512 F, BW and VL; its tileStatsBand is null (the table takes AVX2's).
+extern const PixelKernels kAvx512Kernels;
 #endif
 #if defined(__aarch64__)
 extern const PixelKernels kNeonKernels;
