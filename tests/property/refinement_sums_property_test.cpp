@@ -226,8 +226,9 @@ vision::LevelLine makeLevelLine(std::mt19937& rng, int n) {
 struct FormRow {
   int width = 0, step = 0, lo = 0, hi = 0;
   std::vector<uint8_t> bytes;
-  FormRow(std::mt19937& rng, int trial, int stepBytes = 0) {
-    width = 1 + int(rng() % (trial % 4 == 0 ? 1280 : 90));
+  /// stepBytes and rowWidth 0: drawn; else every row of a batch has the frame's step and width, as in a frame.
+  FormRow(std::mt19937& rng, int trial, int stepBytes = 0, int rowWidth = 0) {
+    width = rowWidth != 0 ? rowWidth : 1 + int(rng() % (trial % 4 == 0 ? 1280 : 90));
     step = stepBytes != 0 ? stepBytes : 1 + int(rng() % 2);
     bytes.resize(std::size_t(width) * std::size_t(step));
     for (auto& b : bytes) b = uint8_t(rng() % 4 == 0 ? (rng() % 2) * 255 : rng());
@@ -280,13 +281,10 @@ TEST(RefinementKernels, EveryLevelRowsEqualsScalar) {
     // span, u0 and v (mostly within the lanes' bounds of |u|, |v| <= 200, sometimes past them: both ways run)
     const int rowsInWindow = 1 + int(rng() % 40), limit = t % 5 == 0 ? 400 : 200, step = 1 + int(rng() % 2);
     const vision::LevelLine zones = makeLevelLine(rng, 60);
+    const int width = 1 + int(rng() % (t % 4 == 0 ? 1280 : 90));
     std::vector<FormRow> rows;
     std::vector<vision::LevelRowSpan> spans;
-    int width = 0;
-    for (int i = 0; i < rowsInWindow; ++i) {
-      rows.emplace_back(rng, t + i, step);
-      width = std::max(width, rows.back().width);
-    }
+    for (int i = 0; i < rowsInWindow; ++i) rows.emplace_back(rng, t + i, step, width);
     for (const FormRow& row : rows) {
       const int64_t shift = int64_t(rng() % 61) - 30;
       const uint64_t q = uint64_t(zones.q0) + uint64_t(shift) * uint64_t(zones.dq0) +
@@ -328,12 +326,9 @@ TEST(RefinementKernels, EveryWeightRowsEqualsScalar) {
     const vision::LevelLine shape = makeLevelLine(rng, 60);
     vision::WeightForm zones{0, 0, shape.ddq, shape.tRingHi, shape.tSurHi};
     if (rng() % 8 == 0) std::swap(zones.tIn, zones.tOut);
+    const int width = 1 + int(rng() % (t % 4 == 0 ? 1280 : 90));
     std::vector<FormRow> rows;
-    int width = 0;
-    for (int i = 0; i < rowsInWindow; ++i) {
-      rows.emplace_back(rng, t + i, step);
-      width = std::max(width, rows.back().width);
-    }
+    for (int i = 0; i < rowsInWindow; ++i) rows.emplace_back(rng, t + i, step, width);
     std::vector<vision::WeightRowSpan> spans;
     std::uniform_int_distribution<int64_t> level(-(40 << 16), 300 << 16), slope(-(4 << 16), 4 << 16);
     for (const FormRow& row : rows) {
