@@ -1,6 +1,6 @@
 // The AVX-512 mask comparison of pixel_kernels.hpp: a mask word is one unsigned byte compare of 64 pixels into a
 // mask register, stored as the word itself. A word's thresholds are four tile bytes spread over the 64 pixels by
-// one in-lane shuffle (each 128-bit lane is one 16-pixel tile), computed once a word and kept for the band's rows.
+// one in-lane shuffle (each 128-bit lane is one 16-pixel tile), spread once a band into the scratch rows.
 // The row's last partial word reads its pixels with a masked load: no scalar tail, no byte past the row read.
 // The tile statistics stay AVX2's. The functions carry their target; pixelKernels() uses them only when the CPU
 // and the OS report AVX-512 F, BW and VL.
@@ -53,40 +53,46 @@ ARREG_AVX512BW_INLINE __m512i wordThresholds(const uint8_t* tileThreshold, int k
   return _mm512_shuffle_epi8(_mm512_broadcastd_epi32(four), spread);
 }
 
-/// Every word of the band, column by column: a word's thresholds once for all its rows, then per row one luma
-/// load and one compare a mask.
+/// Every row of the band, word by word: the words' thresholds spread once into scratch (kScratchRowBytes a mask,
+/// one byte a pixel), then per word one luma load and one compare a mask. Full words load unmasked.
 template <int Step, int Masks>
-ARREG_AVX512BW void compareAvx512(const CompareBand& band) {
-  const int words = (band.width + 63) / 64, tiles = (band.width + 15) / 16;
-  for (int k = 0; k < words; ++k) {
-    const __mmask64 valid = firstPixels(band.width - 64 * k);
-    __m512i thr[Masks];
-    for (int m = 0; m < Masks; ++m) thr[m] = wordThresholds(band.tileThreshold[m], k, tiles);
-    const uint8_t* row = band.top;
-    for (int y = 0; y < band.rows; ++y, row += band.strideBytes) {
+ARREG_AVX512BW void compareAvx512(const CompareBand& band, uint8_t* scratch) {
+  const int words = (band.width + 63) / 64, tiles = (band.width + 15) / 16, full = band.width / 64;
+  for (int m = 0; m < Masks; ++m) {
+    for (int k = 0; k < words; ++k) {
+      _mm512_storeu_si512(scratch + std::size_t(m) * kScratchRowBytes + 64 * std::size_t(k),
+                          wordThresholds(band.tileThreshold[m], k, tiles));
+    }
+  }
+  const __mmask64 lastValid = firstPixels(band.width - 64 * full);
+  const uint8_t* row = band.top;
+  for (int y = 0; y < band.rows; ++y, row += band.strideBytes) {
+    const std::ptrdiff_t out = std::ptrdiff_t(y) * band.dstStrideWords;
+    for (int k = 0; k < words; ++k) {
+      const __mmask64 valid = k < full ? ~__mmask64(0) : lastValid;
       const __m512i luma = loadLuma64<Step>(row, 64 * k, valid);
       for (int m = 0; m < Masks; ++m) {
-        const uint64_t bits = uint64_t(_mm512_mask_cmpgt_epu8_mask(valid, luma, thr[m]));
-        band.dst[m][std::ptrdiff_t(y) * band.dstStrideWords + k] = bits;
+        const __m512i thr = _mm512_loadu_si512(scratch + std::size_t(m) * kScratchRowBytes + 64 * std::size_t(k));
+        band.dst[m][out + k] = uint64_t(_mm512_mask_cmpgt_epu8_mask(valid, luma, thr));
       }
     }
   }
 }
 
 template <int Step>
-ARREG_AVX512BW void compareStep(const CompareBand& band) {
+ARREG_AVX512BW void compareStep(const CompareBand& band, uint8_t* scratch) {
   switch (band.masks) {
-    case 1: compareAvx512<Step, 1>(band); break;
-    case 2: compareAvx512<Step, 2>(band); break;
-    default: compareAvx512<Step, 3>(band); break;
+    case 1: compareAvx512<Step, 1>(band, scratch); break;
+    case 2: compareAvx512<Step, 2>(band, scratch); break;
+    default: compareAvx512<Step, 3>(band, scratch); break;
   }
 }
 
-ARREG_AVX512BW void compareBandAvx512(const CompareBand& band, uint8_t* /*scratch*/) {
+ARREG_AVX512BW void compareBandAvx512(const CompareBand& band, uint8_t* scratch) {
   if (band.stepBytes == 1) {
-    compareStep<1>(band);
+    compareStep<1>(band, scratch);
   } else {
-    compareStep<2>(band);
+    compareStep<2>(band, scratch);
   }
 }
 
