@@ -5,8 +5,9 @@
 // the OS report AVX-512 F, BW, VL and DQ. Masked loads read no byte past a row's last pixel. The same bits as the
 // scalar reference (tests/property/refinement_sums_property_test.cpp, where the CPU has them).
 #if defined(__x86_64__)
-// GCC 12's avx512fintrin.h seeds its "undefined" vectors from themselves, which -Wmaybe-uninitialized and -Wuninitialized report at
-// every inlined intrinsic (GCC bug 105593, fixed in GCC 13): not a read of anything uninitialised here.
+// GCC 12's avx512fintrin.h seeds its "undefined" vectors from themselves, which -Wmaybe-uninitialized and
+// -Wuninitialized report at every inlined intrinsic (GCC bug 105593, fixed in GCC 13): not a read of anything
+// uninitialised here.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #include <algorithm>
@@ -242,22 +243,24 @@ ARREG_AVX512 void levelRowsAvx512(int stepBytes, int width, const LevelLine& zon
 /// The ring-ness weights of sixteen pixels k..k+15 of a row (WeightLine) in 32-bit lanes, k stepped by sixteen, as
 /// the AVX2 kernel's WeightLanes (the true values mod 2^32, which fitsLanes keeps in range).
 struct WeightLanes16 {
-  __m512i k, cAt, cStep16, vA, vB, invLo;
+  __m512i k, cAt, cStep16, invA, invB, invA16, invB16;
   ARREG_AVX512_INLINE explicit WeightLanes16(const WeightLine& l) {
     const uint32_t cStep = uint32_t(uint64_t(l.cStep));
     k = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     cAt = _mm512_add_epi32(_mm512_set1_epi32(int32_t(uint32_t(uint64_t(l.cLo)))),
                            _mm512_mullo_epi32(k, _mm512_set1_epi32(int32_t(cStep))));
     cStep16 = _mm512_set1_epi32(int32_t(cStep * 16u));
-    // (k invStep) >> 16 = k A + ((k B) >> 16) with invStep = 65536 A + B, 0 <= B < 65536 (k B < 2^27)
-    vA = _mm512_set1_epi32(int32_t(uint32_t(uint64_t(l.invStepQ16 >> 16))));
-    vB = _mm512_set1_epi32(int32_t(l.invStepQ16 & 0xFFFF));
-    invLo = _mm512_set1_epi32(int32_t(l.invLo));
+    // 1/(C - R)(k) = invLo + ((k invStep) >> 16) = (invLo + k A) + ((k B) >> 16) with invStep = 65536 A + B,
+    // 0 <= B < 65536 (k B < 2^27, exact); both parts stepped by adds, invLo + k A mod 2^32 as the lanes wrap
+    const uint32_t a = uint32_t(uint64_t(l.invStepQ16 >> 16)), b = uint32_t(l.invStepQ16 & 0xFFFF);
+    invA = _mm512_add_epi32(_mm512_set1_epi32(int32_t(l.invLo)), _mm512_mullo_epi32(k, _mm512_set1_epi32(int32_t(a))));
+    invB = _mm512_mullo_epi32(k, _mm512_set1_epi32(int32_t(b)));
+    invA16 = _mm512_set1_epi32(int32_t(a * 16u));
+    invB16 = _mm512_set1_epi32(int32_t(b * 16u));
   }
   /// clamp(((C >> 8) - (I << 8)) * inv >> 16, 0, 4096), the product in 64 bits per lane pair.
   ARREG_AVX512_INLINE __m512i weights(__m512i grey) const {
-    const __m512i inv = _mm512_add_epi32(_mm512_add_epi32(invLo, _mm512_mullo_epi32(k, vA)),
-                                         _mm512_srli_epi32(_mm512_mullo_epi32(k, vB), 16));
+    const __m512i inv = _mm512_add_epi32(invA, _mm512_srli_epi32(invB, 16));
     const __m512i num = _mm512_sub_epi32(_mm512_srai_epi32(cAt, 8), _mm512_slli_epi32(grey, 8));
     const __m512i pe = _mm512_mul_epi32(num, inv);
     const __m512i po = _mm512_mul_epi32(_mm512_srli_epi64(num, 32), _mm512_srli_epi64(inv, 32));
@@ -267,6 +270,8 @@ struct WeightLanes16 {
   ARREG_AVX512_INLINE void step() {
     k = _mm512_add_epi32(k, _mm512_set1_epi32(16));
     cAt = _mm512_add_epi32(cAt, cStep16);
+    invA = _mm512_add_epi32(invA, invA16);
+    invB = _mm512_add_epi32(invB, invB16);
   }
 };
 
