@@ -200,6 +200,23 @@ void forEachSpan(const Ellipse& e, int64_t s2, const LumaView& img, int y0, int 
   }
 }
 
+/// forEachSpan in batches for a kernel: fill(y, lo, hi, span) sets each row's span, flush(spans, count) takes every
+/// kRowBatch of them and the rest.
+template <class Span, class Fill, class Flush>
+void forEachSpanBatch(const Ellipse& e, int64_t s2, const LumaView& img, int y0, int stride, Fill&& fill,
+                      Flush&& flush) {
+  Span batch[kRowBatch];
+  int count = 0;
+  forEachSpan(e, s2, img, y0, stride, [&](int y, int lo, int hi) {
+    fill(y, lo, hi, batch[count++]);
+    if (count == kRowBatch) {
+      flush(batch, count);
+      count = 0;
+    }
+  });
+  if (count > 0) flush(batch, count);
+}
+
 /// The level sums a whole row at a time, by the kernel's per-pixel classification (a vector kernel: no branch on
 /// a pixel, where the interval ends' short walks mispredict). The rows go to the kernel in batches, so that it can
 /// keep their sums in vector lanes from row to row.
@@ -209,19 +226,15 @@ void levelSumsByRows(const LumaView& img, const Window& w, const RefinementKerne
   const LevelLine zones{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.core),
                         formThreshold(e, w.z.ringLo), formThreshold(e, w.z.ringHi), formThreshold(e, w.z.surroundLo),
                         formThreshold(e, w.z.surroundHi)};
-  constexpr int kBatchRows = 32;
-  LevelRowSpan batch[kBatchRows];
-  int count = 0;
-  forEachSpan(e, w.z.surroundHi, img, w.y0, w.levelStride, [&](int y, int lo, int hi) {
-    LevelRowSpan& r = batch[count++];
-    r = LevelRowSpan{img.row(y), 0, 0, lo, hi, lo - w.x0, y - w.y0};
-    rowFormAt(e, y, lo, r.q0, r.dq0);
-    if (count == kBatchRows) {
-      kernels.levelRows(img.stepBytes, img.width, zones, batch, count, centre, ring);
-      count = 0;
-    }
-  });
-  if (count > 0) kernels.levelRows(img.stepBytes, img.width, zones, batch, count, centre, ring);
+  forEachSpanBatch<LevelRowSpan>(
+      e, w.z.surroundHi, img, w.y0, w.levelStride,
+      [&](int y, int lo, int hi, LevelRowSpan& r) {
+        r = LevelRowSpan{img.row(y), 0, 0, lo, hi, lo - w.x0, y - w.y0};
+        rowFormAt(e, y, lo, r.q0, r.dq0);
+      },
+      [&](const LevelRowSpan* rows, int count) {
+        kernels.levelRows(img.stepBytes, img.width, zones, rows, count, centre, ring);
+      });
 }
 
 }  // namespace
@@ -271,22 +284,18 @@ void weightSumsByRows(const LumaView& img, const Window& w, const Plane& c, cons
   const Ellipse& e = w.e;
   const WeightForm zones{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.inner),
                          formThreshold(e, w.z.outer)};
-  constexpr int kBatchRows = 32;
-  WeightRowSpan batch[kBatchRows];
-  int count = 0;
-  forEachSpan(e, w.z.outer, img, w.y0, w.weightStride, [&](int y, int lo, int hi) {
-    const int64_t v = y - w.y0, u0 = lo - w.x0;
-    const InverseLine inv = inverseLine(c, r, u0, hi - w.x0, v, minDiffQ16);
-    WeightRowSpan& row = batch[count++];
-    row = WeightRowSpan{img.row(y), WeightLine{c.at(u0, v), c.b, inv.invLo, inv.invStepQ16}, 0, 0, lo, hi,
-                        int32_t(u0), int32_t(v)};
-    rowFormAt(e, y, lo, row.q0, row.dq0);
-    if (count == kBatchRows) {
-      kernels.weightRows(img.stepBytes, img.width, zones, batch, count, s);
-      count = 0;
-    }
-  });
-  if (count > 0) kernels.weightRows(img.stepBytes, img.width, zones, batch, count, s);
+  forEachSpanBatch<WeightRowSpan>(
+      e, w.z.outer, img, w.y0, w.weightStride,
+      [&](int y, int lo, int hi, WeightRowSpan& row) {
+        const int64_t v = y - w.y0, u0 = lo - w.x0;
+        const InverseLine inv = inverseLine(c, r, u0, hi - w.x0, v, minDiffQ16);
+        row = WeightRowSpan{img.row(y), WeightLine{c.at(u0, v), c.b, inv.invLo, inv.invStepQ16}, 0, 0, lo, hi,
+                            int32_t(u0), int32_t(v)};
+        rowFormAt(e, y, lo, row.q0, row.dq0);
+      },
+      [&](const WeightRowSpan* rows, int count) {
+        kernels.weightRows(img.stepBytes, img.width, zones, rows, count, s);
+      });
 }
 
 }  // namespace

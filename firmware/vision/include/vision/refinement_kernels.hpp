@@ -45,6 +45,10 @@ using LevelTotals = refine::RowSums;
 using LevelRowFn = void (*)(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
                             const LevelLine& line, LevelTotals& centre, LevelTotals& ring);
 
+/// Rows a LevelRowsFn or WeightRowsFn call takes at most: refinement_sums.cpp hands over a window's rows in batches
+/// of this many, and the AVX-512 kernels' lane sums are bounded for it.
+inline constexpr int kRowBatch = 32;
+
 /// One row of a window's level pass: its pixels [lo, hi] (0 <= lo <= hi < width), u0 = lo - x0, v = y - y0, and
 /// the form at lo (LevelLine's q0 and dq0).
 struct LevelRowSpan {
@@ -52,8 +56,9 @@ struct LevelRowSpan {
   int64_t q0, dq0;
   int32_t lo, hi, u0, v;
 };
-/// Adds into `centre` and `ring` the plane sums (refine::PlaneSums, u = x - x0 and v = y - y0) of `count` rows,
-/// each classified as levelRow does with `zones` (its ddq and thresholds; q0, dq0 from the row). |u0|, |v| < 2^31.
+/// Adds into `centre` and `ring` the plane sums (refine::PlaneSums, u = x - x0 and v = y - y0) of `count` rows (at
+/// most kRowBatch), each classified as levelRow does with `zones` (its ddq and thresholds; q0, dq0 from the row).
+/// |u0|, |v| < 2^31.
 using LevelRowsFn = void (*)(int stepBytes, int width, const LevelLine& zones, const LevelRowSpan* rows, int count,
                              refine::PlaneSums& centre, refine::PlaneSums& ring);
 
@@ -76,13 +81,14 @@ struct WeightRowSpan {
   int64_t q0, dq0;
   int32_t lo, hi, u0, v;
 };
-/// Adds into `s` the weight sums (refine::WeightSums' ring* and in*; u = x - x0, v = y - y0) of `count` rows, each
-/// as weightRowByForm with `zones` (its ddq, tIn, tOut; q0, dq0 from the row). |u0|, |v| < 2^31.
+/// Adds into `s` the weight sums (refine::WeightSums' ring* and in*; u = x - x0, v = y - y0) of `count` rows (at
+/// most kRowBatch), each as weightRowByForm with `zones` (its ddq, tIn, tOut; q0, dq0 from the row).
+/// |u0|, |v| < 2^31.
 using WeightRowsFn = void (*)(int stepBytes, int width, const WeightForm& zones, const WeightRowSpan* rows,
                               int count, refine::WeightSums& s);
 
 struct RefinementKernels {
-  const char* name;  ///< "scalar", "avx2", "neon"
+  const char* name;  ///< "scalar", "avx2", "avx512", "neon"
   WeightRowFn weightRow;
   LevelRowFn levelRow;
   WeightRowByFormFn weightRowByForm;
