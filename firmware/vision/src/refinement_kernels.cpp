@@ -93,9 +93,10 @@ struct KernelTable {
       : all{detail::kScalarRefinementKernels, detail::kScalarRefinementKernels, detail::kScalarRefinementKernels} {
     all[count++] = detail::kScalarRefinementKernels;
 #if defined(__x86_64__)
-    if (__builtin_cpu_supports("avx2")) all[count++] = detail::kAvx2RefinementKernels;
+    const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2) all[count++] = detail::kAvx2RefinementKernels;
     // libgcc's feature bits include the OS's support for the 512-bit register state (XGETBV)
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+    if (avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq")) {
       all[count++] = detail::kAvx512RefinementKernels;
     }

@@ -159,11 +159,22 @@ ARREG_AVX512_INLINE int64_t sumLanes16(__m512i v) {
   return _mm512_reduce_add_epi64(wide);
 }
 
-/// Rows with |u| <= kMaxWindowUV and |v| <= kMaxWindowUV, at most kMaxWindowRows of them, keep a zone's plane sums
-/// in sixteen 32-bit lanes from row to row: a row is at most 401 pixels, 26 a lane, so a lane's sum of u^2, u v,
-/// v^2 is at most 26 * 200^2 * 400 < 2^29 and of u grey, v grey 26 * 200 * 255 * 400 < 2^30.
+/// A batch of at most kRowBatch rows with |u|, |v| <= kMaxWindowUV keeps its sums in sixteen 32-bit lanes: a row is
+/// at most 401 pixels, 26 a lane, so a lane's sum of u^2 or u grey is at most 26 * 200 * 255 * 32 < 2^26, and of
+/// the weights' w u or v w 4096 * 200 * 26 * 32 < 2^30.
 constexpr int64_t kMaxWindowUV = 200;
-constexpr int kMaxWindowRows = 400;
+
+/// True when a batch fits those bounds (the row ends' u and the row's v).
+template <class Span>
+bool batchInLanes(const Span* rows, int count) {
+  if (count > kRowBatch) return false;
+  for (int i = 0; i < count; ++i) {
+    const Span& r = rows[i];
+    const int64_t uHi = int64_t(r.u0) + (r.hi - r.lo);
+    if (r.u0 < -kMaxWindowUV || uHi > kMaxWindowUV || r.v < -kMaxWindowUV || r.v > kMaxWindowUV) return false;
+  }
+  return true;
+}
 
 /// A zone's plane sums over a batch: the pixel count and its v sums in scalars (a popcount a step), u^2 and u grey
 /// in lanes straight from the pixels, u and grey in a row's lanes, folded in with the row's v at its end.
@@ -209,22 +220,11 @@ ARREG_AVX512_INLINE ZoneBatch16 zeroZoneBatch() {
   return ZoneBatch16{z, z, z, z, z, z, z, z};
 }
 
-/// True when every row fits ZoneBatch16's bounds.
-bool fitWindowLanes(const LevelRowSpan* rows, int count) {
-  if (count > kMaxWindowRows) return false;
-  for (int i = 0; i < count; ++i) {
-    const LevelRowSpan& r = rows[i];
-    const int64_t uHi = int64_t(r.u0) + (r.hi - r.lo);
-    if (r.u0 < -kMaxWindowUV || uHi > kMaxWindowUV || r.v < -kMaxWindowUV || r.v > kMaxWindowUV) return false;
-  }
-  return true;
-}
-
 /// The level rows of a batch with their sums in lanes throughout: no reduction a row, and per row only the two
 /// v-weighted lane sums of each zone and three scalar sums. No branch depends on a pixel.
 ARREG_AVX512 void levelRowsAvx512(int stepBytes, int width, const LevelLine& zones, const LevelRowSpan* rows,
                                   int count, refine::PlaneSums& centre, refine::PlaneSums& ring) {
-  if (!fitWindowLanes(rows, count)) {
+  if (!batchInLanes(rows, count)) {
     levelRowsEach<levelRowAvx512>(stepBytes, width, zones, rows, count, centre, ring);
     return;
   }
@@ -275,8 +275,48 @@ struct WeightLanes16 {
   }
 };
 
-/// weightRowByForm sixteen pixels a step from lo (a lane sees at most 80 pixels: sum w k <= 80 * 4096 * 1280 <
-/// 2^31). No branch depends on a pixel.
+/// A row's weight sums in lanes, u = u0 + k: w, w u and, over the inner zone, w, w u, u and the count (popcounts).
+/// The batch kernel keeps w u, the inner w u and the inner u from row to row and folds the rest in with the row's v.
+struct WeightRowLanes16 {
+  __m512i w, wu, inW, inWU, inU;
+  int32_t inN = 0;
+  ARREG_AVX512_INLINE static WeightRowLanes16 zero() {
+    const __m512i z = _mm512_setzero_si512();
+    return WeightRowLanes16{z, z, z, z, z};
+  }
+};
+
+/// Adds the weights of pixels lo..hi of a row (its line, its form from q0 and dq0 with the batch's ddq) into s,
+/// sixteen a step. No branch depends on a pixel.
+ARREG_AVX512_INLINE void weightRowLanes(const uint8_t* row, int stepBytes, int lo, int hi, int32_t u0,
+                                        const WeightLine& line, int64_t q0, int64_t dq0, const WeightForm& zones,
+                                        WeightRowLanes16& s) {
+  FormLanes16 f(q0, dq0, zones.ddq);
+  WeightLanes16 wl(line);
+  const __m512i tOut = _mm512_set1_epi64(zones.tOut), tIn = _mm512_set1_epi64(std::min(zones.tIn, zones.tOut));
+  const __m512i sixteen = _mm512_set1_epi32(16);
+  __m512i u = _mm512_add_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+                               _mm512_set1_epi32(u0));
+  const int n = hi - lo + 1;
+  for (int k = 0; k < n; k += 16) {
+    const __mmask16 valid = validLanes(k, n);
+    const __mmask16 outM = __mmask16(valid & f.atMost(tOut)), inM = __mmask16(valid & f.atMost(tIn));
+    const __m512i w = _mm512_maskz_mov_epi32(outM, wl.weights(loadLuma16(row, stepBytes, lo + k, valid)));
+    const __m512i wu = _mm512_mullo_epi32(w, u);
+    s.w = _mm512_add_epi32(s.w, w);
+    s.wu = _mm512_add_epi32(s.wu, wu);
+    s.inW = _mm512_mask_add_epi32(s.inW, inM, s.inW, w);
+    s.inWU = _mm512_mask_add_epi32(s.inWU, inM, s.inWU, wu);
+    s.inU = _mm512_mask_add_epi32(s.inU, inM, s.inU, u);
+    s.inN += __builtin_popcount(uint32_t(inM));
+    f.step();
+    wl.step();
+    u = _mm512_add_epi32(u, sixteen);
+  }
+}
+
+/// weightRowByForm sixteen pixels a step from lo, u = k (a lane sees at most 80 pixels: sum w k <= 80 * 4096 *
+/// 1280 < 2^31).
 ARREG_AVX512 void weightRowByFormAvx512(const uint8_t* row, int stepBytes, int width, int lo, int hi,
                                         const WeightLine& line, const WeightForm& form, WeightTotals& out) {
   out = WeightTotals{};
@@ -284,67 +324,21 @@ ARREG_AVX512 void weightRowByFormAvx512(const uint8_t* row, int stepBytes, int w
     weightRowByFormScalar(row, stepBytes, width, lo, hi, line, form, out);
     return;
   }
-  FormLanes16 f(form.q0, form.dq0, form.ddq);
-  const __m512i tOut = _mm512_set1_epi64(form.tOut), tIn = _mm512_set1_epi64(std::min(form.tIn, form.tOut));
-  WeightLanes16 wl(line);
-  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
-  __m512i sw = zero, swk = zero, sinW = zero, sinWK = zero, sinN = zero, sinK = zero;
-  const int n = hi - lo + 1;
-  for (int k = 0; k < n; k += 16) {
-    const __mmask16 valid = validLanes(k, n);
-    const __mmask16 outM = __mmask16(valid & f.atMost(tOut)), inM = __mmask16(valid & f.atMost(tIn));
-    const __m512i w = _mm512_maskz_mov_epi32(outM, wl.weights(loadLuma16(row, stepBytes, lo + k, valid)));
-    const __m512i wk = _mm512_mullo_epi32(w, wl.k);
-    sw = _mm512_add_epi32(sw, w);
-    swk = _mm512_add_epi32(swk, wk);
-    sinW = _mm512_mask_add_epi32(sinW, inM, sinW, w);
-    sinWK = _mm512_mask_add_epi32(sinWK, inM, sinWK, wk);
-    sinN = _mm512_mask_add_epi32(sinN, inM, sinN, one);
-    sinK = _mm512_mask_add_epi32(sinK, inM, sinK, wl.k);
-    f.step();
-    wl.step();
-  }
-  out.w = sumLanes16(sw);
-  out.wk = sumLanes16(swk);
-  out.inW = sumLanes16(sinW);
-  out.inWK = sumLanes16(sinWK);
-  out.inN = sumLanes16(sinN);
-  out.inK = sumLanes16(sinK);
+  WeightRowLanes16 s = WeightRowLanes16::zero();
+  weightRowLanes(row, stepBytes, lo, hi, 0, line, form.q0, form.dq0, form, s);
+  out.w = sumLanes16(s.w);
+  out.wk = sumLanes16(s.wu);
+  out.inW = sumLanes16(s.inW);
+  out.inWK = sumLanes16(s.inWU);
+  out.inN = s.inN;
+  out.inK = sumLanes16(s.inU);
 }
 
-/// A batch of at most kMaxWeightBatchRows rows with |u|, |v| <= kMaxWindowUV keeps its weight sums in 32-bit lanes:
-/// a lane sees at most 26 pixels a row, so a lane's sum of w u or v w is at most 4096 * 200 * 26 * 32 < 2^30.
-constexpr int kMaxWeightBatchRows = 32;
-
-/// A batch's weight sums (refine::WeightSums' nine) in lanes.
-struct WeightSumLanes16 {
-  __m512i ring, ringU, ringV, inU, inW, inWU, inWV;
-  int64_t inN = 0, inV = 0;  ///< the inner count by a popcount a step
-  ARREG_AVX512_INLINE static WeightSumLanes16 zero() {
-    const __m512i z = _mm512_setzero_si512();
-    return WeightSumLanes16{z, z, z, z, z, z, z};
-  }
-  ARREG_AVX512 void addTo(refine::WeightSums& s) const {
-    s.ring += sumLanes16(ring);
-    s.ringU += sumLanes16(ringU);
-    s.ringV += sumLanes16(ringV);
-    s.inN += inN;
-    s.inU += sumLanes16(inU);
-    s.inV += inV;
-    s.inW += sumLanes16(inW);
-    s.inWU += sumLanes16(inWU);
-    s.inWV += sumLanes16(inWV);
-  }
-};
-
-/// True when every row of the batch fits WeightSumLanes16's bounds and its weights fit the lanes (fitsLanes).
-bool fitWeightLanes(const WeightRowSpan* rows, int count) {
-  if (count > kMaxWeightBatchRows) return false;
+/// True when a batch fits the lanes' bounds and every row's weights fit the lanes (fitsLanes).
+bool weightBatchInLanes(const WeightRowSpan* rows, int count) {
+  if (!batchInLanes(rows, count)) return false;
   for (int i = 0; i < count; ++i) {
-    const WeightRowSpan& r = rows[i];
-    const int64_t uHi = int64_t(r.u0) + (r.hi - r.lo);
-    if (r.u0 < -kMaxWindowUV || uHi > kMaxWindowUV || r.v < -kMaxWindowUV || r.v > kMaxWindowUV) return false;
-    if (!fitsLanes(r.line, 0, r.hi - r.lo)) return false;
+    if (!fitsLanes(rows[i].line, 0, rows[i].hi - rows[i].lo)) return false;
   }
   return true;
 }
@@ -353,46 +347,36 @@ bool fitWeightLanes(const WeightRowSpan* rows, int count) {
 /// from each row's lanes of w and inner w, the inner count by popcounts. No reduction a row.
 ARREG_AVX512 void weightRowsAvx512(int stepBytes, int width, const WeightForm& zones, const WeightRowSpan* rows,
                                    int count, refine::WeightSums& s) {
-  if (!fitWeightLanes(rows, count)) {
+  if (!weightBatchInLanes(rows, count)) {
     weightRowsEach<weightRowByFormAvx512>(stepBytes, width, zones, rows, count, s);
     return;
   }
-  const __m512i tOut = _mm512_set1_epi64(zones.tOut), tIn = _mm512_set1_epi64(std::min(zones.tIn, zones.tOut));
-  const __m512i zero = _mm512_setzero_si512(), sixteen = _mm512_set1_epi32(16);
-  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  WeightSumLanes16 a = WeightSumLanes16::zero();
+  const __m512i zero = _mm512_setzero_si512();
+  WeightRowLanes16 a = WeightRowLanes16::zero();  // w u, inner w u and inner u for the batch; the rest a row
+  __m512i ring = zero, ringV = zero, inW = zero, inWV = zero;
+  int64_t inN = 0, inV = 0;
   for (int i = 0; i < count; ++i) {
     const WeightRowSpan& r = rows[i];
-    FormLanes16 f(r.q0, r.dq0, zones.ddq);
-    WeightLanes16 wl(r.line);
-    __m512i u = _mm512_add_epi32(lane, _mm512_set1_epi32(r.u0));
-    __m512i rowW = zero, rowInW = zero;
-    int32_t rowInN = 0;
-    const int n = r.hi - r.lo + 1;
-    for (int k = 0; k < n; k += 16) {
-      const __mmask16 valid = validLanes(k, n);
-      const __mmask16 outM = __mmask16(valid & f.atMost(tOut)), inM = __mmask16(valid & f.atMost(tIn));
-      const __m512i w = _mm512_maskz_mov_epi32(outM, wl.weights(loadLuma16(r.row, stepBytes, r.lo + k, valid)));
-      const __m512i wu = _mm512_mullo_epi32(w, u);
-      rowW = _mm512_add_epi32(rowW, w);
-      a.ringU = _mm512_add_epi32(a.ringU, wu);
-      rowInW = _mm512_mask_add_epi32(rowInW, inM, rowInW, w);
-      a.inWU = _mm512_mask_add_epi32(a.inWU, inM, a.inWU, wu);
-      rowInN += __builtin_popcount(uint32_t(inM));
-      a.inU = _mm512_mask_add_epi32(a.inU, inM, a.inU, u);
-      f.step();
-      wl.step();
-      u = _mm512_add_epi32(u, sixteen);
-    }
+    weightRowLanes(r.row, stepBytes, r.lo, r.hi, r.u0, r.line, r.q0, r.dq0, zones, a);
     const __m512i v = _mm512_set1_epi32(r.v);
-    a.ring = _mm512_add_epi32(a.ring, rowW);
-    a.ringV = _mm512_add_epi32(a.ringV, _mm512_mullo_epi32(rowW, v));
-    a.inN += rowInN;
-    a.inV += int64_t(rowInN) * r.v;
-    a.inW = _mm512_add_epi32(a.inW, rowInW);
-    a.inWV = _mm512_add_epi32(a.inWV, _mm512_mullo_epi32(rowInW, v));
+    ring = _mm512_add_epi32(ring, a.w);
+    ringV = _mm512_add_epi32(ringV, _mm512_mullo_epi32(a.w, v));
+    inW = _mm512_add_epi32(inW, a.inW);
+    inWV = _mm512_add_epi32(inWV, _mm512_mullo_epi32(a.inW, v));
+    inN += a.inN;
+    inV += int64_t(a.inN) * r.v;
+    a.w = a.inW = zero;
+    a.inN = 0;
   }
-  a.addTo(s);
+  s.ring += sumLanes16(ring);
+  s.ringU += sumLanes16(a.wu);
+  s.ringV += sumLanes16(ringV);
+  s.inN += inN;
+  s.inU += sumLanes16(a.inU);
+  s.inV += inV;
+  s.inW += sumLanes16(inW);
+  s.inWU += sumLanes16(a.inWU);
+  s.inWV += sumLanes16(inWV);
 }
 
 }  // namespace
