@@ -75,8 +75,7 @@ struct KernelTable {
     // libgcc's feature bits include the OS's support for the 512-bit register state (XGETBV)
     if (avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
         __builtin_cpu_supports("avx512vl")) {
-      all[count] = detail::kAvx512Kernels;
-      all[count++].tileStatsBand = detail::kAvx2Kernels.tileStatsBand;  // AVX-512 has the mask compare only
+      all[count++] = detail::kAvx512Kernels;
     }
 #endif
 #if defined(__aarch64__)

@@ -108,6 +108,8 @@ ARREG_AVX2 void tileStatsAvx2(const uint8_t* top, std::ptrdiff_t stride, int row
   tileStatsTail(top, stride, rows, Step, t * kTilePx, width, lo, hi);
 }
 
+}  // namespace
+
 ARREG_AVX2 void tileStatsBandAvx2(const uint8_t* top, std::ptrdiff_t stride, int rows, int stepBytes, int width,
                                   uint8_t* lo, uint8_t* hi) {
   if (stepBytes == 1) {
@@ -116,6 +118,8 @@ ARREG_AVX2 void tileStatsBandAvx2(const uint8_t* top, std::ptrdiff_t stride, int
     tileStatsAvx2<2>(top, stride, rows, width, lo, hi);
   }
 }
+
+namespace {
 
 // ---- masks ------------------------------------------------------------------------------------------------------
 

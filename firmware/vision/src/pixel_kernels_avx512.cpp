@@ -98,7 +98,7 @@ ARREG_AVX512BW void compareBandAvx512(const CompareBand& band, uint8_t* scratch)
 
 }  // namespace
 
-const PixelKernels kAvx512Kernels{"avx512", nullptr, compareBandAvx512};
+const PixelKernels kAvx512Kernels{"avx512", tileStatsBandAvx2, compareBandAvx512};
 
 }  // namespace arreg::vision::detail
 #endif

@@ -10,8 +10,11 @@ extern const PixelKernels kScalarKernels;
 #if defined(__x86_64__)
 extern const PixelKernels kSse2Kernels;
 extern const PixelKernels kAvx2Kernels;  ///< only to be called when the CPU has AVX2
-/// Only to be called when the CPU has AVX-512 F, BW and VL; its tileStatsBand is null (the table takes AVX2's).
+/// Only to be called when the CPU has AVX-512 F, BW and VL (and so AVX2, whose tile statistics it takes).
 extern const PixelKernels kAvx512Kernels;
+/// The AVX2 tile statistics (pixel_kernels_avx2.cpp), for the AVX-512 table too.
+void tileStatsBandAvx2(const uint8_t* top, std::ptrdiff_t stride, int rows, int stepBytes, int width, uint8_t* lo,
+                       uint8_t* hi);
 #endif
 #if defined(__aarch64__)
 extern const PixelKernels kNeonKernels;
