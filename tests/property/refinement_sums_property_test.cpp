@@ -237,6 +237,22 @@ struct FormRow {
   }
 };
 
+/// A row of a batch for LevelRowsFn / WeightRowsFn: `shape`'s parabola shifted by up to 30 pixels (so that the
+/// batch's shared thresholds cross it), and u0 and v in [-limit, limit] (the AVX-512 lanes' bounds are 200).
+struct BatchRowForm {
+  int64_t q, dq;
+  int32_t u0, v;
+};
+BatchRowForm batchRowForm(std::mt19937& rng, const vision::LevelLine& shape, int limit) {
+  const int64_t shift = int64_t(rng() % 61) - 30;
+  const uint64_t q = uint64_t(shape.q0) + uint64_t(shift) * uint64_t(shape.dq0) +
+                     uint64_t(shift * (shift - 1) / 2) * uint64_t(shape.ddq);
+  const int64_t dq = int64_t(uint64_t(shape.dq0) + uint64_t(shift) * uint64_t(shape.ddq));
+  const int32_t u0 = int32_t(rng() % uint32_t(2 * limit + 1)) - limit;
+  const int32_t v = int32_t(rng() % uint32_t(2 * limit + 1)) - limit;
+  return BatchRowForm{int64_t(q), dq, u0, v};
+}
+
 TEST(RefinementKernels, EveryLevelRowEqualsScalar) {
   std::mt19937 rng(uint32_t(seed()) + 2);
   int count = 0;
@@ -275,24 +291,18 @@ TEST(RefinementKernels, EveryLevelRowsEqualsScalar) {
   ASSERT_GE(count, 1);
   int64_t centrePixels = 0, ringPixels = 0;
   for (int t = 0; t < 400; ++t) {
-    // a window's rows: one zone set, each row its own span, form, u0 and v (mostly within the lanes' bounds of
-    // |u|, |v| <= 200, sometimes past them, so that both ways of a kernel run)
-    // a window's rows: the zones of one line; each row the same parabola shifted by a few pixels, with its own
-    // span, u0 and v (mostly within the lanes' bounds of |u|, |v| <= 200, sometimes past them: both ways run)
-    const int rowsInWindow = 1 + int(rng() % 40), limit = t % 5 == 0 ? 400 : 200, step = 1 + int(rng() % 2);
+    // a window's rows: the zones of one line, each row its parabola shifted (batchRowForm), u0 and v mostly within
+    // the lanes' bounds and sometimes past them, batches past kRowBatch now and then: both ways of a kernel run
+    const int rowsInWindow = 1 + int(rng() % (t % 9 == 0 ? 40 : vision::kRowBatch));
+    const int limit = t % 5 == 0 ? 400 : 200, step = 1 + int(rng() % 2);
     const vision::LevelLine zones = makeLevelLine(rng, 60);
     const int width = 1 + int(rng() % (t % 4 == 0 ? 1280 : 90));
     std::vector<FormRow> rows;
     std::vector<vision::LevelRowSpan> spans;
     for (int i = 0; i < rowsInWindow; ++i) rows.emplace_back(rng, t + i, step, width);
     for (const FormRow& row : rows) {
-      const int64_t shift = int64_t(rng() % 61) - 30;
-      const uint64_t q = uint64_t(zones.q0) + uint64_t(shift) * uint64_t(zones.dq0) +
-                         uint64_t(shift * (shift - 1) / 2) * uint64_t(zones.ddq);
-      const int64_t dq = int64_t(uint64_t(zones.dq0) + uint64_t(shift) * uint64_t(zones.ddq));
-      const int32_t u0 = int32_t(rng() % uint32_t(2 * limit + 1)) - limit;
-      const int32_t v = int32_t(rng() % uint32_t(2 * limit + 1)) - limit;
-      spans.push_back(vision::LevelRowSpan{row.bytes.data(), int64_t(q), dq, row.lo, row.hi, u0, v});
+      const BatchRowForm f = batchRowForm(rng, zones, limit);
+      spans.push_back(vision::LevelRowSpan{row.bytes.data(), f.q, f.dq, row.lo, row.hi, f.u0, f.v});
     }
     vision::refine::PlaneSums c0, r0;
     all[0].levelRows(step, width, zones, spans.data(), int(spans.size()), c0, r0);
@@ -319,9 +329,9 @@ TEST(RefinementKernels, EveryWeightRowsEqualsScalar) {
   ASSERT_GE(count, 1);
   int64_t innerPixels = 0, weighted = 0;
   for (int t = 0; t < 400; ++t) {
-    // as EveryLevelRowsEqualsScalar: one parabola shifted from row to row, u0 and v mostly within the lanes'
-    // bounds, lines whose 1/(C - R) or C are too wide for the lanes, batches past 32 rows now and then
-    const int rowsInWindow = 1 + int(rng() % (t % 9 == 0 ? 40 : 32)), limit = t % 5 == 0 ? 400 : 200;
+    // as EveryLevelRowsEqualsScalar, and lines whose 1/(C - R) or C are too wide for the lanes
+    const int rowsInWindow = 1 + int(rng() % (t % 9 == 0 ? 40 : vision::kRowBatch));
+    const int limit = t % 5 == 0 ? 400 : 200;
     const int step = 1 + int(rng() % 2);
     const vision::LevelLine shape = makeLevelLine(rng, 60);
     vision::WeightForm zones{0, 0, shape.ddq, shape.tRingHi, shape.tSurHi};
@@ -332,18 +342,13 @@ TEST(RefinementKernels, EveryWeightRowsEqualsScalar) {
     std::vector<vision::WeightRowSpan> spans;
     std::uniform_int_distribution<int64_t> level(-(40 << 16), 300 << 16), slope(-(4 << 16), 4 << 16);
     for (const FormRow& row : rows) {
-      const int64_t shift = int64_t(rng() % 61) - 30;
-      const uint64_t q = uint64_t(shape.q0) + uint64_t(shift) * uint64_t(shape.dq0) +
-                         uint64_t(shift * (shift - 1) / 2) * uint64_t(shape.ddq);
-      const int64_t dq = int64_t(uint64_t(shape.dq0) + uint64_t(shift) * uint64_t(shape.ddq));
+      const BatchRowForm f = batchRowForm(rng, shape, limit);
       vision::WeightLine line{level(rng), slope(rng), int64_t(rng() % 400000) - 200000,
                               int64_t(rng() % 40000000) - 20000000};
       if (t % 7 == 0) line.invLo = (rng() % 2 ? 1 : -1) * (int64_t(1) << (21 + rng() % 4));
       // C past int32
       if (t % 11 == 0) line.cLo = (rng() % 2 ? 1 : -1) * ((int64_t(1) << 31) + int64_t(rng() % 1000000));
-      const int32_t u0 = int32_t(rng() % uint32_t(2 * limit + 1)) - limit;
-      const int32_t v = int32_t(rng() % uint32_t(2 * limit + 1)) - limit;
-      spans.push_back(vision::WeightRowSpan{row.bytes.data(), line, int64_t(q), dq, row.lo, row.hi, u0, v});
+      spans.push_back(vision::WeightRowSpan{row.bytes.data(), line, f.q, f.dq, row.lo, row.hi, f.u0, f.v});
     }
     vision::refine::WeightSums s0;
     all[0].weightRows(step, width, zones, spans.data(), int(spans.size()), s0);
