@@ -55,13 +55,6 @@ void weightRow(const uint8_t* row, int stepBytes, int lo, int hi, int64_t u0, We
 
 }  // namespace
 
-void rowFormAt(const Ellipse& e, int y, int x, int64_t& q, int64_t& dq) {
-  const uint64_t dy = uint64_t(int64_t(y) * 256 - e.myQ8), dx = uint64_t(int64_t(x) * 256 - e.mxQ8);
-  const uint64_t cyy = uint64_t(e.cyy), lin = uint64_t(-2 * e.cxy) * dy;
-  q = int64_t(cyy * dx * dx + lin * dx + uint64_t(e.cxx) * dy * dy);
-  dq = int64_t(cyy * (512 * dx + 65536) + 256 * lin);
-}
-
 int64_t formThreshold(const Ellipse& e, int64_t s2Q16) { return int64_t((Int128(4 * s2Q16) * e.det) >> 8); }
 
 bool rowRange(const Ellipse& e, int64_t s2Q16, int height, int& y0, int& y1) {
@@ -84,23 +77,6 @@ bool rowSpan(const Ellipse& e, int y, int64_t s2Q16, int width, int& lo, int& hi
   lo = int(std::max<int64_t>(0, floorDiv(c - hw, 256) - 1));
   hi = int(std::min<int64_t>(width - 1, floorDiv(c + hw, 256) + 1));
   return lo <= hi;
-}
-
-int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16) {
-  if (diffQ16 >= 0 && diffQ16 < minDiffQ16) diffQ16 = minDiffQ16;
-  if (diffQ16 < 0 && diffQ16 > -minDiffQ16) diffQ16 = -minDiffQ16;
-  return (int64_t(1) << 36) / diffQ16;
-}
-
-InverseLine inverseLine(const Plane& c, const Plane& r, int64_t ulo, int64_t uhi, int64_t v, int64_t minDiffQ16) {
-  // 1/(C - R) varies slowly (illumination): its tangent at the span's middle, one division a row
-  const int64_t um = (ulo + uhi) >> 1;
-  const int64_t diff = c.at(um, v) - r.at(um, v);
-  const int64_t inv = inverseQ20(diff, minDiffQ16);
-  const bool clamped = diff < minDiffQ16 && diff > -minDiffQ16;
-  // d(2^36 / d)/du = -(dd 2^36 / d^2) = -dd inv^2 / 2^36 per px, Q16: -(dd inv^2) >> 20 (|inv| <= 2^36 / minDiff)
-  const int64_t step = clamped ? 0 : -int64_t((Int128(c.b - r.b) * inv * inv) >> 20);
-  return InverseLine{inv - int64_t((Int128(um - ulo) * step) >> 16), step};
 }
 
 namespace {

@@ -92,7 +92,13 @@ int64_t formThreshold(const Ellipse& e, int64_t s2Q16);
 /// The quadratic form of row y at pixel x, q(x) = cyy dx^2 - 2 cxy dy dx + cxx dy^2 (dx = 256 x - mx, dy = 256 y -
 /// my; px^4 Q24), and its step q(x+1) - q(x) (whose own step is cyy << 17), in wrapping 64-bit arithmetic: the
 /// true values' bits where they fit int64, as they do for every refined window.
-void rowFormAt(const Ellipse& e, int y, int x, int64_t& q, int64_t& dq);
+/// (Inline: it is a row's set-up, where a call costs about as much as the products.)
+inline void rowFormAt(const Ellipse& e, int y, int x, int64_t& q, int64_t& dq) {
+  const uint64_t dy = uint64_t(int64_t(y) * 256 - e.myQ8), dx = uint64_t(int64_t(x) * 256 - e.mxQ8);
+  const uint64_t cyy = uint64_t(e.cyy), lin = uint64_t(-2 * e.cxy) * dy;
+  q = int64_t(cyy * dx * dx + lin * dx + uint64_t(e.cxx) * dy * dy);
+  dq = int64_t(cyy * (512 * dx + 65536) + 256 * lin);
+}
 
 /// Rows [y0, y1] the ellipse of normalised radius^2 s2 can reach, clipped to the frame.
 bool rowRange(const Ellipse& e, int64_t s2Q16, int height, int& y0, int& y1);
@@ -134,7 +140,11 @@ struct SpanStepper {
 };
 
 /// 1 / (C - R) in Q20 (C - R in grey Q16), kept away from zero by `minDiff` with the sign of the contrast.
-int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16);
+inline int64_t inverseQ20(int64_t diffQ16, int64_t minDiffQ16) {
+  if (diffQ16 >= 0 && diffQ16 < minDiffQ16) diffQ16 = minDiffQ16;
+  if (diffQ16 < 0 && diffQ16 > -minDiffQ16) diffQ16 = -minDiffQ16;
+  return (int64_t(1) << 36) / diffQ16;
+}
 
 /// Level sums: `centre` over s <= core and surroundLo <= s <= surroundHi, `ring` over ringLo <= s <= ringHi
 /// (pixels of each row's rowSpan at surroundHi, zones by the exact form; rows by w.levelStride). Added into the
@@ -154,7 +164,17 @@ void levelSumsPerPixel(const LumaView& img, const Window& w, PlaneSums& centre, 
 struct InverseLine {
   int64_t invLo, invStepQ16;
 };
-InverseLine inverseLine(const Plane& c, const Plane& r, int64_t ulo, int64_t uhi, int64_t v, int64_t minDiffQ16);
+inline InverseLine inverseLine(const Plane& c, const Plane& r, int64_t ulo, int64_t uhi, int64_t v,
+                               int64_t minDiffQ16) {
+  // 1/(C - R) varies slowly (illumination): its tangent at the span's middle, one division a row
+  const int64_t um = (ulo + uhi) >> 1;
+  const int64_t diff = c.at(um, v) - r.at(um, v);
+  const int64_t inv = inverseQ20(diff, minDiffQ16);
+  const bool clamped = diff < minDiffQ16 && diff > -minDiffQ16;
+  // d(2^36 / d)/du = -(dd 2^36 / d^2) = -dd inv^2 / 2^36 per px, Q16: -(dd inv^2) >> 20 (|inv| <= 2^36 / minDiff)
+  const int64_t step = clamped ? 0 : -int64_t((Int128(c.b - r.b) * inv * inv) >> 20);
+  return InverseLine{inv - int64_t((Int128(um - ulo) * step) >> 16), step};
+}
 
 /// Weight sums with ring-ness w = clamp((C - I) / (C - R), 0, 1) (Q12), C and R the planes, over s <= outer
 /// (ring sums) and s <= inner (inner sums), rows by w.weightStride; 1/(C - R) by inverseLine on each row's span.
