@@ -3,7 +3,9 @@
 // detect = front end (in windows) + recognition + pose, plus the window prediction in tracking mode. The frames are
 // rendered first (two threads), then timed on this thread: each frame's detect is repeated `reps` times and the
 // fastest kept (the machine is shared; the fastest run is the one least disturbed). The predictor is fed as the
-// frame loop feeds it: from the tracked result on a hit, else from the full-frame search (a fallback).
+// frame loop feeds it: from the tracked result on a hit, else from the full-frame search (a fallback). Last, a second
+// pass runs each frame once with nothing between frames (frameLoopPass): the frame's pixels come from memory, as a
+// frame from the grabber does.
 //
 //   build/host/bin/tracking_bench [--scenario FILE.json] [--frames N] [--reps R]
 #include <algorithm>
@@ -68,6 +70,41 @@ struct Series {
                 t.p50, q.p50, p.p50);
   }
 };
+
+/// Each frame once, as the frame loop runs it: the windows when tracking, the full frame when not or when they
+/// failed, and nothing else between frames (the measurement above also searches every frame in full, which leaves
+/// the caches and branch history of the full-frame search to the next tracked frame).
+void frameLoopPass(const std::vector<arreg::sim::Image>& images, double periodNs, arreg::test::TrackingHarness& h) {
+  std::vector<double> hits, full, all, thr, lab, pair, ref;
+  for (std::size_t k = 0; k < images.size(); ++k) {
+    const arreg::sim::Image& im = images[k];
+    const arreg::vision::LumaView luma{im.pixels.data(), im.width, im.height, im.width, 1};
+    const uint64_t ns = uint64_t(double(k) * periodNs);
+    DetectTimes t;
+    const bool hit = h.tracked(luma, ns, t);
+    double us = double(t.total()) * 1e-3;
+    if (hit) {
+      hits.push_back(us);
+      const arreg::track::RoiFrontEndStats& rs = h.roiStats();
+      thr.push_back(double(rs.thresholdNs) * 1e-3);
+      lab.push_back(double(rs.labellingNs) * 1e-3);
+      pair.push_back(double(rs.pairingNs) * 1e-3);
+      ref.push_back(double(rs.refinementNs) * 1e-3);
+    } else {
+      DetectTimes f;
+      (void)h.full(luma, f);
+      us += double(f.total()) * 1e-3;
+      full.push_back(us);
+    }
+    all.push_back(us);
+    h.observe(ns);
+  }
+  const Dist a = dist(hits), b = dist(full), c = dist(all);
+  std::printf("each frame once, nothing between frames: tracking hits %zu median %.2f p95 %.2f us (windowed threshold "
+              "%.2f, labelling %.2f, pairing+merge %.2f, refinement %.2f); other frames %zu median %.2f us; mean per "
+              "frame %.1f us\n", a.n, a.p50, a.p95, dist(thr).p50, dist(lab).p50, dist(pair).p50, dist(ref).p50, b.n,
+              b.p50, c.mean);
+}
 
 }  // namespace
 
@@ -166,5 +203,7 @@ int main(int argc, char** argv) {
   std::printf("speed-up, median full frame / median tracking mode: %.1fx\n", t.p50 > 0 ? f.p50 / t.p50 : 0.0);
   std::printf("session detect per frame as the frame loop runs it: mean %.1f us (full frame: mean %.1f us), %.1fx\n",
               s.mean, f.mean, s.mean > 0 ? f.mean / s.mean : 0.0);
+  auto loopHarness = std::make_unique<arreg::test::TrackingHarness>(setup->target, setup->loop.camera, setup->loop.roi);
+  frameLoopPass(images, periodNs, *loopHarness);
   return 0;
 }
