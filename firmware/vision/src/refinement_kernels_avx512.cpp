@@ -88,7 +88,8 @@ struct LevelLanes16 {
 /// |u| <= kMaxLaneU keeps a row's totals within int32 (u^2 1280 < 2^31), as in the AVX2 kernel.
 constexpr int64_t kMaxLaneU = 1000;
 
-ARREG_AVX512 void storeTotals(const LevelLanes16& c, const LevelLanes16& r, LevelTotals& centre, LevelTotals& ring) {
+ARREG_AVX512_INLINE void storeTotals(const LevelLanes16& c, const LevelLanes16& r, LevelTotals& centre,
+                                     LevelTotals& ring) {
   const __m256i v[8] = {fold(c.n), fold(c.su), fold(c.suu), fold(c.si), fold(c.sui), fold(r.n), fold(r.su),
                         fold(r.suu)};
   alignas(32) int32_t t[8];
@@ -202,7 +203,7 @@ struct ZoneBatch16 {
     rowSu = rowSi = _mm512_setzero_si512();
     rowN = 0;
   }
-  ARREG_AVX512 void addTo(refine::PlaneSums& p) const {
+  ARREG_AVX512_INLINE void addTo(refine::PlaneSums& p) const {
     p.n += n;
     p.su += sumLanes16(su);
     p.sv += sv;
