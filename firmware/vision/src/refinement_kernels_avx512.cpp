@@ -241,13 +241,13 @@ ARREG_AVX512 void levelRowsAvx512(int stepBytes, int width, const LevelLine& zon
   r.addTo(ring);
 }
 
-/// The ring-ness weights of sixteen pixels k..k+15 of a row (WeightLine) in 32-bit lanes, k stepped by sixteen, as
+/// The ring-ness weights of sixteen pixels k..k+15 of a row (WeightLine) in 32-bit lanes, stepped by sixteen, as
 /// the AVX2 kernel's WeightLanes (the true values mod 2^32, which fitsLanes keeps in range).
 struct WeightLanes16 {
-  __m512i k, cAt, cStep16, invA, invB, invA16, invB16;
+  __m512i cAt, cStep16, invA, invB, invA16, invB16;
   ARREG_AVX512_INLINE explicit WeightLanes16(const WeightLine& l) {
     const uint32_t cStep = uint32_t(uint64_t(l.cStep));
-    k = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512i k = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     cAt = _mm512_add_epi32(_mm512_set1_epi32(int32_t(uint32_t(uint64_t(l.cLo)))),
                            _mm512_mullo_epi32(k, _mm512_set1_epi32(int32_t(cStep))));
     cStep16 = _mm512_set1_epi32(int32_t(cStep * 16u));
@@ -269,7 +269,6 @@ struct WeightLanes16 {
     return _mm512_min_epi32(_mm512_max_epi32(p, _mm512_setzero_si512()), _mm512_set1_epi32(4096));
   }
   ARREG_AVX512_INLINE void step() {
-    k = _mm512_add_epi32(k, _mm512_set1_epi32(16));
     cAt = _mm512_add_epi32(cAt, cStep16);
     invA = _mm512_add_epi32(invA, invA16);
     invB = _mm512_add_epi32(invB, invB16);
