@@ -97,13 +97,17 @@ bool WindowThreshold::sameBits(int tx, int ty, int a, int b) const {
 void WindowThreshold::tileThresholds(const vision::Params& p) {
   const int minLo4 = 4 * int(p.minTileContrast);
   const int minHi4 = 4 * std::max(int(p.minTileContrast), int(p.noiseFloorFactor) * kMaxNoiseFloor);
-  neighbourhoodRanges();
+  rowRanges();  // the 3x3 neighbourhood separably: along the rows there, down three rows here
   for (int ty = 0; ty < tilesY_; ++ty) {
+    const int sy = statY_ + ty;
+    const std::size_t up = std::size_t(std::max(sy - 1, 0)) * kMaxStatTiles, at = std::size_t(sy) * kMaxStatTiles,
+                      down = std::size_t(std::min(sy + 1, statTilesY_ - 1)) * kMaxStatTiles;
     for (int tx = 0; tx < tilesX_; ++tx) {
-      const std::size_t own = std::size_t(statY_ + ty) * kMaxStatTiles + std::size_t(statX_ + tx);
-      const int ownLo = min4_[own], ownHi = max4_[own];
+      const std::size_t i = std::size_t(statX_ + tx);
+      const int ownLo = min4_[at + i], ownHi = max4_[at + i];
+      const int lo = std::min({rowLo_[up + i], rowLo_[at + i], rowLo_[down + i]});
+      const int hi = std::max({rowHi_[up + i], rowHi_[at + i], rowHi_[down + i]});
       const std::size_t k = std::size_t(ty) * kMaxTiles + tx;
-      const int lo = nearLo_[k], hi = nearHi_[k];
       const bool edge = hi - lo >= minHi4 && (hi - lo) * 100 >= hi * int(p.minTileContrastPercent);
       if (!edge) {  // no edge, or not for every noise floor: the full frame's threshold may come from elsewhere
         mid_[k] = white_[k] = uint8_t((lo + hi) / 8);
@@ -121,29 +125,15 @@ void WindowThreshold::tileThresholds(const vision::Params& p) {
   }
 }
 
-/// The least min and greatest max over each window tile's 3x3 statistics tiles (clipped to the statistics grid),
-/// separably: along each statistics row first (rowLo_, rowHi_), then down the three rows.
-void WindowThreshold::neighbourhoodRanges() {
-  const int xa = std::max(statX_ - 1, 0), xb = std::min(statX_ + tilesX_, statTilesX_ - 1);  // columns used
+/// min4_ and max4_ of each statistics tile and its left and right neighbours (clipped to the grid), in the window
+/// tiles' columns and the rows their 3x3 neighbourhoods reach: tileThresholds takes three rows of these.
+void WindowThreshold::rowRanges() {
   for (int j = std::max(statY_ - 1, 0); j <= std::min(statY_ + tilesY_, statTilesY_ - 1); ++j) {
     const std::size_t r = std::size_t(j) * kMaxStatTiles;
-    for (int i = xa; i <= xb; ++i) {
-      const int l = std::max(i - 1, 0), h = std::min(i + 1, statTilesX_ - 1);
-      uint16_t lo = min4_[r + i], hi = max4_[r + i];
-      lo = std::min({lo, min4_[r + l], min4_[r + h]});
-      hi = std::max({hi, max4_[r + l], max4_[r + h]});
-      rowLo_[r + i] = lo;
-      rowHi_[r + i] = hi;
-    }
-  }
-  for (int ty = 0; ty < tilesY_; ++ty) {
-    const int sy = statY_ + ty;
-    const std::size_t up = std::size_t(std::max(sy - 1, 0)) * kMaxStatTiles, at = std::size_t(sy) * kMaxStatTiles,
-                      down = std::size_t(std::min(sy + 1, statTilesY_ - 1)) * kMaxStatTiles;
-    for (int tx = 0; tx < tilesX_; ++tx) {
-      const std::size_t i = std::size_t(statX_ + tx), k = std::size_t(ty) * kMaxTiles + tx;
-      nearLo_[k] = std::min({rowLo_[up + i], rowLo_[at + i], rowLo_[down + i]});
-      nearHi_[k] = std::max({rowHi_[up + i], rowHi_[at + i], rowHi_[down + i]});
+    for (int i = statX_; i < statX_ + tilesX_; ++i) {
+      const std::size_t l = r + std::size_t(std::max(i - 1, 0)), h = r + std::size_t(std::min(i + 1, statTilesX_ - 1));
+      rowLo_[r + i] = std::min({min4_[l], min4_[r + i], min4_[h]});
+      rowHi_[r + i] = std::max({max4_[l], max4_[r + i], max4_[h]});
     }
   }
 }

@@ -51,7 +51,7 @@ class WindowThreshold {
  private:
   void tileStats(int sx0, int sy0, int sx1, int sy1);
   void tileThresholds(const vision::Params& p);
-  void neighbourhoodRanges();
+  void rowRanges();
   bool sameBits(int tx, int ty, int a, int b) const;
   void compare(const std::array<uint8_t, kMaxTiles * kMaxTiles>& thr, vision::PackedMask& out);
 
@@ -62,7 +62,6 @@ class WindowThreshold {
   bool maskDone_ = false, whiteDone_ = false;
   std::array<uint16_t, kMaxStatTiles * kMaxStatTiles> min4_{}, max4_{};  ///< 4x grey, statistics grid
   std::array<uint16_t, kMaxStatTiles * kMaxStatTiles> rowLo_{}, rowHi_{};  ///< min4_, max4_ over 3 along a row
-  std::array<uint16_t, kMaxTiles * kMaxTiles> nearLo_{}, nearHi_{};         ///< over 3x3, window grid
   std::array<uint8_t, kMaxTiles * kMaxTiles> mid_{}, white_{}, edge_{};  ///< window grid, row stride kMaxTiles
   vision::PackedMask mask_, whiteMask_;
   std::array<uint8_t, vision::kCompareScratchBytes> scratch_{};  ///< the mask kernel's workspace
