@@ -253,6 +253,25 @@ BatchRowForm batchRowForm(std::mt19937& rng, const vision::LevelLine& shape, int
   return BatchRowForm{int64_t(q), dq, u0, v};
 }
 
+/// A window's rows for LevelRowsFn / WeightRowsFn: up to kRowBatch of them (past it now and then), with a frame's
+/// step and width, one line's shape for their parabolas (batchRowForm), and u0 and v within `limit`: mostly the
+/// AVX-512 lanes' 200, sometimes past it, so that both ways of a kernel run.
+struct Batch {
+  int limit = 0, step = 0, width = 0;
+  vision::LevelLine shape;
+  std::vector<FormRow> rows;
+};
+Batch drawBatch(std::mt19937& rng, int t) {
+  Batch b;
+  const int n = 1 + int(rng() % (t % 9 == 0 ? 40 : vision::kRowBatch));
+  b.limit = t % 5 == 0 ? 400 : 200;
+  b.step = 1 + int(rng() % 2);
+  b.shape = makeLevelLine(rng, 60);
+  b.width = 1 + int(rng() % (t % 4 == 0 ? 1280 : 90));
+  for (int i = 0; i < n; ++i) b.rows.emplace_back(rng, t + i, b.step, b.width);
+  return b;
+}
+
 TEST(RefinementKernels, EveryLevelRowEqualsScalar) {
   std::mt19937 rng(uint32_t(seed()) + 2);
   int count = 0;
@@ -291,17 +310,12 @@ TEST(RefinementKernels, EveryLevelRowsEqualsScalar) {
   ASSERT_GE(count, 1);
   int64_t centrePixels = 0, ringPixels = 0;
   for (int t = 0; t < 400; ++t) {
-    // a window's rows: the zones of one line, each row its parabola shifted (batchRowForm), u0 and v mostly within
-    // the lanes' bounds and sometimes past them, batches past kRowBatch now and then: both ways of a kernel run
-    const int rowsInWindow = 1 + int(rng() % (t % 9 == 0 ? 40 : vision::kRowBatch));
-    const int limit = t % 5 == 0 ? 400 : 200, step = 1 + int(rng() % 2);
-    const vision::LevelLine zones = makeLevelLine(rng, 60);
-    const int width = 1 + int(rng() % (t % 4 == 0 ? 1280 : 90));
-    std::vector<FormRow> rows;
+    const Batch b = drawBatch(rng, t);
+    const vision::LevelLine& zones = b.shape;  // the zones of one line
+    const int step = b.step, width = b.width;
     std::vector<vision::LevelRowSpan> spans;
-    for (int i = 0; i < rowsInWindow; ++i) rows.emplace_back(rng, t + i, step, width);
-    for (const FormRow& row : rows) {
-      const BatchRowForm f = batchRowForm(rng, zones, limit);
+    for (const FormRow& row : b.rows) {
+      const BatchRowForm f = batchRowForm(rng, zones, b.limit);
       spans.push_back(vision::LevelRowSpan{row.bytes.data(), f.q, f.dq, row.lo, row.hi, f.u0, f.v});
     }
     vision::refine::PlaneSums c0, r0;
@@ -330,19 +344,15 @@ TEST(RefinementKernels, EveryWeightRowsEqualsScalar) {
   int64_t innerPixels = 0, weighted = 0;
   for (int t = 0; t < 400; ++t) {
     // as EveryLevelRowsEqualsScalar, and lines whose 1/(C - R) or C are too wide for the lanes
-    const int rowsInWindow = 1 + int(rng() % (t % 9 == 0 ? 40 : vision::kRowBatch));
-    const int limit = t % 5 == 0 ? 400 : 200;
-    const int step = 1 + int(rng() % 2);
-    const vision::LevelLine shape = makeLevelLine(rng, 60);
+    const Batch b = drawBatch(rng, t);
+    const vision::LevelLine& shape = b.shape;
+    const int step = b.step, width = b.width;
     vision::WeightForm zones{0, 0, shape.ddq, shape.tRingHi, shape.tSurHi};
     if (rng() % 8 == 0) std::swap(zones.tIn, zones.tOut);
-    const int width = 1 + int(rng() % (t % 4 == 0 ? 1280 : 90));
-    std::vector<FormRow> rows;
-    for (int i = 0; i < rowsInWindow; ++i) rows.emplace_back(rng, t + i, step, width);
     std::vector<vision::WeightRowSpan> spans;
     std::uniform_int_distribution<int64_t> level(-(40 << 16), 300 << 16), slope(-(4 << 16), 4 << 16);
-    for (const FormRow& row : rows) {
-      const BatchRowForm f = batchRowForm(rng, shape, limit);
+    for (const FormRow& row : b.rows) {
+      const BatchRowForm f = batchRowForm(rng, shape, b.limit);
       vision::WeightLine line{level(rng), slope(rng), int64_t(rng() % 400000) - 200000,
                               int64_t(rng() % 40000000) - 20000000};
       if (t % 7 == 0) line.invLo = (rng() % 2 ? 1 : -1) * (int64_t(1) << (21 + rng() % 4));
