@@ -65,6 +65,12 @@ struct FormLanes16 {
     const __mmask8 b = _mm512_mask_cmple_epi64_mask(_mm512_cmpge_epi64_mask(qb, lo), qb, hi);
     return _mm512_kunpackb(b, a);
   }
+  /// The sixteen pixels with lo <= q <= lo + width, as the one unsigned compare q - lo <= width (q - lo does not
+  /// wrap: nestedZones).
+  ARREG_AVX512_INLINE __mmask16 inWidth(__m512i lo, __m512i width) const {
+    return _mm512_kunpackb(_mm512_cmple_epu64_mask(_mm512_sub_epi64(qb, lo), width),
+                           _mm512_cmple_epu64_mask(_mm512_sub_epi64(qa, lo), width));
+  }
   ARREG_AVX512_INLINE void step() {
     qa = _mm512_add_epi64(qa, da);
     qb = _mm512_add_epi64(qb, db);
@@ -98,24 +104,34 @@ ARREG_AVX512_INLINE void storeTotals(const LevelLanes16& c, const LevelLanes16& 
   ring = LevelTotals{t[5], t[6], t[7], sumLanes(fold(r.si)), sumLanes(fold(r.sui))};
 }
 
-/// The zones' thresholds as vectors.
+/// The zones' thresholds as vectors, and the ranges' widths hi - lo for nested zones (nestedZones).
 struct ZoneThresholds16 {
-  __m512i tCore, tRingLo, tRingHi, tSurLo, tSurHi;
+  __m512i tCore, tRingLo, tRingHi, tSurLo, tSurHi, ringWidth, surWidth;
+  bool nested;
   ARREG_AVX512_INLINE explicit ZoneThresholds16(const LevelLine& l)
       : tCore(_mm512_set1_epi64(l.tCore)), tRingLo(_mm512_set1_epi64(l.tRingLo)),
         tRingHi(_mm512_set1_epi64(l.tRingHi)), tSurLo(_mm512_set1_epi64(l.tSurLo)),
-        tSurHi(_mm512_set1_epi64(l.tSurHi)) {}
-  /// The valid pixels of the centre zone (cm) and of the ring zone (rm) of the form's sixteen.
+        tSurHi(_mm512_set1_epi64(l.tSurHi)), ringWidth(_mm512_set1_epi64(int64_t(uint64_t(l.tRingHi - l.tRingLo)))),
+        surWidth(_mm512_set1_epi64(int64_t(uint64_t(l.tSurHi - l.tSurLo)))), nested(nestedZones(l)) {}
+  /// The valid pixels of the centre zone (cm) and of the ring zone (rm) of the form's sixteen. Nested zones take
+  /// six compares where the general test takes ten: the compares into mask registers bound the loop (a step
+  /// without them takes under half the time).
+  template <bool kNested>
   ARREG_AVX512_INLINE void classify(const FormLanes16& f, __mmask16 valid, __mmask16& cm, __mmask16& rm) const {
-    cm = __mmask16(valid & (f.atMost(tCore) | f.within(tSurLo, tSurHi)));
-    rm = __mmask16(valid & ~cm & f.within(tRingLo, tRingHi));
+    if constexpr (kNested) {
+      cm = __mmask16(valid & (f.atMost(tCore) | f.inWidth(tSurLo, surWidth)));
+      rm = __mmask16(valid & f.inWidth(tRingLo, ringWidth));
+    } else {
+      cm = __mmask16(valid & (f.atMost(tCore) | f.within(tSurLo, tSurHi)));
+      rm = __mmask16(valid & ~cm & f.within(tRingLo, tRingHi));
+    }
   }
 };
 
 /// Adds pixels lo..hi of a row into the zones c and r (LevelLanes16, or a batch's ZoneBatch16), with
 /// levelRowScalar's classification (centre when q <= tCore or tSurLo <= q <= tSurHi, else ring when tRingLo <= q
 /// <= tRingHi), sixteen a step. No branch depends on a pixel.
-template <class Zone>
+template <bool kNested, class Zone>
 ARREG_AVX512_INLINE void levelRowLanes(const uint8_t* row, int stepBytes, int lo, int hi, int64_t u0, int64_t q0,
                                        int64_t dq0, int64_t ddq, const ZoneThresholds16& t, Zone& c, Zone& r) {
   FormLanes16 f(q0, dq0, ddq);
@@ -127,7 +143,7 @@ ARREG_AVX512_INLINE void levelRowLanes(const uint8_t* row, int stepBytes, int lo
   for (int k = 0; k < n; k += 16) {
     const __mmask16 valid = validLanes(k, n);
     __mmask16 cm, rm;
-    t.classify(f, valid, cm, rm);
+    t.classify<kNested>(f, valid, cm, rm);
     const __m512i g = loadLuma16(row, stepBytes, lo + k, valid), ug = _mm512_mullo_epi32(u, g);
     c.add(cm, u, uu, g, ug);
     r.add(rm, u, uu, g, ug);
@@ -149,7 +165,12 @@ ARREG_AVX512 void levelRowAvx512(const uint8_t* row, int stepBytes, int width, i
     return;
   }
   LevelLanes16 c = zeroLevelLanes(), r = zeroLevelLanes();
-  levelRowLanes(row, stepBytes, lo, hi, u0, l.q0, l.dq0, l.ddq, ZoneThresholds16(l), c, r);
+  const ZoneThresholds16 t(l);
+  if (t.nested) {
+    levelRowLanes<true>(row, stepBytes, lo, hi, u0, l.q0, l.dq0, l.ddq, t, c, r);
+  } else {
+    levelRowLanes<false>(row, stepBytes, lo, hi, u0, l.q0, l.dq0, l.ddq, t, c, r);
+  }
   storeTotals(c, r, centre, ring);
 }
 
@@ -221,6 +242,18 @@ ARREG_AVX512_INLINE ZoneBatch16 zeroZoneBatch() {
   return ZoneBatch16{z, z, z, z, z, z, z, z};
 }
 
+/// The rows of a batch into the zones' batch sums.
+template <bool kNested>
+ARREG_AVX512_INLINE void levelBatchLanes(int stepBytes, int64_t ddq, const ZoneThresholds16& t,
+                                         const LevelRowSpan* rows, int count, ZoneBatch16& c, ZoneBatch16& r) {
+  for (int i = 0; i < count; ++i) {
+    const LevelRowSpan& s = rows[i];
+    levelRowLanes<kNested>(s.row, stepBytes, s.lo, s.hi, s.u0, s.q0, s.dq0, ddq, t, c, r);
+    c.endRow(s.v);
+    r.endRow(s.v);
+  }
+}
+
 /// The level rows of a batch with their sums in lanes throughout: no reduction a row, and per row only the two
 /// v-weighted lane sums of each zone and three scalar sums. No branch depends on a pixel.
 ARREG_AVX512 void levelRowsAvx512(int stepBytes, int width, const LevelLine& zones, const LevelRowSpan* rows,
@@ -231,11 +264,10 @@ ARREG_AVX512 void levelRowsAvx512(int stepBytes, int width, const LevelLine& zon
   }
   const ZoneThresholds16 t(zones);
   ZoneBatch16 c = zeroZoneBatch(), r = zeroZoneBatch();
-  for (int i = 0; i < count; ++i) {
-    const LevelRowSpan& s = rows[i];
-    levelRowLanes(s.row, stepBytes, s.lo, s.hi, s.u0, s.q0, s.dq0, zones.ddq, t, c, r);
-    c.endRow(s.v);
-    r.endRow(s.v);
+  if (t.nested) {
+    levelBatchLanes<true>(stepBytes, zones.ddq, t, rows, count, c, r);
+  } else {
+    levelBatchLanes<false>(stepBytes, zones.ddq, t, rows, count, c, r);
   }
   c.addTo(centre);
   r.addTo(ring);

@@ -27,6 +27,16 @@ inline bool fitsLanes(const WeightLine& l, int64_t ka, int64_t kb) {
   return in(cAt(ka), kC) && in(cAt(kb), kC) && in(inv(ka), kInv) && in(inv(kb), kInv);
 }
 
+/// True when the level zones are nested and disjoint, tCore < tRingLo <= tRingHi < tSurLo <= tSurHi (every refined
+/// window's are: formThreshold grows with the normalised radius), and every threshold is within +-2^62. Then a
+/// pixel in the ring's range is never a centre pixel, so the kernels test the ring's range alone; and with |q| <=
+/// 2^62 (LevelLine) q - t cannot wrap, so a range lo <= q <= hi is the one unsigned compare q - lo <= hi - lo.
+inline bool nestedZones(const LevelLine& l) {
+  constexpr int64_t kLimit = int64_t(1) << 62;
+  const bool inLimits = l.tCore >= -kLimit && l.tSurHi <= kLimit;
+  return inLimits && l.tCore < l.tRingLo && l.tRingLo <= l.tRingHi && l.tRingHi < l.tSurLo && l.tSurLo <= l.tSurHi;
+}
+
 /// Adds the weights of pixels a..b (none when a > b) to w and wk (the scalar loop; the vector kernels' tails).
 void weightSpanScalar(const uint8_t* row, int stepBytes, int lo, int a, int b, const WeightLine& line, int64_t& w,
                       int64_t& wk);

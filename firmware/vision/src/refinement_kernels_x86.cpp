@@ -6,6 +6,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <type_traits>
 
 #include "refinement_kernels_x86.hpp"
 
@@ -176,40 +177,66 @@ struct ZoneCompare {
   }
 };
 
-/// The level row eight pixels a step: the form in FormLanes, the sums in 32-bit lanes. The pixels past hi in the
-/// last step are masked out. No branch depends on a pixel.
-ARREG_AVX2 void levelRowAvx2(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
-                             const LevelLine& l, LevelTotals& centre, LevelTotals& ring) {
-  if (u0 < -kMaxLaneU || u0 + (hi - lo) > kMaxLaneU) {
-    levelRowScalar(row, stepBytes, width, lo, hi, u0, l, centre, ring);
-    return;
+/// ZoneCompare for nested zones (nestedZones): a range lo <= q <= hi is the unsigned q - lo <= hi - lo, which
+/// AVX2's signed compare takes as (q - lo) ^ 2^63 <= (hi - lo) ^ 2^63, i.e. q + (2^63 - lo) against a constant:
+/// an add and a compare where the general test takes two compares and an or.
+struct NestedZoneCompare {
+  __m256i tCore, ringOffset, ringLimit, surOffset, surLimit;
+  ARREG_AVX2 explicit NestedZoneCompare(const LevelLine& l) {
+    constexpr uint64_t kSign = uint64_t(1) << 63;
+    tCore = _mm256_set1_epi64x(l.tCore);
+    ringOffset = _mm256_set1_epi64x(int64_t(kSign - uint64_t(l.tRingLo)));
+    ringLimit = _mm256_set1_epi64x(int64_t((uint64_t(l.tRingHi) - uint64_t(l.tRingLo)) ^ kSign));
+    surOffset = _mm256_set1_epi64x(int64_t(kSign - uint64_t(l.tSurLo)));
+    surLimit = _mm256_set1_epi64x(int64_t((uint64_t(l.tSurHi) - uint64_t(l.tSurLo)) ^ kSign));
   }
+  ARREG_AVX2 void classify(__m256i q, __m256i& notCentre, __m256i& notRing) const {
+    const __m256i outSur = _mm256_cmpgt_epi64(_mm256_add_epi64(q, surOffset), surLimit);
+    notCentre = _mm256_and_si256(_mm256_cmpgt_epi64(q, tCore), outSur);
+    notRing = _mm256_cmpgt_epi64(_mm256_add_epi64(q, ringOffset), ringLimit);
+  }
+};
+
+/// The level row eight pixels a step: the form in FormLanes, the sums in 32-bit lanes. The pixels past hi in the
+/// last step are masked out. No branch depends on a pixel. Nested zones (Zones = NestedZoneCompare) leave the ring
+/// test alone: a pixel in the ring's range is not a centre one.
+template <class Zones>
+ARREG_AVX2 inline void levelRowLanes(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
+                                     const LevelLine& l, const Zones& z, LevelTotals& centre, LevelTotals& ring) {
+  constexpr bool kNested = std::is_same_v<Zones, NestedZoneCompare>;
   FormLanes f(l.q0, l.dq0, l.ddq);
-  const ZoneCompare z{_mm256_set1_epi64x(l.tCore), _mm256_set1_epi64x(l.tRingLo), _mm256_set1_epi64x(l.tRingHi),
-                      _mm256_set1_epi64x(l.tSurLo), _mm256_set1_epi64x(l.tSurHi)};
-  const __m256i eight = _mm256_set1_epi32(8), sixtyFour = _mm256_set1_epi32(64), kEnd = _mm256_set1_epi32(hi - lo + 1);
-  __m256i k = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  __m256i u = _mm256_add_epi32(k, _mm256_set1_epi32(int32_t(u0)));
-  __m256i uu = _mm256_mullo_epi32(u, u);
+  const __m256i eight = _mm256_set1_epi32(8), uEnd = _mm256_set1_epi32(int32_t(u0 + (hi - lo) + 1));
+  __m256i u = _mm256_add_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(int32_t(u0)));
   const __m256i zero = _mm256_setzero_si256();
   LevelLanes c{zero, zero, zero, zero, zero}, r{zero, zero, zero, zero, zero};
   for (int x = lo; x <= hi; x += 8) {
     __m256i ncA, nrA, ncB, nrB;
     z.classify(f.qa, ncA, nrA);
     z.classify(f.qb, ncB, nrB);
-    const __m256i valid = _mm256_cmpgt_epi32(kEnd, k), notCentre = packLow(ncA, ncB);
+    const __m256i valid = _mm256_cmpgt_epi32(uEnd, u), notCentre = packLow(ncA, ncB), uu = _mm256_mullo_epi32(u, u);
     // centre: valid and not notCentre; ring: valid, notCentre (the reference's else) and not notRing
     const __m256i cm = _mm256_andnot_si256(notCentre, valid);
-    const __m256i rm = _mm256_andnot_si256(packLow(nrA, nrB), _mm256_and_si256(notCentre, valid));
+    const __m256i rm = _mm256_andnot_si256(packLow(nrA, nrB), kNested ? valid : _mm256_and_si256(notCentre, valid));
     const __m256i g = loadLuma8Safe(row, stepBytes, width, x), ug = _mm256_mullo_epi32(u, g);
     c.add(cm, u, uu, g, ug);
     r.add(rm, u, uu, g, ug);
     f.step();
-    uu = _mm256_add_epi32(uu, _mm256_add_epi32(_mm256_slli_epi32(u, 4), sixtyFour));  // (u + 8)^2
     u = _mm256_add_epi32(u, eight);
-    k = _mm256_add_epi32(k, eight);
   }
   storeTotals(c, r, centre, ring);
+}
+
+ARREG_AVX2 void levelRowAvx2(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
+                             const LevelLine& l, LevelTotals& centre, LevelTotals& ring) {
+  if (u0 < -kMaxLaneU || u0 + (hi - lo) > kMaxLaneU) {
+    levelRowScalar(row, stepBytes, width, lo, hi, u0, l, centre, ring);
+  } else if (nestedZones(l)) {
+    levelRowLanes(row, stepBytes, width, lo, hi, u0, l, NestedZoneCompare(l), centre, ring);
+  } else {
+    const ZoneCompare z{_mm256_set1_epi64x(l.tCore), _mm256_set1_epi64x(l.tRingLo), _mm256_set1_epi64x(l.tRingHi),
+                        _mm256_set1_epi64x(l.tSurLo), _mm256_set1_epi64x(l.tSurHi)};
+    levelRowLanes(row, stepBytes, width, lo, hi, u0, l, z, centre, ring);
+  }
 }
 
 /// weightRowByForm eight pixels a step from lo: the ranges by the form (FormLanes), the weights as weightVectors'
