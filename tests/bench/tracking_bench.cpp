@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
   const double periodNs = 1e9 / scenario.frameRateHz;
   auto harness = std::make_unique<arreg::test::TrackingHarness>(setup->target, setup->loop.camera, setup->loop.roi);
   Series full, tracked, fallback;
-  std::vector<double> perFrame, roiPixels, windows, roiThr, roiLab, roiPair, roiRef;
+  std::vector<double> perFrame, roiPixels, windows, masks, roiThr, roiLab, roiPair, roiRef;
   int hits = 0, fallbacks = 0;
   for (std::size_t k = 0; k < images.size(); ++k) {
     const arreg::sim::Image& im = images[k];
@@ -158,6 +158,7 @@ int main(int argc, char** argv) {
       if (harness->attempted()) {
         roiPixels.push_back(rs.pixels);
         windows.push_back(rs.windows);
+        masks.push_back(rs.masksLabelled);
         roiThr.push_back(double(rs.thresholdNs) * 1e-3);
         roiLab.push_back(double(rs.labellingNs) * 1e-3);
         roiPair.push_back(double(rs.pairingNs) * 1e-3);
@@ -196,7 +197,8 @@ int main(int argc, char** argv) {
   const Dist f = dist(full.total), t = dist(tracked.total), s = dist(perFrame);
   std::printf("tracking hits %d, fallbacks %d, full-frame only %zu\n", hits, fallbacks,
               images.size() - std::size_t(hits) - std::size_t(fallbacks));
-  std::printf("windows per tracked frame p50 %.0f, window pixels p50 %.0f (p95 %.0f) of %d\n", dist(windows).p50,
+  std::printf("windows per tracked frame p50 %.0f (masks labelled p50 %.0f), window pixels p50 %.0f (p95 %.0f) of %d\n",
+              dist(windows).p50, dist(masks).p50,
               dist(roiPixels).p50, dist(roiPixels).p95, images.empty() ? 0 : images[0].width * images[0].height);
   std::printf("windowed front end p50 per stage (fastest run): threshold %.2f, labelling %.2f, pairing+merge "
               "%.2f, refinement %.2f us\n", dist(roiThr).p50, dist(roiLab).p50, dist(roiPair).p50, dist(roiRef).p50);
