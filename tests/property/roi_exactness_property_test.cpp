@@ -186,5 +186,51 @@ TEST_F(RoiExactness, WindowEdgeTilesHaveTheFullFrameThresholds) {
   EXPECT_GT(edgeTiles, 0);
 }
 
+/// The masks of a search box inside a window are the window's masks cut to the box, bit for bit (the bits past
+/// the box's width in a row's last word clear, as labelling needs), and a tile exact for the box has the full
+/// frame's bits over its pixels in the box.
+TEST_F(RoiExactness, SearchBoxMasksAreTheWindowsMasksCut) {
+  std::mt19937 rng(seed_ + 2);
+  auto thr = std::make_unique<vision::ThresholdOutput>();
+  auto whole = std::make_unique<track::WindowThreshold>(), boxed = std::make_unique<track::WindowThreshold>();
+  vision::Params params = vision::Params::forGeometry(CccGeometry{});
+  std::uniform_int_distribution<int> tile(0, 100);
+  int boxes = 0, exactPixels = 0;
+  for (int n = 0; n < kScenes; ++n) {
+    const Scene s = makeScene(rng);
+    const vision::LumaView luma = vision::LumaView::grey(ConstGreyView{s.image.pixels.data(), kW, kH, kW});
+    ASSERT_TRUE(vision::run(vision::ThresholdInput{luma, &params}, *thr));
+    for (int k = 0; k < 8; ++k) {
+      const int tx0 = tile(rng) % thr->tilesX, ty0 = tile(rng) % thr->tilesY;
+      const int tx1 = std::min(thr->tilesX, tx0 + 1 + tile(rng) % 8), ty1 = std::min(thr->tilesY, ty0 + 1 + tile(rng) % 8);
+      const int x0 = tx0 * 16, y0 = ty0 * 16, x1 = std::min(kW, tx1 * 16), y1 = std::min(kH, ty1 * 16);
+      // a box inside the window: any first pixel of its first tile, any end in its last
+      const int bx0 = x0 + int(rng() % uint32_t(std::min(16, x1 - x0))), by0 = y0 + int(rng() % uint32_t(std::min(16, y1 - y0)));
+      const int bx1 = std::max(bx0 + 1, x1 - int(rng() % 16)), by1 = std::max(by0 + 1, y1 - int(rng() % 16));
+      whole->prepare(luma, x0, y0, x1, y1, params);
+      boxed->prepare(luma, x0, y0, x1, y1, bx0, by0, bx1, by1, params);
+      ++boxes;
+      for (const bool white : {false, true}) {
+        const vision::PackedMask& w = white ? whole->whiteMask() : whole->mask();
+        const vision::PackedMask& b = white ? boxed->whiteMask() : boxed->mask();
+        const vision::PackedMask& full = white ? thr->whiteCccMask : thr->mask;
+        ASSERT_EQ(b.width(), bx1 - bx0);
+        ASSERT_EQ(b.height(), by1 - by0);
+        for (int y = by0; y < by1; ++y) {
+          ASSERT_EQ(b.row(y - by0)[b.wordsPerRow() - 1] & ~b.lastWordMask(), 0u) << "bits past the box's width";
+          for (int x = bx0; x < bx1; ++x) {
+            ASSERT_EQ(b.get(x - bx0, y - by0), w.get(x - x0, y - y0)) << "scene " << n << " " << x << "," << y;
+            if (!boxed->edge((x - x0) / 16, (y - y0) / 16)) continue;
+            ++exactPixels;
+            ASSERT_EQ(b.get(x - bx0, y - by0), full.get(x, y)) << "scene " << n << " " << x << "," << y;
+          }
+        }
+      }
+    }
+  }
+  std::printf("boxes %d, exact pixels compared %d\n", boxes, exactPixels);
+  EXPECT_GT(exactPixels, 0);
+}
+
 }  // namespace
 }  // namespace arreg

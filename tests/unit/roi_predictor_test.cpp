@@ -88,6 +88,30 @@ TEST(RoiPredictor, WindowsAreTileAlignedAndHoldTheRingPlusMargin) {
     }
 }
 
+TEST(RoiPredictor, SearchBoxesAreThePredictedSquaresInsideTheirWindows) {
+  RoiPredictor p;
+  p.observe(row(0, 0, 100, 200));
+  p.endFrame(0);
+  p.observe(row(0, kFrameNs, 110, 195));
+  p.endFrame(kFrameNs);
+  RoiPredictOutput out;
+  ASSERT_TRUE(p.run({2 * kFrameNs, 640, 480}, out));
+  ASSERT_EQ(out.windows.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    // centre (120 + 100 i, 190) +- 19 px: pixels 101 + 100 i .. 139 + 100 i and 171 .. 209
+    const RoiWindow& w = out.windows[i];
+    ASSERT_TRUE(w.hasBox());
+    EXPECT_EQ(w.bx0, 101 + 100 * int(i));
+    EXPECT_EQ(w.bx1, 140 + 100 * int(i));
+    EXPECT_EQ(w.by0, 171);
+    EXPECT_EQ(w.by1, 210);
+    EXPECT_TRUE(w.x0 <= w.bx0 && w.bx0 - w.x0 < limits::kThresholdTilePx && w.bx1 <= w.x1 &&
+                w.x1 - w.bx1 < limits::kThresholdTilePx);
+    EXPECT_TRUE(w.y0 <= w.by0 && w.by0 - w.y0 < limits::kThresholdTilePx && w.by1 <= w.y1 &&
+                w.y1 - w.by1 < limits::kThresholdTilePx);
+  }
+}
+
 TEST(RoiPredictor, OverlappingWindowsMerge) {
   RoiPredictor p;
   PatternObservation o = row(0, 0, 100, 200);
@@ -103,6 +127,11 @@ TEST(RoiPredictor, OverlappingWindowsMerge) {
   EXPECT_EQ(out.windows[0].x1, 176);
   EXPECT_EQ(out.windows[0].y0, 160);
   EXPECT_EQ(out.windows[0].y1, 240);
+  // the boxes' bounding rectangle: x 100 - 32.5 .. 140 + 32.5, y 200 +- 32.5
+  EXPECT_EQ(out.windows[0].bx0, 67);
+  EXPECT_EQ(out.windows[0].bx1, 173);
+  EXPECT_EQ(out.windows[0].by0, 167);
+  EXPECT_EQ(out.windows[0].by1, 233);
 }
 
 TEST(RoiPredictor, LeavingTheFrameIsNotTracked) {

@@ -9,22 +9,26 @@ namespace {
 
 constexpr int kTile = limits::kThresholdTilePx;
 
-/// Inside the frame, on the tile grid (or ending at the frame edge), at most kMaxRoiWindowPx on a side.
+/// Inside the frame, on the tile grid (or ending at the frame edge), at most kMaxRoiWindowPx on a side; its search
+/// box inside it.
 bool valid(const RoiWindow& w, const vision::LumaView& f) {
   const bool inside = w.x0 >= 0 && w.y0 >= 0 && w.x1 <= f.width && w.y1 <= f.height && w.width() > 0 && w.height() > 0;
   const bool aligned = w.x0 % kTile == 0 && w.y0 % kTile == 0 && (w.x1 % kTile == 0 || w.x1 == f.width) &&
                        (w.y1 % kTile == 0 || w.y1 == f.height);
-  return inside && aligned && w.width() <= limits::kMaxRoiWindowPx && w.height() <= limits::kMaxRoiWindowPx;
+  const RoiWindow b = w.searchBox();
+  const bool boxInside = b.x0 >= w.x0 && b.y0 >= w.y0 && b.x1 <= w.x1 && b.y1 <= w.y1;
+  return inside && aligned && boxInside && w.width() <= limits::kMaxRoiWindowPx &&
+         w.height() <= limits::kMaxRoiWindowPx;
 }
 
 }  // namespace
 
 /// The ring's bounding box grown by one pixel (the pixels whose colour decides the ring component; the ring does
-/// not touch the window's edge, pairing checks that) must lie on edge tiles only: a no-edge tile's threshold comes
-/// from far away.
-bool RoiFrontEnd::exact(const vision::Component& ring, int w, int h) const {
-  const int x0 = std::max(ring.minX - 1, 0), y0 = std::max(ring.minY - 1, 0);
-  const int x1 = std::min(ring.maxX + 1, w - 1), y1 = std::min(ring.maxY + 1, h - 1);
+/// not touch the search box's edge, pairing checks that) must lie on edge tiles only: a no-edge tile's threshold
+/// comes from far away. The ring is in box coordinates: (dx, dy) is the box's origin in the window's.
+bool RoiFrontEnd::exact(const vision::Component& ring, int w, int h, int dx, int dy) const {
+  const int x0 = std::max(ring.minX - 1, 0) + dx, y0 = std::max(ring.minY - 1, 0) + dy;
+  const int x1 = std::min(ring.maxX + 1, w - 1) + dx, y1 = std::min(ring.maxY + 1, h - 1) + dy;
   for (int ty = y0 / kTile; ty <= y1 / kTile; ++ty) {
     for (int tx = x0 / kTile; tx <= x1 / kTile; ++tx) {
       if (!threshold_.edge(tx, ty)) return false;
@@ -59,7 +63,7 @@ uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bo
     const vision::CccCandidate& m = windowMerge_.merged[j];
     if (m.centre != c.centre || m.ring != c.ring) continue;  // a duplicate of an earlier mask's candidate
     ++j;
-    const bool ok = exact(labelling_.components[c.ring], mask.width(), mask.height());
+    const bool ok = exact(labelling_.components[c.ring], mask.width(), mask.height(), boxX_, boxY_);
     if (!ok) ++stats.inexactDropped;
     (void)exact_.push_back(ok);  // same capacity as windowMerge_.merged
     whites += ok && c.kind == vision::CccKind::kWhite ? 1u : 0u;
@@ -71,9 +75,12 @@ uint32_t RoiFrontEnd::pairAndKeep(const vision::PackedMask& mask, bool white, bo
 /// frame coordinates. False when a capacity was hit (the window's results are dropped).
 bool RoiFrontEnd::runWindow(const vision::LumaView& frame, const RoiWindow& w, RoiFrontEndStats& stats) {
   const uint64_t t0 = now();
-  threshold_.prepare(frame, w.x0, w.y0, w.x1, w.y1, windowParams_);
+  const RoiWindow box = w.searchBox();
+  boxX_ = box.x0 - w.x0;
+  boxY_ = box.y0 - w.y0;
+  threshold_.prepare(frame, w.x0, w.y0, w.x1, w.y1, box.x0, box.y0, box.x1, box.y1, windowParams_);
   const vision::PackedMask& mid = threshold_.mask();
-  stats.pixels += uint32_t(w.width() * w.height());
+  stats.pixels += uint32_t(box.width() * box.height());
   uint64_t t1 = now();
   stats.thresholdNs += t1 - t0;
   windowMerge_.clear();
@@ -90,7 +97,7 @@ bool RoiFrontEnd::runWindow(const vision::LumaView& frame, const RoiWindow& w, R
   }
   for (std::size_t i = 0; i < windowMerge_.merged.size(); ++i) {
     if (!exact_[i]) continue;
-    if (!all_.push_back(vision::movedBy(windowMerge_.merged[i], w.x0, w.y0))) return false;
+    if (!all_.push_back(vision::movedBy(windowMerge_.merged[i], box.x0, box.y0))) return false;
   }
   return true;
 }

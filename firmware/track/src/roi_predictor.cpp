@@ -12,13 +12,17 @@ int64_t toQ16(Q32 v) { return int64_t(v.convert<16, int32_t>().raw()); }
 
 int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-/// Tile-aligned window of centre (cx, cy) +- half (Q16 px), clipped to the frame; false when nothing is left.
+/// The window of centre (cx, cy) +- half (Q16 px): its search box the pixels that square reaches, the window the
+/// tiles the box reaches, both clipped to the frame; false when the square leaves the frame.
 bool windowAround(int64_t cx, int64_t cy, int64_t half, int width, int height, RoiWindow& w) {
-  const int64_t tileQ16 = int64_t(kTile) << 16;
-  w.x0 = int(std::max<int64_t>(0, floorDiv(cx - half, tileQ16) * kTile));
-  w.y0 = int(std::max<int64_t>(0, floorDiv(cy - half, tileQ16) * kTile));
-  w.x1 = int(std::min<int64_t>(width, (floorDiv(cx + half, tileQ16) + 1) * kTile));
-  w.y1 = int(std::min<int64_t>(height, (floorDiv(cy + half, tileQ16) + 1) * kTile));
+  w.bx0 = int(std::max<int64_t>(0, floorDiv(cx - half, 65536)));
+  w.by0 = int(std::max<int64_t>(0, floorDiv(cy - half, 65536)));
+  w.bx1 = int(std::min<int64_t>(width, floorDiv(cx + half, 65536) + 1));
+  w.by1 = int(std::min<int64_t>(height, floorDiv(cy + half, 65536) + 1));
+  w.x0 = w.bx0 / kTile * kTile;
+  w.y0 = w.by0 / kTile * kTile;
+  w.x1 = std::min(width, (w.bx1 + kTile - 1) / kTile * kTile);
+  w.y1 = std::min(height, (w.by1 + kTile - 1) / kTile * kTile);
   w.expectedCccs = 1;
   // the whole predicted extent must be inside the frame: a ring cut by the frame edge is never found
   return cx - half >= 0 && cy - half >= 0 && cx + half < (int64_t(width - 1) << 16) &&
@@ -108,8 +112,10 @@ void RoiPredictor::mergeWindows(IVector<RoiWindow>& w) {
     for (std::size_t i = 0; i < w.size() && !merged; ++i) {
       for (std::size_t j = i + 1; j < w.size() && !merged; ++j) {
         if (!overlapsOrTouches(w[i], w[j])) continue;
+        const RoiWindow a = w[i].searchBox(), b = w[j].searchBox();
         w[i] = RoiWindow{std::min(w[i].x0, w[j].x0), std::min(w[i].y0, w[j].y0), std::max(w[i].x1, w[j].x1),
-                         std::max(w[i].y1, w[j].y1), uint8_t(w[i].expectedCccs + w[j].expectedCccs)};
+                         std::max(w[i].y1, w[j].y1), uint8_t(w[i].expectedCccs + w[j].expectedCccs),
+                         std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
         w[j] = w[w.size() - 1];
         w.pop_back();
         merged = true;

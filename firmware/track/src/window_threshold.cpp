@@ -27,15 +27,31 @@ int biasedThreshold(int ownLo, int ownHi, int lo, int hi, int minRange4, int per
   return (lo * 100 + (hi - lo) * percent) / 400;
 }
 
+/// Words `n` of a mask row from bit `shift` (0 <= shift < 64) of `src` (which has a word past them), the bits
+/// past the row's width cleared (`lastMask` on the last word).
+inline void shiftRow(const uint64_t* src, unsigned shift, uint64_t* dst, int n, uint64_t lastMask) {
+  for (int i = 0; i < n; ++i) dst[i] = (src[i] >> shift) | ((src[i + 1] << (63 - shift)) << 1);  // no shift by 64
+  dst[n - 1] &= lastMask;
+}
+
 }  // namespace
 
 void WindowThreshold::prepare(const vision::LumaView& frame, int x0, int y0, int x1, int y1,
                               const vision::Params& params) {
+  prepare(frame, x0, y0, x1, y1, x0, y0, x1, y1, params);
+}
+
+void WindowThreshold::prepare(const vision::LumaView& frame, int x0, int y0, int x1, int y1, int bx0, int by0,
+                              int bx1, int by1, const vision::Params& params) {
   frame_ = frame;
   x0_ = x0;
   y0_ = y0;
   w_ = x1 - x0;
   h_ = y1 - y0;
+  bx0_ = bx0;
+  by0_ = by0;
+  bw_ = bx1 - bx0;
+  bh_ = by1 - by0;
   tilesX_ = (w_ + kTile - 1) / kTile;
   tilesY_ = (h_ + kTile - 1) / kTile;
   maskDone_ = whiteDone_ = false;
@@ -72,13 +88,13 @@ void WindowThreshold::tileStats(int sx0, int sy0, int sx1, int sy1) {
   }
 }
 
-/// True when no pixel of window tile (tx, ty) lies in (min(a, b), max(a, b)]: thresholds a and b give it the
-/// same bits.
+/// True when no pixel of window tile (tx, ty) in the masks' box lies in (min(a, b), max(a, b)]: thresholds a and
+/// b give the masks the same bits there.
 bool WindowThreshold::sameBits(int tx, int ty, int a, int b) const {
   if (a == b) return true;
   const int lo = std::min(a, b), hi = std::max(a, b);
-  const int xa = x0_ + tx * kTile, xb = std::min(xa + kTile, x0_ + w_);
-  const int ya = y0_ + ty * kTile, yb = std::min(ya + kTile, y0_ + h_);
+  const int xa = std::max(x0_ + tx * kTile, bx0_), xb = std::min({x0_ + (tx + 1) * kTile, x0_ + w_, bx0_ + bw_});
+  const int ya = std::max(y0_ + ty * kTile, by0_), yb = std::min({y0_ + (ty + 1) * kTile, y0_ + h_, by0_ + bh_});
   for (int y = ya; y < yb; ++y) {
     const uint8_t* row = frame_.row(y);
     for (int x = xa; x < xb; ++x) {
@@ -138,22 +154,37 @@ void WindowThreshold::rowRanges() {
   }
 }
 
+/// The box's mask by thresholds `thr`: each tile row's band of the box's rows is compared over the whole tiles the
+/// box reaches (so the kernel sees whole tiles from its first pixel) into `words`, then shifted to the box's first
+/// column and cut at its last.
 void WindowThreshold::compare(const std::array<uint8_t, kMaxTiles * kMaxTiles>& thr, vision::PackedMask& out) {
-  (void)out.reshape(w_, h_);  // w_, h_ <= kMaxRoiWindowPx: always fits
+  (void)out.reshape(bw_, bh_);  // inside the window, <= kMaxRoiWindowPx: always fits
   const vision::CompareBandFn compareBand = vision::pixelKernels().compareBand;
+  const int tx0 = (bx0_ - x0_) / kTile, shift = bx0_ - (x0_ + tx0 * kTile);  // shift < kTile
+  constexpr int kBandWords = (limits::kMaxRoiWindowPx + kTile + 63) / 64;
+  std::array<uint64_t, std::size_t(kTile) * (kBandWords + 1)> words;  // one spare word a row, read as zero
+  words.fill(0);
+  const int n = out.wordsPerRow();
+  const uint64_t lastMask = out.lastWordMask();
   vision::CompareBand band;
   band.strideBytes = frame_.strideBytes;
   band.stepBytes = frame_.stepBytes;
-  band.width = w_;
+  // whole tiles (the kernels' vector widths; a partial tile goes to their scalar tail), up to the window's edge
+  band.width = std::min((shift + bw_ + kTile - 1) / kTile * kTile, x0_ + w_ - (bx0_ - shift));
   band.masks = 1;
-  band.dstStrideWords = out.wordsPerRow();
-  for (int ty = 0; ty < tilesY_; ++ty) {
-    const int y = ty * kTile;
-    band.top = frame_.row(y0_ + y) + std::ptrdiff_t(x0_) * frame_.stepBytes;
-    band.rows = std::min(kTile, h_ - y);
-    band.tileThreshold[0] = thr.data() + std::size_t(ty) * kMaxTiles;
-    band.dst[0] = out.row(y);
+  band.dstStrideWords = kBandWords + 1;
+  for (int y = by0_; y < by0_ + bh_;) {
+    const int ty = (y - y0_) / kTile, yEnd = std::min(y0_ + (ty + 1) * kTile, by0_ + bh_);
+    band.top = frame_.row(y) + std::ptrdiff_t(bx0_ - shift) * frame_.stepBytes;
+    band.rows = yEnd - y;
+    band.tileThreshold[0] = thr.data() + std::size_t(ty) * kMaxTiles + tx0;
+    band.dst[0] = words.data();
     compareBand(band, scratch_.data());
+    for (int r = 0; r < band.rows; ++r) {
+      shiftRow(words.data() + std::size_t(r) * band.dstStrideWords, unsigned(shift), out.row(y - by0_ + r), n,
+               lastMask);
+    }
+    y = yEnd;
   }
 }
 

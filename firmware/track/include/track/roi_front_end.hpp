@@ -6,14 +6,15 @@
 ///
 /// Per window W (tile-aligned): thresholds from the tile statistics of W grown by one tile on each side (clipped to
 /// the frame), so that every tile of W sees its whole 3x3 tile neighbourhood, exactly as in the full frame
-/// (window_threshold.hpp); W-sized masks. Then labelling and pairing of the mid-level mask and, only when it did
+/// (window_threshold.hpp); masks of W's search box B (RoiWindow: the predicted square, whole pixels), which tile
+/// rounding would otherwise grow to up to twice its area. Then labelling and pairing of the mid-level mask and, only when it did
 /// not give as many white CCCs as the window expects, of the white-CCC mask (the full frame keeps a mid-level candidate over a white-mask
 /// duplicate, so skipping the second mask only drops candidates). The black-CCC mask is not labelled: the
 /// tracked patterns are white CCCs. Candidates are offset to frame coordinates (centroids by whole pixels,
 /// moments are translation invariant, so exactly) and refined on the full frame, which makes the grey refinement
 /// identical too.
 ///
-/// Exactness: a candidate is kept only when its ring does not touch W's edge (pairing's border test) and every tile
+/// Exactness: a candidate is kept only when its ring does not touch B's edge (pairing's border test) and every tile
 /// under its bounding box grown by one pixel is an edge tile. Its mask pixels then equal the full frame's, so its ring and centre are the
 /// same components with the same moments, and it is the same candidate, refined to the same bits. The threshold
 /// has two rules that are not local, and what is done about them:
@@ -57,7 +58,7 @@ struct RoiFrontEndInput {
 struct RoiFrontEndStats {
   uint64_t thresholdNs = 0, labellingNs = 0, pairingNs = 0, refinementNs = 0, totalNs = 0;
   uint32_t windows = 0;
-  uint32_t pixels = 0;          ///< pixels of the windows (the cost driver)
+  uint32_t pixels = 0;          ///< pixels of the windows' search boxes (what the masks and labelling cover)
   uint32_t masksLabelled = 0;   ///< mid-level plus white-CCC masks labelled over all windows
   uint32_t candidates = 0;      ///< kept candidates (after the exactness filter)
   uint32_t inexactDropped = 0;  ///< candidates dropped by the exactness filter
@@ -81,7 +82,7 @@ class RoiFrontEnd {
  private:
   bool runWindow(const vision::LumaView& frame, const RoiWindow& w, RoiFrontEndStats& stats);
   uint32_t pairAndKeep(const vision::PackedMask& mask, bool white, bool black, RoiFrontEndStats& stats, bool& fatal);
-  bool exact(const vision::Component& ring, int w, int h) const;
+  bool exact(const vision::Component& ring, int w, int h, int dx, int dy) const;
 
   uint64_t now() const { return clock_ != nullptr ? clock_->nowNs() : 0; }
 
@@ -91,7 +92,8 @@ class RoiFrontEnd {
   WindowThreshold threshold_;
   vision::LabellingOutput labelling_;
   vision::PairingOutput pairing_;
-  vision::CandidateMergeOutput windowMerge_;  ///< one window's candidates (window coordinates)
+  vision::CandidateMergeOutput windowMerge_;  ///< one window's candidates (search box coordinates)
+  int boxX_ = 0, boxY_ = 0;                   ///< the window's search box, in window coordinates
   StaticVector<bool, limits::kMaxCccCandidates> exact_;  ///< per windowMerge_.merged entry: passed the filter
   StaticVector<vision::CccCandidate, limits::kMaxCccCandidates> all_;  ///< every window's, frame coordinates
 };

@@ -8,9 +8,11 @@
 /// at t is p1 + (p1 - p0) (t - t1) / (t1 - t0) (the time ratio clamped to [0, 4], so a dropped or duplicated frame
 /// is handled); with one it is p1. The ring radius is extrapolated the same way (never below the last one).
 /// Window of one CCC: predicted centre +- half, half = radiusFactor x r2 + marginPx + motionMarginRel x |p - p1|
-/// (+ firstMarginPx with a single observation), |.| the larger coordinate difference, rounded outwards to the
-/// threshold tile grid (limits::kThresholdTilePx) and clipped to the frame. Overlapping or touching windows are
-/// merged into their bounding rectangle until none overlap, so every pixel is processed once.
+/// (+ firstMarginPx with a single observation), |.| the larger coordinate difference: that square, rounded
+/// outwards to whole pixels and clipped to the frame, is the window's search box (where the front end labels);
+/// rounded outwards to the threshold tile grid (limits::kThresholdTilePx), the window (whose tiles set the box's
+/// thresholds). Windows that overlap or touch are merged into their bounding rectangle, and their boxes into
+/// theirs, until none overlap, so every pixel is searched once.
 ///
 /// Capacities (limits.hpp): at most kMaxTrackedPatterns patterns, kMaxRoiWindows windows, each at most
 /// kMaxRoiWindowPx on a side. Beyond them the prediction fails with an error (counted); the caller then searches
@@ -46,12 +48,20 @@ struct PatternObservation {
   std::array<Q16, 5> outerRadiusPx{};  ///< px
 };
 
-/// A frame rectangle [x0, x1) x [y0, y1), px; its edges on the threshold tile grid or on the frame edge.
+/// A frame rectangle [x0, x1) x [y0, y1), px; its edges on the threshold tile grid or on the frame edge. The CCCs
+/// are searched in its box [bx0, bx1) x [by0, by1) inside it (tile rounding makes a window up to twice the area of
+/// its box); an empty box (bx1 <= bx0 or by1 <= by0) means the whole window.
 struct RoiWindow {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   uint8_t expectedCccs = 0;  ///< predicted CCCs inside (merged windows add up)
+  int bx0 = 0, by0 = 0, bx1 = 0, by1 = 0;
   int width() const { return x1 - x0; }
   int height() const { return y1 - y0; }
+  bool hasBox() const { return bx1 > bx0 && by1 > by0; }
+  /// The search box, the whole window when none is set.
+  RoiWindow searchBox() const {
+    return hasBox() ? RoiWindow{bx0, by0, bx1, by1, expectedCccs} : RoiWindow{x0, y0, x1, y1, expectedCccs};
+  }
 };
 
 struct RoiPredictorParams {

@@ -11,7 +11,9 @@
 /// (noiseFloorFactor x the frame's noise floor, which needs every tile of the frame): a tile is exact when it is an
 /// edge tile and has the same bits for every noise floor up to kMaxNoiseFloor.
 /// kGlobalFixed: every tile is an edge tile with the global threshold (exact), no white-CCC mask.
-/// Cost: the statistics of (W + 2 tiles)^2 pixels, one comparison pass over W per mask. Frame-loop call, no
+/// The masks may cover only a box B inside W (the ROI search box, roi_predictor.hpp): W's tiles then set B's
+/// thresholds, the masks are B-sized, and a tile's exactness looks only at its pixels in B.
+/// Cost: the statistics of (W + 2 tiles)^2 pixels, one comparison pass over B per mask. Frame-loop call, no
 /// allocation; workspace ~330 KB (two masks): keep it static.
 #include <array>
 #include <cstdint>
@@ -39,7 +41,11 @@ class WindowThreshold {
   /// Statistics and thresholds of window [x0, x1) x [y0, y1) of `frame` (x0, y0 multiples of kThresholdTilePx,
   /// at most kMaxRoiWindowPx on a side; checked by the caller). Then mask() / whiteMask() write the masks.
   void prepare(const vision::LumaView& frame, int x0, int y0, int x1, int y1, const vision::Params& params);
-  /// The mid-level mask of the window (W-sized, window coordinates).
+  /// prepare() with the masks over box [bx0, bx1) x [by0, by1) of the frame only (inside the window, not empty;
+  /// checked by the caller).
+  void prepare(const vision::LumaView& frame, int x0, int y0, int x1, int y1, int bx0, int by0, int bx1, int by1,
+               const vision::Params& params);
+  /// The mid-level mask of the box (box-sized, box coordinates; the box is the window unless prepare() set one).
   const vision::PackedMask& mask();
   /// The white-CCC biased mask; valid when kindBiased().
   const vision::PackedMask& whiteMask();
@@ -57,6 +63,7 @@ class WindowThreshold {
 
   vision::LumaView frame_{};
   int x0_ = 0, y0_ = 0, w_ = 0, h_ = 0, tilesX_ = 0, tilesY_ = 0;
+  int bx0_ = 0, by0_ = 0, bw_ = 0, bh_ = 0;  ///< the masks' box, frame coordinates
   int statX_ = 0, statY_ = 0, statTilesX_ = 0, statTilesY_ = 0;  ///< window tile (0, 0) in the statistics grid
   bool kindBiased_ = false;
   bool maskDone_ = false, whiteDone_ = false;
