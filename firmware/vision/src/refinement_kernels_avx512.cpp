@@ -111,8 +111,9 @@ struct ZoneThresholds16 {
   ARREG_AVX512_INLINE explicit ZoneThresholds16(const LevelLine& l)
       : tCore(_mm512_set1_epi64(l.tCore)), tRingLo(_mm512_set1_epi64(l.tRingLo)),
         tRingHi(_mm512_set1_epi64(l.tRingHi)), tSurLo(_mm512_set1_epi64(l.tSurLo)),
-        tSurHi(_mm512_set1_epi64(l.tSurHi)), ringWidth(_mm512_set1_epi64(int64_t(uint64_t(l.tRingHi - l.tRingLo)))),
-        surWidth(_mm512_set1_epi64(int64_t(uint64_t(l.tSurHi - l.tSurLo)))), nested(nestedZones(l)) {}
+        tSurHi(_mm512_set1_epi64(l.tSurHi)),
+        ringWidth(_mm512_set1_epi64(int64_t(uint64_t(l.tRingHi) - uint64_t(l.tRingLo)))),
+        surWidth(_mm512_set1_epi64(int64_t(uint64_t(l.tSurHi) - uint64_t(l.tSurLo)))), nested(nestedZones(l)) {}
   /// The valid pixels of the centre zone (cm) and of the ring zone (rm) of the form's sixteen. Nested zones take
   /// six compares where the general test takes ten: the compares into mask registers bound the loop (a step
   /// without them takes under half the time).

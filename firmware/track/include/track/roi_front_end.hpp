@@ -7,9 +7,9 @@
 /// Per window W (tile-aligned): thresholds from the tile statistics of W grown by one tile on each side (clipped to
 /// the frame), so that every tile of W sees its whole 3x3 tile neighbourhood, exactly as in the full frame
 /// (window_threshold.hpp); masks of W's search box B (RoiWindow: the predicted square, whole pixels), which tile
-/// rounding would otherwise grow to up to twice its area. Then labelling and pairing of the mid-level mask and, only when it did
-/// not give as many white CCCs as the window expects, of the white-CCC mask (the full frame keeps a mid-level candidate over a white-mask
-/// duplicate, so skipping the second mask only drops candidates). The black-CCC mask is not labelled: the
+/// rounding would otherwise grow to up to twice its area. Then labelling and pairing of the mid-level mask and,
+/// only when it did not give as many white CCCs as the window expects, of the white-CCC mask (the full frame keeps
+/// a mid-level candidate over a white-mask duplicate, so skipping the second mask only drops candidates). The black-CCC mask is not labelled: the
 /// tracked patterns are white CCCs. Candidates are offset to frame coordinates (centroids by whole pixels,
 /// moments are translation invariant, so exactly) and refined on the full frame, which makes the grey refinement
 /// identical too.

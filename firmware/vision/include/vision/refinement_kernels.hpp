@@ -32,8 +32,9 @@ using WeightRowFn = void (*)(const uint8_t* row, int stepBytes, int width, int l
                              const WeightLine& line, WeightTotals& out);
 
 /// One row of the level pass: pixel lo + k has the quadratic form q(k) = q0 + k dq0 + k (k - 1) / 2 ddq (px^4 Q24,
-/// wrapping 64-bit; the true values are within +-2^62: a refined window's are >= 0 and below 2^56) and joins the centre sums when q <= tCore or tSurLo <= q <= tSurHi,
-/// else the ring sums when tRingLo <= q <= tRingHi (the classification of refinement_sums_reference.cpp).
+/// wrapping 64-bit; the true values are within +-2^62: a refined window's are >= 0 and below 2^56) and joins the
+/// centre sums when q <= tCore or tSurLo <= q <= tSurHi, else the ring sums when tRingLo <= q <= tRingHi (the
+/// classification of refinement_sums_reference.cpp).
 struct LevelLine {
   int64_t q0, dq0, ddq;
   int64_t tCore, tRingLo, tRingHi, tSurLo, tSurHi;
