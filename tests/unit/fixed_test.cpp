@@ -121,6 +121,13 @@ TEST(Fixed, IntegerSqrtRoundsToNearest) {
     for (int64_t d = -2; d <= 2; ++d) check((uint64_t(1) << b) + uint64_t(d));
   }
   check(~uint64_t(0) >> 2);  // the largest value whose rounded root still fits the search's top bit
+  check(~uint64_t(0));       // the root's guess and Newton steps at the top of the range
+  for (uint64_t r : {uint64_t(0xFFFFFFFF), uint64_t(0xFFFF), uint64_t(0xB504F333)}) {
+    for (int64_t d = -3; d <= 3; ++d) {  // around squares and the rounding midpoints r^2 + r
+      check(r * r + uint64_t(d));
+      check(r * r + r + uint64_t(d));
+    }
+  }
   for (int i = 0; i < 200000; ++i) check(rng() >> (rng() % 3));
 }
 

@@ -17,6 +17,7 @@
 /// - `sqrt`: exact integer square root of the widened raw value, rounded to nearest; negative input returns zero.
 /// - `convert<F2>()`: changes the number of fraction bits, rounding to nearest when bits are dropped.
 /// All of it is constexpr, allocation free, and allowed in the frame loop.
+#include <array>
 #include <compare>
 #include <concepts>
 #include <cstdint>
@@ -76,20 +77,44 @@ constexpr Wide divRound(Wide num, Wide den) {
   return negative ? Wide(U(0) - q) : Wide(q);
 }
 
-/// floor(sqrt(v)) rounded to nearest integer, for unsigned v; bitwise, no floating point.
-template <typename U>
-constexpr U isqrtRound(U v) {
-  U result = 0;
-  U bit = U(1) << (sizeof(U) * 8 - 2);
-  if constexpr (sizeof(U) <= 8) {
-    // the highest power of 4 <= v straight from the leading-zero count (the loop below finds the same one)
-    bit = v == 0 ? U(0) : U(U(1) << ((63 - __builtin_clzll(uint64_t(v))) & ~1));
-  } else {
-    // the same from the high or the low 64 bits (Q32's square roots: ~30 loop steps fewer)
-    const uint64_t hi = uint64_t(v >> 64), lo = uint64_t(v);
-    if (hi != 0) bit = U(1) << ((127 - __builtin_clzll(hi)) & ~1);
-    else bit = lo == 0 ? U(0) : U(1) << ((63 - __builtin_clzll(lo)) & ~1);
+/// round(32 sqrt(m)) for m < 1024: the first guess of isqrtFloor64 (sqrt(m) to 5 fractional bits).
+inline constexpr std::array<uint16_t, 1024> kSqrtGuess = [] {
+  std::array<uint16_t, 1024> t{};
+  uint32_t r = 0;
+  for (uint32_t m = 0; m < 1024; ++m) {
+    while ((2 * r + 1) * (2 * r + 1) <= 4096 * m) ++r;  // the smallest r with (r + 1/2)^2 > 1024 m
+    t[m] = uint16_t(r);
   }
+  return t;
+}();
+
+/// floor(sqrt(v)) for 64-bit v: a guess from v's top nine or ten bits (kSqrtGuess, within ~0.3 %), two integer
+/// Newton steps (the first lands at or above the root; each squares the relative error, to ~1e-11), then down to
+/// the last r with r^2 <= v. Two divisions and no branch on the root's bits, where the bitwise loop takes a
+/// compare per bit pair and mispredicts about half of them (a refined CCC takes ~18 roots).
+constexpr uint64_t isqrtFloor64(uint64_t v) {
+  if (v == 0) return 0;
+  const int bits = 64 - __builtin_clzll(v);
+  const int s = bits <= 10 ? 0 : (bits - 9) & ~1;  // even; v >> s has nine or ten bits
+  uint64_t r = ((uint64_t(kSqrtGuess[std::size_t(v >> s)]) << (s / 2)) + 16) >> 5;
+  r = r == 0 ? 1 : r;
+  r = (r + v / r) >> 1;  // >= floor(sqrt(v)) from any r > 0
+  r = (r + v / r) >> 1;
+  using W = unsigned __int128;
+  while (W(r) * r > v) --r;
+  while (W(r + 1) * (r + 1) <= v) ++r;  // not reached (Newton stays at or above the root); kept for the proof
+  return r;
+}
+
+/// isqrtRound bit by bit (128-bit v: Q32's square roots).
+template <typename U>
+constexpr U isqrtRoundBitwise(U v) {
+  U result = 0;
+  // the highest power of 4 <= v from the high or the low 64 bits' leading-zero count
+  const uint64_t hi = uint64_t(v >> 64), lo = uint64_t(v);
+  U bit = 0;
+  if (hi != 0) bit = U(1) << ((127 - __builtin_clzll(hi)) & ~1);
+  else bit = lo == 0 ? U(0) : U(1) << ((63 - __builtin_clzll(lo)) & ~1);
   while (bit > v) bit >>= 2;
   while (bit != 0) {
     if (v >= result + bit) {
@@ -104,6 +129,18 @@ constexpr U isqrtRound(U v) {
   if (v > result) ++result;
   return result;
 }
+
+/// floor(sqrt(v)) rounded to nearest integer, for unsigned v; no floating point.
+template <typename U>
+constexpr U isqrtRound(U v) {
+  if constexpr (sizeof(U) <= 8) {
+    const uint64_t r = isqrtFloor64(uint64_t(v));
+    return U(uint64_t(v) - r * r > r ? r + 1 : r);  // round up when v >= (r + 1/2)^2, i.e. v - r^2 > r
+  } else {
+    return isqrtRoundBitwise(v);
+  }
+}
+
 }  // namespace detail
 
 template <typename Rep, int FracBits>
