@@ -147,22 +147,36 @@ TEST_F(RoiExactness, WindowCccsAreTheFullFrameOnes) {
   EXPECT_LE(maxNoiseFloor, track::WindowThreshold::kMaxNoiseFloor) << "inside the exactness condition";
 }
 
+/// Window tiles [tx0, tx1) x [ty0, ty1) of a frame's tile grid.
+struct TileWindow {
+  int tx0, ty0, tx1, ty1;
+};
+
+/// A window of 1..8 tiles a side anywhere in the frame, frame edges included.
+TileWindow randomTileWindow(std::mt19937& rng, const vision::ThresholdOutput& thr) {
+  std::uniform_int_distribution<int> tile(0, 100);
+  TileWindow t{};
+  t.tx0 = tile(rng) % thr.tilesX;
+  t.ty0 = tile(rng) % thr.tilesY;
+  t.tx1 = std::min(thr.tilesX, t.tx0 + 1 + tile(rng) % 8);
+  t.ty1 = std::min(thr.tilesY, t.ty0 + 1 + tile(rng) % 8);
+  return t;
+}
+
 TEST_F(RoiExactness, WindowEdgeTilesHaveTheFullFrameThresholds) {
   std::mt19937 rng(seed_ + 1);
   auto thr = std::make_unique<vision::ThresholdOutput>();
   auto wt = std::make_unique<track::WindowThreshold>();
   vision::Params params = vision::Params::forGeometry(CccGeometry{});
-  std::uniform_int_distribution<int> tile(0, 100);
   int edgeTiles = 0, maxNoiseFloor = 0;
   for (int n = 0; n < kScenes; ++n) {
     const Scene s = makeScene(rng);
     const vision::LumaView luma = vision::LumaView::grey(ConstGreyView{s.image.pixels.data(), kW, kH, kW});
     ASSERT_TRUE(vision::run(vision::ThresholdInput{luma, &params}, *thr));
     maxNoiseFloor = std::max<int>(maxNoiseFloor, thr->noiseFloor);
-    // windows of 1..8 tiles anywhere, frame edges included
     for (int k = 0; k < 8; ++k) {
-      const int tx0 = tile(rng) % thr->tilesX, ty0 = tile(rng) % thr->tilesY;
-      const int tx1 = std::min(thr->tilesX, tx0 + 1 + tile(rng) % 8), ty1 = std::min(thr->tilesY, ty0 + 1 + tile(rng) % 8);
+      const TileWindow t = randomTileWindow(rng, *thr);
+      const int tx0 = t.tx0, ty0 = t.ty0, tx1 = t.tx1, ty1 = t.ty1;
       wt->prepare(luma, tx0 * 16, ty0 * 16, std::min(kW, tx1 * 16), std::min(kH, ty1 * 16), params);
       const vision::PackedMask& m = wt->mask();
       const vision::PackedMask& wm = wt->whiteMask();
@@ -194,16 +208,14 @@ TEST_F(RoiExactness, SearchBoxMasksAreTheWindowsMasksCut) {
   auto thr = std::make_unique<vision::ThresholdOutput>();
   auto whole = std::make_unique<track::WindowThreshold>(), boxed = std::make_unique<track::WindowThreshold>();
   vision::Params params = vision::Params::forGeometry(CccGeometry{});
-  std::uniform_int_distribution<int> tile(0, 100);
   int boxes = 0, exactPixels = 0;
   for (int n = 0; n < kScenes; ++n) {
     const Scene s = makeScene(rng);
     const vision::LumaView luma = vision::LumaView::grey(ConstGreyView{s.image.pixels.data(), kW, kH, kW});
     ASSERT_TRUE(vision::run(vision::ThresholdInput{luma, &params}, *thr));
     for (int k = 0; k < 8; ++k) {
-      const int tx0 = tile(rng) % thr->tilesX, ty0 = tile(rng) % thr->tilesY;
-      const int tx1 = std::min(thr->tilesX, tx0 + 1 + tile(rng) % 8), ty1 = std::min(thr->tilesY, ty0 + 1 + tile(rng) % 8);
-      const int x0 = tx0 * 16, y0 = ty0 * 16, x1 = std::min(kW, tx1 * 16), y1 = std::min(kH, ty1 * 16);
+      const TileWindow t = randomTileWindow(rng, *thr);
+      const int x0 = t.tx0 * 16, y0 = t.ty0 * 16, x1 = std::min(kW, t.tx1 * 16), y1 = std::min(kH, t.ty1 * 16);
       // a box inside the window: any first pixel of its first tile, any end in its last
       const int bx0 = x0 + int(rng() % uint32_t(std::min(16, x1 - x0))), by0 = y0 + int(rng() % uint32_t(std::min(16, y1 - y0)));
       const int bx1 = std::max(bx0 + 1, x1 - int(rng() % 16)), by1 = std::max(by0 + 1, y1 - int(rng() % 16));

@@ -38,12 +38,17 @@ TEST(RoiPredictor, NothingTrackedBeforeAnObservation) {
   EXPECT_EQ(s.error(), RoiError::kNothingTracked);
 }
 
-TEST(RoiPredictor, ConstantVelocityExtrapolatesTheCentres) {
-  RoiPredictor p;
+/// Pattern 0's row at x0 = 100, y = 200, then one frame later at 110, 195: moving +10, -5 px a frame.
+void observeMovingRow(RoiPredictor& p) {
   p.observe(row(0, 0, 100, 200));
   p.endFrame(0);
   p.observe(row(0, kFrameNs, 110, 195));
   p.endFrame(kFrameNs);
+}
+
+TEST(RoiPredictor, ConstantVelocityExtrapolatesTheCentres) {
+  RoiPredictor p;
+  observeMovingRow(p);
   RoiPredictOutput out;
   // one frame later: +10, -5 again; two frames later (a dropped frame): +20, -10
   ASSERT_TRUE(p.run({2 * kFrameNs, 640, 480}, out));
@@ -59,10 +64,7 @@ TEST(RoiPredictor, ConstantVelocityExtrapolatesTheCentres) {
 
 TEST(RoiPredictor, WindowsAreTileAlignedAndHoldTheRingPlusMargin) {
   RoiPredictor p;
-  p.observe(row(0, 0, 100, 200));
-  p.endFrame(0);
-  p.observe(row(0, kFrameNs, 110, 195));
-  p.endFrame(kFrameNs);
+  observeMovingRow(p);
   RoiPredictOutput out;
   ASSERT_TRUE(p.run({2 * kFrameNs, 640, 480}, out));
   // CCCs 100 px apart with half = 5/4 * 10 + 4 + 10/4 = 19 px: five separate windows
@@ -90,10 +92,7 @@ TEST(RoiPredictor, WindowsAreTileAlignedAndHoldTheRingPlusMargin) {
 
 TEST(RoiPredictor, SearchBoxesAreThePredictedSquaresInsideTheirWindows) {
   RoiPredictor p;
-  p.observe(row(0, 0, 100, 200));
-  p.endFrame(0);
-  p.observe(row(0, kFrameNs, 110, 195));
-  p.endFrame(kFrameNs);
+  observeMovingRow(p);
   RoiPredictOutput out;
   ASSERT_TRUE(p.run({2 * kFrameNs, 640, 480}, out));
   ASSERT_EQ(out.windows.size(), 5u);
