@@ -100,9 +100,10 @@ constexpr uint64_t isqrtFloor64(uint64_t v) {
   r = r == 0 ? 1 : r;
   r = (r + v / r) >> 1;  // >= floor(sqrt(v)) from any r > 0
   r = (r + v / r) >> 1;
-  using W = unsigned __int128;
-  while (W(r) * r > v) --r;
-  while (W(r + 1) * (r + 1) <= v) ++r;  // not reached (Newton stays at or above the root); kept for the proof
+  constexpr uint64_t kMaxRoot = 0xFFFFFFFFu;  // floor(sqrt(2^64 - 1)): r^2 fits 64 bits from here on
+  r = r < kMaxRoot ? r : kMaxRoot;
+  while (r * r > v) --r;
+  while (r < kMaxRoot && (r + 1) * (r + 1) <= v) ++r;  // not reached (Newton stays at or above the root)
   return r;
 }
 
