@@ -131,6 +131,36 @@ TEST(Fixed, IntegerSqrtRoundsToNearest) {
   for (int i = 0; i < 200000; ++i) check(rng() >> (rng() % 3));
 }
 
+/// The 128-bit root (Q32's square roots) against the bitwise loop, which follows the definition bit by bit, from
+/// 2^64 (where the 64-bit root stops) to the top of the range, around squares and rounding midpoints.
+TEST(Fixed, IntegerSqrt128MatchesTheBitwiseRoot) {
+  using U = arreg::UInt128;
+  std::mt19937_64 rng(7);
+  std::printf("seed 7\n");
+  auto check = [](U v) {
+    ASSERT_TRUE(arreg::detail::isqrtRound<U>(v) == arreg::detail::isqrtRoundBitwise<U>(v))
+        << uint64_t(v >> 64) << ":" << uint64_t(v);
+  };
+  const U one = U(1);
+  for (int b = 60; b < 128; ++b) {
+    for (int64_t d = -3; d <= 3; ++d) check((one << b) + U(uint64_t(d)) - (d < 0 ? one << 64 : U(0)));
+  }
+  check(~U(0));
+  for (uint64_t r : {uint64_t(1) << 32, uint64_t(0xFFFFFFFFFFFFFFFF), uint64_t(0xB504F333F9DE6484), uint64_t(3) << 40}) {
+    const U sq = U(r) * U(r), mid = sq + U(r);
+    for (uint64_t d = 0; d < 3; ++d) {
+      check(sq + U(d));
+      check(sq - U(d + 1));
+      check(mid + U(d));
+      check(mid - U(d + 1));
+    }
+  }
+  for (int i = 0; i < 200000; ++i) {
+    const U v = (U(rng()) << 64) | U(rng());
+    check(v >> (rng() % 64));
+  }
+}
+
 TEST(Fixed, IsConstexpr) {
   constexpr Q16 x = Q16::fromInt(3) * Q16::fromRatio(1, 2);
   static_assert(x.raw() == (3 << 15));

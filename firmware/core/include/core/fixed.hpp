@@ -131,14 +131,36 @@ constexpr U isqrtRoundBitwise(U v) {
   return result;
 }
 
+/// round(sqrt(v)) from floor(sqrt(v)) = r: up when v >= (r + 1/2)^2, i.e. v - r^2 > r.
+template <typename U>
+constexpr U roundRoot(U v, U r) {
+  return v - r * r > r ? r + U(1) : r;
+}
+
+/// floor(sqrt(v)) for 128-bit v >= 2^64 (Q32's square roots): the 64-bit root of v's top 61 or 62 bits, plus
+/// one, is above the root by a relative 2^-30 at most; one Newton step takes that to 2^-61, and comparing squares
+/// finishes. Where the bitwise loop takes ~50 steps and mispredicts about half of them.
+template <typename U>
+constexpr U isqrtFloor128(U v) {
+  const int bits = 128 - __builtin_clzll(uint64_t(v >> 64));  // 65..128
+  const int k = (bits - 61) / 2;                               // v >> 2k has 61 or 62 bits
+  const U maxRoot = U(~uint64_t(0));                            // floor(sqrt(2^128 - 1)): its square fits
+  U r = U(isqrtFloor64(uint64_t(v >> (2 * k))) + 1) << k;      // > sqrt(v), at most 2^64
+  r = (r + v / r) >> 1;                                         // still >= floor(sqrt(v)), at most 2^64
+  r = r < maxRoot ? r : maxRoot;
+  while (r * r > v) --r;
+  while (r < maxRoot && (r + U(1)) * (r + U(1)) <= v) ++r;  // not reached (Newton stays at or above the root)
+  return r;
+}
+
 /// floor(sqrt(v)) rounded to nearest integer, for unsigned v; no floating point.
 template <typename U>
 constexpr U isqrtRound(U v) {
   if constexpr (sizeof(U) <= 8) {
-    const uint64_t r = isqrtFloor64(uint64_t(v));
-    return U(uint64_t(v) - r * r > r ? r + 1 : r);  // round up when v >= (r + 1/2)^2, i.e. v - r^2 > r
+    return U(roundRoot<uint64_t>(uint64_t(v), isqrtFloor64(uint64_t(v))));
   } else {
-    return isqrtRoundBitwise(v);
+    if (uint64_t(v >> 64) == 0) return U(roundRoot<uint64_t>(uint64_t(v), isqrtFloor64(uint64_t(v))));
+    return roundRoot(v, isqrtFloor128(v));
   }
 }
 
