@@ -42,7 +42,7 @@ if(TARGET arreg_hal_sim)
   # hal/sim is built without RTTI; UBSan's vptr check (sanitizer builds) needs its typeinfo.
   target_compile_options(hal_sim_test PRIVATE -fno-sanitize=vptr)
 endif()
-arreg_add_gtest(track_test LABEL unit SOURCES track_test.cpp roi_predictor_test.cpp LIBS arreg_track)
+arreg_add_gtest(track_test LABEL unit SOURCES track_test.cpp roi_predictor_test.cpp roi_seeds_test.cpp LIBS arreg_track)
 if(TARGET arreg_session)
   arreg_add_gtest(registration_test LABEL unit SOURCES registration_test.cpp LIBS arreg_session)
   target_compile_options(registration_test PRIVATE -fno-sanitize=vptr)

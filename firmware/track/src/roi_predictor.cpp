@@ -91,6 +91,7 @@ bool RoiPredictor::predictPattern(const History& h, const RoiPredictInput& in, R
                    ((std::max(std::abs(dx), std::abs(dy)) * params_.motionMarginRel.raw()) >> 16);
     if (!two) half += params_.firstMarginPx.raw();
     out.predictedPx[slot][i] = {Q32::fromRaw((x1 + dx) * 65536), Q32::fromRaw((y1 + dy) * 65536)};
+    out.predictedRadiusPx[slot][i] = Q16::fromRaw(int32_t(r2));
     RoiWindow w;
     if (!windowAround(x1 + dx, y1 + dy, half, in.frameWidth, in.frameHeight, w)) {
       ++stats_.outOfFrame;

@@ -80,8 +80,10 @@ struct RoiPredictInput {
 struct RoiPredictOutput {
   StaticVector<RoiWindow, limits::kMaxRoiWindows> windows;
   StaticVector<uint8_t, limits::kMaxTrackedPatterns> patterns;  ///< pattern indices the windows should show
-  /// Predicted centres (Q16 px) per tracked pattern, in the order of `patterns` (tests, debug).
+  /// Predicted centres (Q16 px) per tracked pattern, in the order of `patterns` (the seeds of roi_seeds.hpp, tests).
   std::array<std::array<Point2, 5>, limits::kMaxTrackedPatterns> predictedPx{};
+  /// Predicted ring radii (px), the same order (the seeds of roi_seeds.hpp).
+  std::array<std::array<Q16, 5>, limits::kMaxTrackedPatterns> predictedRadiusPx{};
 };
 
 /// Counters since construction, one per failure reason.
