@@ -2,6 +2,8 @@
 
 #include "app/pose_line.hpp"
 #include "app/target_pipeline.hpp"
+#include "track/roi_seeds.hpp"
+#include "vision/refinement_budget.hpp"
 
 namespace arreg::app {
 namespace {
@@ -90,7 +92,7 @@ Status<FrameLoopError> FrameLoop::step() {
   uint64_t t = start;
   record_.targetCount = 0;
   record_.stageUs = {};
-  record_.trackingAttempted = record_.tracked = false;
+  record_.trackingAttempted = record_.tracked = record_.seeded = false;
   record_.roiWindows = record_.roiPixels = 0;
   (void)p.cameraTrigger.set(true);
   Result<hal::CameraFrame, hal::CameraError> frame = p.camera.nextFrame(config_.cameraTimeoutMs);
@@ -141,6 +143,12 @@ bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
   if (!predictor_.run(pin, prediction_)) return false;  // nothing to track, or the windows would not be bounded
   record_.trackingAttempted = true;
   const vision::Params params = vision::Params::forGeometry(config_.target->ccc, frontEnd_.params());
+  if (config_.roiSeeds && seededStep(frame, params, t)) {
+    record_.tracked = record_.seeded = true;
+    ++record_.trackingHits;
+    ++record_.seededHits;
+    return true;
+  }
   (void)roiFrontEnd_.run(track::RoiFrontEndInput{lumaOf(frame), &prediction_.windows, &params}, cccs_, roiStats_);
   record_.cccs = uint32_t(cccs_.size());
   record_.roiWindows = roiStats_.windows;
@@ -150,14 +158,8 @@ bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
   mark(Stage::kTarget, t);
   estimate(true);
   mark(Stage::kPose, t);
-  bool all = true;
-  for (const uint8_t pattern : prediction_.patterns) {
-    bool found = false;
-    for (std::size_t i = 0; i < record_.targetCount; ++i) found = found || record_.targets[i].measured.patternIndex == pattern;
-    all = all && found;
-  }
-  record_.tracked = all;
-  if (all) {
+  record_.tracked = allTrackedPosed();
+  if (record_.tracked) {
     ++record_.trackingHits;
     return true;
   }
@@ -165,6 +167,34 @@ bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
   record_.targetCount = 0;
   predictor_.forgetMotion();
   return false;
+}
+
+bool FrameLoop::seededStep(const hal::CameraFrame& frame, const vision::Params& params, uint64_t& t) {
+  cccs_.clear();
+  if (track::seedCandidates(prediction_, *config_.target, seeds_)) {
+    (void)vision::keepWithinRefinementBudget(seeds_, params,
+                                             limits::refinementPixelBudget(frame.pixels.width, frame.pixels.height));
+    track::prefetchSeedWindows(lumaOf(frame), seeds_);
+    vision::RefinementOutput refined{&cccs_};
+    (void)vision::run(vision::RefinementInput{lumaOf(frame), &seeds_, &params}, refined);
+  }
+  record_.cccs = uint32_t(cccs_.size());
+  mark(Stage::kFrontEnd, t);
+  if (!track::seedsConfirmed(prediction_, cccs_)) return false;  // the windows will tell why
+  recognise();
+  mark(Stage::kTarget, t);
+  estimate(true);
+  mark(Stage::kPose, t);
+  return allTrackedPosed();
+}
+
+bool FrameLoop::allTrackedPosed() const {
+  for (const uint8_t pattern : prediction_.patterns) {
+    bool found = false;
+    for (std::size_t i = 0; i < record_.targetCount; ++i) found = found || record_.targets[i].measured.patternIndex == pattern;
+    if (!found) return false;
+  }
+  return true;
 }
 
 void FrameLoop::fullStep(const hal::CameraFrame& frame, uint64_t& t) {

@@ -75,7 +75,7 @@ struct Series {
 /// failed, and nothing else between frames (the measurement above also searches every frame in full, which leaves
 /// the caches and branch history of the full-frame search to the next tracked frame).
 void frameLoopPass(const std::vector<arreg::sim::Image>& images, double periodNs, arreg::test::TrackingHarness& h) {
-  std::vector<double> hits, full, all, thr, lab, pair, ref;
+  std::vector<double> hits, seeded, full, all, thr, lab, pair, ref;
   for (std::size_t k = 0; k < images.size(); ++k) {
     const arreg::sim::Image& im = images[k];
     const arreg::vision::LumaView luma{im.pixels.data(), im.width, im.height, im.width, 1};
@@ -83,7 +83,10 @@ void frameLoopPass(const std::vector<arreg::sim::Image>& images, double periodNs
     DetectTimes t;
     const bool hit = h.tracked(luma, ns, t);
     double us = double(t.total()) * 1e-3;
-    if (hit) {
+    if (hit && h.seededHit()) {
+      hits.push_back(us);
+      seeded.push_back(us);
+    } else if (hit) {
       hits.push_back(us);
       const arreg::track::RoiFrontEndStats& rs = h.roiStats();
       thr.push_back(double(rs.thresholdNs) * 1e-3);
@@ -99,11 +102,11 @@ void frameLoopPass(const std::vector<arreg::sim::Image>& images, double periodNs
     all.push_back(us);
     h.observe(ns);
   }
-  const Dist a = dist(hits), b = dist(full), c = dist(all);
-  std::printf("each frame once, nothing between frames: tracking hits %zu median %.2f p95 %.2f us (windowed threshold "
-              "%.2f, labelling %.2f, pairing+merge %.2f, refinement %.2f); other frames %zu median %.2f us; mean per "
-              "frame %.1f us\n", a.n, a.p50, a.p95, dist(thr).p50, dist(lab).p50, dist(pair).p50, dist(ref).p50, b.n,
-              b.p50, c.mean);
+  const Dist a = dist(hits), b = dist(full), c = dist(all), d = dist(seeded);
+  std::printf("each frame once, nothing between frames: tracking hits %zu median %.2f p95 %.2f us (seeded tier %zu "
+              "median %.2f; windowed hits' threshold %.2f, labelling %.2f, pairing+merge %.2f, refinement %.2f); "
+              "other frames %zu median %.2f us; mean per frame %.1f us\n", a.n, a.p50, a.p95, d.n, d.p50,
+              dist(thr).p50, dist(lab).p50, dist(pair).p50, dist(ref).p50, b.n, b.p50, c.mean);
 }
 
 }  // namespace
@@ -111,11 +114,18 @@ void frameLoopPass(const std::vector<arreg::sim::Image>& images, double periodNs
 int main(int argc, char** argv) {
   std::string scenarioPath = ARREG_DEFAULT_SCENARIO;
   int frames = 0, reps = 5;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  bool seeds = true;  // the frame loop's default (FrameLoopConfig::roiSeeds); --windows-only: the windowed tier
+  for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--windows-only") {
+      seeds = false;
+      continue;
+    }
+    if (i + 1 >= argc) break;
     if (a == "--scenario") scenarioPath = argv[i + 1];
     else if (a == "--frames") frames = std::atoi(argv[i + 1]);
     else if (a == "--reps") reps = std::max(1, std::atoi(argv[i + 1]));
+    ++i;
   }
   arreg::sim::Scenario scenario;
   std::string error;
@@ -140,7 +150,8 @@ int main(int argc, char** argv) {
   }
   const double periodNs = 1e9 / scenario.frameRateHz;
   auto harness = std::make_unique<arreg::test::TrackingHarness>(setup->target, setup->loop.camera, setup->loop.roi);
-  Series full, tracked, fallback;
+  harness->seeds = seeds;
+  Series full, tracked, fallback, seededTier;
   std::vector<double> perFrame, roiPixels, windows, masks, roiThr, roiLab, roiPair, roiRef;
   int hits = 0, fallbacks = 0;
   for (std::size_t k = 0; k < images.size(); ++k) {
@@ -155,7 +166,7 @@ int main(int argc, char** argv) {
         hit = harness->tracked(luma, ns, t);
         if (rs.totalNs == 0 || harness->roiStats().totalNs < rs.totalNs) rs = harness->roiStats();
       });
-      if (harness->attempted()) {
+      if (harness->attempted() && !harness->seededHit()) {
         roiPixels.push_back(rs.pixels);
         windows.push_back(rs.windows);
         masks.push_back(rs.masksLabelled);
@@ -170,6 +181,7 @@ int main(int argc, char** argv) {
     if (hit) {
       ++hits;
       tracked.add(tt);
+      if (harness->seededHit()) seededTier.add(tt);
       perFrame.push_back(double(tt.total()) * 1e-3);
       (void)harness->tracked(luma, ns, tt);  // leave the tracked result for observe()
     } else {
@@ -194,9 +206,12 @@ int main(int argc, char** argv) {
   full.print("full frame (every frame)");
   tracked.print("tracking mode (hits)");
   fallback.print("fallback (attempt + full)");
+  if (seeds) seededTier.print("  of the hits: seeded tier");
   const Dist f = dist(full.total), t = dist(tracked.total), s = dist(perFrame);
-  std::printf("tracking hits %d, fallbacks %d, full-frame only %zu\n", hits, fallbacks,
+  std::printf("tracking hits %d (seeded tier %zu, windows %zu), fallbacks %d, full-frame only %zu\n", hits,
+              seededTier.total.size(), std::size_t(hits) - seededTier.total.size(), fallbacks,
               images.size() - std::size_t(hits) - std::size_t(fallbacks));
+  std::printf("windowed attempts (the windows tier, hit or not):\n");
   std::printf("windows per tracked frame p50 %.0f (masks labelled p50 %.0f), window pixels p50 %.0f (p95 %.0f) of %d\n",
               dist(windows).p50, dist(masks).p50,
               dist(roiPixels).p50, dist(roiPixels).p95, images.empty() ? 0 : images[0].width * images[0].height);
@@ -206,6 +221,7 @@ int main(int argc, char** argv) {
   std::printf("session detect per frame as the frame loop runs it: mean %.1f us (full frame: mean %.1f us), %.1fx\n",
               s.mean, f.mean, s.mean > 0 ? f.mean / s.mean : 0.0);
   auto loopHarness = std::make_unique<arreg::test::TrackingHarness>(setup->target, setup->loop.camera, setup->loop.roi);
+  loopHarness->seeds = seeds;
   frameLoopPass(images, periodNs, *loopHarness);
   return 0;
 }

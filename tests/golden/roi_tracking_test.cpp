@@ -1,5 +1,6 @@
 // ROI tracking on the rendered frames of the 6 s CI session (sim/scenarios/pc_short.json): every frame is searched
-// in full and, when a pattern is tracked, also in its predicted windows, and
+// in full and, when a pattern is tracked, also in its predicted windows (and, by a fourth harness, by the seeded
+// tier: the predicted CCCs refined from their seeds, close to the full frame's CCCs and poses), and
 // - every CCC the windows report is bit-identical to one of the full-frame search (the exactness the hardware-in-
 //   the-loop comparisons rely on), and a tracking hit gives bit-identical poses;
 // - the predicted windows contain the true CCC centres (projected from the sim's ground-truth pose) with the ring
@@ -8,6 +9,8 @@
 // And through the frame loop (runSession): a target that jumps between two frames falls back to the full-frame
 // search in that frame and stays registered.
 #include <gtest/gtest.h>
+
+#include "synth_target.hpp"  // first: core/fixed_eigen.hpp before any Eigen header
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +23,7 @@
 #include "sim/render_pool.hpp"
 #include "sim/scenario.hpp"
 #include "sim/session_model.hpp"
+#include "golden_scenes.hpp"
 #include "tracking_harness.hpp"
 #include "vision/threshold.hpp"
 
@@ -54,6 +58,10 @@ struct Counts {
   double warmMaxDeg = 0, warmMaxMm = 0;
   int truthChecked = 0, truthOutside = 0, movingChecked = 0;
   int maxNoiseFloor = 0;
+  // the seeded tier (track/roi_seeds.hpp) against the full frame and the truth, over the same CCCs
+  int seededAttempts = 0, seededHits = 0, seededCccs = 0, seededPoses = 0;
+  double seededMaxPx = 0, seededSumSq = 0, seededTruthSumSq = 0, fullTruthSumSq = 0;
+  double seededMaxDeg = 0, seededMaxMm = 0;
 };
 
 class RoiTrackingSession : public ::testing::Test {
@@ -69,6 +77,67 @@ class RoiTrackingSession : public ::testing::Test {
   static void TearDownTestSuite() {
     world_.reset();
     setup_.reset();
+  }
+
+  /// True centres (px) of the CCCs of every pattern `h` tracks that is in view at tS.
+  static std::vector<Eigen::Vector2d> trueCentres(const test::TrackingHarness& h, double tS) {
+    std::vector<Eigen::Vector2d> out;
+    const auto& pred = h.prediction();
+    for (std::size_t k = 0; k < pred.patterns.size(); ++k) {
+      const std::string id = setup_->target.patterns[pred.patterns[k]].id.data();
+      for (std::size_t o = 0; o < scenario_.objects.size(); ++o) {
+        if (scenario_.objects[o].patternId != id || !world_->visible(o, tS)) continue;
+        const sim::Pose pose = world_->cameraFromObject(o, tS);
+        for (const Eigen::Vector2d& p : scenario_.pattern(id)->pointsMm) out.push_back(scenario_.camera.project(pose.apply(p)));
+      }
+    }
+    return out;
+  }
+
+  static double distancePx(const vision::Ccc& c, const Eigen::Vector2d& p) {
+    return std::hypot(c.x.raw() * 0x1p-16 - p.x(), c.y.raw() * 0x1p-16 - p.y());
+  }
+
+  /// The seeded tier: each of its CCCs against the nearest full-frame CCC and both against the nearest true centre;
+  /// its poses against the full solve's.
+  static void compareSeeded(test::TrackingHarness& seeded, const vision::LumaView& luma, uint64_t ns, double tS,
+                            const std::vector<vision::Ccc>& full, const std::vector<pose::TargetPose>& fullPoses) {
+    test::DetectTimes t;
+    const bool hit = seeded.tracked(luma, ns, t);
+    if (seeded.attempted()) ++counts_.seededAttempts;
+    if (hit && seeded.seededHit()) {
+      ++counts_.seededHits;
+      const std::vector<Eigen::Vector2d> truth = trueCentres(seeded, tS);
+      for (const vision::Ccc& c : seeded.cccs()) {
+        const vision::Ccc* nearest = nullptr;
+        for (const vision::Ccc& f : full)
+          if (nearest == nullptr || distancePx(f, {c.x.raw() * 0x1p-16, c.y.raw() * 0x1p-16}) <
+                                        distancePx(*nearest, {c.x.raw() * 0x1p-16, c.y.raw() * 0x1p-16}))
+            nearest = &f;
+        if (nearest == nullptr || truth.empty()) continue;
+        const double d = distancePx(*nearest, {c.x.raw() * 0x1p-16, c.y.raw() * 0x1p-16});
+        ++counts_.seededCccs;
+        counts_.seededMaxPx = std::max(counts_.seededMaxPx, d);
+        counts_.seededSumSq += d * d;
+        double ts = 1e9, tf = 1e9;
+        for (const Eigen::Vector2d& p : truth) {
+          ts = std::min(ts, distancePx(c, p));
+          tf = std::min(tf, distancePx(*nearest, p));
+        }
+        counts_.seededTruthSumSq += ts * ts;
+        counts_.fullTruthSumSq += tf * tf;
+      }
+      for (std::size_t i = 0; i < seeded.poseCount(); ++i)
+        for (const pose::TargetPose& p : fullPoses) {
+          if (p.patternIndex != seeded.pose(i).patternIndex) continue;
+          ++counts_.seededPoses;
+          counts_.seededMaxDeg = std::max(counts_.seededMaxDeg, rotationDiffDeg(seeded.pose(i), p));
+          counts_.seededMaxMm = std::max(counts_.seededMaxMm, translationDiffMm(seeded.pose(i), p));
+        }
+    } else if (!hit) {
+      (void)seeded.full(luma, t);
+    }
+    seeded.observe(ns);
   }
 
   /// Checks that every predicted window of a tracked pattern holds its true CCC centres with the ring around them.
@@ -140,7 +209,9 @@ class RoiTrackingSession : public ::testing::Test {
     auto full = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi);
     auto tracker = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi, false);
     auto warm = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi, true);
-    full->timed = tracker->timed = warm->timed = false;
+    auto seeded = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi, true);
+    seeded->seeds = true;
+    full->timed = tracker->timed = warm->timed = seeded->timed = false;
     auto threshold = std::make_unique<vision::ThresholdOutput>();
     const vision::Params params = vision::Params::forGeometry(setup_->target.ccc);
     test::DetectTimes t;
@@ -166,6 +237,7 @@ class RoiTrackingSession : public ::testing::Test {
       if (!hit) (void)tracker->full(luma, t);
       tracker->observe(ns);
       compareWarm(*warm, luma, ns, fullPoses);
+      compareSeeded(*seeded, luma, ns, tS, fullCccs, fullPoses);
       pool.release(k);
     }
     std::printf("frames %d, tracking attempts %d, hits %d; window CCCs %d, not in the full-frame result %d; "
@@ -176,6 +248,13 @@ class RoiTrackingSession : public ::testing::Test {
                 counts_.maxNoiseFloor);
     std::printf("warm-started poses: %d hits, %d poses; largest difference to the full solve %.2e deg, %.2e mm\n",
                 counts_.warmHits, counts_.warmPoses, counts_.warmMaxDeg, counts_.warmMaxMm);
+    const double n = std::max(1, counts_.seededCccs);
+    std::printf("seeded tier: %d attempts, %d hits; %d CCCs, to the full frame's max %.4f px RMS %.4f px; to the "
+                "truth RMS %.4f px (the full frame's same CCCs %.4f px); %d poses, largest difference to the full "
+                "solve %.3f deg, %.3f mm\n",
+                counts_.seededAttempts, counts_.seededHits, counts_.seededCccs, counts_.seededMaxPx,
+                std::sqrt(counts_.seededSumSq / n), std::sqrt(counts_.seededTruthSumSq / n),
+                std::sqrt(counts_.fullTruthSumSq / n), counts_.seededPoses, counts_.seededMaxDeg, counts_.seededMaxMm);
   }
 
   static inline sim::Scenario scenario_;
@@ -204,6 +283,20 @@ TEST_F(RoiTrackingSession, WarmStartedPosesMatchTheFullSolve) {
   EXPECT_LT(counts_.warmMaxMm, 0.1);
 }
 
+// The seeded tier (the frame loop's default) refines the predicted CCCs without masks: close to the full frame's
+// (its first pass starts from the prediction instead of the mask, session 10: max 0.006 px, RMS 0.002 px), as close
+// to the truth, and nearly every attempt a hit.
+TEST_F(RoiTrackingSession, SeededTierMatchesTheFullFrame) {
+  ASSERT_GT(counts_.seededCccs, 5 * counts_.frames / 2);
+  EXPECT_GE(counts_.seededHits * 100, counts_.seededAttempts * 95);
+  EXPECT_LT(counts_.seededMaxPx, 0.02);
+  const double n = counts_.seededCccs;
+  EXPECT_LT(std::sqrt(counts_.seededSumSq / n), 0.005);
+  EXPECT_LT(std::sqrt(counts_.seededTruthSumSq / n), std::sqrt(counts_.fullTruthSumSq / n) * 1.05);
+  EXPECT_LT(counts_.seededMaxDeg, 0.05);
+  EXPECT_LT(counts_.seededMaxMm, 0.05);
+}
+
 TEST_F(RoiTrackingSession, NoiseFloorInsideTheExactnessCondition) {
   EXPECT_LE(counts_.maxNoiseFloor, track::WindowThreshold::kMaxNoiseFloor);
 }
@@ -211,6 +304,78 @@ TEST_F(RoiTrackingSession, NoiseFloorInsideTheExactnessCondition) {
 TEST_F(RoiTrackingSession, PredictedWindowsHoldTheTrueCccs) {
   ASSERT_GT(counts_.movingChecked, 0) << "the short session has head motion";
   EXPECT_EQ(counts_.truthOutside, 0) << "of " << counts_.truthChecked;
+}
+
+/// The seeded tier on the golden scenes (tilt up to 65 deg, blur, noise, gradients, clutter: golden_scenes.hpp):
+/// each target frame is searched in full twice (two still observations) and then tracked with the seeds from a
+/// still prediction, so the seeds sit on the last centres and the scenes' spread of shapes and photometry is what
+/// is tested. Its CCCs against the full frame's and both against the truth.
+TEST(RoiSeededTier, GoldenScenesMatchTheFullFrame) {
+  constexpr uint64_t kSeed = 9110;
+  constexpr int kFrames = 120;
+  constexpr uint64_t kFrameNs = 16666667;
+  TargetModel model;
+  test::fillDefaultModel(model);
+  auto h = std::make_unique<test::TrackingHarness>(model, test::DCamera{}.toFixed(), track::RoiPredictorParams{}, true);
+  h->seeds = true;
+  h->timed = false;
+  int posed = 0, attempts = 0, hits = 0, cccs = 0;
+  double maxPx = 0, sumSq = 0, seededTruthSq = 0, fullTruthSq = 0;
+  test::DetectTimes t;
+  for (int i = 0; i < kFrames; ++i) {
+    const auto f = test::renderGoldenFrame(kSeed, i, true);
+    if (!f) continue;
+    const sim::Image& im = f->render.image;
+    const vision::LumaView luma{im.pixels.data(), im.width, im.height, im.width, 1};
+    const uint64_t t0 = uint64_t(i) * 10 * kFrameNs;  // a fresh track per scene (older than maxAgeNs)
+    if (h->full(luma, t) == 0) {
+      h->observe(t0);
+      continue;
+    }
+    h->observe(t0);
+    (void)h->full(luma, t);
+    h->observe(t0 + kFrameNs);
+    const std::vector<vision::Ccc> full(h->cccs().begin(), h->cccs().end());
+    ++posed;
+    const bool hit = h->tracked(luma, t0 + 2 * kFrameNs, t);
+    attempts += h->attempted() ? 1 : 0;  // not when the windows would be too large (a close target)
+    if (hit && h->seededHit()) ++hits;
+    if (!h->seededHit()) {
+      h->observe(t0 + 2 * kFrameNs);
+      continue;
+    }
+    for (const vision::Ccc& c : h->cccs()) {
+      const Eigen::Vector2d p(c.x.raw() * 0x1p-16, c.y.raw() * 0x1p-16);
+      double best = 1e9, bestTruth = 1e9, fullTruth = 1e9;
+      const vision::Ccc* nearest = nullptr;
+      for (const vision::Ccc& g : full) {
+        const double d = std::hypot(g.x.raw() * 0x1p-16 - p.x(), g.y.raw() * 0x1p-16 - p.y());
+        if (d < best) best = d, nearest = &g;
+      }
+      for (const sim::CccTruth& truth : f->render.cccs) bestTruth = std::min(bestTruth, (truth.centrePx - p).norm());
+      for (const sim::CccTruth& truth : f->render.cccs)
+        fullTruth = std::min(fullTruth, std::hypot(truth.centrePx.x() - nearest->x.raw() * 0x1p-16,
+                                                   truth.centrePx.y() - nearest->y.raw() * 0x1p-16));
+      ++cccs;
+      maxPx = std::max(maxPx, best);
+      sumSq += best * best;
+      seededTruthSq += bestTruth * bestTruth;
+      fullTruthSq += fullTruth * fullTruth;
+    }
+    h->observe(t0 + 2 * kFrameNs);
+  }
+  const double n = std::max(1, cccs);
+  std::printf("golden scenes: %d posed, %d tracking attempts, %d seeded hits; %d CCCs, to the full frame's max %.4f px RMS %.4f px; to the "
+              "truth RMS %.4f px (the full frame's %.4f px)\n",
+              posed, attempts, hits, cccs, maxPx, std::sqrt(sumSq / n), std::sqrt(seededTruthSq / n), std::sqrt(fullTruthSq / n));
+  ASSERT_GT(attempts, kFrames / 2);
+  EXPECT_GE(hits * 100, attempts * 95);
+  // noise moves a small CCC's centre by a few hundredths when its second window shifts by a pixel (session 10:
+  // max 0.18 px, RMS 0.036 px to the full frame's), and the seeded CCCs are as close to the truth (0.053 against
+  // 0.054 px RMS)
+  EXPECT_LT(maxPx, 0.3);
+  EXPECT_LT(std::sqrt(sumSq / n), 0.05);
+  EXPECT_LT(std::sqrt(seededTruthSq / n), std::sqrt(fullTruthSq / n) * 1.05);
 }
 
 /// The PC (and the cover on it) jumps 50 mm sideways between frames 48 and 49 (~70 px in the image).
@@ -227,7 +392,10 @@ TEST(RoiTrackingFallback, TargetJumpFallsBackToFullFrameAndStaysRegistered) {
   session::SessionResult r;
   ASSERT_TRUE(session::runSession(sc, opt, r, error)) << error;
   ASSERT_GT(r.frames.size(), 60u);
-  for (int k = 40; k < 48; ++k) EXPECT_TRUE(r.frames[std::size_t(k)].tracked) << "frame " << k;
+  for (int k = 40; k < 48; ++k) {
+    EXPECT_TRUE(r.frames[std::size_t(k)].tracked) << "frame " << k;
+    EXPECT_TRUE(r.frames[std::size_t(k)].seeded) << "by the seeded tier (the frame loop's default), frame " << k;
+  }
   const session::FrameOutcome& jump = r.frames[49];
   EXPECT_TRUE(jump.trackingAttempted);
   EXPECT_FALSE(jump.tracked) << "the windows at the old place cannot hold the target";

@@ -16,6 +16,8 @@
 #include "target/recogniser.hpp"
 #include "track/roi_front_end.hpp"
 #include "track/roi_predictor.hpp"
+#include "track/roi_seeds.hpp"
+#include "vision/refinement_budget.hpp"
 #include "vision/luma.hpp"
 
 namespace arreg::test {
@@ -57,27 +59,27 @@ class TrackingHarness {
   /// Tracking mode at captureNs. True when every tracked pattern got a pose (a hit); false also when nothing is
   /// tracked or the prediction failed (attempted() says whether windows were processed).
   bool tracked(const vision::LumaView& frame, uint64_t captureNs, DetectTimes& t) {
-    attempted_ = false;
+    attempted_ = seeded_ = false;
     poseCount_ = 0;
+    t = DetectTimes{};
     if (!predictor_.tracking()) return false;
     auto t0 = now();
     const bool predicted = bool(predictor_.run(track::RoiPredictInput{captureNs, frame.width, frame.height}, prediction_));
     t.predict = now() - t0;
     if (!predicted) return false;
     attempted_ = true;
+    if (seeds && seededAttempt(frame, t)) return seeded_ = true;
+    DetectTimes windowed;
     t0 = now();
     (void)roi_.run(track::RoiFrontEndInput{frame, &prediction_.windows, &params_}, cccs_, roiStats_);
-    t.frontEnd = now() - t0;
-    recogniseAndPose(t, true);
-    for (const uint8_t p : prediction_.patterns) {
-      bool found = false;
-      for (std::size_t i = 0; i < poseCount_; ++i) found = found || poses_[i].patternIndex == p;
-      if (!found) {
-        predictor_.forgetMotion();  // as the frame loop does on a fallback
-        return false;
-      }
-    }
-    return true;
+    windowed.frontEnd = now() - t0;
+    recogniseAndPose(windowed, true);
+    t.frontEnd += windowed.frontEnd;
+    t.target += windowed.target;
+    t.pose += windowed.pose;
+    if (allTrackedPosed()) return true;
+    predictor_.forgetMotion();  // as the frame loop does on a fallback
+    return false;
   }
 
   /// Feeds this frame's poses to the predictor (call once per frame, after the detect that counts).
@@ -95,6 +97,12 @@ class TrackingHarness {
   }
 
   bool attempted() const { return attempted_; }
+  /// The last tracked() hit came from the seeded tier (no windows searched).
+  bool seededHit() const { return seeded_; }
+  const IVector<vision::CccCandidate>& seedList() const { return seeds_; }
+  /// tracked() tries the seeded tier first (track/roi_seeds.hpp, FrameLoopConfig::roiSeeds), as the frame loop does
+  /// by default; off (the default here) for the bit-exact windowed comparisons.
+  bool seeds = false;
   const IVector<vision::Ccc>& cccs() const { return cccs_; }
   std::size_t poseCount() const { return poseCount_; }
   const pose::TargetPose& pose(std::size_t i) const { return poses_[i]; }
@@ -113,6 +121,28 @@ class TrackingHarness {
     pose::PoseParams p;
     p.warmStart = warmStart;
     return p;
+  }
+  /// The frame loop's seededStep: the predicted CCCs refined from their seeds, recognition and pose.
+  bool seededAttempt(const vision::LumaView& frame, DetectTimes& t) {
+    auto t0 = now();
+    cccs_.clear();
+    if (!track::seedCandidates(prediction_, *target_, seeds_)) return false;
+    (void)vision::keepWithinRefinementBudget(seeds_, params_, limits::refinementPixelBudget(frame.width, frame.height));
+    track::prefetchSeedWindows(frame, seeds_);
+    vision::RefinementOutput refined{&cccs_};
+    (void)vision::run(vision::RefinementInput{frame, &seeds_, &params_}, refined);
+    t.frontEnd = now() - t0;
+    if (!track::seedsConfirmed(prediction_, cccs_)) return false;
+    recogniseAndPose(t, true);
+    return allTrackedPosed();
+  }
+  bool allTrackedPosed() const {
+    for (const uint8_t p : prediction_.patterns) {
+      bool found = false;
+      for (std::size_t i = 0; i < poseCount_; ++i) found = found || poses_[i].patternIndex == p;
+      if (!found) return false;
+    }
+    return true;
   }
   /// The last detect's pose of `pattern` (tracking mode's warm start), or nullptr.
   const pose::TargetPose* prior(uint8_t pattern) const {
@@ -154,7 +184,8 @@ class TrackingHarness {
   std::size_t priorCount_ = 0;
   std::array<uint8_t, limits::kMaxTargets> poseMatch_{};
   std::size_t poseCount_ = 0;
-  bool attempted_ = false;
+  bool attempted_ = false, seeded_ = false;
+  StaticVector<vision::CccCandidate, limits::kMaxRoiWindows> seeds_;
 };
 
 }  // namespace arreg::test

@@ -90,10 +90,16 @@ TEST_F(TimingBudget, TrackingModeFrames) {
   for (int i = 0; i < 3; ++i) {
     const std::string f = "loop.typical" + std::to_string(i);
     EXPECT_EQ(run.fact(f + "_search2", "loop_tracked"), 0) << f << ": searched in full";
-    EXPECT_EQ(run.fact(f + "_tracked", "loop_tracked"), 1) << f << ": processed in the predicted windows only";
+    EXPECT_EQ(run.fact(f + "_tracked", "loop_tracked"), 1) << f << ": tracked";
+    EXPECT_EQ(run.fact(f + "_tracked", "loop_seeded"), 1) << f << ": by the seeded tier";
+    EXPECT_EQ(run.fact(f + "_tracked", "loop_roi_windows"), 0) << f << ": no window searched";
     EXPECT_GE(run.fact(f + "_tracked", "loop_targets"), 1) << f;
-    EXPECT_GT(run.fact(f + "_tracked", "loop_roi_windows"), 0) << f;
-    EXPECT_LE(run.fact(f + "_tracked", "loop_roi_pixels"),
+    EXPECT_EQ(run.fact(f + "_wsearch2", "loop_tracked"), 0) << f << ": searched in full";
+    EXPECT_EQ(run.fact(f + "_windows", "loop_tracked"), 1) << f << ": processed in the predicted windows only";
+    EXPECT_EQ(run.fact(f + "_windows", "loop_seeded"), 0) << f;
+    EXPECT_GE(run.fact(f + "_windows", "loop_targets"), 1) << f;
+    EXPECT_GT(run.fact(f + "_windows", "loop_roi_windows"), 0) << f;
+    EXPECT_LE(run.fact(f + "_windows", "loop_roi_pixels"),
               long(limits::kMaxRoiWindows * limits::kMaxRoiWindowPx * limits::kMaxRoiWindowPx))
         << f << ": the windows' capacity bounds the tracked frame";
   }

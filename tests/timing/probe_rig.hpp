@@ -56,8 +56,8 @@ struct StageRig {
 };
 
 struct LoopRig {
-  /// `tracking`: FrameLoopConfig::roiTracking (off: every frame is searched in full).
-  explicit LoopRig(Marks& marks, bool tracking = false);
+  /// `tracking`: FrameLoopConfig::roiTracking (off: every frame is searched in full); `seeds`: roiSeeds.
+  explicit LoopRig(Marks& marks, bool tracking = false, bool seeds = true);
   /// One FrameLoop::step() on `img`, counted per frame-loop stage ("<frame>:capture", "<frame>:front_end", ...).
   void step(const std::string& frame, const test::TestImage& img);
 

@@ -74,7 +74,8 @@ class SteppedClock : public hal::Clock {
 
 struct ReplayLoop {
   /// `profiling` (not owned) is the frame loop's stage clock.
-  explicit ReplayLoop(hal::Clock& profiling, bool tracking = false)
+  /// `seeds`: FrameLoopConfig::roiSeeds (the tracking tier tried first; off: the windows).
+  explicit ReplayLoop(hal::Clock& profiling, bool tracking = false, bool seeds = true)
       : platform{camera, imu, led, trigger, display, clock, profiling} {
     test::fillDefaultModel(model);
     (void)overlay::buildPcMaintenanceLibrary(overlays);
@@ -86,6 +87,7 @@ struct ReplayLoop {
     // every frame searched in full: the scenarios count the full-frame stages (a repeated frame would be tracked,
     // and a fallback reads the stage clock three more times); the tracking scenario turns it on
     c.roiTracking = tracking;
+    c.roiSeeds = seeds;
     if (!loop.init(platform, c)) {
       std::fprintf(stderr, "replay platform: FrameLoop::init failed\n");
       std::abort();

@@ -143,9 +143,9 @@ void StageRig::targetAndPose(Marks& marks, const std::string& frame) {
   fact(frame, "pose_iterations", iterations);
 }
 
-LoopRig::LoopRig(Marks& marks, bool tracking)
+LoopRig::LoopRig(Marks& marks, bool tracking, bool seeds)
     : profiling(marks, {"capture", "front_end", "target", "pose", "track", "overlay", "present"}),
-      replay(profiling, tracking) {
+      replay(profiling, tracking, seeds) {
   // the names follow app::Stage; kStageCount guards against a stage added there and not here
   static_assert(app::kStageCount == 7, "name the new frame-loop stage in LoopRig's CountingClock");
 }
@@ -170,6 +170,7 @@ void LoopRig::step(const std::string& frame, const test::TestImage& img) {
   fact(frame, "loop_overlay_capped", r.overlayCappedSegments);
   fact(frame, "loop_targets_dropped", r.targetsDropped);
   fact(frame, "loop_tracked", r.tracked ? 1 : 0);
+  fact(frame, "loop_seeded", r.seeded ? 1 : 0);
   fact(frame, "loop_roi_windows", r.roiWindows);
   fact(frame, "loop_roi_pixels", r.roiPixels);
   fact(frame, "loop_runs", r.frontEnd.runs);
@@ -194,16 +195,21 @@ void frameBoth(Marks& marks, StageRig& rig, LoopRig& loop, const std::string& na
 
 /// ROI tracking mode (FrameLoopConfig::roiTracking): each typical frame once searched in full, which registers its
 /// target, twice ("loop.<frame>_search1", "_search2": the predictor needs two observations for its motion model),
-/// then once more, which the frame loop processes only in the predicted windows ("_tracked": front_end is then the
-/// windows' threshold, labelling, pairing and refinement).
+/// then once more, which the frame loop processes by the seeded tier ("_tracked": front_end is then the predicted
+/// CCCs' refinement). The same with FrameLoopConfig::roiSeeds off ("_wsearch1", "_wsearch2", "_windows": front_end
+/// is the windows' threshold, labelling, pairing and refinement).
 void trackingFrames(Marks& marks) {
   for (int i = 0; i < 3; ++i) {
-    auto loop = std::make_unique<LoopRig>(marks, true);  // a fresh loop: no motion carried over between scenes
     const test::TestImage img = typicalFrame(i);
     const std::string name = "loop.typical" + std::to_string(i);
+    auto loop = std::make_unique<LoopRig>(marks, true);  // a fresh loop: no motion carried over between scenes
     loop->step(name + "_search1", img);
     loop->step(name + "_search2", img);
     loop->step(name + "_tracked", img);
+    auto windows = std::make_unique<LoopRig>(marks, true, false);
+    windows->step(name + "_wsearch1", img);
+    windows->step(name + "_wsearch2", img);
+    windows->step(name + "_windows", img);
   }
 }
 

@@ -158,6 +158,7 @@ bool writeSummaryJson(const std::string& path, const sim::Scenario& sc, const Se
     << d(st.motionError[0]) << ",\"right\":" << d(st.motionError[1]) << "},\"stage_us\":{";
   for (std::size_t k = 0; k < app::kStageCount; ++k) o << (k ? "," : "") << "\"" << app::stageName(app::Stage(k)) << "\":" << d(st.stageUs[k]);
   o << ",\"total\":" << d(st.totalUs) << "},\"tracking\":{\"hits\":" << st.trackingHits
+    << ",\"seeded_hits\":" << st.seededHits
     << ",\"fallbacks\":" << st.trackingFallbacks << ",\"tracked_detect_us\":" << d(st.trackedDetectUs)
     << ",\"full_detect_us\":" << d(st.fullDetectUs) << "}}\n";
   return bool(o);

@@ -18,7 +18,7 @@ namespace {
 void usage() {
   std::fprintf(stderr,
                "usage: arreg-session [--scenario FILE.json] [--out DIR] [--duration S] [--threads N] [--no-gif]\n"
-               "                     [--no-images] [--no-filter] [--no-tracking]\n"
+               "                     [--no-images] [--no-filter] [--no-tracking] [--no-seeds]\n"
                "  defaults: --scenario " ARREG_DEFAULT_SCENARIO " --out out/session --threads 2\n");
 }
 
@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-images") opt.writeImages = false;
     else if (a == "--no-filter") opt.poseFilter = false;
     else if (a == "--no-tracking") opt.roiTracking = false;
+    else if (a == "--no-seeds") opt.roiSeeds = false;
     else {
       usage();
       return 2;
@@ -72,9 +73,9 @@ int main(int argc, char** argv) {
   std::printf("  motion error mean/p95/max left %.2f/%.2f/%.2f px, right %.2f/%.2f/%.2f px (n = %d)\n",
               s.motionError[0].mean, s.motionError[0].p95, s.motionError[0].max, s.motionError[1].mean,
               s.motionError[1].p95, s.motionError[1].max, s.motionError[0].n);
-  std::printf("  ROI tracking: %d frames tracked, %d fallbacks; detect (front end + target + pose) median %.0f us "
-              "tracked, %.0f us full frame (this machine, all threads busy rendering)\n",
-              s.trackingHits, s.trackingFallbacks, s.trackedDetectUs.p50, s.fullDetectUs.p50);
+  std::printf("  ROI tracking: %d frames tracked (%d by the seeded tier), %d fallbacks; detect (front end + target + "
+              "pose) median %.0f us tracked, %.0f us full frame (this machine, all threads busy rendering)\n",
+              s.trackingHits, s.seededHits, s.trackingFallbacks, s.trackedDetectUs.p50, s.fullDetectUs.p50);
   std::printf("  frame loop total: mean %.0f us, p95 %.0f us; output in %s\n", s.totalUs.mean, s.totalUs.p95,
               opt.outDir.c_str());
   return 0;

@@ -40,6 +40,7 @@ FrameOutcome score(const app::FrameRecord& r, const sim::SessionModel& world, co
   fo.stageUs = r.stageUs;
   fo.totalUs = r.totalUs;
   fo.trackingAttempted = r.trackingAttempted;
+  fo.seeded = r.seeded;
   fo.tracked = r.tracked;
   fo.roiPixels = r.roiPixels;
   fo.detectUs = r.stageUs[std::size_t(app::Stage::kFrontEnd)] + r.stageUs[std::size_t(app::Stage::kTarget)] +
@@ -99,6 +100,7 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
   std::vector<double> total, trackedDetect, fullDetect;
   for (const FrameOutcome& f : frames) {
     if (f.tracked) ++s.trackingHits;
+    if (f.seeded) ++s.seededHits;
     if (f.trackingAttempted && !f.tracked) ++s.trackingFallbacks;
     (f.tracked ? trackedDetect : fullDetect).push_back(f.detectUs);
     if (!f.inView.empty()) {
@@ -140,6 +142,7 @@ bool runSession(const sim::Scenario& scenario, const SessionOptions& options, Se
   if (!buildFirmwareSetup(world.scenario(), *setup, error)) return false;
   if (!options.poseFilter) setup->loop.filter.gatePx = Q32();  // every measurement restarts the mean
   setup->loop.roiTracking = options.roiTracking;
+  setup->loop.roiSeeds = options.roiSeeds;
   if (options.fullSearchPeriodFrames >= 0) setup->loop.fullSearchPeriodFrames = uint32_t(options.fullSearchPeriodFrames);
   sim::RenderPool pool(world, options.renderThreads, options.renderSlots);
   sim::ImuStreamGenerator imu(world.scenario().head, world.scenario().imu, world.scenario().seed + 17,

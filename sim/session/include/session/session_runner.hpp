@@ -23,6 +23,7 @@ struct SessionOptions {
   int renderSlots = 8;
   bool poseFilter = true;        ///< false: the still-frame averaging is off (gate 0), for comparison
   bool roiTracking = true;       ///< false: FrameLoopConfig::roiTracking off, every frame searched in full
+  bool roiSeeds = true;          ///< false: FrameLoopConfig::roiSeeds off, tracked frames searched in windows
   int fullSearchPeriodFrames = -1;  ///< FrameLoopConfig::fullSearchPeriodFrames; -1 keeps the firmware default
   /// Called on the loop's thread right before and after each FrameLoop::step() (allocation counting in tests).
   std::function<void()> beforeStep;
@@ -46,6 +47,7 @@ struct FrameOutcome {
   bool ledHigh = false;
   bool trackingAttempted = false;  ///< processed in ROI windows first (FrameRecord::trackingAttempted)
   bool tracked = false;            ///< ... and its targets came from them (a tracking hit)
+  bool seeded = false;             ///< ... by the seeded tier, no window searched (FrameRecord::seeded)
   uint32_t roiPixels = 0;
   /// Detection time: front end + target + pose stages, us (of the tracking attempt and any fallback).
   uint32_t detectUs = 0;
@@ -73,7 +75,8 @@ struct SessionStats {
   int framesA = 0, framesB = 0;
   uint32_t ledChanges = 0, triggerChanges = 0;
   uint64_t imuBytes = 0;
-  int trackingHits = 0, trackingFallbacks = 0;  ///< frames tracked in windows / attempts that fell back
+  int trackingHits = 0, trackingFallbacks = 0;  ///< frames tracked (seeded or windows) / attempts that fell back
+  int seededHits = 0;                           ///< of trackingHits, by the seeded tier
   Distribution trackedDetectUs, fullDetectUs;   ///< detectUs of tracked frames / of fully searched frames
 };
 
