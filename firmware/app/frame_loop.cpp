@@ -176,7 +176,7 @@ bool FrameLoop::seededStep(const hal::CameraFrame& frame, const vision::Params& 
                                              limits::refinementPixelBudget(frame.pixels.width, frame.pixels.height));
     track::prefetchSeedWindows(lumaOf(frame), seeds_);
     vision::RefinementOutput refined{&cccs_};
-    (void)vision::run(vision::RefinementInput{lumaOf(frame), &seeds_, &params}, refined);
+    (void)vision::run(vision::RefinementInput{lumaOf(frame), &seeds_, &params, true}, refined);
   }
   record_.cccs = uint32_t(cccs_.size());
   mark(Stage::kFrontEnd, t);

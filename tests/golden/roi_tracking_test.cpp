@@ -60,6 +60,7 @@ struct Counts {
   int maxNoiseFloor = 0;
   // the seeded tier (track/roi_seeds.hpp) against the full frame and the truth, over the same CCCs
   int seededAttempts = 0, seededHits = 0, seededCccs = 0, seededPoses = 0;
+  uint64_t seededRecentred = 0;
   double seededMaxPx = 0, seededSumSq = 0, seededTruthSumSq = 0, fullTruthSumSq = 0;
   double seededMaxDeg = 0, seededMaxMm = 0;
 };
@@ -138,6 +139,7 @@ class RoiTrackingSession : public ::testing::Test {
       (void)seeded.full(luma, t);
     }
     seeded.observe(ns);
+    counts_.seededRecentred = seeded.recentred();
   }
 
   /// Checks that every predicted window of a tracked pattern holds its true CCC centres with the ring around them.
@@ -249,10 +251,11 @@ class RoiTrackingSession : public ::testing::Test {
     std::printf("warm-started poses: %d hits, %d poses; largest difference to the full solve %.2e deg, %.2e mm\n",
                 counts_.warmHits, counts_.warmPoses, counts_.warmMaxDeg, counts_.warmMaxMm);
     const double n = std::max(1, counts_.seededCccs);
-    std::printf("seeded tier: %d attempts, %d hits; %d CCCs, to the full frame's max %.4f px RMS %.4f px; to the "
+    std::printf("seeded tier: %d attempts, %d hits; %d CCCs (%llu re-centred), to the full frame's max %.4f px RMS %.4f px; to the "
                 "truth RMS %.4f px (the full frame's same CCCs %.4f px); %d poses, largest difference to the full "
                 "solve %.3f deg, %.3f mm\n",
-                counts_.seededAttempts, counts_.seededHits, counts_.seededCccs, counts_.seededMaxPx,
+                counts_.seededAttempts, counts_.seededHits, counts_.seededCccs,
+                (unsigned long long)counts_.seededRecentred, counts_.seededMaxPx,
                 std::sqrt(counts_.seededSumSq / n), std::sqrt(counts_.seededTruthSumSq / n),
                 std::sqrt(counts_.fullTruthSumSq / n), counts_.seededPoses, counts_.seededMaxDeg, counts_.seededMaxMm);
   }

@@ -100,6 +100,8 @@ class TrackingHarness {
   /// The last tracked() hit came from the seeded tier (no windows searched).
   bool seededHit() const { return seeded_; }
   const IVector<vision::CccCandidate>& seedList() const { return seeds_; }
+  /// Seeds whose precise pass ran twice, over every seeded attempt so far.
+  uint64_t recentred() const { return recentred_; }
   /// tracked() tries the seeded tier first (track/roi_seeds.hpp, FrameLoopConfig::roiSeeds), as the frame loop does
   /// by default; off (the default here) for the bit-exact windowed comparisons.
   bool seeds = false;
@@ -130,7 +132,8 @@ class TrackingHarness {
     (void)vision::keepWithinRefinementBudget(seeds_, params_, limits::refinementPixelBudget(frame.width, frame.height));
     track::prefetchSeedWindows(frame, seeds_);
     vision::RefinementOutput refined{&cccs_};
-    (void)vision::run(vision::RefinementInput{frame, &seeds_, &params_}, refined);
+    (void)vision::run(vision::RefinementInput{frame, &seeds_, &params_, true}, refined);
+    recentred_ += refined.recentred;
     t.frontEnd = now() - t0;
     if (!track::seedsConfirmed(prediction_, cccs_)) return false;
     recogniseAndPose(t, true);
@@ -185,6 +188,7 @@ class TrackingHarness {
   std::array<uint8_t, limits::kMaxTargets> poseMatch_{};
   std::size_t poseCount_ = 0;
   bool attempted_ = false, seeded_ = false;
+  uint64_t recentred_ = 0;
   StaticVector<vision::CccCandidate, limits::kMaxRoiWindows> seeds_;
 };
 

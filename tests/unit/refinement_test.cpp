@@ -162,6 +162,48 @@ TEST(Refinement, LargeCccsWithSampledRowsStayExact) {
   EXPECT_GE(c->refineRejected, 1u);
 }
 
+/// A seed (track/roi_seeds.hpp) of a round CCC of outer radius r2 at (x, y).
+vision::CccCandidate seedAt(double x, double y, double r2) {
+  vision::CccCandidate k;
+  k.x = Q16::fromRaw(int32_t(std::llround(x * 65536)));
+  k.y = Q16::fromRaw(int32_t(std::llround(y * 65536)));
+  k.covXXQ8 = k.covYYQ8 = std::llround(r2 * r2 / 4 * 256);
+  k.centreArea = std::llround(3.14159 * r2 * r2 / 4);
+  k.ringArea = std::llround(3.14159 * r2 * r2) - k.centreArea;
+  return k;
+}
+
+// Seeds (RefinementInput::seeds) skip the placing pass: one precise pass when the seed is within a quarter pixel of
+// the result, two when it is further, and rejected beyond maxRefineShiftRel r2; the centre as exact as from the mask.
+TEST(Refinement, SeedsTakeOnePassOrTwo) {
+  auto c = std::make_unique<test::StageChain>();
+  const double x = 100.3, y = 89.8, r2 = 12;
+  const auto img = test::paint(200, 180, {test::cccShape(x, y, r2 / 2, r2, true)}, {.supersample = 8});
+  const Found mask = refine(*c, img);
+  ASSERT_TRUE(mask.ok);
+  struct Case {
+    double dx, dy;
+    bool refined;
+    uint32_t recentred;
+  };
+  for (const Case k : {Case{0.1, -0.1, true, 0}, Case{1.5, 1.0, true, 1}, Case{-2.0, 0.5, true, 1},
+                       Case{3.5, 0.0, false, 1}}) {
+    StaticVector<vision::CccCandidate, 4> seeds;
+    ASSERT_TRUE(seeds.push_back(seedAt(x + k.dx, y + k.dy, r2)));
+    StaticVector<vision::Ccc, 4> cccs;
+    vision::RefinementOutput out{&cccs};
+    ASSERT_TRUE(vision::run(vision::RefinementInput{vision::LumaView::grey(img.cview()), &seeds, &c->params, true}, out));
+    ASSERT_EQ(cccs.size(), k.refined ? 1u : 0u) << k.dx;
+    EXPECT_EQ(out.recentred, k.recentred) << k.dx;
+    if (!k.refined) continue;
+    EXPECT_NEAR(test::toDouble(cccs[0].x), x, 0.02) << k.dx;
+    EXPECT_NEAR(test::toDouble(cccs[0].y), y, 0.02) << k.dx;
+    EXPECT_NEAR(test::toDouble(cccs[0].x), mask.x, 0.01) << k.dx;
+    EXPECT_NEAR(test::toDouble(cccs[0].y), mask.y, 0.01) << k.dx;
+    EXPECT_NEAR(test::toDouble(cccs[0].outerRadiusPx), mask.r2, 0.05) << k.dx;
+  }
+}
+
 vision::CccCandidate roundCandidate(double r2) {
   vision::CccCandidate k;
   k.x = Q16::fromRatio(320, 1);

@@ -182,15 +182,43 @@ void rescaleWindow(Window& w, const PassResult& r) {
   if (!finishEllipse(w.e)) w.e.det = 0;
 }
 
+/// The pass after `first`: its window re-centred and rescaled to first's result, every row.
+bool nextPass(const LumaView& img, Window& w, const PassResult& first, CccKind kind, const Params& p, PassResult& r) {
+  rescaleWindow(w, first);
+  if (w.e.det <= 0 || w.e.cxx > kMaxVarianceQ8 || w.e.cyy > kMaxVarianceQ8) return false;
+  setStrides(w, false);
+  return refinePass(img, w, kind, p, r);
+}
+
+bool finishCcc(const CccCandidate& cand, const PassResult& r, const Params& p, Ccc& out);
+
 bool refineOne(const LumaView& img, const CccCandidate& cand, const Params& p, Ccc& out) {
   Window w;
   if (!makeWindow(cand, p, w)) return false;
   PassResult first, r;
   if (!refinePass(img, w, cand.kind, p, first)) return false;
-  rescaleWindow(w, first);
-  if (w.e.det <= 0 || w.e.cxx > kMaxVarianceQ8 || w.e.cyy > kMaxVarianceQ8) return false;
+  if (!nextPass(img, w, first, cand.kind, p, r)) return false;
+  return finishCcc(cand, r, p, out);
+}
+
+/// A seed (track/roi_seeds.hpp) has the grey area of the last frame and a predicted centre: the precise pass at
+/// once, and once more when its centre moved more than kSeedRecentreQ16 from the seed's.
+bool refineSeed(const LumaView& img, const CccCandidate& seed, const Params& p, Ccc& out, uint32_t& recentred) {
+  constexpr int64_t kSeedRecentreQ16 = 65536 / 4;
+  Window w;
+  if (!makeWindow(seed, p, w)) return false;
   setStrides(w, false);
-  if (!refinePass(img, w, cand.kind, p, r)) return false;
+  PassResult a, b;
+  if (!refinePass(img, w, seed.kind, p, a)) return false;
+  const int64_t dx = a.px - seed.x.raw(), dy = a.py - seed.y.raw();
+  if (dx * dx + dy * dy <= kSeedRecentreQ16 * kSeedRecentreQ16) return finishCcc(seed, a, p, out);
+  ++recentred;
+  if (!nextPass(img, w, a, seed.kind, p, b)) return false;
+  return finishCcc(seed, b, p, out);
+}
+
+/// The refined CCC of candidate `cand` from its last pass `r`; false when the centre moved too far.
+bool finishCcc(const CccCandidate& cand, const PassResult& r, const Params& p, Ccc& out) {
   // sanity: the refined centre stays near the mask centroid
   const Q16 r2 = radiusFromAreaQ12((cand.centreArea + cand.ringArea) * kOneQ12);
   const int64_t maxShift = int64_t((p.maxRefineShiftRel * r2).raw());
@@ -215,9 +243,10 @@ Status<VisionError> run(const RefinementInput& in, RefinementOutput& out) {
   out.cccs->clear();
   out.cccs->resetOverflow();
   out.rejected = 0;
+  out.recentred = 0;
   for (const CccCandidate& cand : *in.candidates) {
     Ccc ccc;
-    if (!refineOne(in.image, cand, *in.params, ccc)) {
+    if (!(in.seeds ? refineSeed(in.image, cand, *in.params, ccc, out.recentred) : refineOne(in.image, cand, *in.params, ccc))) {
       ++out.rejected;
       continue;
     }

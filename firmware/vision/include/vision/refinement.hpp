@@ -39,11 +39,16 @@ struct RefinementInput {
   LumaView image;
   const IVector<CccCandidate>* candidates = nullptr;
   const Params* params = nullptr;
+  /// The candidates are seeds (track/roi_seeds.hpp: a predicted centre and the last frame's grey area), not mask
+  /// candidates: the first pass (which only places and scales the window) is skipped unless the precise pass moves
+  /// the centre by more than a quarter pixel, when it is run once more around its result.
+  bool seeds = false;
 };
 
 struct RefinementOutput {
   IVector<Ccc>* cccs = nullptr;  ///< caller-owned; cleared, then one entry per accepted candidate
   uint32_t rejected = 0;         ///< candidates dropped this frame
+  uint32_t recentred = 0;        ///< seeds whose precise pass ran twice (RefinementInput::seeds)
 };
 
 /// Errors: kBadInput (null pointers, empty image); kOutputOverflow when `cccs` fills up (the rest are counted in
