@@ -173,7 +173,8 @@ bool FrameLoop::seededStep(const hal::CameraFrame& frame, const vision::Params& 
   cccs_.clear();
   if (track::seedCandidates(prediction_, *config_.target, seeds_)) {
     (void)vision::keepWithinRefinementBudget(seeds_, params,
-                                             limits::refinementPixelBudget(frame.pixels.width, frame.pixels.height));
+                                             limits::refinementPixelBudget(frame.pixels.width, frame.pixels.height),
+                                             true);
     track::prefetchSeedWindows(lumaOf(frame), seeds_);
     vision::RefinementOutput refined{&cccs_};
     (void)vision::run(vision::RefinementInput{lumaOf(frame), &seeds_, &params, true}, refined);

@@ -152,6 +152,7 @@ int main(int argc, char** argv) {
   auto harness = std::make_unique<arreg::test::TrackingHarness>(setup->target, setup->loop.camera, setup->loop.roi);
   harness->seeds = seeds;
   Series full, tracked, fallback, seededTier;
+  std::vector<double> seededOne, seededTwo;  // seeded hits tracking one pattern, two
   std::vector<double> perFrame, roiPixels, windows, masks, roiThr, roiLab, roiPair, roiRef;
   int hits = 0, fallbacks = 0;
   for (std::size_t k = 0; k < images.size(); ++k) {
@@ -181,7 +182,10 @@ int main(int argc, char** argv) {
     if (hit) {
       ++hits;
       tracked.add(tt);
-      if (harness->seededHit()) seededTier.add(tt);
+      if (harness->seededHit()) {
+        seededTier.add(tt);
+        (harness->seedList().size() > 5 ? seededTwo : seededOne).push_back(double(tt.total()) * 1e-3);
+      }
       perFrame.push_back(double(tt.total()) * 1e-3);
       (void)harness->tracked(luma, ns, tt);  // leave the tracked result for observe()
     } else {
@@ -206,7 +210,13 @@ int main(int argc, char** argv) {
   full.print("full frame (every frame)");
   tracked.print("tracking mode (hits)");
   fallback.print("fallback (attempt + full)");
-  if (seeds) seededTier.print("  of the hits: seeded tier");
+  if (seeds) {
+    seededTier.print("  of the hits: seeded tier");
+    const Dist one = dist(seededOne), two = dist(seededTwo);
+    std::printf("seeded hits tracking one pattern: %zu, p50 %.2f p95 %.2f us; two patterns: %zu, p50 %.2f p95 %.2f "
+                "us; seeds re-centred %llu\n", one.n, one.p50, one.p95, two.n, two.p50, two.p95,
+                (unsigned long long)harness->recentred());
+  }
   const Dist f = dist(full.total), t = dist(tracked.total), s = dist(perFrame);
   std::printf("tracking hits %d (seeded tier %zu, windows %zu), fallbacks %d, full-frame only %zu\n", hits,
               seededTier.total.size(), std::size_t(hits) - seededTier.total.size(), fallbacks,

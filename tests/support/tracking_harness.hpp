@@ -129,7 +129,8 @@ class TrackingHarness {
     auto t0 = now();
     cccs_.clear();
     if (!track::seedCandidates(prediction_, *target_, seeds_)) return false;
-    (void)vision::keepWithinRefinementBudget(seeds_, params_, limits::refinementPixelBudget(frame.width, frame.height));
+    (void)vision::keepWithinRefinementBudget(seeds_, params_, limits::refinementPixelBudget(frame.width, frame.height),
+                                             true);
     track::prefetchSeedWindows(frame, seeds_);
     vision::RefinementOutput refined{&cccs_};
     (void)vision::run(vision::RefinementInput{frame, &seeds_, &params_, true}, refined);

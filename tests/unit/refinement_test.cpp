@@ -173,8 +173,9 @@ vision::CccCandidate seedAt(double x, double y, double r2) {
   return k;
 }
 
-// Seeds (RefinementInput::seeds) skip the placing pass: one precise pass when the seed is within a quarter pixel of
-// the result, two when it is further, and rejected beyond maxRefineShiftRel r2; the centre as exact as from the mask.
+// Seeds (RefinementInput::seeds) skip the placing pass: one precise pass when the seed is within max(1/4, r2 / 24)
+// = 0.5 px of the result, two when it is further, and rejected beyond maxRefineShiftRel r2; the centre as exact as
+// from the mask.
 TEST(Refinement, SeedsTakeOnePassOrTwo) {
   auto c = std::make_unique<test::StageChain>();
   const double x = 100.3, y = 89.8, r2 = 12;
@@ -186,8 +187,8 @@ TEST(Refinement, SeedsTakeOnePassOrTwo) {
     bool refined;
     uint32_t recentred;
   };
-  for (const Case k : {Case{0.1, -0.1, true, 0}, Case{1.5, 1.0, true, 1}, Case{-2.0, 0.5, true, 1},
-                       Case{3.5, 0.0, false, 1}}) {
+  for (const Case k : {Case{0.1, -0.1, true, 0}, Case{0.3, -0.35, true, 0}, Case{0.6, 0.2, true, 1},
+                       Case{1.5, 1.0, true, 1}, Case{-2.0, 0.5, true, 1}, Case{3.5, 0.0, false, 1}}) {
     StaticVector<vision::CccCandidate, 4> seeds;
     ASSERT_TRUE(seeds.push_back(seedAt(x + k.dx, y + k.dy, r2)));
     StaticVector<vision::Ccc, 4> cccs;
@@ -222,6 +223,13 @@ TEST(RefinementBudget, WorkPerCandidateIsBoundedAndTheBudgetKeepsWhatFits) {
   }
   const uint32_t nine = vision::refinementPixels(roundCandidate(9), p);
   EXPECT_GT(nine, 15000u);
+  // a seed's two precise passes cost more than the placing pass and one precise pass, and under twice as much
+  const uint32_t seedNine = vision::refinementPixels(roundCandidate(9), p, true);
+  EXPECT_GT(seedNine, nine);
+  EXPECT_LT(seedNine, 2 * nine);
+  for (double r2 = 4; r2 <= double(vision::kMaxRefinedRadiusPx); r2 += 4) {
+    EXPECT_LE(vision::refinementPixels(roundCandidate(r2), p, true), 300000u) << "r2 " << r2;
+  }
   EXPECT_GT(vision::refinementPixels(roundCandidate(50), p), 3 * nine);
   auto list = std::make_unique<StaticVector<vision::CccCandidate, limits::kMaxCccCandidates>>();
   for (std::size_t i = 0; i < limits::kMaxCccCandidates; ++i) ASSERT_TRUE(list->push_back(roundCandidate(9)));

@@ -201,17 +201,24 @@ bool refineOne(const LumaView& img, const CccCandidate& cand, const Params& p, C
   return finishCcc(cand, r, p, out);
 }
 
+/// How far (px Q16) the precise pass may move a seed's centre and stand: a quarter pixel or r2 / 24, whichever is
+/// larger. A window that far off moves a painted CCC's centre by under 0.008 px (refinement_test: r2 = 6, 12, 24 px
+/// seeded 0.25, 0.5, 1 px off: 0.0078, 0.0069, 0.0044 px; twice as far off: 0.024-0.083 px at r2 6-12).
+int64_t seedToleranceQ16(const CccCandidate& seed) {
+  const int64_t r2 = radiusFromAreaQ12((seed.centreArea + seed.ringArea) * kOneQ12).raw();
+  return std::max<int64_t>(65536 / 4, r2 / 24);
+}
+
 /// A seed (track/roi_seeds.hpp) has the grey area of the last frame and a predicted centre: the precise pass at
-/// once, and once more when its centre moved more than kSeedRecentreQ16 from the seed's.
+/// once, and once more around its result when it moved the centre more than seedToleranceQ16.
 bool refineSeed(const LumaView& img, const CccCandidate& seed, const Params& p, Ccc& out, uint32_t& recentred) {
-  constexpr int64_t kSeedRecentreQ16 = 65536 / 4;
   Window w;
   if (!makeWindow(seed, p, w)) return false;
   setStrides(w, false);
   PassResult a, b;
   if (!refinePass(img, w, seed.kind, p, a)) return false;
-  const int64_t dx = a.px - seed.x.raw(), dy = a.py - seed.y.raw();
-  if (dx * dx + dy * dy <= kSeedRecentreQ16 * kSeedRecentreQ16) return finishCcc(seed, a, p, out);
+  const int64_t dx = a.px - seed.x.raw(), dy = a.py - seed.y.raw(), tol = seedToleranceQ16(seed);
+  if (dx * dx + dy * dy <= tol * tol) return finishCcc(seed, a, p, out);
   ++recentred;
   if (!nextPass(img, w, a, seed.kind, p, b)) return false;
   return finishCcc(seed, b, p, out);

@@ -20,25 +20,26 @@ int64_t walkPx(int64_t h, int64_t w, int64_t rows) { return (h / rowStride(h, ro
 
 }  // namespace
 
-uint32_t refinementPixels(const CccCandidate& c, const Params& params) {
+uint32_t refinementPixels(const CccCandidate& c, const Params& params, bool seed) {
   if (c.covXXQ8 <= 0 || c.covYYQ8 <= 0) return 0;
   const int64_t ring = 65536 - int64_t(params.radiusRatio.raw());
   const int64_t sLevel = 65536 + 3 * ring / 4, sWeight = 65536 + ring / 2;  // the walks' outermost zones
   const int64_t hl = boxPx(c.covYYQ8, sLevel), wl = boxPx(c.covXXQ8, sLevel);
   const int64_t hw = boxPx(c.covYYQ8, sWeight), ww = boxPx(c.covXXQ8, sWeight);
-  auto up = [](int64_t v) { return (17 * v + 11) / 12; };  // the second pass's window: up to 2x the area
-  const int64_t work = kCandidateWorkPx + walkPx(hl, wl, kLevelRowsFirst) + walkPx(hw, ww, kWeightRowsFirst) +
-                       walkPx(up(hl), up(wl), kLevelRowsSecond) + walkPx(up(hw), up(ww), kWeightRowsSecond);
+  auto up = [](int64_t v) { return (17 * v + 11) / 12; };  // a rescaled window: up to 2x the area
+  const int64_t precise = walkPx(up(hl), up(wl), kLevelRowsSecond) + walkPx(up(hw), up(ww), kWeightRowsSecond);
+  const int64_t placing = seed ? precise : walkPx(hl, wl, kLevelRowsFirst) + walkPx(hw, ww, kWeightRowsFirst);
+  const int64_t work = kCandidateWorkPx + placing + precise;
   return uint32_t(std::min<int64_t>(work, int64_t(limits::kMaxRefinementPixels) + 1));
 }
 
 uint32_t keepWithinRefinementBudget(IVector<CccCandidate>& candidates, const Params& params,
-                                    uint32_t budgetPixels) {
+                                    uint32_t budgetPixels, bool seeds) {
   const uint32_t budget = std::min(budgetPixels, limits::kMaxRefinementPixels);
   uint32_t used = 0;
   std::size_t kept = 0;
   for (; kept < candidates.size(); ++kept) {
-    const uint32_t px = refinementPixels(candidates[kept], params);
+    const uint32_t px = refinementPixels(candidates[kept], params, seeds);
     if (px > budget - used) break;
     used += px;
   }

@@ -41,12 +41,14 @@ inline int rowStride(int64_t heightPx, int64_t rows) {
   return int(heightPx / rows > 1 ? heightPx / rows : 1);
 }
 
-/// Work (pixel equivalents, see the file comment) of refining candidate `c`; 0 for a degenerate covariance.
-uint32_t refinementPixels(const CccCandidate& c, const Params& params);
+/// Work (pixel equivalents, see the file comment) of refining candidate `c`; 0 for a degenerate covariance. A
+/// `seed` (RefinementInput::seeds) takes at most two precise passes (the second in a window rescaled to the first's
+/// grey area) instead of the placing pass and one precise pass.
+uint32_t refinementPixels(const CccCandidate& c, const Params& params, bool seed = false);
 
 /// Keeps the leading candidates whose refinement work fits `budgetPixels` (at most limits::kMaxRefinementPixels)
-/// and drops the rest; returns how many were dropped.
+/// and drops the rest; returns how many were dropped. `seeds`: they are seeds (refinementPixels).
 uint32_t keepWithinRefinementBudget(IVector<CccCandidate>& candidates, const Params& params,
-                                    uint32_t budgetPixels);
+                                    uint32_t budgetPixels, bool seeds = false);
 
 }  // namespace arreg::vision
