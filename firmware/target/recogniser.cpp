@@ -1,6 +1,7 @@
 #include "target/recogniser.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace arreg::target {
 namespace {
@@ -239,6 +240,7 @@ std::size_t Recogniser::sideCorners(int e0, int mid, int e1, std::array<Corner, 
   const IPoint p0 = ipt(cccs_[e0]), p1 = ipt(cccs_[e1]);
   const I128 minOffset = scaled(dist2_[e0][e1], params_.cornerOffsetRel);
   const I128 maxOffset = I128(dist2_[e0][e1]) * params_.cornerOffsetMaxRel.roundToInt();
+  const int64_t ratioMax = std::max<int64_t>(params_.cornerOffsetRatioMax.roundToInt(), 1);
   const Q32 rMean = Q32::fromInt(int64_t(cccs_[e0].outerRadiusPx.raw()) + cccs_[mid].outerRadiusPx.raw() +
                                  cccs_[e1].outerRadiusPx.raw())
                         .divInt(3);  // Q16 raw units
@@ -255,7 +257,10 @@ std::size_t Recogniser::sideCorners(int e0, int mid, int e1, std::array<Corner, 
       ++stats_.sideRejected;
       continue;
     }
-    out[count++] = Corner{a, s, s < 0 ? -s : s, cccs_[a].x.raw(), cccs_[a].y.raw(), {}};
+    const int64_t absS = s < 0 ? -s : s;
+    const int64_t timesRatio = absS > std::numeric_limits<int64_t>::max() / ratioMax ? std::numeric_limits<int64_t>::max()
+                                                                                    : absS * ratioMax;
+    out[count++] = Corner{a, s, absS, signOf(s), timesRatio, cccs_[a].x.raw(), cccs_[a].y.raw(), {}};
   }
   // P4's u estimate in the frame of each corner's quadrilaterals: P0 is the chord end the model's turning sense
   // puts on the corner's side (searchPairs); once per corner, not per pair
@@ -271,22 +276,24 @@ std::size_t Recogniser::sideCorners(int e0, int mid, int e1, std::array<Corner, 
 void Recogniser::searchPairs(int e0, int mid, int e1) {
   std::array<Corner, limits::kMaxTargetCccs> corners;
   const std::size_t m = sideCorners(e0, mid, e1, corners);
-  const int64_t ratioMax = params_.cornerOffsetRatioMax.roundToInt();
   const IPoint pe0 = ipt(cccs_[e0]), pe1 = ipt(cccs_[e1]);
   for (std::size_t x = 0; x < m; ++x) {
+    const Corner& ca = corners[x];
+    // The other corners lie on the side the model's turning sense puts them: that end of the chord is P0 (a pair
+    // is on one side, so ca's side is the pair's).
+    const bool forward = ca.sign == sense_;
+    const int i0 = forward ? e0 : e1, i1 = forward ? e1 : e0, a = ca.index;
+    const IPoint p0 = forward ? pe0 : pe1, p1 = forward ? pe1 : pe0, pa{ca.x, ca.y};
     for (std::size_t y = x + 1; y < m; ++y) {
-      const Corner& ca = corners[x];
       const Corner& cb = corners[y];
       ++stats_.pairsTested;
-      if (signOf(ca.s) != signOf(cb.s) || I128(ca.absS) > I128(cb.absS) * ratioMax ||
-          I128(cb.absS) > I128(ca.absS) * ratioMax) {
+      // on one side of the chord, their offsets within cornerOffsetRatioMax of each other
+      if (ca.sign != cb.sign || ca.absS > cb.absSTimesRatio || cb.absS > ca.absSTimesRatio) {
         ++stats_.sideRejected;
         continue;
       }
-      // The other corners lie on the side the model's turning sense puts them: that end of the chord is P0.
-      const bool forward = signOf(ca.s) == sense_;
-      const int i0 = forward ? e0 : e1, i1 = forward ? e1 : e0, a = ca.index, b = cb.index;
-      const IPoint p0 = forward ? pe0 : pe1, p1 = forward ? pe1 : pe0, pa{ca.x, ca.y}, pb{cb.x, cb.y};
+      const int b = cb.index;
+      const IPoint pb{cb.x, cb.y};
       // Convex with the model's sense, as i0 i1 a b or i0 i1 b a. The turns at i0 and i1 have that sense already
       // (both corners on the sense side of the chord, checked above); the two others are the signed areas of
       // (i1, a, b) and (a, b, i0), and swapping a and b negates both exactly: two crosses decide both orders.

@@ -158,6 +158,10 @@ class Recogniser {
     int index;  ///< into cccs_
     int64_t s;  ///< signed offset from the side's line: cross(P0, P1, corner), Q16 raw squared
     int64_t absS;  ///< |s| (< 2^60)
+    int sign;      ///< of s
+    /// absS x cornerOffsetRatioMax, saturated at INT64_MAX (which is above every absS, so the pair test's compares
+    /// with it are the exact product's)
+    int64_t absSTimesRatio;
     int64_t x, y;  ///< the corner's centre, Q16 raw
     UCornerTerms u;  ///< its terms of P4's u estimate, in the frame its offset's sign gives (P0 = e0 or e1)
   };
