@@ -143,11 +143,9 @@ bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
   if (!predictor_.run(pin, prediction_)) return false;  // nothing to track, or the windows would not be bounded
   record_.trackingAttempted = true;
   const vision::Params params = vision::Params::forGeometry(config_.target->ccc, frontEnd_.params());
-  if (config_.roiSeeds && seededStep(frame, params, t)) {
-    record_.tracked = record_.seeded = true;
-    ++record_.trackingHits;
-    ++record_.seededHits;
-    return true;
+  if (config_.roiSeeds) {
+    record_.tracked = record_.seeded = seededStep(frame, params, t);
+    return trackOutcome(record_.seeded);
   }
   (void)roiFrontEnd_.run(track::RoiFrontEndInput{lumaOf(frame), &prediction_.windows, &params}, cccs_, roiStats_);
   record_.cccs = uint32_t(cccs_.size());
@@ -159,8 +157,13 @@ bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
   estimate(true);
   mark(Stage::kPose, t);
   record_.tracked = allTrackedPosed();
-  if (record_.tracked) {
+  return trackOutcome(record_.tracked);
+}
+
+bool FrameLoop::trackOutcome(bool hit) {
+  if (hit) {
     ++record_.trackingHits;
+    if (record_.seeded) ++record_.seededHits;
     return true;
   }
   ++record_.trackingFallbacks;

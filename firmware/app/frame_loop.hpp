@@ -4,13 +4,13 @@
 ///   capture -> front end -> target recognition -> pose -> track (still-frame averaging) -> overlay (project and
 ///   rasterise both eyes) -> present,
 /// with a profiling-clock timestamp per stage, the IMU link drained, and the registration status on the status LED.
-/// ROI tracking (FrameLoopConfig::roiTracking, on by default): while a pattern is registered, trackStep() first
-/// refines its predicted CCCs straight from the prediction (the seeded tier, track/roi_seeds.hpp: no masks), then,
-/// when that does not give every tracked pattern a pose, runs the front end only in windows around the predicted
-/// CCCs (track/roi_predictor.hpp, roi_front_end.hpp), then recognition and pose; when that fails too, fullStep()
-/// searches the whole frame (a fallback; FrameRecord counts each). The window CCCs are bit-identical to the full
-/// frame's (see roi_front_end.hpp for the one condition); the seeded ones are as precise but not bit-identical, so
-/// byte-exact comparisons turn roiSeeds (and the pose's warm start) off.
+/// ROI tracking (FrameLoopConfig::roiTracking, on by default): while a pattern is registered, trackStep() refines
+/// its predicted CCCs straight from the prediction (the seeded tier, track/roi_seeds.hpp: no masks) or, with
+/// roiSeeds off, runs the front end only in windows around them (track/roi_predictor.hpp, roi_front_end.hpp), then
+/// recognition and pose; when that does not give every tracked pattern a pose, fullStep() searches the whole frame
+/// (a fallback; FrameRecord counts both). The window CCCs are bit-identical to the full frame's (see
+/// roi_front_end.hpp for the one condition); the seeded ones are as precise but not bit-identical, so byte-exact
+/// comparisons turn roiSeeds (and the pose's warm start) off.
 /// It talks only to hal/include (hal::Platform); it does not know which backend is linked.
 ///
 /// Status (per frame; LED levels are what statusLed is set to):
@@ -126,10 +126,11 @@ struct FrameLoopConfig {
   /// pattern a pose. The CCCs found in windows are bit-identical to the full-frame ones (under the condition in
   /// roi_front_end.hpp); off: every frame is searched in full.
   bool roiTracking = true;
-  /// ROI tracking's fast tier (track/roi_seeds.hpp): a tracked frame first refines each predicted CCC straight from
-  /// its prediction (no masks, labelling or pairing); only when that does not give every tracked pattern a pose are
-  /// the windows searched (bit-exact, above), then the full frame. The seeded CCCs are close to the full frame's,
-  /// not bit-identical: off for byte-exact comparisons.
+  /// ROI tracking by seeds (track/roi_seeds.hpp): a tracked frame refines each predicted CCC straight from its
+  /// prediction (no masks, labelling or pairing) instead of searching the windows; when that does not give every
+  /// tracked pattern a pose the full frame is searched (the windows are not tried as well: a fallback then costs
+  /// less than the windows' did). The seeded CCCs are as precise as the full frame's, not bit-identical: off (the
+  /// windows, bit-exact) for byte-exact comparisons.
   bool roiSeeds = true;
   /// While tracking, every this many frames the full frame is searched anyway, so that a pattern coming into
   /// view next to a tracked one is found (0: never).
@@ -171,13 +172,15 @@ class FrameLoop {
   uint64_t profNow() { return platform_->profilingClock.nowNs(); }
   void mark(Stage s, uint64_t& t);
   void detect(const hal::CameraFrame& frame);
-  /// One frame in tracking mode: prediction from the last poses -> the seeded tier (seededStep), or windowed
-  /// front end -> recognition -> pose. True (a hit) when every tracked pattern got a pose; false leaves no targets
+  /// One frame in tracking mode: prediction from the last poses -> the seeded tier (seededStep), or with roiSeeds
+  /// off the windowed front end -> recognition -> pose. True (a hit) when every tracked pattern got a pose; false leaves no targets
   /// (the caller searches the full frame).
   bool trackStep(const hal::CameraFrame& frame, uint64_t& t);
   /// The seeded tier of a tracking attempt: the predicted CCCs refined from their seeds, recognition, pose. True
   /// when every tracked pattern got a pose.
   bool seededStep(const hal::CameraFrame& frame, const vision::Params& params, uint64_t& t);
+  /// Counts a tracking attempt's hit or fallback; a fallback leaves no targets and restarts the motion model.
+  bool trackOutcome(bool hit);
   /// Every pattern the prediction tracks has a pose this frame.
   bool allTrackedPosed() const;
   void fullStep(const hal::CameraFrame& frame, uint64_t& t);

@@ -221,6 +221,10 @@ int main(int argc, char** argv) {
   std::printf("tracking hits %d (seeded tier %zu, windows %zu), fallbacks %d, full-frame only %zu\n", hits,
               seededTier.total.size(), std::size_t(hits) - seededTier.total.size(), fallbacks,
               images.size() - std::size_t(hits) - std::size_t(fallbacks));
+  const arreg::track::RoiPredictorStats& ps = harness->predictor().stats();
+  std::printf("predictions refused (those frames searched in full): out of frame %u, window too large %u, too many "
+              "patterns %u, too many windows %u\n", ps.outOfFrame, ps.windowTooLarge, ps.tooManyPatterns,
+              ps.tooManyWindows);
   std::printf("windowed attempts (the windows tier, hit or not):\n");
   std::printf("windows per tracked frame p50 %.0f (masks labelled p50 %.0f), window pixels p50 %.0f (p95 %.0f) of %d\n",
               dist(windows).p50, dist(masks).p50,

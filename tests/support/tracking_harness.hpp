@@ -68,7 +68,11 @@ class TrackingHarness {
     t.predict = now() - t0;
     if (!predicted) return false;
     attempted_ = true;
-    if (seeds && seededAttempt(frame, t)) return seeded_ = true;
+    if (seeds) {
+      seeded_ = seededAttempt(frame, t);
+      if (!seeded_) predictor_.forgetMotion();  // as the frame loop does on a fallback
+      return seeded_;
+    }
     DetectTimes windowed;
     t0 = now();
     (void)roi_.run(track::RoiFrontEndInput{frame, &prediction_.windows, &params_}, cccs_, roiStats_);
@@ -102,8 +106,8 @@ class TrackingHarness {
   const IVector<vision::CccCandidate>& seedList() const { return seeds_; }
   /// Seeds whose precise pass ran twice, over every seeded attempt so far.
   uint64_t recentred() const { return recentred_; }
-  /// tracked() tries the seeded tier first (track/roi_seeds.hpp, FrameLoopConfig::roiSeeds), as the frame loop does
-  /// by default; off (the default here) for the bit-exact windowed comparisons.
+  /// tracked() runs the seeded tier (track/roi_seeds.hpp, FrameLoopConfig::roiSeeds) instead of the windows, as the
+  /// frame loop does by default; off (the default here) for the bit-exact windowed comparisons.
   bool seeds = false;
   const IVector<vision::Ccc>& cccs() const { return cccs_; }
   std::size_t poseCount() const { return poseCount_; }
