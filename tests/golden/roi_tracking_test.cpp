@@ -80,6 +80,18 @@ class RoiTrackingSession : public ::testing::Test {
     setup_.reset();
   }
 
+  /// Each of `h`'s poses against the full solve's of the same pattern: counted, the largest differences kept.
+  static void comparePoses(const test::TrackingHarness& h, const std::vector<pose::TargetPose>& fullPoses, int& poses,
+                           double& maxDeg, double& maxMm) {
+    for (std::size_t i = 0; i < h.poseCount(); ++i)
+      for (const pose::TargetPose& p : fullPoses) {
+        if (p.patternIndex != h.pose(i).patternIndex) continue;
+        ++poses;
+        maxDeg = std::max(maxDeg, rotationDiffDeg(h.pose(i), p));
+        maxMm = std::max(maxMm, translationDiffMm(h.pose(i), p));
+      }
+  }
+
   /// True centres (px) of the CCCs of every pattern `h` tracks that is in view at tS.
   static std::vector<Eigen::Vector2d> trueCentres(const test::TrackingHarness& h, double tS) {
     std::vector<Eigen::Vector2d> out;
@@ -128,13 +140,7 @@ class RoiTrackingSession : public ::testing::Test {
         counts_.seededTruthSumSq += ts * ts;
         counts_.fullTruthSumSq += tf * tf;
       }
-      for (std::size_t i = 0; i < seeded.poseCount(); ++i)
-        for (const pose::TargetPose& p : fullPoses) {
-          if (p.patternIndex != seeded.pose(i).patternIndex) continue;
-          ++counts_.seededPoses;
-          counts_.seededMaxDeg = std::max(counts_.seededMaxDeg, rotationDiffDeg(seeded.pose(i), p));
-          counts_.seededMaxMm = std::max(counts_.seededMaxMm, translationDiffMm(seeded.pose(i), p));
-        }
+      comparePoses(seeded, fullPoses, counts_.seededPoses, counts_.seededMaxDeg, counts_.seededMaxMm);
     } else if (!hit) {
       (void)seeded.full(luma, t);
     }
@@ -191,13 +197,7 @@ class RoiTrackingSession : public ::testing::Test {
     const bool hit = warm.tracked(luma, ns, t);
     if (hit) {
       ++counts_.warmHits;
-      for (std::size_t i = 0; i < warm.poseCount(); ++i)
-        for (const pose::TargetPose& p : fullPoses) {
-          if (p.patternIndex != warm.pose(i).patternIndex) continue;
-          ++counts_.warmPoses;
-          counts_.warmMaxDeg = std::max(counts_.warmMaxDeg, rotationDiffDeg(warm.pose(i), p));
-          counts_.warmMaxMm = std::max(counts_.warmMaxMm, translationDiffMm(warm.pose(i), p));
-        }
+      comparePoses(warm, fullPoses, counts_.warmPoses, counts_.warmMaxDeg, counts_.warmMaxMm);
     } else {
       (void)warm.full(luma, t);
     }

@@ -84,12 +84,17 @@ TEST(RoiSeeds, DegenerateRectangleGivesNoSeeds) {
   EXPECT_TRUE(seeds.empty());
 }
 
-TEST(RoiSeeds, FullOutputGivesNoSeeds) {
-  TargetModel t;
+/// The model and a face-on image of it at 2 px/mm, ring radii 10..14 px.
+void faceOn(TargetModel& t, RoiPredictOutput& pred) {
   rectangleModel(t);
   const double a[2][2] = {{2.0, 0.0}, {0.0, 2.0}};
-  RoiPredictOutput pred;
   affineImage(t, a, 100, 100, 10, pred);
+}
+
+TEST(RoiSeeds, FullOutputGivesNoSeeds) {
+  TargetModel t;
+  RoiPredictOutput pred;
+  faceOn(t, pred);
   StaticVector<vision::CccCandidate, 4> seeds;
   EXPECT_FALSE(seedCandidates(pred, t, seeds));
   EXPECT_TRUE(seeds.empty());
@@ -97,10 +102,8 @@ TEST(RoiSeeds, FullOutputGivesNoSeeds) {
 
 TEST(RoiSeeds, UnknownPatternGivesNoSeeds) {
   TargetModel t;
-  rectangleModel(t);
-  const double a[2][2] = {{2.0, 0.0}, {0.0, 2.0}};
   RoiPredictOutput pred;
-  affineImage(t, a, 100, 100, 10, pred);
+  faceOn(t, pred);
   pred.patterns[0] = 1;
   StaticVector<vision::CccCandidate, limits::kMaxRoiWindows> seeds;
   EXPECT_FALSE(seedCandidates(pred, t, seeds));
