@@ -205,6 +205,30 @@ TEST(Refinement, SeedsTakeOnePassOrTwo) {
   }
 }
 
+// A seed has no mask topology to reject a CCC that something covers: its level planes must be nearly flat. An
+// occluder darker than the background over part of the ring, or up to the centre, is rejected; an illumination
+// gradient of 0.5 across the image is not.
+TEST(Refinement, SeedsUnderAnOccluderAreRejected) {
+  auto c = std::make_unique<test::StageChain>();
+  const double x = 100.3, y = 89.8, r2 = 14;
+  auto refineSeedOf = [&](const test::TestImage& img) {
+    StaticVector<vision::CccCandidate, 4> seeds;
+    (void)seeds.push_back(seedAt(x, y, r2));
+    StaticVector<vision::Ccc, 4> cccs;
+    vision::RefinementOutput out{&cccs};
+    (void)vision::run(vision::RefinementInput{vision::LumaView::grey(img.cview()), &seeds, &c->params, true}, out);
+    return cccs.size();
+  };
+  for (double frac : {0.75, 0.5, 0.0, -0.5}) {  // the occluder covers x > x + frac r2
+    auto occluder = [=](double px, double) { return px > x + frac * r2 ? 0.3 : -1.0; };
+    const auto img = test::paint(200, 180, {occluder, test::cccShape(x, y, r2 / 2, r2, true)}, {.supersample = 4});
+    EXPECT_EQ(refineSeedOf(img), 0u) << frac;
+  }
+  const auto lit = test::paint(200, 180, {test::cccShape(x, y, r2 / 2, r2, true)},
+                               {.supersample = 4, .gradientX = 0.5, .gradientY = 0.3});
+  EXPECT_EQ(refineSeedOf(lit), 1u);
+}
+
 vision::CccCandidate roundCandidate(double r2) {
   vision::CccCandidate k;
   k.x = Q16::fromRatio(320, 1);

@@ -136,6 +136,7 @@ struct PassResult {
   int64_t muQ16 = 0;
   int64_t px = 0, py = 0;  ///< centre, px Q16
   int64_t diff0 = 0;       ///< centre minus ring level at the window origin, grey Q16
+  int64_t slopeQ16 = 0;    ///< the steeper level plane's |slope along u| + |slope along v|, grey Q16 per px
 };
 
 /// One refinement pass over window w: levels, weights, perspective-corrected centre.
@@ -145,6 +146,7 @@ bool refinePass(const LumaView& img, const Window& w, CccKind kind, const Params
   Plane c, rp;
   if (!solvePlane(cs, c) || !solvePlane(rs, rp)) return false;
   r.diff0 = c.a - rp.a;
+  r.slopeQ16 = std::max(std::abs(c.b) + std::abs(c.c), std::abs(rp.b) + std::abs(rp.c));
   const int64_t minDiff = int64_t(p.minContrast) << 16;
   if ((kind == CccKind::kWhite) ? r.diff0 < minDiff : r.diff0 > -minDiff) return false;
   refine::weightSums(img, w, c, rp, minDiff / 2, r.s);
@@ -209,6 +211,17 @@ int64_t seedToleranceQ16(const CccCandidate& seed) {
   return std::max<int64_t>(65536 / 4, r2 / 24);
 }
 
+/// A seed has no mask whose topology says that its ring is whole and nothing covers it. Something that does cover
+/// part of it tilts the level planes: across r2 they may change by at most a quarter of the centre-ring contrast.
+/// (refinement_test: a painted CCC under an occluder darker than the background, over any part of it, tilts them
+/// by 0.24-1.15 of the contrast, and its centre is off by up to 0.87 px; the session's and the golden scenes' seeds,
+/// with illumination gradients and vignetting, by 0.018 median, 0.067 at the 99th percentile, 0.23 at most.)
+bool levelsFlat(const CccCandidate& seed, const PassResult& r) {
+  const int64_t r2 = radiusFromAreaQ12((seed.centreArea + seed.ringArea) * kOneQ12).raw();
+  const int64_t change = (r.slopeQ16 * r2) >> 16, contrast = r.diff0 < 0 ? -r.diff0 : r.diff0;
+  return 4 * change <= contrast;
+}
+
 /// A seed (track/roi_seeds.hpp) has the grey area of the last frame and a predicted centre: the precise pass at
 /// once, and once more around its result when it moved the centre more than seedToleranceQ16.
 bool refineSeed(const LumaView& img, const CccCandidate& seed, const Params& p, Ccc& out, uint32_t& recentred) {
@@ -218,10 +231,10 @@ bool refineSeed(const LumaView& img, const CccCandidate& seed, const Params& p, 
   PassResult a, b;
   if (!refinePass(img, w, seed.kind, p, a)) return false;
   const int64_t dx = a.px - seed.x.raw(), dy = a.py - seed.y.raw(), tol = seedToleranceQ16(seed);
-  if (dx * dx + dy * dy <= tol * tol) return finishCcc(seed, a, p, out);
+  if (dx * dx + dy * dy <= tol * tol) return levelsFlat(seed, a) && finishCcc(seed, a, p, out);
   ++recentred;
   if (!nextPass(img, w, a, seed.kind, p, b)) return false;
-  return finishCcc(seed, b, p, out);
+  return levelsFlat(seed, b) && finishCcc(seed, b, p, out);
 }
 
 /// The refined CCC of candidate `cand` from its last pass `r`; false when the centre moved too far.
