@@ -165,9 +165,10 @@ int loadConfig(const char* path) {
   loop.target = &state.target;
   loop.overlays = &state.overlays;
   loop.hashFrames = true;
-  // Every frame searched in full: the pose line (cccs, targets) must be what `arreg poses` finds in the whole frame;
-  // ROI tracking finds only the CCCs inside its windows.
-  loop.roiTracking = false;
+  // By default every frame is searched in full: the pose line (cccs, targets) is then what `arreg poses` finds in the
+  // whole frame; ROI tracking finds only the tracked CCCs ("tracking": "seeds" or "windows" in the config).
+  loop.roiTracking = c.tracking != hal::files::TrackingChoice::kOff;
+  loop.roiSeeds = c.tracking == hal::files::TrackingChoice::kSeeds;
   loop.displayLatencyNs = 1000000000ull / uint64_t(c.board.camera.fps);
   return buildStereo(c, path, loop.stereo) ? kExitOk : kExitUsage;
 }

@@ -228,6 +228,12 @@ Status<ConfigError> readAll(Reader& r, const char* name, FwConfig& c) {
   if (auto s = f.object(0, root, "log", log); !s) return s;
   if (log != kNone)
     if (auto s = f.integerAs(log, KeyPath(root, "log"), "stats_every_frames", 0, 1000000, c.statsEveryFrames); !s) return s;
+  static const char* const kTracking[] = {"off", "seeds", "windows", nullptr};
+  int tracking = int(c.tracking);
+  if (auto s = f.choice(0, root, "tracking", kTracking, tracking, "expected \"off\", \"seeds\" or \"windows\"");
+      !s)
+    return s;
+  c.tracking = TrackingChoice(tracking);
   return f.integerAs(0, root, "retry_period_ms", 0, 600000, c.board.retryPeriodMs);
 }
 

@@ -53,6 +53,7 @@ TEST_F(FwConfigTest, MinimalConfigGetsTheDocumentedDefaults) {
   EXPECT_FALSE(b.display.used);
   EXPECT_EQ(b.retryPeriodMs, 1000u);
   EXPECT_EQ(cfg.statsEveryFrames, 60u);
+  EXPECT_EQ(cfg.tracking, TrackingChoice::kOff);
   EXPECT_STREQ(cfg.intrinsicsPath.data(), "/etc/arreg/camera.json");  // relative: the config's folder
   EXPECT_STREQ(cfg.targetPath.data(), "/usr/share/arreg/target.json");  // absolute: kept
   EXPECT_FALSE(cfg.stereo.haveTanHalfFovX);
@@ -70,7 +71,7 @@ TEST_F(FwConfigTest, EveryKeyOfTheContractIsRead) {
     "display": {"devices": ["/dev/fb0", "/dev/fb1"], "layout": "two_devices", "eye_width": 800, "eye_height": 600},
     "stereo": {"ipd_mm": 61.5, "camera_offset_mm": [1, -50, 10], "tan_half_fov_x": 0.5, "near_mm": 30,
                "eye_from_camera_r": [[1, 0, 0], [0, 0.5, 0], [0, 0, 1]]},
-    "log": {"stats_every_frames": 0}, "retry_period_ms": 250, "future_key": {"ignored": true}})";
+    "log": {"stats_every_frames": 0}, "retry_period_ms": 250, "tracking": "seeds", "future_key": {"ignored": true}})";
   ASSERT_TRUE(parse(text).isOk()) << msg.c_str();
   const BoardSpec& b = cfg.board;
   EXPECT_STREQ(b.camera.device.data(), "/dev/video2");
@@ -105,6 +106,7 @@ TEST_F(FwConfigTest, EveryKeyOfTheContractIsRead) {
   EXPECT_EQ(cfg.stereo.nearMm, Q32::fromInt(30));
   EXPECT_EQ(cfg.stereo.eyeFromCameraR[1][1], Q32::fromRatio(1, 2));
   EXPECT_EQ(cfg.statsEveryFrames, 0u);
+  EXPECT_EQ(cfg.tracking, TrackingChoice::kSeeds);
   EXPECT_EQ(b.retryPeriodMs, 250u);
   EXPECT_STREQ(cfg.intrinsicsPath.data(), "/etc/arreg/cam.json");
 }
@@ -125,6 +127,9 @@ TEST_F(FwConfigTest, ErrorsNameTheFileOffsetKeyAndProblem) {
             std::string::npos);
   EXPECT_NE(error(with(R"("imu": {"port": "/dev/ttyS1", "protocol": "nmea"})"), ConfigError::kInvalidValue)
                 .find("imu.protocol: expected \"xbus\""),
+            std::string::npos);
+  EXPECT_NE(error(with(R"("tracking": "roi")"), ConfigError::kInvalidValue)
+                .find("tracking: expected \"off\", \"seeds\" or \"windows\", got \"roi\""),
             std::string::npos);
   EXPECT_NE(error(with(R"("gpio": {"input": {"name": "x", "chip": "gpiochip0", "line": 3}})"),
                   ConfigError::kInvalidValue)

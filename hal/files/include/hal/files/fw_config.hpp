@@ -10,12 +10,14 @@
 ///    "display": {"devices": ["/dev/fb0"], "layout": "side_by_side", "eye_width": 640, "eye_height": 480},
 ///    "stereo": {"ipd_mm": 64, "camera_offset_mm": [0, -60, 20], "eye_from_camera_r": [[1,0,0],[0,1,0],[0,0,1]],
 ///               "tan_half_fov_x": 0.2679491924, "near_mm": 50},
-///    "log": {"stats_every_frames": 60}, "retry_period_ms": 1000}
+///    "log": {"stats_every_frames": 60}, "retry_period_ms": 1000, "tracking": "off"}
 ///
 /// Required: camera.device, intrinsics, target. Everything else has the default shown (imu, gpio entries and
 /// display absent = that device is not used; format "auto" = GREY preferred, YUYV accepted; stereo defaults are the
 /// simulation's head model with a 30-degree field of view per eye). Relative paths (intrinsics, target) are
-/// relative to the config file's folder. Unknown keys are ignored. Errors name the file, byte offset, key path and
+/// relative to the config file's folder. "tracking": "off" searches every frame in full, so the pose line is what
+/// `arreg poses` finds; "seeds" and "windows" are the frame loop's ROI tracking (app/frame_loop.hpp: roiTracking
+/// with roiSeeds on or off), for speed on the board. Unknown keys are ignored. Errors name the file, byte offset, key path and
 /// problem, as config_files.hpp. Init time only.
 #include <array>
 #include <cstdint>
@@ -39,12 +41,16 @@ struct StereoSpec {
   Q32 nearMm = Q32::fromInt(50);
 };
 
+/// The frame loop's ROI tracking as configured ("tracking").
+enum class TrackingChoice : uint8_t { kOff, kSeeds, kWindows };
+
 struct FwConfig {
   BoardSpec board;
   std::array<char, limits::kMaxPathBytes> intrinsicsPath{};  ///< resolved against the config file's folder
   std::array<char, limits::kMaxPathBytes> targetPath{};
   StereoSpec stereo;
   uint32_t statsEveryFrames = 60;  ///< 0: only the final stats line
+  TrackingChoice tracking = TrackingChoice::kOff;
 };
 
 /// Reads `path` into `out` (written only on success).
