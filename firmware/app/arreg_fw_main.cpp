@@ -230,11 +230,14 @@ void logStats(hal::Board& board, const Counters& n, const char* kind) {
   const imu::ImuParserStats& imu = frameLoop.imuStats();
   uint32_t rejected = 0;
   for (uint32_t r : imu.rejected) rejected += r;
+  const FrameRecord& loop = frameLoop.last();  // its tracking counters run since init
   logf(hal::LogLevel::kInfo,
-       "%s frames=%u dropped=%u timeouts=%u reopens=%u registered=%llu imu_bytes=%llu imu_packets=%u imu_rejected=%u "
-       "imu_overruns=%u gpio_edges=%u presents=%u present_errors=%u led=%d",
+       "%s frames=%u dropped=%u timeouts=%u reopens=%u registered=%llu tracked=%u seeded=%u fallbacks=%u "
+       "imu_bytes=%llu imu_packets=%u imu_rejected=%u imu_overruns=%u gpio_edges=%u presents=%u present_errors=%u "
+       "led=%d",
        kind, unsigned(cam.framesDelivered), unsigned(cam.framesDropped), unsigned(cam.timeouts), unsigned(cam.reopens),
-       (unsigned long long)n.registered, (unsigned long long)n.imuBytes, unsigned(imu.messagesAccepted),
+       (unsigned long long)n.registered, unsigned(loop.trackingHits), unsigned(loop.seededHits),
+       unsigned(loop.trackingFallbacks), (unsigned long long)n.imuBytes, unsigned(imu.messagesAccepted),
        unsigned(rejected), unsigned(p.imu.stats().overruns), unsigned(b.gpioEdges), unsigned(b.presents),
        unsigned(b.presentErrors), n.led < 0 ? 0 : n.led);
 }
