@@ -184,7 +184,7 @@ bool FrameLoop::seededStep(const hal::CameraFrame& frame, const vision::Params& 
   }
   record_.cccs = uint32_t(cccs_.size());
   mark(Stage::kFrontEnd, t);
-  if (!track::seedsConfirmed(prediction_, cccs_)) return false;  // the windows will tell why
+  if (!track::seedsConfirmed(prediction_, cccs_)) return false;  // a seed not refined, or not the CCC predicted
   recognise();
   mark(Stage::kTarget, t);
   estimate(true);
@@ -195,7 +195,8 @@ bool FrameLoop::seededStep(const hal::CameraFrame& frame, const vision::Params& 
 bool FrameLoop::allTrackedPosed() const {
   for (const uint8_t pattern : prediction_.patterns) {
     bool found = false;
-    for (std::size_t i = 0; i < record_.targetCount; ++i) found = found || record_.targets[i].measured.patternIndex == pattern;
+    for (std::size_t i = 0; i < record_.targetCount; ++i)
+      found = found || record_.targets[i].measured.patternIndex == pattern;
     if (!found) return false;
   }
   return true;

@@ -173,8 +173,8 @@ class FrameLoop {
   void mark(Stage s, uint64_t& t);
   void detect(const hal::CameraFrame& frame);
   /// One frame in tracking mode: prediction from the last poses -> the seeded tier (seededStep), or with roiSeeds
-  /// off the windowed front end -> recognition -> pose. True (a hit) when every tracked pattern got a pose; false leaves no targets
-  /// (the caller searches the full frame).
+  /// off the windowed front end -> recognition -> pose. True (a hit) when every tracked pattern got a pose; false
+  /// leaves no targets (the caller searches the full frame).
   bool trackStep(const hal::CameraFrame& frame, uint64_t& t);
   /// The seeded tier of a tracking attempt: the predicted CCCs refined from their seeds, recognition, pose. True
   /// when every tracked pattern got a pose.

@@ -258,8 +258,8 @@ std::size_t Recogniser::sideCorners(int e0, int mid, int e1, std::array<Corner, 
       continue;
     }
     const int64_t absS = s < 0 ? -s : s;
-    const int64_t timesRatio = absS > std::numeric_limits<int64_t>::max() / ratioMax ? std::numeric_limits<int64_t>::max()
-                                                                                    : absS * ratioMax;
+    constexpr int64_t kMax = std::numeric_limits<int64_t>::max();
+    const int64_t timesRatio = absS > kMax / ratioMax ? kMax : absS * ratioMax;
     out[count++] = Corner{a, s, absS, signOf(s), timesRatio, cccs_[a].x.raw(), cccs_[a].y.raw(), {}};
   }
   // P4's u estimate in the frame of each corner's quadrilaterals: P0 is the chord end the model's turning sense

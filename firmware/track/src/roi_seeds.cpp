@@ -89,7 +89,8 @@ bool seedsConfirmed(const RoiPredictOutput& prediction, const IVector<vision::Cc
   if (cccs.size() != 5 * prediction.patterns.size()) return false;
   for (std::size_t k = 0; k < prediction.patterns.size(); ++k) {
     for (std::size_t i = 0; i < 5; ++i) {
-      const int64_t predicted = prediction.predictedRadiusPx[k][i].raw(), measured = cccs[5 * k + i].outerRadiusPx.raw();
+      const int64_t predicted = prediction.predictedRadiusPx[k][i].raw();
+      const int64_t measured = cccs[5 * k + i].outerRadiusPx.raw();
       if (4 * std::llabs(measured - predicted) > predicted) return false;
     }
   }

@@ -266,7 +266,9 @@ Status<VisionError> run(const RefinementInput& in, RefinementOutput& out) {
   out.recentred = 0;
   for (const CccCandidate& cand : *in.candidates) {
     Ccc ccc;
-    if (!(in.seeds ? refineSeed(in.image, cand, *in.params, ccc, out.recentred) : refineOne(in.image, cand, *in.params, ccc))) {
+    const bool refined = in.seeds ? refineSeed(in.image, cand, *in.params, ccc, out.recentred)
+                                  : refineOne(in.image, cand, *in.params, ccc);
+    if (!refined) {
       ++out.rejected;
       continue;
     }

@@ -1,6 +1,6 @@
 #pragma once
 /// @file roi_seeds.hpp
-/// ROI tracking, the fast tier: refinement candidates ("seeds") for each tracked pattern's five CCCs straight from
+/// ROI tracking by seeds: refinement candidates ("seeds") for each tracked pattern's five CCCs straight from
 /// the prediction, so a tracked frame can skip the masks, labelling and pairing (roi_front_end.hpp) and go to the
 /// grey refinement (vision/refinement.hpp) at once.
 ///
@@ -8,12 +8,12 @@
 /// covariance of the filled region. The covariance is the CCC's predicted area (pi r^2, r the predicted ring radius,
 /// from the last frame's grey areas) in the shape of the pattern's image: the affine map A from the model plane
 /// to the image that takes the mean sides of the model's rectangle P0..P3 to the mean sides of the predicted one,
-/// so Cov = r^2 / 4 A A^T / |det A| (a disc of radius r has Cov = r^2 / 4 I). The refinement's first pass then
-/// re-centres the window on the grey centroid and rescales it to the grey area, as it does for a mask candidate;
-/// what the seed does not carry is a CCC's own perspective (the shape is the quadrilateral's mean), and a centre
-/// predicted more than maxRefineShiftRel r2 off is rejected by the refinement.
-/// So the seeded CCCs are close to, not bit-identical with, the full frame's (measured in roi_tracking_test); the
-/// frame loop falls back to the windowed front end (exact) when they do not give every tracked pattern a pose.
+/// so Cov = r^2 / 4 A A^T / |det A| (a disc of radius r has Cov = r^2 / 4 I). The refinement of seeds
+/// (RefinementInput::seeds) runs its precise pass in that window at once, and once more around its result when
+/// the centre moved further than the prediction may be off; what the seed does not carry is a CCC's own perspective
+/// (the shape is the quadrilateral's mean), and a centre predicted more than maxRefineShiftRel r2 off is rejected.
+/// So the seeded CCCs are as close to the truth as the full frame's, not bit-identical with them (measured in
+/// roi_tracking_test); the frame loop searches the full frame when they do not give every tracked pattern a pose.
 ///
 /// Integer arithmetic only; no allocation. Frame-loop call.
 #include "core/geometry.hpp"
