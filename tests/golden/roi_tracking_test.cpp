@@ -52,6 +52,37 @@ double translationDiffMm(const pose::TargetPose& a, const pose::TargetPose& b) {
   return std::sqrt(d2);
 }
 
+double distancePx(const vision::Ccc& c, const Eigen::Vector2d& p) {
+  return std::hypot(c.x.raw() * 0x1p-16 - p.x(), c.y.raw() * 0x1p-16 - p.y());
+}
+
+/// Seeded CCCs against the nearest full-frame CCC, and both against the nearest true centre.
+struct SeedAgreement {
+  int cccs = 0;
+  double maxPx = 0, sumSq = 0, seededTruthSq = 0, fullTruthSq = 0;
+  void add(const vision::Ccc& c, const std::vector<vision::Ccc>& full, const std::vector<Eigen::Vector2d>& truth) {
+    const Eigen::Vector2d p(c.x.raw() * 0x1p-16, c.y.raw() * 0x1p-16);
+    const vision::Ccc* nearest = nullptr;
+    for (const vision::Ccc& f : full)
+      if (nearest == nullptr || distancePx(f, p) < distancePx(*nearest, p)) nearest = &f;
+    if (nearest == nullptr || truth.empty()) return;
+    const double d = distancePx(*nearest, p);
+    double ts = 1e9, tf = 1e9;
+    for (const Eigen::Vector2d& q : truth) {
+      ts = std::min(ts, distancePx(c, q));
+      tf = std::min(tf, distancePx(*nearest, q));
+    }
+    ++cccs;
+    maxPx = std::max(maxPx, d);
+    sumSq += d * d;
+    seededTruthSq += ts * ts;
+    fullTruthSq += tf * tf;
+  }
+  double rmsToFull() const { return std::sqrt(sumSq / std::max(1, cccs)); }
+  double rmsToTruth() const { return std::sqrt(seededTruthSq / std::max(1, cccs)); }
+  double fullRmsToTruth() const { return std::sqrt(fullTruthSq / std::max(1, cccs)); }
+};
+
 struct Counts {
   int frames = 0, attempts = 0, hits = 0, windowCccs = 0, mismatches = 0, poseMismatches = 0;
   int warmHits = 0, warmPoses = 0;
@@ -59,9 +90,9 @@ struct Counts {
   int truthChecked = 0, truthOutside = 0, movingChecked = 0;
   int maxNoiseFloor = 0;
   // the seeded tier (track/roi_seeds.hpp) against the full frame and the truth, over the same CCCs
-  int seededAttempts = 0, seededHits = 0, seededCccs = 0, seededPoses = 0;
+  int seededAttempts = 0, seededHits = 0, seededPoses = 0;
   uint64_t seededRecentred = 0;
-  double seededMaxPx = 0, seededSumSq = 0, seededTruthSumSq = 0, fullTruthSumSq = 0;
+  SeedAgreement seeded;
   double seededMaxDeg = 0, seededMaxMm = 0;
 };
 
@@ -107,10 +138,6 @@ class RoiTrackingSession : public ::testing::Test {
     return out;
   }
 
-  static double distancePx(const vision::Ccc& c, const Eigen::Vector2d& p) {
-    return std::hypot(c.x.raw() * 0x1p-16 - p.x(), c.y.raw() * 0x1p-16 - p.y());
-  }
-
   /// The seeded tier: each of its CCCs against the nearest full-frame CCC and both against the nearest true centre;
   /// its poses against the full solve's.
   static void compareSeeded(test::TrackingHarness& seeded, const vision::LumaView& luma, uint64_t ns, double tS,
@@ -121,25 +148,7 @@ class RoiTrackingSession : public ::testing::Test {
     if (hit && seeded.seededHit()) {
       ++counts_.seededHits;
       const std::vector<Eigen::Vector2d> truth = trueCentres(seeded, tS);
-      for (const vision::Ccc& c : seeded.cccs()) {
-        const vision::Ccc* nearest = nullptr;
-        for (const vision::Ccc& f : full)
-          if (nearest == nullptr || distancePx(f, {c.x.raw() * 0x1p-16, c.y.raw() * 0x1p-16}) <
-                                        distancePx(*nearest, {c.x.raw() * 0x1p-16, c.y.raw() * 0x1p-16}))
-            nearest = &f;
-        if (nearest == nullptr || truth.empty()) continue;
-        const double d = distancePx(*nearest, {c.x.raw() * 0x1p-16, c.y.raw() * 0x1p-16});
-        ++counts_.seededCccs;
-        counts_.seededMaxPx = std::max(counts_.seededMaxPx, d);
-        counts_.seededSumSq += d * d;
-        double ts = 1e9, tf = 1e9;
-        for (const Eigen::Vector2d& p : truth) {
-          ts = std::min(ts, distancePx(c, p));
-          tf = std::min(tf, distancePx(*nearest, p));
-        }
-        counts_.seededTruthSumSq += ts * ts;
-        counts_.fullTruthSumSq += tf * tf;
-      }
+      for (const vision::Ccc& c : seeded.cccs()) counts_.seeded.add(c, full, truth);
       comparePoses(seeded, fullPoses, counts_.seededPoses, counts_.seededMaxDeg, counts_.seededMaxMm);
     } else if (!hit) {
       (void)seeded.full(luma, t);
@@ -250,14 +259,13 @@ class RoiTrackingSession : public ::testing::Test {
                 counts_.maxNoiseFloor);
     std::printf("warm-started poses: %d hits, %d poses; largest difference to the full solve %.2e deg, %.2e mm\n",
                 counts_.warmHits, counts_.warmPoses, counts_.warmMaxDeg, counts_.warmMaxMm);
-    const double n = std::max(1, counts_.seededCccs);
+    const SeedAgreement& a = counts_.seeded;
     std::printf("seeded tier: %d attempts, %d hits; %d CCCs (%llu re-centred), to the full frame's max %.4f px RMS %.4f px; to the "
                 "truth RMS %.4f px (the full frame's same CCCs %.4f px); %d poses, largest difference to the full "
                 "solve %.3f deg, %.3f mm\n",
-                counts_.seededAttempts, counts_.seededHits, counts_.seededCccs,
-                (unsigned long long)counts_.seededRecentred, counts_.seededMaxPx,
-                std::sqrt(counts_.seededSumSq / n), std::sqrt(counts_.seededTruthSumSq / n),
-                std::sqrt(counts_.fullTruthSumSq / n), counts_.seededPoses, counts_.seededMaxDeg, counts_.seededMaxMm);
+                counts_.seededAttempts, counts_.seededHits, a.cccs, (unsigned long long)counts_.seededRecentred,
+                a.maxPx, a.rmsToFull(), a.rmsToTruth(), a.fullRmsToTruth(), counts_.seededPoses,
+                counts_.seededMaxDeg, counts_.seededMaxMm);
   }
 
   static inline sim::Scenario scenario_;
@@ -290,12 +298,12 @@ TEST_F(RoiTrackingSession, WarmStartedPosesMatchTheFullSolve) {
 // (its first pass starts from the prediction instead of the mask, session 10: max 0.006 px, RMS 0.002 px), as close
 // to the truth, and nearly every attempt a hit.
 TEST_F(RoiTrackingSession, SeededTierMatchesTheFullFrame) {
-  ASSERT_GT(counts_.seededCccs, 5 * counts_.frames / 2);
+  const SeedAgreement& a = counts_.seeded;
+  ASSERT_GT(a.cccs, 5 * counts_.frames / 2);
   EXPECT_GE(counts_.seededHits * 100, counts_.seededAttempts * 95);
-  EXPECT_LT(counts_.seededMaxPx, 0.02);
-  const double n = counts_.seededCccs;
-  EXPECT_LT(std::sqrt(counts_.seededSumSq / n), 0.005);
-  EXPECT_LT(std::sqrt(counts_.seededTruthSumSq / n), std::sqrt(counts_.fullTruthSumSq / n) * 1.05);
+  EXPECT_LT(a.maxPx, 0.02);
+  EXPECT_LT(a.rmsToFull(), 0.005);
+  EXPECT_LT(a.rmsToTruth(), a.fullRmsToTruth() * 1.05);
   EXPECT_LT(counts_.seededMaxDeg, 0.05);
   EXPECT_LT(counts_.seededMaxMm, 0.05);
 }
@@ -322,8 +330,8 @@ TEST(RoiSeededTier, GoldenScenesMatchTheFullFrame) {
   auto h = std::make_unique<test::TrackingHarness>(model, test::DCamera{}.toFixed(), track::RoiPredictorParams{}, true);
   h->seeds = true;
   h->timed = false;
-  int posed = 0, attempts = 0, hits = 0, cccs = 0;
-  double maxPx = 0, sumSq = 0, seededTruthSq = 0, fullTruthSq = 0;
+  int posed = 0, attempts = 0, hits = 0;
+  SeedAgreement a;
   test::DetectTimes t;
   for (int i = 0; i < kFrames; ++i) {
     const auto f = test::renderGoldenFrame(kSeed, i, true);
@@ -347,38 +355,22 @@ TEST(RoiSeededTier, GoldenScenesMatchTheFullFrame) {
       h->observe(t0 + 2 * kFrameNs);
       continue;
     }
-    for (const vision::Ccc& c : h->cccs()) {
-      const Eigen::Vector2d p(c.x.raw() * 0x1p-16, c.y.raw() * 0x1p-16);
-      double best = 1e9, bestTruth = 1e9, fullTruth = 1e9;
-      const vision::Ccc* nearest = nullptr;
-      for (const vision::Ccc& g : full) {
-        const double d = std::hypot(g.x.raw() * 0x1p-16 - p.x(), g.y.raw() * 0x1p-16 - p.y());
-        if (d < best) best = d, nearest = &g;
-      }
-      for (const sim::CccTruth& truth : f->render.cccs) bestTruth = std::min(bestTruth, (truth.centrePx - p).norm());
-      for (const sim::CccTruth& truth : f->render.cccs)
-        fullTruth = std::min(fullTruth, std::hypot(truth.centrePx.x() - nearest->x.raw() * 0x1p-16,
-                                                   truth.centrePx.y() - nearest->y.raw() * 0x1p-16));
-      ++cccs;
-      maxPx = std::max(maxPx, best);
-      sumSq += best * best;
-      seededTruthSq += bestTruth * bestTruth;
-      fullTruthSq += fullTruth * fullTruth;
-    }
+    std::vector<Eigen::Vector2d> truth;
+    for (const sim::CccTruth& c : f->render.cccs) truth.push_back(c.centrePx);
+    for (const vision::Ccc& c : h->cccs()) a.add(c, full, truth);
     h->observe(t0 + 2 * kFrameNs);
   }
-  const double n = std::max(1, cccs);
-  std::printf("golden scenes: %d posed, %d tracking attempts, %d seeded hits; %d CCCs, to the full frame's max %.4f px RMS %.4f px; to the "
-              "truth RMS %.4f px (the full frame's %.4f px)\n",
-              posed, attempts, hits, cccs, maxPx, std::sqrt(sumSq / n), std::sqrt(seededTruthSq / n), std::sqrt(fullTruthSq / n));
+  std::printf("golden scenes: %d posed, %d tracking attempts, %d seeded hits; %d CCCs, to the full frame's max %.4f "
+              "px RMS %.4f px; to the truth RMS %.4f px (the full frame's %.4f px)\n",
+              posed, attempts, hits, a.cccs, a.maxPx, a.rmsToFull(), a.rmsToTruth(), a.fullRmsToTruth());
   ASSERT_GT(attempts, kFrames / 2);
   EXPECT_GE(hits * 100, attempts * 95);
   // noise moves a small CCC's centre by a few hundredths when its second window shifts by a pixel (session 10:
   // max 0.18 px, RMS 0.036 px to the full frame's), and the seeded CCCs are as close to the truth (0.053 against
   // 0.054 px RMS)
-  EXPECT_LT(maxPx, 0.3);
-  EXPECT_LT(std::sqrt(sumSq / n), 0.05);
-  EXPECT_LT(std::sqrt(seededTruthSq / n), std::sqrt(fullTruthSq / n) * 1.05);
+  EXPECT_LT(a.maxPx, 0.3);
+  EXPECT_LT(a.rmsToFull(), 0.05);
+  EXPECT_LT(a.rmsToTruth(), a.fullRmsToTruth() * 1.05);
 }
 
 /// The PC (and the cover on it) jumps 50 mm sideways between frames 48 and 49 (~70 px in the image).
