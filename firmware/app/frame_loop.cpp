@@ -3,7 +3,6 @@
 #include "app/pose_line.hpp"
 #include "app/target_pipeline.hpp"
 #include "track/roi_seeds.hpp"
-#include "vision/refinement_budget.hpp"
 
 namespace arreg::app {
 namespace {
@@ -173,18 +172,12 @@ bool FrameLoop::trackOutcome(bool hit) {
 }
 
 bool FrameLoop::seededStep(const hal::CameraFrame& frame, const vision::Params& params, uint64_t& t) {
-  cccs_.clear();
-  if (track::seedCandidates(prediction_, *config_.target, seeds_)) {
-    (void)vision::keepWithinRefinementBudget(seeds_, params,
-                                             limits::refinementPixelBudget(frame.pixels.width, frame.pixels.height),
-                                             true);
-    track::prefetchSeedWindows(lumaOf(frame), seeds_);
-    vision::RefinementOutput refined{&cccs_};
-    (void)vision::run(vision::RefinementInput{lumaOf(frame), &seeds_, &params, true}, refined);
-  }
+  uint32_t recentred = 0;
+  const bool confirmed = track::refineSeeds(lumaOf(frame), prediction_, *config_.target, params, seeds_, cccs_,
+                                            recentred);
   record_.cccs = uint32_t(cccs_.size());
   mark(Stage::kFrontEnd, t);
-  if (!track::seedsConfirmed(prediction_, cccs_)) return false;  // a seed not refined, or not the CCC predicted
+  if (!confirmed) return false;  // a seed not refined, or not the CCC predicted
   recognise();
   mark(Stage::kTarget, t);
   estimate(true);

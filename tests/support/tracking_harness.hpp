@@ -17,7 +17,6 @@
 #include "track/roi_front_end.hpp"
 #include "track/roi_predictor.hpp"
 #include "track/roi_seeds.hpp"
-#include "vision/refinement_budget.hpp"
 #include "vision/luma.hpp"
 
 namespace arreg::test {
@@ -131,16 +130,11 @@ class TrackingHarness {
   /// The frame loop's seededStep: the predicted CCCs refined from their seeds, recognition and pose.
   bool seededAttempt(const vision::LumaView& frame, DetectTimes& t) {
     auto t0 = now();
-    cccs_.clear();
-    if (!track::seedCandidates(prediction_, *target_, seeds_)) return false;
-    (void)vision::keepWithinRefinementBudget(seeds_, params_, limits::refinementPixelBudget(frame.width, frame.height),
-                                             true);
-    track::prefetchSeedWindows(frame, seeds_);
-    vision::RefinementOutput refined{&cccs_};
-    (void)vision::run(vision::RefinementInput{frame, &seeds_, &params_, true}, refined);
-    recentred_ += refined.recentred;
+    uint32_t recentred = 0;
+    const bool confirmed = track::refineSeeds(frame, prediction_, *target_, params_, seeds_, cccs_, recentred);
+    recentred_ += recentred;
     t.frontEnd = now() - t0;
-    if (!track::seedsConfirmed(prediction_, cccs_)) return false;
+    if (!confirmed) return false;
     recogniseAndPose(t, true);
     return allTrackedPosed();
   }

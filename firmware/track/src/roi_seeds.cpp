@@ -5,6 +5,8 @@
 #include <cstdlib>
 
 #include "core/int128.hpp"
+#include "vision/refinement.hpp"
+#include "vision/refinement_budget.hpp"
 
 namespace arreg::track {
 namespace {
@@ -98,7 +100,7 @@ bool seedsConfirmed(const RoiPredictOutput& prediction, const IVector<vision::Cc
 }
 
 void prefetchSeedWindows(const vision::LumaView& frame, const IVector<vision::CccCandidate>& seeds) {
-  constexpr int kLine = 64;
+  constexpr std::ptrdiff_t kLine = 64;
   for (const vision::CccCandidate& c : seeds) {
     // r2 = 2 sqrt(var); 1.5 r2 = 3 sqrt(var) (var px^2 Q8: sqrt in px Q4)
     const int hx = int(3 * detail::isqrtRound<uint64_t>(uint64_t(c.covXXQ8)) >> 4) + 2;
@@ -107,12 +109,27 @@ void prefetchSeedWindows(const vision::LumaView& frame, const IVector<vision::Cc
     const int x0 = std::max(cx - hx, 0), x1 = std::min(cx + hx, frame.width - 1);
     const int y0 = std::max(cy - hy, 0), y1 = std::min(cy + hy, frame.height - 1);
     if (x0 > x1) continue;
+    const std::ptrdiff_t a = (std::ptrdiff_t(x0) * frame.stepBytes) & ~(kLine - 1);
+    const std::ptrdiff_t b = std::ptrdiff_t(x1) * frame.stepBytes;
     for (int y = y0; y <= y1; ++y) {
       const uint8_t* row = frame.row(y);
-      const std::ptrdiff_t a = std::ptrdiff_t(x0) * frame.stepBytes, b = std::ptrdiff_t(x1) * frame.stepBytes;
-      for (std::ptrdiff_t o = a & ~std::ptrdiff_t(kLine - 1); o <= b; o += kLine) __builtin_prefetch(row + o);
+      for (std::ptrdiff_t o = a; o <= b; o += kLine) __builtin_prefetch(row + o);
     }
   }
+}
+
+bool refineSeeds(const vision::LumaView& frame, const RoiPredictOutput& prediction, const TargetModel& target,
+                 const vision::Params& params, IVector<vision::CccCandidate>& seeds, IVector<vision::Ccc>& cccs,
+                 uint32_t& recentred) {
+  cccs.clear();
+  if (!seedCandidates(prediction, target, seeds)) return false;
+  (void)vision::keepWithinRefinementBudget(seeds, params, limits::refinementPixelBudget(frame.width, frame.height),
+                                           true);
+  prefetchSeedWindows(frame, seeds);
+  vision::RefinementOutput refined{&cccs};
+  (void)vision::run(vision::RefinementInput{frame, &seeds, &params, true}, refined);  // rejects are counted below
+  recentred += refined.recentred;
+  return seedsConfirmed(prediction, cccs);
 }
 
 }  // namespace arreg::track

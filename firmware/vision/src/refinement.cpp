@@ -206,19 +206,15 @@ bool refineOne(const LumaView& img, const CccCandidate& cand, const Params& p, C
 /// How far (px Q16) the precise pass may move a seed's centre and stand: a quarter pixel or r2 / 24, whichever is
 /// larger. A window that far off moves a painted CCC's centre by under 0.008 px (refinement_test: r2 = 6, 12, 24 px
 /// seeded 0.25, 0.5, 1 px off: 0.0078, 0.0069, 0.0044 px; twice as far off: 0.024-0.083 px at r2 6-12).
-int64_t seedToleranceQ16(const CccCandidate& seed) {
-  const int64_t r2 = radiusFromAreaQ12((seed.centreArea + seed.ringArea) * kOneQ12).raw();
-  return std::max<int64_t>(65536 / 4, r2 / 24);
-}
+int64_t seedToleranceQ16(int64_t r2Q16) { return std::max<int64_t>(65536 / 4, r2Q16 / 24); }
 
 /// A seed has no mask whose topology says that its ring is whole and nothing covers it. Something that does cover
 /// part of it tilts the level planes: across r2 they may change by at most a quarter of the centre-ring contrast.
 /// (refinement_test: a painted CCC under an occluder darker than the background, over any part of it, tilts them
 /// by 0.24-1.15 of the contrast, and its centre is off by up to 0.87 px; the session's and the golden scenes' seeds,
 /// with illumination gradients and vignetting, by 0.018 median, 0.067 at the 99th percentile, 0.23 at most.)
-bool levelsFlat(const CccCandidate& seed, const PassResult& r) {
-  const int64_t r2 = radiusFromAreaQ12((seed.centreArea + seed.ringArea) * kOneQ12).raw();
-  const int64_t change = (r.slopeQ16 * r2) >> 16, contrast = r.diff0 < 0 ? -r.diff0 : r.diff0;
+bool levelsFlat(int64_t r2Q16, const PassResult& r) {
+  const int64_t change = (r.slopeQ16 * r2Q16) >> 16, contrast = r.diff0 < 0 ? -r.diff0 : r.diff0;
   return 4 * change <= contrast;
 }
 
@@ -230,11 +226,12 @@ bool refineSeed(const LumaView& img, const CccCandidate& seed, const Params& p, 
   setStrides(w, false);
   PassResult a, b;
   if (!refinePass(img, w, seed.kind, p, a)) return false;
-  const int64_t dx = a.px - seed.x.raw(), dy = a.py - seed.y.raw(), tol = seedToleranceQ16(seed);
-  if (dx * dx + dy * dy <= tol * tol) return levelsFlat(seed, a) && finishCcc(seed, a, p, out);
+  const int64_t r2 = radiusFromAreaQ12((seed.centreArea + seed.ringArea) * kOneQ12).raw();  // the predicted r2
+  const int64_t dx = a.px - seed.x.raw(), dy = a.py - seed.y.raw(), tol = seedToleranceQ16(r2);
+  if (dx * dx + dy * dy <= tol * tol) return levelsFlat(r2, a) && finishCcc(seed, a, p, out);
   ++recentred;
   if (!nextPass(img, w, a, seed.kind, p, b)) return false;
-  return levelsFlat(seed, b) && finishCcc(seed, b, p, out);
+  return levelsFlat(r2, b) && finishCcc(seed, b, p, out);
 }
 
 /// The refined CCC of candidate `cand` from its last pass `r`; false when the centre moved too far.

@@ -22,6 +22,7 @@
 #include "vision/ccc.hpp"
 #include "vision/luma.hpp"
 #include "vision/pairing.hpp"
+#include "vision/params.hpp"
 
 namespace arreg::track {
 
@@ -41,5 +42,12 @@ bool seedsConfirmed(const RoiPredictOutput& prediction, const IVector<vision::Cc
 /// cache, and without the masks' pass over the windows the refinement's rows would wait for one line at a time.
 /// A hint only (no effect on any result).
 void prefetchSeedWindows(const vision::LumaView& frame, const IVector<vision::CccCandidate>& seeds);
+
+/// The seeded tier's front end, as the frame loop runs it: `seeds` from the prediction, kept within the frame's
+/// refinement budget, their windows prefetched, refined (RefinementInput::seeds) into `cccs` (cleared first) and
+/// confirmed (seedsConfirmed). True when confirmed; `recentred` adds the seeds whose precise pass ran twice.
+bool refineSeeds(const vision::LumaView& frame, const RoiPredictOutput& prediction, const TargetModel& target,
+                 const vision::Params& params, IVector<vision::CccCandidate>& seeds, IVector<vision::Ccc>& cccs,
+                 uint32_t& recentred);
 
 }  // namespace arreg::track
