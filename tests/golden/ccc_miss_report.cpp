@@ -2,9 +2,9 @@
 // ccc_accuracy_test, with the scene knobs and the stage that lost them (no candidate within 2 px: "mask"; else
 // "refinement"), then the recall and RMS over r2 >= 5 px. Usage: ccc_miss_report [frames]. Environment:
 // DUMP=<frame> prints the mask (MASK=0 mid-level, 1 white-CCC, 2 black-CCC) and grey levels around each miss;
-// WPCT, BPCT, AXIS, RTOLPX (percent), BIASED=0/1, WINDOWS=0/1 override Params; CLUTTER=1 also counts false CCCs on the 100
-// clutter-only frames; FOCAL (percent) scales the camera's focal length (FOCAL=300: CCCs of r2 ~ 15-60 px, as the
-// tracked session's close views).
+// WPCT, BPCT, AXIS, RTOLPX (percent), BIASED=0/1, WINDOWS=0/1 override Params; CLUTTER=1 also counts false CCCs on
+// the 100 clutter-only frames; RUNS=1 prints each frame's runs, components, candidates and CCCs; FOCAL (percent)
+// scales the camera's focal length (FOCAL=300: CCCs of r2 ~ 15-60 px, as the tracked session's close views).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -112,6 +112,10 @@ int main(int argc, char** argv) {
     const auto& img = f->render.image;
     (void)fe->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out, st);
     workOfFrame(*fe, *out, params, st, work);
+    if (std::getenv("RUNS")) {
+      std::printf("frame %3d runs %u components %u candidates %u cccs %u noise %.1f blur %.2f clutter %d\n", i, st.runs,
+                  st.components, st.candidates, st.cccs, f->knobs.noiseSigma, f->knobs.blurSigmaPx, f->knobs.clutterCount);
+    }
     const Eigen::Vector3d n = f->render.platePoses[0].R.col(2);
     const Eigen::Vector3d los = f->render.platePoses[0].t.normalized();
     const double view = std::acos(std::abs(n.dot(los))) * 180 / M_PI;

@@ -138,6 +138,13 @@ inline ReferenceThreshold referenceThreshold(const vision::LumaView& img, const 
           if (ty + 1 < ny) relax(k, k + std::size_t(nx));
         }
       for (uint16_t d : r.distance) r.noEdgeTiles += d != 0 ? 1u : 0u;
+      // a no-edge tile is one colour: the side of its threshold its own middle is on, minRange past its own extreme
+      for (std::size_t k = 0; k < n; ++k) {
+        if (r.distance[k] == 0) continue;
+        const int ownLo = lo4[k] / 4, ownHi = hi4[k] / 4, minRange = minRange4 / 4;
+        const int t = ownLo + ownHi > 2 * r.mid[k] ? std::max(ownLo - minRange, 0) : std::min(ownHi + minRange, 255);
+        set(k, t, t, t);
+      }
     } else {
       const int lo = *std::min_element(lo4.begin(), lo4.end()), hi = *std::max_element(hi4.begin(), hi4.end());
       for (std::size_t k = 0; k < n; ++k) set(k, (lo + hi) / 8, (lo + hi) / 8, (lo + hi) / 8);

@@ -112,6 +112,42 @@ TEST(Threshold, UniformAreasTakeTheirNeighboursThreshold) {
   EXPECT_LT(misclassified(out->mask, truth, 1), 5);
 }
 
+/// A white disc in one corner and a smooth grey ramp (albedo 0.3 .. 0.8, noise 4) everywhere else: the ramp's tiles
+/// have no edge and borrow a threshold from the disc's tiles (~160, between the ramp and the disc), which the ramp
+/// crosses two thirds of the way along. Each takes one colour, the side of that
+/// threshold its own middle is on, in all three masks; compared pixel by pixel they had turned a band of the ramp
+/// into dither (the golden frames' worst: 40 k runs, labelling 2.5x a typical frame's).
+TEST(Threshold, NoEdgeTilesAreOneColourEach) {
+  auto out = std::make_unique<vision::ThresholdOutput>();
+  const auto shapes = std::vector<test::AlbedoFn>{test::discShape(60, 60, 40, 0.95),
+                                                  [](double x, double) { return 0.3 + 0.5 * x / 640; }};
+  const auto img = test::paint(640, 480, shapes, {.supersample = 2, .noiseSigma = 4, .seed = 5});
+  vision::Params p;
+  ASSERT_TRUE(vision::run(vision::ThresholdInput{LumaView::grey(img.cview()), &p}, *out).isOk());
+  ASSERT_GT(out->noEdgeTiles, 1000u);
+  ASSERT_LT(out->noEdgeTiles, uint32_t(out->tilesX * out->tilesY));
+  const vision::PackedMask* masks[3] = {&out->mask, &out->whiteCccMask, &out->blackCccMask};
+  int mixedTiles = 0;
+  for (int ty = 0; ty < out->tilesY; ++ty) {
+    for (int tx = 0; tx < out->tilesX; ++tx) {
+      if (out->tileDistance[std::size_t(ty * out->tilesX + tx)] == 0) continue;  // an edge tile
+      bool mixed = false;
+      for (const vision::PackedMask* m : masks) {
+        const bool first = m->get(tx * 16, ty * 16);
+        for (int y = ty * 16; y < ty * 16 + 16; ++y)
+          for (int x = tx * 16; x < tx * 16 + 16; ++x) mixed = mixed || m->get(x, y) != first;
+      }
+      mixedTiles += mixed ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(mixedTiles, 0);
+  // the ramp's dark end below the borrowed mid-level is black, its bright end white, in every mask
+  for (const vision::PackedMask* m : masks) {
+    EXPECT_FALSE(m->get(100, 300));
+    EXPECT_TRUE(m->get(600, 300));
+  }
+}
+
 TEST(Threshold, FlatFrameIsOneColour) {
   auto out = std::make_unique<vision::ThresholdOutput>();
   test::TestImage img(100, 70, 90);
