@@ -168,9 +168,10 @@ TEST_F(CccAccuracy, LocalThresholdBeatsTheGlobalBaseline) {
   EXPECT_GT(local.recall(), paper.recall() + 0.2);
   EXPECT_GT(local.recall(), perFrame.recall() + 0.05);
   EXPECT_GE(local.recall(), 0.9);
-  // measured: 1 of the 60 frames (the mean threshold's specks fill the run budget); more is a regression in the
-  // labelling's run budget or the threshold, not the baseline's expected weakness
-  EXPECT_LE(baselineOverBudget, 1);
+  // measured: 28 of the 60 frames (the mean threshold's specks fill the run budget of a run per 16 px; 1 at the
+  // run per 6 px before session 11, when the local tiles' own dither needed that much); more is a regression in
+  // the labelling's run budget, not the baseline's expected weakness
+  EXPECT_LE(baselineOverBudget, 28);
 }
 
 bool sameCcc(const vision::Ccc& a, const vision::Ccc& b) {

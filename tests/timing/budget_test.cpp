@@ -119,7 +119,8 @@ void expectRunBudgetHit(const ProbeRun& run, const std::string& name) {
 TEST_F(TimingBudget, NoiseFillsTheRunBudget) {
   const ProbeRun run = measure("noise");
   expectRunBudgetHit(run, "noise");
-  EXPECT_GT(run.fact("api.noise", "components_max"), 5000) << "thousands of specks: many labels opened";
+  EXPECT_GT(run.fact("api.noise", "components_max"), long(limits::labellingRunBudget(640, 480) / 8))
+      << "thousands of specks: a label opened for every few runs";
 }
 
 TEST_F(TimingBudget, StripesFillTheRunBudget) {
@@ -139,7 +140,7 @@ TEST_F(TimingBudget, DotsFillTheRunBudgetWithComponents) {
 
 TEST_F(TimingBudget, RingsFillTheCandidateAndRecogniserCapacities) {
   const ProbeRun run = measure("rings");
-  // pairing's moment-test cap (limits::kMaxPairingShapeTests) ends the search at that many of the 300 CCCs, each
+  // pairing's moment-test cap (limits::kMaxPairingShapeTests) ends the search at that many of the 180 CCCs, each
   // a candidate; the spent budget chooses no bias window
   EXPECT_EQ(run.fact("api.rings", "shape_tests_mid"), long(limits::kMaxPairingShapeTests));
   EXPECT_EQ(run.fact("api.rings", "shape_test_cap_hit"), 1);

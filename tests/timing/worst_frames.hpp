@@ -44,17 +44,23 @@ inline test::TestImage dotsFrame(int dx, int dy) {
   return img;
 }
 
-/// A 20 x 15 grid of CCCs (300, white and black alternating by column pairs) of outer radius 9 px, inner 4.5 px, at
-/// 32 px spacing: more candidates than limits::kMaxCccCandidates (128), and the white ones lie on lines, so the
-/// recogniser meets more than limits::kMaxTargetCccs white CCCs and many colinear triples. Painted per grid cell
-/// with 4x4 supersampling (the generic painter is too slow for 300 shapes).
+/// A 20 x 9 grid of CCCs (180, white and black alternating by column pairs) of outer radius 9 px, inner 4.5 px, at
+/// 32 px spacing, on grey: more candidates than limits::kMaxCccCandidates (128), and the white ones lie on lines,
+/// so the recogniser meets more than limits::kMaxTargetCccs white CCCs and many colinear triples; under the frame's
+/// run budget (19 200; the full 20 x 15 grid's 25 k runs are not). Painted per grid cell with 4x4 supersampling
+/// (the generic painter is too slow for 180 shapes).
 inline test::TestImage ringsFrame() {
   test::TestImage img(kWidth, kHeight);
   constexpr int kCell = 32;
+  constexpr int kGridX = 20, kGridY = 9;
   constexpr double kR2 = 9.0, kR1 = 4.5, kWhite = 220, kBlack = 25, kGrey = 150;
   for (int y = 0; y < kHeight; ++y) {
     for (int x = 0; x < kWidth; ++x) {
       const int gx = x / kCell, gy = y / kCell;
+      if (gx >= kGridX || gy >= kGridY) {
+        img.at(x, y) = uint8_t(kGrey);
+        continue;
+      }
       const bool white = (gx / 2) % 2 == 0;
       const double cx = gx * kCell + kCell / 2.0 - 0.5, cy = gy * kCell + kCell / 2.0 - 0.5;
       double acc = 0;

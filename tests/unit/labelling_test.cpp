@@ -127,29 +127,31 @@ TEST(Labelling, StopsAtTheCallersRunBudget) {
 
 TEST(Labelling, FrameRunBudgetIsSharedByTheMasksOfAFrame) {
   auto b = std::make_unique<Buffers>();
-  // 60 x 60, one colour change every 5 px: 12 runs a row, 720 in all; the budget of 60 x 60 is 600 runs
-  std::vector<uint8_t> bin(std::size_t(60) * 60);
-  for (std::size_t i = 0; i < bin.size(); ++i) bin[i] = (i % 60) / 5 % 2;
-  test::toMask(bin, 60, 60, b->mask);
-  std::vector<uint8_t> half(std::size_t(60) * 30);  // 12 runs a row, 360 in all
-  for (std::size_t i = 0; i < half.size(); ++i) half[i] = (i % 60) / 5 % 2;
+  // 256 x 256, one colour change every 4 px: 64 runs a row, 16 384 in all; the budget of 256 x 256 is 4096 runs
+  std::vector<uint8_t> bin(std::size_t(256) * 256);
+  for (std::size_t i = 0; i < bin.size(); ++i) bin[i] = (i % 256) / 4 % 2;
+  test::toMask(bin, 256, 256, b->mask);
+  std::vector<uint8_t> part(std::size_t(256) * 40);  // 40 runs a row, 1600 in all
+  for (std::size_t i = 0; i < part.size(); ++i) part[i] = (i % 256) * 40 / 256 % 2;
   auto smallMask = std::make_unique<vision::PackedMask>();
   vision::PackedMask& small = *smallMask;
-  test::toMask(half, 60, 30, small);
+  test::toMask(part, 256, 40, small);
   vision::FrameRunBudget budget;
-  budget.reset(60, 60);
-  ASSERT_EQ(budget.left(), limits::labellingRunBudget(60, 60));
-  ASSERT_EQ(budget.left(), 600u);
+  budget.reset(256, 256);
+  ASSERT_EQ(budget.left(), limits::labellingRunBudget(256, 256));
+  ASSERT_EQ(budget.left(), 4096u);
   ASSERT_TRUE(budget.label(small, b->out).isOk());
-  EXPECT_EQ(budget.left(), 240u) << "charged the 360 runs produced";
-  const auto s = budget.label(small, b->out);  // 360 more do not fit in 240
+  ASSERT_TRUE(budget.label(small, b->out).isOk());
+  EXPECT_EQ(budget.left(), 896u) << "charged the 2 x 1600 runs produced";
+  const auto s = budget.label(small, b->out);  // 1600 more do not fit in 896
   ASSERT_FALSE(s.isOk());
   EXPECT_EQ(s.error(), vision::VisionError::kRunOverflow);
   EXPECT_TRUE(budget.spent());
   EXPECT_FALSE(budget.label(small, b->out).isOk()) << "a spent budget labels nothing";
-  budget.reset(60, 60);  // the next frame
-  EXPECT_FALSE(budget.label(b->mask, b->out).isOk()) << "720 runs exceed the frame's 600";
-  EXPECT_EQ(b->out.runs.size(), 600u);
+  budget.reset(256, 256);  // the next frame
+  EXPECT_FALSE(budget.label(b->mask, b->out).isOk()) << "16 384 runs exceed the frame's 4096";
+  EXPECT_EQ(b->out.runs.size(), 4096u);
+  EXPECT_EQ(limits::labellingRunBudget(640, 480), 19200u) << "a run per 16 px above the small frames' 4096";
 }
 
 TEST(Labelling, ReportsComponentOverflow) {

@@ -2,6 +2,7 @@
 /// @file limits.hpp
 /// Every capacity of arreg, in one place, each with the derivation of its number. Buffers everywhere are sized
 /// from these; a stage that runs out reports an overflow status and counts it.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -58,14 +59,15 @@ inline constexpr int kMaxTilesY = (kMaxFrameHeight + kThresholdTilePx - 1) / kTh
 /// clutter + noise up to 6, no morphology): ~1-5k runs (4754 on the benchmark frame). 8 bytes each: 1 MB.
 inline constexpr std::size_t kMaxRuns = 131072;
 /// Runs labelled per frame, the mid-level mask and the bias windows together (app::FrontEnd, track::RoiFrontEnd;
-/// a frame that needs more fails with kRunOverflow, counted): the labelling stage's work bound, a run per 6 pixels,
-/// at most kMaxRuns. 640x480: 51 200. The golden frames need up to 40 745 (the 420 frames of the CCC accuracy test,
-/// at most 19.5 k at their p95), so 26 % headroom; below ~41 k they would lose CCCs. The instruction budget of the
-/// labelling stage (1.3 M at 640x480, docs/timing_budget.md) would allow only ~26 k runs at ~50 instructions a run:
-/// no value fits both, recall wins, and a frame that fills this budget costs 2.2-2.7 M instructions (waived in
-/// tests/timing/budgets.json).
+/// a frame that needs more fails with kRunOverflow, counted): the labelling stage's work bound, a run per 16
+/// pixels but at least 4096 (a small frame has a run a row at least), at most kMaxRuns. 640x480: 19 200. The golden frames need up to 15 345 (the 420 frames of the CCC
+/// accuracy test; 13 777 at FOCAL=300), 1.25x headroom, since a no-edge threshold tile is one colour (session 11;
+/// before, a smooth background's dither took them to 40 745 and the budget was a run per 6 pixels). At the
+/// costliest ~49 x86 instructions a run (noise, dots) it bounds the stage to ~0.94 M, inside its 1.0 M
+/// (docs/timing_budget.md).
 constexpr uint32_t labellingRunBudget(int width, int height) {
-  const uint32_t perPixels = uint32_t(width) * uint32_t(height) / 6;
+  constexpr uint32_t kSmallFrameRuns = 4096;  // a frame of 256x256 or less: its rows' first runs and a few CCCs
+  const uint32_t perPixels = std::max(uint32_t(width) * uint32_t(height) / 16, kSmallFrameRuns);
   return perPixels < uint32_t(kMaxRuns) ? perPixels : uint32_t(kMaxRuns);
 }
 /// Connected components of both colours per frame, and equally the provisional labels the run labelling may open
