@@ -135,24 +135,25 @@ ARREG_AVX2 inline void spreadTiles(__m256i src, uint8_t* row) {
   }
 }
 
-/// The band's full tiles' thresholds of each mask, one byte per pixel and offset by 128 (t ^ 0x80), so that the
-/// unsigned '>' is one signed compare of luma ^ 0x80 (shared by the masks). 16 tiles per load, then 8, then one.
-ARREG_AVX2 void expandThresholds(const CompareBand& band, int fullTiles, uint8_t* scratch) {
+/// The thresholds of the band's first tileCount tiles for each mask, one byte per pixel and offset by 128
+/// (t ^ 0x80), so that the unsigned '>' is one signed compare of luma ^ 0x80 (shared by the masks). 16 tiles per
+/// load, then 8, then one.
+ARREG_AVX2 void expandThresholds(const CompareBand& band, int tileCount, uint8_t* scratch) {
   const __m128i bias = _mm_set1_epi8(char(0x80));
   for (int m = 0; m < band.masks; ++m) {
     const uint8_t* tiles = band.tileThreshold[m];
     uint8_t* row = scratch + std::size_t(m) * kScratchRowBytes;
     int t = 0;
-    for (; t + 16 <= fullTiles; t += 16) {
+    for (; t + 16 <= tileCount; t += 16) {
       const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(tiles + t));
       spreadTiles<8>(_mm256_broadcastsi128_si256(_mm_xor_si128(v, bias)), row + kTilePx * t);
     }
-    if (t + 8 <= fullTiles) {
+    if (t + 8 <= tileCount) {
       const __m128i v = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(tiles + t));
       spreadTiles<4>(_mm256_broadcastsi128_si256(_mm_xor_si128(v, bias)), row + kTilePx * t);
       t += 8;
     }
-    for (; t < fullTiles; ++t) {
+    for (; t < tileCount; ++t) {
       _mm_storeu_si128(reinterpret_cast<__m128i*>(row + kTilePx * t), _mm_set1_epi8(char(tiles[t] ^ 0x80)));
     }
   }
@@ -164,7 +165,16 @@ ARREG_AVX2 inline uint32_t greater32(__m256i biasedLuma, const uint8_t* biasedTh
       _mm256_cmpgt_epi8(biasedLuma, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(biasedThr)))));
 }
 
-/// The row's last partial word from pixel x0: a 32-pixel vector, a 16-pixel one, then the scalar reference.
+/// ORs 16 mask bits in at pixel x (any x: they may straddle two words).
+inline void orBits16(uint64_t* row, int x, uint32_t bits) {
+  const int word = x >> 6, offset = x & 63;
+  row[word] |= uint64_t(bits) << offset;
+  if (offset > 48) row[word + 1] |= uint64_t(bits) >> (64 - offset);
+}
+
+/// The row's last partial word from pixel x0: a 32-pixel vector, a 16-pixel one, then the last pixels by one more
+/// 16-pixel vector ending at the row's end (its first pixels are compared again, to the same bits), or, in a row
+/// under 16 pixels, by the scalar reference. The thresholds cover the partial tile (compareAvx2).
 template <int Step, int Masks>
 ARREG_AVX2 void compareRowTail(const CompareBand& band, const uint8_t* row, uint64_t* const dst[], int x0,
                                const uint8_t* scratch) {
@@ -182,6 +192,15 @@ ARREG_AVX2 void compareRowTail(const CompareBand& band, const uint8_t* row, uint
       storeBits<2>(dst[m], x, uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(v, thr))));
     }
     x += 16;
+  }
+  if (x < band.width && band.width >= 16) {
+    const int last = band.width - 16;
+    const __m128i v = _mm_xor_si128(loadLuma16<Step>(row, last), _mm_set1_epi8(char(0x80)));
+    for (int m = 0; m < Masks; ++m) {
+      const __m128i thr = _mm_loadu_si128(reinterpret_cast<const __m128i*>(scratch + m * kScratchRowBytes + last));
+      orBits16(dst[m], last, uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(v, thr))));
+    }
+    return;
   }
   for (int m = 0; m < Masks; ++m) compareTailScalar(row, Step, x, band.width, band.tileThreshold[m], dst[m]);
 }
@@ -234,7 +253,7 @@ ARREG_AVX2 int splitWords(const uint8_t* scratch, int words, uint8_t* same, uint
 /// the order of the words only changes which is written first. The cost is bounded by every word differing.
 template <int Step, int Masks>
 ARREG_AVX2 void compareAvx2(const CompareBand& band, uint8_t* scratch) {
-  expandThresholds(band, band.width / kTilePx, scratch);
+  expandThresholds(band, (band.width + kTilePx - 1) / kTilePx, scratch);  // the partial tile too (compareRowTail)
   const int words = band.width / 64;
   uint8_t same[limits::kMaskWordsPerRow], differ[limits::kMaskWordsPerRow];
   const int nSame = splitWords<Masks>(scratch, words, same, differ);
