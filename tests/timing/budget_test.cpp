@@ -138,6 +138,20 @@ TEST_F(TimingBudget, DotsFillTheRunBudgetWithComponents) {
   EXPECT_EQ(run.fact("api.dots", "component_overflow"), 0);
 }
 
+/// The bias windows at their capacities (limits::kMaxBiasWindows, kMaxBiasWindowPixels), their labelling filling
+/// the rest of the frame's run budget: the labelling stage's costliest runs (small masks, a row's overhead for a
+/// few runs each).
+TEST_F(TimingBudget, BiasWindowsFillTheirCapacitiesAndTheRunBudget) {
+  const ProbeRun run = measure("windows");
+  for (const char* f : {"windows", "windows_over"}) {
+    const std::string api = std::string("api.") + f;
+    EXPECT_EQ(run.fact(api, "bias_windows"), long(limits::kMaxBiasWindows)) << api;
+    EXPECT_EQ(run.fact(api, "bias_window_pixels"), long(limits::kMaxBiasWindowPixels)) << api;
+    EXPECT_LT(run.fact(api, "runs_max"), long(limits::labellingRunBudget(640, 480)) / 4) << api << ": few runs in any one mask";
+    expectRunBudgetHit(run, f);
+  }
+}
+
 TEST_F(TimingBudget, RingsFillTheCandidateAndRecogniserCapacities) {
   const ProbeRun run = measure("rings");
   // pairing's moment-test cap (limits::kMaxPairingShapeTests) ends the search at that many of the 180 CCCs, each

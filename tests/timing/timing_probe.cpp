@@ -305,9 +305,12 @@ int run(const std::string& scenario, int repeats) {
     frames.emplace_back("dots_over", dotsFrame(4, 4));
   } else if (scenario == "rings") {
     frames.emplace_back("rings", ringsFrame());
+  } else if (scenario == "windows") {
+    frames.emplace_back("windows", biasWindowsFrame(4));
+    frames.emplace_back("windows_over", biasWindowsFrame(2));
   } else if (scenario != "recogniser" && scenario != "pose" && scenario != "overlay" && scenario != "tracking") {
-    std::fprintf(stderr, "timing_probe: unknown scenario '%s' (typical, noise, stripes, dots, rings, recogniser, "
-                 "pose, overlay, tracking)\n", scenario.c_str());
+    std::fprintf(stderr, "timing_probe: unknown scenario '%s' (typical, noise, stripes, dots, rings, windows, "
+                 "recogniser, pose, overlay, tracking)\n", scenario.c_str());
     return 2;
   }
   marks.startCounting();

@@ -5,7 +5,7 @@ tests/timing/budgets.json), next to each stage's budget.
 
   python3 tests/timing/timing_report.py [--build build/host] [--repeats 200] [SCENARIO ...]
 
-Scenarios are timing_probe's (typical, noise, stripes, dots, rings, recogniser, pose, overlay); the default is all
+Scenarios are timing_probe's (typical, noise, stripes, dots, rings, windows, recogniser, pose, overlay); the default is all
 of them, plus `tracking` (ROI tracking mode, reported as missing until the probe has it). Prints Markdown.
 Host microseconds depend on the machine and its load; instruction counts do not.
 """
@@ -19,7 +19,7 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SCENARIOS = ["typical", "noise", "stripes", "dots", "rings", "recogniser", "pose", "overlay", "tracking"]
+SCENARIOS = ["typical", "noise", "stripes", "dots", "rings", "windows", "recogniser", "pose", "overlay", "tracking"]
 
 
 def stage_of(section):

@@ -44,6 +44,25 @@ inline test::TestImage dotsFrame(int dx, int dy) {
   return img;
 }
 
+/// An 8 x 6 grid of dark 36 x 36 px squares on white (220), one per 80 px cell: 48 blob suspects
+/// (vision/bias_windows.hpp), so limits::kMaxBiasWindows windows of 40 x 40 px, 76 800 px in all
+/// (limits::kMaxBiasWindowPixels). Inside, a checker of `cell` px squares at 30 and 116: both below the mid level
+/// (125), so the mid-level mask has one black blob with few runs, but astride the black-CCC mask's 40 % (106), so
+/// each window's labelling takes 40 / cell runs a row. cell 2: 38 k runs in the windows, past the frame's run budget
+/// (19 200); cell 4: 19.2 k, up to it.
+inline test::TestImage biasWindowsFrame(int cell) {
+  test::TestImage img(kWidth, kHeight, 220);
+  constexpr int kCell = 80, kSide = 36;
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      const int ox = x % kCell - (kCell - kSide) / 2, oy = y % kCell - (kCell - kSide) / 2;
+      if (ox < 0 || oy < 0 || ox >= kSide || oy >= kSide) continue;
+      img.at(x, y) = (ox / cell + oy / cell) % 2 == 0 ? 30 : 116;
+    }
+  }
+  return img;
+}
+
 /// A 20 x 9 grid of CCCs (180, white and black alternating by column pairs) of outer radius 9 px, inner 4.5 px, at
 /// 32 px spacing, on grey: more candidates than limits::kMaxCccCandidates (128), and the white ones lie on lines,
 /// so the recogniser meets more than limits::kMaxTargetCccs white CCCs and many colinear triples; under the frame's
