@@ -147,7 +147,8 @@ TEST_F(TimingBudget, BiasWindowsFillTheirCapacitiesAndTheRunBudget) {
     const std::string api = std::string("api.") + f;
     EXPECT_EQ(run.fact(api, "bias_windows"), long(limits::kMaxBiasWindows)) << api;
     EXPECT_EQ(run.fact(api, "bias_window_pixels"), long(limits::kMaxBiasWindowPixels)) << api;
-    EXPECT_LT(run.fact(api, "runs_max"), long(limits::labellingRunBudget(640, 480)) / 4) << api << ": few runs in any one mask";
+    EXPECT_LT(run.fact(api, "runs_max"), long(limits::labellingRunBudget(640, 480)) / 4)
+        << api << ": few runs in any one mask";
     expectRunBudgetHit(run, f);
   }
 }

@@ -60,11 +60,12 @@ inline constexpr int kMaxTilesY = (kMaxFrameHeight + kThresholdTilePx - 1) / kTh
 inline constexpr std::size_t kMaxRuns = 131072;
 /// Runs labelled per frame, the mid-level mask and the bias windows together (app::FrontEnd, track::RoiFrontEnd;
 /// a frame that needs more fails with kRunOverflow, counted): the labelling stage's work bound, a run per 16
-/// pixels but at least 4096 (a small frame has a run a row at least), at most kMaxRuns. 640x480: 19 200. The golden frames need up to 15 345 (the 420 frames of the CCC
-/// accuracy test; 13 777 at FOCAL=300), 1.25x headroom, since a no-edge threshold tile is one colour (session 11;
-/// before, a smooth background's dither took them to 40 745 and the budget was a run per 6 pixels). At the
-/// costliest ~49 x86 instructions a run (noise, dots) it bounds the stage to ~0.94 M, inside its 1.0 M
-/// (docs/timing_budget.md).
+/// pixels but at least 4096 (a small frame has a run a row at least), at most kMaxRuns. 640x480: 19 200. The golden
+/// frames need up to 15 345 (the 420 frames of the CCC accuracy test; 13 777 at FOCAL=300), 1.25x headroom, since
+/// a no-edge threshold tile is one colour (session 11; before, a smooth background's dither took them to 40 745 and
+/// the budget was a run per 6 pixels). At the budget the stage costs 0.83-0.94 M x86 instructions on the mid-level
+/// mask (noise, stripes, dots) and 1.36 M when the bias windows hold most of the runs (small masks: a row's
+/// overhead for a few runs), against its 1.0 M (docs/timing_budget.md; waived).
 constexpr uint32_t labellingRunBudget(int width, int height) {
   constexpr uint32_t kSmallFrameRuns = 4096;  // a frame of 256x256 or less: its rows' first runs and a few CCCs
   const uint32_t perPixels = std::max(uint32_t(width) * uint32_t(height) / 16, kSmallFrameRuns);
