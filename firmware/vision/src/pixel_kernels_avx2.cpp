@@ -165,13 +165,6 @@ ARREG_AVX2 inline uint32_t greater32(__m256i biasedLuma, const uint8_t* biasedTh
       _mm256_cmpgt_epi8(biasedLuma, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(biasedThr)))));
 }
 
-/// ORs 16 mask bits in at pixel x (any x: they may straddle two words).
-inline void orBits16(uint64_t* row, int x, uint32_t bits) {
-  const int word = x >> 6, offset = x & 63;
-  row[word] |= uint64_t(bits) << offset;
-  if (offset > 48) row[word + 1] |= uint64_t(bits) >> (64 - offset);
-}
-
 /// The row's last partial word from pixel x0: a 32-pixel vector, a 16-pixel one, then the last pixels by one more
 /// 16-pixel vector ending at the row's end (its first pixels are compared again, to the same bits), or, in a row
 /// under 16 pixels, by the scalar reference. The thresholds cover the partial tile (compareAvx2).

@@ -1,6 +1,7 @@
 // NEON pixel kernels (pixel_kernels.hpp) for aarch64, where Advanced SIMD is always present. vrhaddq_u8 is the
 // same rounding-up average as SSE2's pavgb and the reference's mean2; vld2q_u8 splits YUYV into luma and chroma.
-// A 16-pixel tile is one vector. Partial tiles at the row end go to the scalar reference.
+// A 16-pixel tile is one vector. A partial tile at the row end is one vector ending there (the scalar reference
+// in a row under 16 pixels).
 #if defined(__aarch64__)
 #include <arm_neon.h>
 
@@ -107,6 +108,29 @@ int splitWords(const CompareBand& band, int words, uint8_t* same, uint8_t* diffe
   return n;
 }
 
+/// The pixels of the partial last tile, from tile fullTiles * 16 to the row's end: by one 16-pixel vector ending at
+/// the row's end (its first lanes are the last full tile's pixels, compared again to the same bits, against that
+/// tile's threshold), ORed in at any bit offset; a row under 16 pixels by the scalar reference.
+template <int Step>
+void partialTile(const CompareBand& band, const uint8_t* row, int fullTiles, uint64_t* const dst[3]) {
+  if (fullTiles == 0) {
+    for (int m = 0; m < band.masks; ++m) compareTailScalar(row, Step, 0, band.width, band.tileThreshold[m], dst[m]);
+    return;
+  }
+  static const uint8_t kLanes[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+  const int last = band.width - kTile, word = last >> 6, offset = last & 63;
+  const uint8x16_t l = loadLuma16<Step>(row, last);
+  const uint8x16_t inFull = vcltq_u8(vld1q_u8(kLanes), vdupq_n_u8(uint8_t(fullTiles * kTile - last)));
+  for (int m = 0; m < band.masks; ++m) {
+    const uint8_t* t = band.tileThreshold[m];
+    const uint8x16_t thr = vbslq_u8(inFull, vdupq_n_u8(t[fullTiles - 1]), vdupq_n_u8(t[fullTiles]));
+    const uint8x16_t c[4] = {vcgtq_u8(l, thr), vdupq_n_u8(0), vdupq_n_u8(0), vdupq_n_u8(0)};
+    const uint64_t bits = foldBits(c);  // 16 bits
+    dst[m][word] |= bits << offset;
+    if (offset > 48) dst[m][word + 1] |= bits >> (64 - offset);
+  }
+}
+
 template <int Step>
 void compareNeon(const CompareBand& band) {
   const int fullTiles = band.width / kTile, fullWords = fullTiles / 4;
@@ -123,12 +147,10 @@ void compareNeon(const CompareBand& band) {
       maskWords(band, l, 4, k, i < nSame ? 1 : band.masks, dst);
     }
     if (fullTiles * kTile == band.width && fullTiles % 4 == 0) continue;
-    // the partial last word: its full tiles by vector, then the scalar reference
+    // the partial last word: its full tiles by vector, then the partial tile
     for (int i = 0; i < fullTiles % 4; ++i) l[i] = loadLuma16<Step>(row, 64 * fullWords + kTile * i);
     maskWords(band, l, fullTiles % 4, fullWords, band.masks, dst);
-    for (int m = 0; m < band.masks; ++m) {
-      compareTailScalar(row, Step, fullTiles * kTile, band.width, band.tileThreshold[m], dst[m]);
-    }
+    if (fullTiles * kTile < band.width) partialTile<Step>(band, row, fullTiles, dst);
   }
 }
 

@@ -47,12 +47,12 @@ void tileStatsBandSse2(const uint8_t* top, std::ptrdiff_t stride, int rows, int 
   }
 }
 
-/// The band's full tiles' thresholds of mask m, one byte per pixel and offset by 128 (t ^ 0x80), so that the
-/// unsigned '>' is one signed compare of luma ^ 0x80.
-void expandThresholds(const CompareBand& band, int fullTiles, uint8_t* scratch) {
+/// The thresholds of the band's first tileCount tiles for each mask, one byte per pixel and offset by 128
+/// (t ^ 0x80), so that the unsigned '>' is one signed compare of luma ^ 0x80.
+void expandThresholds(const CompareBand& band, int tileCount, uint8_t* scratch) {
   for (int m = 0; m < band.masks; ++m) {
     uint8_t* row = scratch + std::size_t(m) * kScratchRowBytes;
-    for (int t = 0; t < fullTiles; ++t) {
+    for (int t = 0; t < tileCount; ++t) {
       const __m128i thr = _mm_set1_epi8(char(band.tileThreshold[m][t] ^ 0x80));
       _mm_storeu_si128(reinterpret_cast<__m128i*>(row + kTilePx * t), thr);
     }
@@ -62,7 +62,7 @@ void expandThresholds(const CompareBand& band, int fullTiles, uint8_t* scratch) 
 template <int Step>
 void compareSse2(const CompareBand& band, uint8_t* scratch) {
   const int fullTiles = band.width / kTilePx;
-  expandThresholds(band, fullTiles, scratch);
+  expandThresholds(band, (band.width + kTilePx - 1) / kTilePx, scratch);  // the partial tile too (below)
   const __m128i bias = _mm_set1_epi8(char(0x80));
   for (int y = 0; y < band.rows; ++y) {
     const uint8_t* row = band.top + std::ptrdiff_t(y) * band.strideBytes;
@@ -79,10 +79,18 @@ void compareSse2(const CompareBand& band, uint8_t* scratch) {
     }
     const int x0 = fullTiles * kTilePx;
     if (x0 == (band.width + 63) / 64 * 64) continue;  // no partial word
-    for (int m = 0; m < band.masks; ++m) {
-      clearFrom(dst[m], x0, band.width);
-      compareTailScalar(row, Step, x0, band.width, band.tileThreshold[m], dst[m]);
+    for (int m = 0; m < band.masks; ++m) clearFrom(dst[m], x0, band.width);
+    if (x0 < band.width && band.width >= kTilePx) {  // one 16-pixel vector ending at the row's end
+      const int last = band.width - kTilePx;
+      const __m128i v = _mm_xor_si128(loadLuma16<Step>(row, last), bias);
+      for (int m = 0; m < band.masks; ++m) {
+        const uint8_t* t = scratch + std::size_t(m) * kScratchRowBytes + std::size_t(last);
+        const __m128i thr = _mm_loadu_si128(reinterpret_cast<const __m128i*>(t));
+        orBits16(dst[m], last, uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(v, thr))));
+      }
+      continue;
     }
+    for (int m = 0; m < band.masks; ++m) compareTailScalar(row, Step, x0, band.width, band.tileThreshold[m], dst[m]);
   }
 }
 

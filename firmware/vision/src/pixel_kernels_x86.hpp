@@ -41,6 +41,13 @@ inline void storeBits(uint64_t* row, int x, uint32_t bits) {
   std::memcpy(reinterpret_cast<uint8_t*>(row) + x / 8, &bits, Bytes);
 }
 
+/// ORs 16 mask bits in at pixel x (any x: they may straddle two words).
+inline void orBits16(uint64_t* row, int x, uint32_t bits) {
+  const int word = x >> 6, offset = x & 63;
+  row[word] |= uint64_t(bits) << offset;
+  if (offset > 48) row[word + 1] |= uint64_t(bits) >> (64 - offset);
+}
+
 /// Zeroes a row's mask bytes from pixel x0 (a multiple of 8) to the end of its last word, so the scalar tail can
 /// OR its bits in.
 inline void clearFrom(uint64_t* row, int x0, int width) {
