@@ -50,22 +50,6 @@ void setAll(ThresholdOutput& out, std::size_t n, int threshold) {
   std::fill_n(out.tileThresholdBlackCcc.begin(), n, uint8_t(threshold));
 }
 
-/// Gives every no-edge tile one colour in all three masks: the side of its threshold (taken from the nearest edge
-/// tile) its own middle lies on, at minRange beyond its own extreme. A no-edge tile holds
-/// nothing above the edge criterion, so its pixels have no structure to keep; compared against a borrowed threshold
-/// that falls within their own levels (a smooth background a little darker or brighter than the mid-level of a
-/// target tiles away) they turned into dither, up to 40 k runs a frame.
-void oneColourNoEdgeTiles(ThresholdOutput& out, int minRange) {
-  const std::size_t n = std::size_t(out.tilesX) * out.tilesY;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (out.tileDistance[k] == 0) continue;  // an edge tile
-    const int ownLo = out.tileMin[k], ownHi = out.tileMax[k];
-    const bool white = ownLo + ownHi > 2 * int(out.tileThreshold[k]);
-    const uint8_t t = uint8_t(white ? std::max(ownLo - minRange, 0) : std::min(ownHi + minRange, 255));
-    out.tileThreshold[k] = out.tileThresholdWhiteCcc[k] = out.tileThresholdBlackCcc[k] = t;
-  }
-}
-
 void localTileThresholds(const LumaView& img, const Params& p, ThresholdOutput& out) {
   tileStats(img, out);
   out.noiseFloor = noiseFloor(out);
@@ -76,8 +60,7 @@ void localTileThresholds(const LumaView& img, const Params& p, ThresholdOutput& 
   out.noEdgeTiles = detail::tileThresholds(out, rule);
   if (out.noEdgeTiles == 0) return;
   if (out.noEdgeTiles < n) {
-    detail::propagateThresholds(out);
-    oneColourNoEdgeTiles(out, rule.minRange);
+    detail::propagateThresholds(out, rule.minRange);
     return;
   }
   // no tile has contrast (a blank view, or one so busy that its noise floor is above every tile's range): the

@@ -96,6 +96,16 @@ void horizontalStep(ThresholdOutput& out, std::size_t k0, int nx, const uint16_t
   }
 }
 
+/// A no-edge tile's threshold in all three masks, from its own range [ownLo, ownHi] and the mid-level threshold
+/// `borrowed` of its nearest edge tile: one colour, the side of `borrowed` its own middle lies on, minRange past its
+/// own extreme. It holds nothing above the edge criterion, so its pixels have no structure to keep; compared
+/// against `borrowed` where that falls within their levels (a smooth background a little darker or brighter than
+/// the mid-level of a target tiles away) they were dither, up to 40 k runs a frame.
+inline uint8_t oneColour(int ownLo, int ownHi, int borrowed, int minRange) {
+  const bool white = ownLo + ownHi > 2 * borrowed;
+  return uint8_t(white ? std::max(ownLo - minRange, 0) : std::min(ownHi + minRange, 255));
+}
+
 }  // namespace
 
 void rowExtremes(ThresholdOutput& out) {
@@ -147,9 +157,9 @@ uint32_t tileThresholds(ThresholdOutput& out, const TileRule& rule) {
 /// neighbour, a backward one that looks at the right then the lower one, a neighbour's edge tile taken only when
 /// strictly closer; with one edge tile in the grid the two passes reach every tile. Each pass does the vertical
 /// neighbour of a whole row first (vectors), then the horizontal one (serial), with the tie rule kept (see
-/// horizontalStep). The nearest edge tile is tracked by index (edge tiles never change, so its thresholds are
-/// copied once at the end; an edge tile copies its own).
-void propagateThresholds(ThresholdOutput& out) {
+/// horizontalStep). The nearest edge tile is tracked by index; edge tiles never change, so a no-edge tile's
+/// threshold is set once at the end from its edge tile's (oneColour).
+void propagateThresholds(ThresholdOutput& out, int minRange) {
   const int nx = out.tilesX, ny = out.tilesY;
   uint16_t verticalTook[limits::kMaxTilesX + 8];
   for (int ty = 0; ty < ny; ++ty) {
@@ -167,10 +177,9 @@ void propagateThresholds(ThresholdOutput& out) {
     horizontalStep<false>(out, k0, nx, verticalTook);
   }
   for (std::size_t k = 0; k < std::size_t(nx) * ny; ++k) {
-    const std::size_t s = out.tileSource[k];
-    out.tileThreshold[k] = out.tileThreshold[s];
-    out.tileThresholdWhiteCcc[k] = out.tileThresholdWhiteCcc[s];
-    out.tileThresholdBlackCcc[k] = out.tileThresholdBlackCcc[s];
+    if (out.tileDistance[k] == 0) continue;  // an edge tile keeps its own
+    const uint8_t t = oneColour(out.tileMin[k], out.tileMax[k], out.tileThreshold[out.tileSource[k]], minRange);
+    out.tileThreshold[k] = out.tileThresholdWhiteCcc[k] = out.tileThresholdBlackCcc[k] = t;
   }
 }
 

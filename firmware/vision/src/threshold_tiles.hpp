@@ -30,7 +30,9 @@ void rowExtremes(ThresholdOutput& out);
 /// left to propagateThresholds or the frame-wide fallback). Returns the number of no-edge tiles.
 uint32_t tileThresholds(ThresholdOutput& out, const TileRule& rule);
 
-/// No-edge tiles take the thresholds of the nearest (city-block) edge tile; at least one tile must be one.
-void propagateThresholds(ThresholdOutput& out);
+/// No-edge tiles take one colour by the mid-level threshold of the nearest (city-block) edge tile: the side of it
+/// their own middle lies on, minRange past their own extreme, in all three masks. At least one tile must be an edge
+/// tile.
+void propagateThresholds(ThresholdOutput& out, int minRange);
 
 }  // namespace arreg::vision::detail
