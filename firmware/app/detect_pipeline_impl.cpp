@@ -84,7 +84,8 @@ Status<PipelineError> DetectPipelineImpl::run(ConstGreyView frame, IVector<visio
   }
   if (const auto s = runFrontEnd(frame, cccs); !s) return s;
   const auto tp =
-      runTargetPipeline(cccs, target_, camera_, recogniser_, estimator_, matches_, poses_, report_);
+      runTargetPipeline(cccs, target_, camera_, recogniser_, estimator_, matches_, poses_, report_,
+                        limits::poseAttemptsWithin(stats_.labellingWork + stats_.refinementWork));
   if (!tp) {
     switch (tp.error()) {
       case TargetPipelineError::kNoTarget:  // nothing in view, or only impostors that failed the pose check

@@ -133,6 +133,7 @@ void FrameLoop::detect(const hal::CameraFrame& frame) {
   }
   (void)s;  // overflows are counted in record_.frontEnd; whatever CCCs were found are used
   record_.cccs = uint32_t(cccs_.size());
+  frontEndWork_ = record_.frontEnd.labellingWork + record_.frontEnd.refinementWork;
 }
 
 bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
@@ -148,6 +149,7 @@ bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
   }
   (void)roiFrontEnd_.run(track::RoiFrontEndInput{lumaOf(frame), &prediction_.windows, &params}, cccs_, roiStats_);
   record_.cccs = uint32_t(cccs_.size());
+  frontEndWork_ = roiStats_.labellingWork + roiStats_.refinementWork;
   record_.roiWindows = roiStats_.windows;
   record_.roiPixels = roiStats_.pixels;
   mark(Stage::kFrontEnd, t);
@@ -174,7 +176,7 @@ bool FrameLoop::trackOutcome(bool hit) {
 bool FrameLoop::seededStep(const hal::CameraFrame& frame, const vision::Params& params, uint64_t& t) {
   uint32_t recentred = 0;
   const bool confirmed = track::refineSeeds(lumaOf(frame), prediction_, *config_.target, params, seeds_, cccs_,
-                                            recentred);
+                                            recentred, &frontEndWork_);
   record_.cccs = uint32_t(cccs_.size());
   mark(Stage::kFrontEnd, t);
   if (!confirmed) return false;  // a seed not refined, or not the CCC predicted
@@ -226,11 +228,12 @@ void FrameLoop::observeTargets() {
 }
 
 /// The poses, as `arreg poses` takes them (target_pipeline.hpp: overlap check, runners-up for failed matches); a
-/// tracked frame (`warm`) starts each pattern's refinement from its pose in the last detect.
+/// tracked frame (`warm`) starts each pattern's refinement from its pose in the last detect. The frame budget
+/// allows as many pose attempts as the front end's bounds left room for (limits::poseAttemptsWithin).
 void FrameLoop::estimate(bool warm) {
   TargetPipelineReport report;
   (void)poseTargets(matches_, recogniser_.alternates(), *config_.target, config_.camera, estimator_, poses_,
-                    &posedMatches_, report, warm ? &priors_ : nullptr);
+                    &posedMatches_, report, warm ? &priors_ : nullptr, limits::poseAttemptsWithin(frontEndWork_));
   priors_.clear();
   for (const pose::TargetPose& p : poses_) (void)priors_.push_back(p);  // equal capacities
   record_.poseFailures = report.poseFailures;

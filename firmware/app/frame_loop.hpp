@@ -206,6 +206,7 @@ class FrameLoop {
   track::RoiFrontEndStats roiStats_;
   StaticVector<vision::CccCandidate, limits::kMaxRoiWindows> seeds_;  ///< the seeded tier's candidates
   uint32_t framesSinceFullSearch_ = 0;
+  uint32_t frontEndWork_ = 0;  ///< this frame's labelling and refinement bounds (the frame budget's pose attempts)
   StaticVector<pose::TargetPose, limits::kMaxDrawnTargets> poses_;
   StaticVector<target::TargetMatch, limits::kMaxDrawnTargets> posedMatches_;  ///< the match of each of poses_
   /// The last detect's poses: a tracked frame's warm starts (PoseParams::warmStart)

@@ -70,6 +70,8 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
   stats.labellingNs += t1 - t;
   t = t1;
   stats.runs += uint32_t(labelling_.runs.size());
+  stats.labelledRows += uint32_t(mask.height());
+  ++stats.labelledMasks;
   stats.components += uint32_t(labelling_.components.size());
   if (!labelled) {
     fatal = true;
@@ -164,15 +166,24 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   stats.candidates = uint32_t(merge_.merged.size());
   stats.duplicateCandidates = merge_.duplicates;
   if (!paired) ++counters_.candidateOverflows;  // kCandidateOverflow only: refine the ones kept
-  stats.refinementDropped = vision::keepWithinRefinementBudget(
-      merge_.merged, params_, limits::refinementPixelBudget(frame.width, frame.height));
+  stats.labellingWork =
+      limits::labellingWorkBound(stats.runs, stats.labelledRows, stats.labelledMasks, stats.biasWindowPixels);
+  vision::RefinementBudget budget = vision::frameRefinementBudget(frame.width, frame.height, stats.labellingWork);
+  // the whole biased masks are a comparison mode outside the frame budget (three masks labelled in full)
+  if (threshold_.kindBiased && !params_.biasWindows) budget.work = UINT32_MAX;
+  const vision::RefinementKept kept = vision::keepWithinRefinementBudget(merge_.merged, params_, budget);
+  stats.refinementDropped = kept.dropped;
+  stats.refinementWork = kept.work;
   if (stats.refinementDropped != 0) ++counters_.candidateOverflows;
   vision::RefinementOutput refined{&out, 0};
-  const auto r = vision::run(vision::RefinementInput{frame, &merge_.merged, &params_}, refined);
+  vision::RefinementInput rin{frame, &merge_.merged, &params_};
+  rin.precise = kept.precise;
+  const auto r = vision::run(rin, refined);
   const uint64_t t5 = now();
   if (!r) ++counters_.outputOverflows;
   stats.cccs = uint32_t(out.size());
   stats.refinementRejects = refined.rejected;
+  stats.refinementCoarse = refined.coarse;
   stats.refinementNs = t5 - t;
   stats.totalNs = t5 - t0;
   if (!paired) return failWith(paired.error(), stats);

@@ -53,7 +53,13 @@ struct FrontEndStats {
   uint32_t duplicateCandidates = 0;  ///< candidates a kind-biased mask found again (merged away)
   uint32_t cccs = 0;             ///< CCCs reported
   uint32_t refinementRejects = 0;
-  uint32_t refinementDropped = 0;  ///< candidates beyond the refinement's pixel budget (refinement_budget.hpp)
+  uint32_t refinementDropped = 0;  ///< candidates beyond the refinement's budget (refinement_budget.hpp)
+  uint32_t refinementCoarse = 0;   ///< candidates refined by the placing pass only (the budget's coarse tier)
+  uint32_t labelledRows = 0;       ///< rows of the masks labelled (the mid-level mask and the bias windows)
+  uint32_t labelledMasks = 0;
+  /// The frame budget's bounds (core/limits.hpp): the labelling's, by its runs, rows, masks and window pixels, and
+  /// the refinement's, of the candidates kept; x86-64 instructions.
+  uint32_t labellingWork = 0, refinementWork = 0;
   uint32_t noEdgeTiles = 0;      ///< threshold tiles without contrast (took a neighbour's threshold)
   uint32_t biasWindows = 0;      ///< windows the kind-biased masks were labelled in (Params::biasWindows)
   uint32_t biasWindowPixels = 0;

@@ -8,7 +8,8 @@ struct PoseSink {
   IVector<target::TargetMatch>* posed;
   TargetPipelineReport& report;
   const IVector<pose::TargetPose>* priors;
-  uint32_t used = 0;  ///< CCCs of the accepted poses
+  uint32_t attemptsLeft;  ///< pose estimations the frame budget allows (failed ones too)
+  uint32_t used = 0;      ///< CCCs of the accepted poses
   bool full = false;
 };
 
@@ -16,11 +17,14 @@ struct PoseSink {
 bool acceptPose(const target::TargetMatch& m, const TargetModel& model, const CameraIntrinsics& camera,
                 pose::PoseEstimator& estimator, PoseSink& out) {
   if ((m.cccMask & out.used) != 0) return false;
-  if (out.poses.full()) {  // no pose is taken that could not be stored: the stage's cost is bounded by the capacity
+  // no pose is taken that could not be stored, nor beyond the frame budget's attempts: each costs up to
+  // limits::kPoseAttemptWork, whether it verifies or not
+  if (out.poses.full() || out.attemptsLeft == 0) {
     out.full = true;
     ++out.report.notPosed;
     return false;
   }
+  --out.attemptsLeft;
   const pose::TargetPose* prior = nullptr;
   if (out.priors != nullptr)
     for (const pose::TargetPose& q : *out.priors) prior = q.patternIndex == m.patternIndex ? &q : prior;
@@ -52,10 +56,11 @@ Status<TargetPipelineError> poseTargets(const IVector<target::TargetMatch>& matc
                                         const IVector<target::TargetMatch>& alternates, const TargetModel& model,
                                         const CameraIntrinsics& camera, pose::PoseEstimator& estimator,
                                         IVector<pose::TargetPose>& poses, IVector<target::TargetMatch>* posed,
-                                        TargetPipelineReport& report, const IVector<pose::TargetPose>* priors) {
+                                        TargetPipelineReport& report, const IVector<pose::TargetPose>* priors,
+                                        uint32_t maxAttempts) {
   poses.clear();
   if (posed != nullptr) posed->clear();
-  PoseSink out{poses, posed, report, priors};
+  PoseSink out{poses, posed, report, priors, maxAttempts};
   uint32_t failedMask = 0;  // CCCs of matches whose pose did not verify
   for (const target::TargetMatch& m : matches)
     if (!acceptPose(m, model, camera, estimator, out)) {
@@ -73,12 +78,13 @@ Status<TargetPipelineError> poseTargets(const IVector<target::TargetMatch>& matc
 Status<TargetPipelineError> runTargetPipeline(const IVector<vision::Ccc>& cccs, const TargetModel& model,
                                               const CameraIntrinsics& camera, target::Recogniser& recogniser,
                                               pose::PoseEstimator& estimator, IVector<target::TargetMatch>& matches,
-                                              IVector<pose::TargetPose>& poses, TargetPipelineReport& report) {
+                                              IVector<pose::TargetPose>& poses, TargetPipelineReport& report,
+                                              uint32_t maxAttempts) {
   poses.clear();
   const Status<TargetPipelineError> rec = recogniseTargets(cccs, model, recogniser, matches, report);
   if (!rec && rec.error() != TargetPipelineError::kOutputFull) return rec;
-  const Status<TargetPipelineError> posed =
-      poseTargets(matches, recogniser.alternates(), model, camera, estimator, poses, nullptr, report);
+  const Status<TargetPipelineError> posed = poseTargets(matches, recogniser.alternates(), model, camera, estimator,
+                                                        poses, nullptr, report, nullptr, maxAttempts);
   if (!rec) return rec;  // kOutputFull from the recogniser
   return posed;
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "core/geometry.hpp"
+#include "core/limits.hpp"
 #include "core/result.hpp"
 #include "core/static_vector.hpp"
 #include "pose/pose_estimator.hpp"
@@ -39,22 +40,26 @@ Status<TargetPipelineError> recogniseTargets(const IVector<vision::Ccc>& cccs, c
 /// share CCCs with a match whose pose failed; a pose that shares a CCC with an accepted one is not taken. `poses`
 /// (cleared) gets the accepted poses and `posed` (optional, cleared) their matches, in the same order. Adds to
 /// `report`'s pose counters. `priors` (optional; tracking mode: the previous frame's poses, not aliasing `poses`):
-/// a match whose pattern has one is warm-started from it (PoseParams::warmStart).
+/// a match whose pattern has one is warm-started from it (PoseParams::warmStart). At most `maxAttempts` poses are
+/// estimated, failed ones included (the frame budget's limits::poseAttemptsWithin); the matches beyond are not
+/// posed, counted in `report.notPosed`, and the result is kOutputFull.
 Status<TargetPipelineError> poseTargets(const IVector<target::TargetMatch>& matches,
                                         const IVector<target::TargetMatch>& alternates, const TargetModel& model,
                                         const CameraIntrinsics& camera, pose::PoseEstimator& estimator,
                                         IVector<pose::TargetPose>& poses, IVector<target::TargetMatch>* posed,
                                         TargetPipelineReport& report,
-                                        const IVector<pose::TargetPose>* priors = nullptr);
+                                        const IVector<pose::TargetPose>* priors = nullptr,
+                                        uint32_t maxAttempts = uint32_t(limits::kMaxTargetPoses));
 
 /// Both halves: recognises the targets among `cccs`, then estimates each one's pose; `matches` is scratch (cleared), `poses`
 /// the output (cleared), in the recogniser's order, then any alternates used. A match whose pose fails
 /// (reprojection: an impostor) is left out and counted in `report`; the recogniser's runners-up that share CCCs
 /// with it are then tried, best score first, so the true target is not lost to an impostor. No two poses share
-/// a CCC.
+/// a CCC. `maxAttempts`: as poseTargets'.
 Status<TargetPipelineError> runTargetPipeline(const IVector<vision::Ccc>& cccs, const TargetModel& model,
                                               const CameraIntrinsics& camera, target::Recogniser& recogniser,
                                               pose::PoseEstimator& estimator, IVector<target::TargetMatch>& matches,
-                                              IVector<pose::TargetPose>& poses, TargetPipelineReport& report);
+                                              IVector<pose::TargetPose>& poses, TargetPipelineReport& report,
+                                              uint32_t maxAttempts = uint32_t(limits::kMaxTargetPoses));
 
 }  // namespace arreg::app

@@ -113,8 +113,9 @@ int main(int argc, char** argv) {
     (void)fe->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out, st);
     workOfFrame(*fe, *out, params, st, work);
     if (std::getenv("RUNS")) {
-      std::printf("frame %3d runs %u components %u candidates %u cccs %u work %u noise %.1f blur %.2f clutter %d\n", i,
-                  st.runs, st.components, st.candidates, st.cccs, work.all.back(), f->knobs.noiseSigma,
+      std::printf("frame %3d runs %u components %u candidates %u cccs %u work %u bounds %u + %u dropped %u noise %.1f "
+                  "blur %.2f clutter %d\n", i, st.runs, st.components, st.candidates, st.cccs, work.all.back(),
+                  st.labellingWork, st.refinementWork, st.refinementDropped, f->knobs.noiseSigma,
                   f->knobs.blurSigmaPx, f->knobs.clutterCount);
     }
     const Eigen::Vector3d n = f->render.platePoses[0].R.col(2);

@@ -25,6 +25,10 @@ struct Budgets {
   double cpi = 0, clockHz = 0, frameHz = 0, visionShare = 0;
   std::map<std::string, StageBudget> stages;  ///< stage and group names ("front_end", "vision")
   std::map<std::string, std::vector<std::string>> groups;
+  /// The frame budget (budgets.json "frame_budget", core/limits.hpp): the stages with fixed shares, and the pose
+  /// attempts' cost and how many the frame always has.
+  std::vector<std::string> fixedStages;
+  double poseAttempt = 0, poseReserveAttempts = 0;
   double staticRamBytes = 0, stackBytes = 0;
   bool strict = false;
   double scale = 1.0;
@@ -88,6 +92,12 @@ inline bool loadBudgets(Budgets& out, std::string& error) {
     }
     if (std::isnan(b.instructions)) b.instructions = sum;  // a group without its own budget: its stages' sum
     out.stages[name] = b;
+  }
+  if (const sim::JsonValue* frame = root.find("frame_budget"); frame != nullptr) {
+    if (const sim::JsonValue* list = frame->find("fixed_stages"); list != nullptr && list->isArray())
+      for (const sim::JsonValue& st : list->array()) out.fixedStages.push_back(st.string());
+    out.poseAttempt = numberAt(*frame, "pose_attempt_instructions") * out.scale;
+    out.poseReserveAttempts = numberAt(*frame, "pose_reserve_attempts");
   }
   out.staticRamBytes = numberAt(*memory, "static_ram_bytes") * out.scale;
   out.stackBytes = numberAt(*memory, "stack_bytes") * out.scale;

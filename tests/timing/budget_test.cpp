@@ -3,8 +3,9 @@
 // give the same count) and checked against tests/timing/budgets.json (derived in docs/timing_budget.md). Each
 // test also checks that its worst case really hit the capacity it is about, so the count shows what the
 // capacity bounds. A stage over its design budget fails, unless the file waives it with a today_ceiling (today's
-// worst + 10 %: still a failure above that); ARREG_TIMING_STRICT=1 drops the waivers, ARREG_TIMING_BUDGET_SCALE
-// scales every budget (both show the tests failing).
+// worst + 10 %: still a failure above that; none is waived since the frame budget); ARREG_TIMING_STRICT=1 drops
+// the waivers, ARREG_TIMING_BUDGET_SCALE scales every budget (both show the tests failing). The frame budget's
+// bounds of the labelling and the refinement are checked against their counts on every frame.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -29,14 +30,31 @@ class TimingBudget : public ::testing::Test {
     EXPECT_EQ(run.exitCode, 0) << run.error;
     EXPECT_FALSE(run.counts.empty()) << "no callgrind dumps from " << scenario;
     for (const auto& [frame, stages] : run.counts) {
-      uint64_t vision = 0;
+      uint64_t vision = 0, pool = 0;
       for (const auto& [stage, count] : stages) {
         check(frame, stage, count);
         for (const std::string& s : budgets_.groups["vision"]) vision += s == stage ? count : 0;
+        for (const std::string& s : budgets_.groups["pool"]) pool += s == stage ? count : 0;
       }
       if (frame.rfind("loop.", 0) == 0) check(frame, "vision", vision);
+      if (pool != 0) check(frame, "pool", pool);
+      expectWithinBound(run, frame, stages, "labelling", "labelling_bound");
+      expectWithinBound(run, frame, stages, "refinement", "refinement_bound");
     }
     return run;
+  }
+
+  /// The frame budget's bounds (core/limits.hpp labellingWorkBound, refinementWorkBound) are upper bounds of the
+  /// counts: the pool is shared by what they charge, so a count above its bound could overrun the frame.
+  static void expectWithinBound(const ProbeRun& run, const std::string& frame,
+                                const std::map<std::string, uint64_t>& stages, const std::string& stage,
+                                const std::string& boundFact) {
+    const auto s = stages.find(stage);
+    const long bound = run.fact(frame, boundFact);
+    if (s == stages.end() || bound < 0) return;
+    std::printf("%-22s %-11s %11llu instr  bound %11ld  %s\n", frame.c_str(), stage.c_str(),
+                (unsigned long long)s->second, bound, long(s->second) <= bound ? "ok" : "OVER ITS BOUND");
+    EXPECT_LE(long(s->second), bound) << frame << ": " << stage << " above the frame budget's bound of it";
   }
 
   void check(const std::string& frame, const std::string& stage, uint64_t count) {
@@ -70,9 +88,24 @@ TEST_F(TimingBudget, FileDerivesTheVisionShareOfTheFramePeriod) {
   // (ARREG_TIMING_BUDGET_SCALE scales the budgets, not the frame period: compare unscaled)
   const double cycles = budgets_.clockHz / budgets_.frameHz * budgets_.visionShare;
   EXPECT_NEAR(budgets_.stages["vision"].instructions / budgets_.scale * budgets_.cpi, cycles, cycles * 1e-6 + 1);
-  double sum = 0;
-  for (const std::string& s : budgets_.groups["vision"]) sum += budgets_.stages[s].instructions;
-  EXPECT_LE(sum, budgets_.stages["vision"].instructions) << "the vision stages' budgets exceed their share";
+  // the frame budget: the fixed stages, the labelling and refinement pool and the reserved pose attempts fill it
+  double fixed = 0;
+  for (const std::string& s : budgets_.fixedStages) fixed += budgets_.stages[s].instructions;
+  const double pool = budgets_.stages["pool"].instructions, vision = budgets_.stages["vision"].instructions;
+  EXPECT_NEAR(fixed + pool + budgets_.poseReserveAttempts * budgets_.poseAttempt, vision, 1.0 * budgets_.scale);
+  EXPECT_EQ(budgets_.stages["pose"].instructions, double(limits::kMaxTargetPoses) * budgets_.poseAttempt);
+  EXPECT_EQ(budgets_.stages["front_end"].instructions,
+            budgets_.stages["threshold"].instructions + budgets_.stages["morphology"].instructions +
+                budgets_.stages["pairing"].instructions + pool);
+  // each stage of the pool within it
+  EXPECT_LE(budgets_.stages["labelling"].instructions, pool);
+  EXPECT_LE(budgets_.stages["refinement"].instructions, pool);
+  // the firmware spends the same budget (core/limits.hpp); compared unscaled
+  EXPECT_EQ(budgets_.stages["vision"].instructions / budgets_.scale, double(limits::kVisionFrameWork));
+  EXPECT_EQ(fixed / budgets_.scale, double(limits::kFixedStagesWork));
+  EXPECT_EQ(pool / budgets_.scale, double(limits::kLabellingRefinementPool));
+  EXPECT_EQ(budgets_.poseAttempt / budgets_.scale, double(limits::kPoseAttemptWork));
+  EXPECT_EQ(budgets_.poseReserveAttempts, double(limits::kPoseReserveTargets));
 }
 
 TEST_F(TimingBudget, TypicalFrames) {
@@ -162,12 +195,36 @@ TEST_F(TimingBudget, RingsFillTheCandidateAndRecogniserCapacities) {
   EXPECT_EQ(run.fact("api.rings", "candidates_max"), long(limits::kMaxPairingShapeTests));
   EXPECT_GT(run.fact("api.rings", "candidate_overflow"), 0);
   EXPECT_EQ(run.fact("api.rings", "bias_windows"), 0);
-  // 48 rings of r2 = 9 px (19 k pixel equivalents each) fit refinementPixelBudget (1.29 M): all refined
-  EXPECT_EQ(run.fact("api.rings", "refinement_dropped"), 0);
-  EXPECT_EQ(run.fact("api.rings", "cccs"), long(limits::kMaxPairingShapeTests));
-  EXPECT_GT(run.fact("api.rings", "cccs_dropped"), 0) << "more than kMaxTargetCccs white CCCs";
+  // 48 rings of r2 = 9 px (19 k pixel equivalents each) fit refinementPixelBudget (1.29 M), not what the labelling
+  // leaves of the frame budget's pool: the coarse tier (the placing pass only), and the last ones dropped
+  const long kept = run.fact("api.rings", "refinement_kept"), dropped = run.fact("api.rings", "refinement_dropped");
+  EXPECT_EQ(kept + dropped, long(limits::kMaxPairingShapeTests));
+  EXPECT_GT(dropped, 0);
+  EXPECT_GT(kept, long(limits::kMaxPairingShapeTests) / 2) << "the coarse tier keeps most";
+  EXPECT_LT(run.fact("api.rings", "refinement_precise"), kept);
+  EXPECT_EQ(run.fact("api.rings", "cccs"), kept);
   EXPECT_EQ(run.fact("api.rings", "quad_cap_hit"), 1) << "the recogniser's search ended at kMaxQuadTests";
   EXPECT_GE(run.fact("loop.rings", "loop_candidate_overflows"), 1);
+}
+
+/// The golden frames with the most work of the 420 the bounds were fitted on: the labelling's and the refinement's
+/// counts within their bounds (measure), and the frame budget refines every candidate in full.
+TEST_F(TimingBudget, BusiestGoldenFramesFitTheFrameBudget) {
+  const ProbeRun run = measure("busiest");
+  int frames = 0;
+  for (const auto& [frame, stages] : run.counts) {
+    ++frames;
+    EXPECT_EQ(run.fact(frame, "refinement_dropped"), 0) << frame;
+    EXPECT_EQ(run.fact(frame, "refinement_precise"), run.fact(frame, "refinement_kept")) << frame << ": all precise";
+    EXPECT_GE(run.fact(frame, "pose_attempts"), 1) << frame;
+  }
+  EXPECT_EQ(frames, 8);
+}
+
+/// The same frames refined by the coarse tier only (the placing pass): its bound holds too.
+TEST_F(TimingBudget, CoarseTierFitsItsBound) {
+  const ProbeRun run = measure("busiest_coarse");
+  for (const auto& [frame, stages] : run.counts) EXPECT_GT(run.fact(frame, "refinement_kept"), 0) << frame;
 }
 
 TEST_F(TimingBudget, RecogniserCapsBoundItsSearch) {

@@ -35,6 +35,8 @@ struct StageRig {
   uint32_t shapeTestsLeft = 0;  ///< the frame's pairing budget, as app::FrontEnd keeps it
   uint32_t momentWorkLeft = 0;  ///< and its moment-walk budget
   vision::FrameRunBudget runs;  ///< the frame's run budget, as app::FrontEnd keeps it
+  uint32_t frontEndWork = 0;    ///< the last frame's labelling and refinement bounds (limits::poseAttemptsWithin)
+  bool coarseTierOnly = false;  ///< every candidate by the placing pass only (calibrates the coarse tier's bound)
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
   TargetModel model;
   CameraIntrinsics camera = test::DCamera{}.toFixed();

@@ -67,23 +67,47 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
       labelWindows(luma, maxRuns, runOverflow);
     });
     labelFailures += runs.spent() && labelling.runs.overflowCount() != 0 ? 1 : 0;  // the frame's budget ran out
+    fact(frame, "shape_tests_windows", testsAfterMid - shapeTestsLeft);
+    fact(frame, "moment_work_windows", workAfterMid - momentWorkLeft);
   }
   cccs.clear();
+  const bool coarseOnly = coarseTierOnly || std::getenv("ARREG_PROBE_COARSE") != nullptr;
+  // as app::FrontEnd: the labelling's bound, and the refinement gets what it leaves of the frame budget's pool
+  const uint32_t windowPixels = labelled && threshold.kindBiased ? biasWindows.pixels : 0;
+  const uint32_t labellingWork =
+      limits::labellingWorkBound(runBudget - runs.left(), runs.rows(), runs.masks(), windowPixels);
+  frontEndWork = labellingWork;
+  fact(frame, "labelling_bound", labellingWork);
   if (labelFailures == 0) {
     const std::size_t merged = merge.merged.size();
-    uint32_t dropped = 0;
+    vision::RefinementKept kept;
     marks.section(frame + ":refinement", [&] {
-      dropped = vision::keepWithinRefinementBudget(merge.merged, params,
-                                                     limits::refinementPixelBudget(img.width, img.height));
+      kept = vision::keepWithinRefinementBudget(merge.merged, params,
+                                                vision::frameRefinementBudget(img.width, img.height, labellingWork));
       vision::RefinementOutput out{&cccs, 0};
-      (void)vision::run(vision::RefinementInput{luma, &merge.merged, &params}, out);
+      vision::RefinementInput in{luma, &merge.merged, &params};
+      in.precise = kept.precise;
+      if (coarseOnly) {  // calibration of the coarse tier's bound: every candidate by the placing pass only
+        in.precise = 0;
+        kept.pixels = 0;
+        for (const vision::CccCandidate& c : merge.merged) kept.pixels += vision::placingPassPixels(c, params);
+        kept.work = limits::refinementWorkBound(kept.pixels, uint32_t(merge.merged.size()));
+      }
+      (void)vision::run(in, out);
     });
-    fact(frame, "refinement_dropped", dropped);
+    frontEndWork += kept.work;
+    fact(frame, "refinement_precise", kept.precise);
+    fact(frame, "refinement_dropped", kept.dropped);
+    fact(frame, "refinement_px", kept.pixels);
+    fact(frame, "refinement_bound", kept.work);
+    fact(frame, "refinement_kept", (long long)merge.merged.size());
     fact(frame, "refinement_candidates", (long long)merged);
   }
   fact(frame, "runs_max", (long long)maxRuns);
   fact(frame, "runs_frame", (long long)(runBudget - runs.left()));
   fact(frame, "run_budget", (long long)runBudget);
+  fact(frame, "label_rows", runs.rows());
+  fact(frame, "label_masks", runs.masks());
   fact(frame, "label_failures", labelFailures);
   fact(frame, "run_overflow", runOverflow);
   fact(frame, "components_max", (long long)maxComponents);
@@ -132,9 +156,12 @@ void StageRig::targetAndPose(Marks& marks, const std::string& frame) {
   fact(frame, "matches", (long long)matches.size());
   fact(frame, "matches_overflow", matches.overflowCount());
   long long ok = 0, iterations = 0;
+  // as app::poseTargets: the attempts the frame budget leaves (a pose scene without a front end: all of them)
+  const std::size_t attempts = std::min<std::size_t>(matches.size(), limits::poseAttemptsWithin(frontEndWork));
+  fact(frame, "pose_attempts", (long long)attempts);
   marks.section(frame + ":pose", [&] {
     ok = iterations = 0;
-    for (std::size_t i = 0; i < matches.size(); ++i) {
+    for (std::size_t i = 0; i < attempts; ++i) {
       ok += estimator.run(matches[i], model, camera, poses[i]).isOk() ? 1 : 0;
       iterations += poses[i].iterations;
     }
@@ -305,16 +332,28 @@ int run(const std::string& scenario, int repeats) {
     frames.emplace_back("dots_over", dotsFrame(4, 4));
   } else if (scenario == "rings") {
     frames.emplace_back("rings", ringsFrame());
+  } else if (scenario == "golden") {
+    goldenFrames(frames);
+  } else if (scenario == "busiest" || scenario == "busiest_coarse") {
+    busiestGoldenFrames(frames);
+    rig->coarseTierOnly = scenario == "busiest_coarse";
   } else if (scenario == "windows") {
     frames.emplace_back("windows", biasWindowsFrame(4));
     frames.emplace_back("windows_over", biasWindowsFrame(2));
   } else if (scenario != "recogniser" && scenario != "pose" && scenario != "overlay" && scenario != "tracking") {
     std::fprintf(stderr, "timing_probe: unknown scenario '%s' (typical, noise, stripes, dots, rings, windows, "
-                 "recogniser, pose, overlay, tracking)\n", scenario.c_str());
+                 "recogniser, pose, overlay, tracking, golden, busiest, busiest_coarse)\n", scenario.c_str());
     return 2;
   }
   marks.startCounting();
-  for (const auto& [name, img] : frames) frameBoth(marks, *rig, *loop, name, img, repeats);
+  for (const auto& [name, img] : frames) {
+    if (scenario.rfind("golden", 0) == 0 || scenario.rfind("busiest", 0) == 0) {  // the stage APIs only
+      rig->vision(marks, "api." + name, img);
+      rig->targetAndPose(marks, "api." + name);
+    } else {
+      frameBoth(marks, *rig, *loop, name, img, repeats);
+    }
+  }
   if (scenario == "recogniser") {
     rig->cccs.clear();
     latticeCccs(rig->cccs);

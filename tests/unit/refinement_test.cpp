@@ -237,6 +237,12 @@ vision::CccCandidate roundCandidate(double r2) {
   return k;
 }
 
+std::unique_ptr<StaticVector<vision::CccCandidate, limits::kMaxCccCandidates>> nineList(std::size_t n) {
+  auto list = std::make_unique<StaticVector<vision::CccCandidate, limits::kMaxCccCandidates>>();
+  for (std::size_t i = 0; i < n; ++i) (void)list->push_back(roundCandidate(9));
+  return list;
+}
+
 // The work bound (refinement_budget.hpp): a candidate's work grows with its size but is bounded (not monotone:
 // a stride's step can save ~20 %), and a frame's
 // budget keeps as many candidates as their work allows, in order.
@@ -255,13 +261,73 @@ TEST(RefinementBudget, WorkPerCandidateIsBoundedAndTheBudgetKeepsWhatFits) {
     EXPECT_LE(vision::refinementPixels(roundCandidate(r2), p, true), 300000u) << "r2 " << r2;
   }
   EXPECT_GT(vision::refinementPixels(roundCandidate(50), p), 3 * nine);
-  auto list = std::make_unique<StaticVector<vision::CccCandidate, limits::kMaxCccCandidates>>();
-  for (std::size_t i = 0; i < limits::kMaxCccCandidates; ++i) ASSERT_TRUE(list->push_back(roundCandidate(9)));
+  // the pixel budget alone: 1.29 M holds 68 of r2 = 9 px in full
   const uint32_t budget = limits::refinementPixelBudget(640, 480);
-  const uint32_t dropped = vision::keepWithinRefinementBudget(*list, p, budget);
-  EXPECT_EQ(list->size(), budget / nine);
-  EXPECT_EQ(dropped, limits::kMaxCccCandidates - budget / nine);
-  std::printf("work r2 9 px: %u, 640x480 budget %u: %zu kept\n", nine, budget, list->size());
+  const uint32_t inFull = budget / nine;
+  EXPECT_GE(inFull, 48u) << "the rings frame's candidates";
+  auto list = nineList(inFull);
+  auto all = vision::keepWithinRefinementBudget(*list, p, vision::RefinementBudget{budget, UINT32_MAX});
+  EXPECT_EQ(all.dropped, 0u);
+  EXPECT_EQ(all.precise, inFull);
+  EXPECT_EQ(all.pixels, inFull * nine);
+  std::printf("work r2 9 px: %u, placing pass %u, 640x480 budget %u\n", nine, vision::placingPassPixels(roundCandidate(9), p),
+              budget);
+}
+
+// Over the budget, the coarse tier (refinement_budget.hpp): the most leading candidates that fit with the placing
+// pass only, and of those the most leading ones that fit with the precise pass too; nothing more would fit.
+void expectMaximalCoarseTier(const vision::RefinementKept& kept, std::size_t offered,
+                             const vision::RefinementBudget& budget, const vision::Params& p) {
+  const uint32_t whole = vision::refinementPixels(roundCandidate(9), p);
+  const uint32_t placing = vision::placingPassPixels(roundCandidate(9), p);
+  const uint32_t n = uint32_t(offered) - kept.dropped;
+  auto fits = [&](uint64_t px, uint32_t count) {
+    return px <= budget.pixels && (count == 0 || limits::refinementWorkBound(uint32_t(px), count) <= budget.work);
+  };
+  ASSERT_LE(kept.precise, n);
+  EXPECT_EQ(kept.pixels, kept.precise * whole + (n - kept.precise) * placing);
+  EXPECT_EQ(kept.work, n == 0 ? 0u : limits::refinementWorkBound(kept.pixels, n));
+  EXPECT_TRUE(fits(kept.pixels, n));
+  if (n < offered) {
+    EXPECT_FALSE(fits(uint64_t(n + 1) * placing, n + 1)) << "one more would fit, coarse";
+  }
+  if (kept.precise < n) {
+    EXPECT_FALSE(fits(kept.pixels + whole - placing, n)) << "one more would fit, precise";
+  }
+}
+
+TEST(RefinementBudget, OverThePixelBudgetTheCoarseTierKeepsWhatFits) {
+  const vision::Params p;
+  const vision::RefinementBudget b{limits::refinementPixelBudget(640, 480), UINT32_MAX};
+  auto list = nineList(limits::kMaxCccCandidates);
+  const auto kept = vision::keepWithinRefinementBudget(*list, p, b);
+  EXPECT_EQ(list->size(), limits::kMaxCccCandidates - kept.dropped);
+  EXPECT_LT(kept.precise, list->size());
+  EXPECT_GT(kept.precise, 0u);
+  expectMaximalCoarseTier(kept, limits::kMaxCccCandidates, b, p);
+  // seeds have no coarse tier: the leading ones that fit in full
+  auto seeds = nineList(limits::kMaxCccCandidates);
+  const uint32_t seedNine = vision::refinementPixels(roundCandidate(9), p, true);
+  const auto s = vision::keepWithinRefinementBudget(*seeds, p, b, true);
+  EXPECT_EQ(seeds->size(), b.pixels / seedNine);
+  EXPECT_EQ(s.precise, seeds->size());
+}
+
+// The frame budget (core/limits.hpp): the refinement gets the instructions the labelling's bound leaves of the pool.
+TEST(RefinementBudget, TheFrameBudgetKeepsWhatTheLabellingLeaves) {
+  const vision::Params p;
+  for (const uint32_t labelling : {0u, 800000u, 1400000u, 2000000u, limits::kLabellingRefinementPool}) {
+    auto list = nineList(48);
+    const vision::RefinementBudget b = vision::frameRefinementBudget(640, 480, labelling);
+    EXPECT_EQ(b.work, limits::kLabellingRefinementPool - labelling);
+    EXPECT_EQ(b.pixels, limits::refinementPixelBudget(640, 480));
+    const auto kept = vision::keepWithinRefinementBudget(*list, p, b);
+    EXPECT_LE(kept.work, b.work) << "labelling " << labelling;
+    expectMaximalCoarseTier(kept, 48, b, p);
+    std::printf("labelling bound %u: %zu of 48 r2 9 px kept, %u precise, refinement bound %u\n", labelling,
+                list->size(), kept.precise, kept.work);
+  }
+  EXPECT_EQ(vision::frameRefinementBudget(640, 480, limits::kLabellingRefinementPool + 1).work, 0u);
 }
 
 }  // namespace

@@ -119,12 +119,19 @@ Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Cc
     if (!runWindow(in.frame, w, stats)) ++stats.overflows;
   }
   stats.candidates = uint32_t(all_.size());
-  // the full frame's refinement budget (refinement_budget.hpp); the windows' capacity keeps far below it
-  if (vision::keepWithinRefinementBudget(
-          all_, *in.params, limits::refinementPixelBudget(in.frame.width, in.frame.height)) != 0) ++stats.overflows;
+  // the full frame's refinement budget (refinement_budget.hpp), after the windows' labelling bound (their pixels
+  // as the bias windows': thresholded and labelled)
+  const uint32_t spentRuns = limits::labellingRunBudget(in.frame.width, in.frame.height) - runBudget_.left();
+  stats.labellingWork = limits::labellingWorkBound(spentRuns, runBudget_.rows(), runBudget_.masks(), stats.pixels);
+  const vision::RefinementKept kept = vision::keepWithinRefinementBudget(
+      all_, *in.params, vision::frameRefinementBudget(in.frame.width, in.frame.height, stats.labellingWork));
+  stats.refinementWork = kept.work;
+  if (kept.dropped != 0) ++stats.overflows;
   vision::RefinementOutput refined{&out, 0};
   const uint64_t t1 = now();
-  const auto r = vision::run(vision::RefinementInput{in.frame, &all_, in.params}, refined);
+  vision::RefinementInput rin{in.frame, &all_, in.params};
+  rin.precise = kept.precise;
+  const auto r = vision::run(rin, refined);
   const uint64_t t2 = now();
   stats.refinementNs = t2 - t1;
   stats.totalNs = t2 - t0;

@@ -120,11 +120,14 @@ void prefetchSeedWindows(const vision::LumaView& frame, const IVector<vision::Cc
 
 bool refineSeeds(const vision::LumaView& frame, const RoiPredictOutput& prediction, const TargetModel& target,
                  const vision::Params& params, IVector<vision::CccCandidate>& seeds, IVector<vision::Ccc>& cccs,
-                 uint32_t& recentred) {
+                 uint32_t& recentred, uint32_t* refinementWork) {
   cccs.clear();
+  if (refinementWork != nullptr) *refinementWork = 0;
   if (!seedCandidates(prediction, target, seeds)) return false;
-  (void)vision::keepWithinRefinementBudget(seeds, params, limits::refinementPixelBudget(frame.width, frame.height),
-                                           true);
+  const vision::RefinementKept kept =
+      vision::keepWithinRefinementBudget(seeds, params, vision::frameRefinementBudget(frame.width, frame.height, 0),
+                                         true);  // no labelling
+  if (refinementWork != nullptr) *refinementWork = kept.work;
   prefetchSeedWindows(frame, seeds);
   vision::RefinementOutput refined{&cccs};
   (void)vision::run(vision::RefinementInput{frame, &seeds, &params, true}, refined);  // rejects are counted below

@@ -194,11 +194,13 @@ bool nextPass(const LumaView& img, Window& w, const PassResult& first, CccKind k
 
 bool finishCcc(const CccCandidate& cand, const PassResult& r, const Params& p, Ccc& out);
 
-bool refineOne(const LumaView& img, const CccCandidate& cand, const Params& p, Ccc& out) {
+/// The placing pass and, when `precise`, the precise pass in the window it placed and scaled.
+bool refineOne(const LumaView& img, const CccCandidate& cand, const Params& p, bool precise, Ccc& out) {
   Window w;
   if (!makeWindow(cand, p, w)) return false;
   PassResult first, r;
   if (!refinePass(img, w, cand.kind, p, first)) return false;
+  if (!precise) return finishCcc(cand, first, p, out);
   if (!nextPass(img, w, first, cand.kind, p, r)) return false;
   return finishCcc(cand, r, p, out);
 }
@@ -261,10 +263,14 @@ Status<VisionError> run(const RefinementInput& in, RefinementOutput& out) {
   out.cccs->resetOverflow();
   out.rejected = 0;
   out.recentred = 0;
-  for (const CccCandidate& cand : *in.candidates) {
+  out.coarse = 0;
+  for (std::size_t i = 0; i < in.candidates->size(); ++i) {
+    const CccCandidate& cand = (*in.candidates)[i];
+    const bool precise = i < in.precise;
+    out.coarse += precise ? 0 : 1;
     Ccc ccc;
     const bool refined = in.seeds ? refineSeed(in.image, cand, *in.params, ccc, out.recentred)
-                                  : refineOne(in.image, cand, *in.params, ccc);
+                                  : refineOne(in.image, cand, *in.params, precise, ccc);
     if (!refined) {
       ++out.rejected;
       continue;

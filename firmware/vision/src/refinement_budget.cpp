@@ -18,10 +18,13 @@ int64_t boxPx(int64_t varQ8, int64_t sQ16) {
 /// least `rows` rows.
 int64_t walkPx(int64_t h, int64_t w, int64_t rows) { return (h / rowStride(h, rows) + 1) * (w + kRowWorkPx); }
 
-}  // namespace
+/// Pixel equivalents of the placing pass alone (with its fixed part) and of the whole refinement.
+struct CandidateWork {
+  int64_t placing = 0, whole = 0;
+};
 
-uint32_t refinementPixels(const CccCandidate& c, const Params& params, bool seed) {
-  if (c.covXXQ8 <= 0 || c.covYYQ8 <= 0) return 0;
+CandidateWork candidateWork(const CccCandidate& c, const Params& params, bool seed) {
+  if (c.covXXQ8 <= 0 || c.covYYQ8 <= 0) return {};
   const int64_t ring = 65536 - int64_t(params.radiusRatio.raw());
   const int64_t sLevel = 65536 + 3 * ring / 4, sWeight = 65536 + ring / 2;  // the walks' outermost zones
   const int64_t hl = boxPx(c.covYYQ8, sLevel), wl = boxPx(c.covXXQ8, sLevel);
@@ -29,23 +32,82 @@ uint32_t refinementPixels(const CccCandidate& c, const Params& params, bool seed
   auto up = [](int64_t v) { return (17 * v + 11) / 12; };  // a rescaled window: up to 2x the area
   const int64_t precise = walkPx(up(hl), up(wl), kLevelRowsSecond) + walkPx(up(hw), up(ww), kWeightRowsSecond);
   const int64_t placing = seed ? precise : walkPx(hl, wl, kLevelRowsFirst) + walkPx(hw, ww, kWeightRowsFirst);
-  const int64_t work = kCandidateWorkPx + placing + precise;
-  return uint32_t(std::min<int64_t>(work, int64_t(limits::kMaxRefinementPixels) + 1));
+  return CandidateWork{kCandidateWorkPx + kCoarseCandidateWorkPx + placing, kCandidateWorkPx + placing + precise};
 }
 
-uint32_t keepWithinRefinementBudget(IVector<CccCandidate>& candidates, const Params& params,
-                                    uint32_t budgetPixels, bool seeds) {
-  const uint32_t budget = std::min(budgetPixels, limits::kMaxRefinementPixels);
-  uint32_t used = 0;
-  std::size_t kept = 0;
-  for (; kept < candidates.size(); ++kept) {
-    const uint32_t px = refinementPixels(candidates[kept], params, seeds);
-    if (px > budget - used) break;
-    used += px;
+uint32_t capped(int64_t work) { return uint32_t(std::min<int64_t>(work, int64_t(limits::kMaxRefinementPixels) + 1)); }
+
+/// Whether `n` candidates of `pixels` pixel equivalents in all fit `budget` (pixels and the instruction bound).
+bool fits(uint64_t pixels, std::size_t n, const RefinementBudget& budget) {
+  if (pixels > std::min(budget.pixels, limits::kMaxRefinementPixels)) return false;
+  return limits::refinementWorkBound(uint32_t(pixels), uint32_t(n)) <= budget.work;
+}
+
+}  // namespace
+
+uint32_t refinementPixels(const CccCandidate& c, const Params& params, bool seed) {
+  return capped(candidateWork(c, params, seed).whole);
+}
+
+uint32_t placingPassPixels(const CccCandidate& c, const Params& params) {
+  return capped(candidateWork(c, params, false).placing);
+}
+
+RefinementBudget frameRefinementBudget(int width, int height, uint32_t labellingWork) {
+  const uint32_t pool = limits::kLabellingRefinementPool;
+  return RefinementBudget{limits::refinementPixelBudget(width, height),
+                          labellingWork < pool ? pool - labellingWork : 0};
+}
+
+namespace {
+
+/// How many leading candidates fit `budget`, each charged `px(candidate)`; `sum` gets their pixel equivalents.
+template <class Px>
+std::size_t leadingThatFit(const IVector<CccCandidate>& candidates, const RefinementBudget& budget, Px px,
+                           uint64_t& sum) {
+  sum = 0;
+  std::size_t n = 0;
+  for (; n < candidates.size(); ++n) {
+    const uint32_t p = px(candidates[n]);
+    if (!fits(sum + p, n + 1, budget)) break;
+    sum += p;
   }
-  const uint32_t dropped = uint32_t(candidates.size() - kept);
-  candidates.truncate(kept);
-  return dropped;
+  return n;
+}
+
+/// How many of the first `n` candidates, all charged their placing pass in `sum`, can take the precise pass too,
+/// in order, within `budget`; `sum` is updated.
+std::size_t preciseThatFit(const IVector<CccCandidate>& candidates, std::size_t n, const Params& params,
+                           const RefinementBudget& budget, uint64_t& sum) {
+  std::size_t precise = 0;
+  for (; precise < n; ++precise) {
+    const CccCandidate& c = candidates[precise];
+    const uint64_t upgraded = sum - placingPassPixels(c, params) + refinementPixels(c, params);
+    if (!fits(upgraded, n, budget)) break;
+    sum = upgraded;
+  }
+  return precise;
+}
+
+}  // namespace
+
+RefinementKept keepWithinRefinementBudget(IVector<CccCandidate>& candidates, const Params& params,
+                                          const RefinementBudget& budget, bool seeds) {
+  uint64_t sum = 0;
+  std::size_t n = leadingThatFit(
+      candidates, budget, [&](const CccCandidate& c) { return refinementPixels(c, params, seeds); }, sum);
+  std::size_t precise = n;
+  if (n < candidates.size() && !seeds) {  // the coarse tier (seeds have no placing pass to fall back on)
+    n = leadingThatFit(candidates, budget, [&](const CccCandidate& c) { return placingPassPixels(c, params); }, sum);
+    precise = preciseThatFit(candidates, n, params, budget, sum);
+  }
+  RefinementKept kept;
+  kept.precise = uint32_t(precise);
+  kept.pixels = uint32_t(sum);
+  kept.work = limits::refinementWorkBound(kept.pixels, uint32_t(n));
+  kept.dropped = uint32_t(candidates.size() - n);
+  candidates.truncate(n);
+  return kept;
 }
 
 }  // namespace arreg::vision

@@ -65,6 +65,8 @@ struct RoiFrontEndStats {
   uint32_t refinementRejects = 0;
   uint32_t cccs = 0;
   uint32_t overflows = 0;       ///< a stage capacity was hit in some window (that window's results dropped)
+  /// The frame budget's bounds of the windows' labelling and of the refinement (core/limits.hpp), instructions.
+  uint32_t labellingWork = 0, refinementWork = 0;
 };
 
 class RoiFrontEnd {

@@ -115,19 +115,27 @@ Status<VisionError> run(const LabellingInput& in, LabellingOutput& out);
 class FrameRunBudget {
  public:
   /// A new frame of width x height px.
-  void reset(int width, int height) { left_ = limits::labellingRunBudget(width, height); }
+  void reset(int width, int height) {
+    left_ = limits::labellingRunBudget(width, height);
+    rows_ = masks_ = 0;
+  }
   /// run(LabellingInput{&mask, left()}, out), then charges the runs it produced (after an overflow: what it
   /// labelled, which spends the budget).
   Status<VisionError> label(const PackedMask& mask, LabellingOutput& out) {
     const Status<VisionError> s = run(LabellingInput{&mask, left_}, out);
     left_ -= std::min(left_, uint32_t(out.runs.size()));
+    rows_ += uint32_t(mask.height());
+    ++masks_;
     return s;
   }
   uint32_t left() const { return left_; }
   bool spent() const { return left_ == 0; }
+  /// Rows of the masks labelled this frame, and the masks (the labelling's work besides its runs).
+  uint32_t rows() const { return rows_; }
+  uint32_t masks() const { return masks_; }
 
  private:
-  uint32_t left_ = 0;
+  uint32_t left_ = 0, rows_ = 0, masks_ = 0;
 };
 
 }  // namespace arreg::vision

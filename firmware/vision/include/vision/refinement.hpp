@@ -24,6 +24,7 @@
 /// dropped and counted. Cost: proportional to the candidates' window areas only; the zone sums are taken over
 /// exact per-row intervals (refinement_sums.hpp, the same bits as a per-pixel test). No allocation.
 #include <cstdint>
+#include <cstddef>
 
 #include "core/result.hpp"
 #include "core/static_vector.hpp"
@@ -43,12 +44,16 @@ struct RefinementInput {
   /// candidates: the first pass (which only places and scales the window) is skipped unless the precise pass moves
   /// the centre by more than max(1/4 px, r2 / 24), when it is run once more around its result.
   bool seeds = false;
+  /// Candidates [precise, end) take the placing pass only (the frame budget's coarse tier,
+  /// refinement_budget.hpp): its centre, from at least 12 rows a zone in the mask's window, not rescaled.
+  std::size_t precise = SIZE_MAX;
 };
 
 struct RefinementOutput {
   IVector<Ccc>* cccs = nullptr;  ///< caller-owned; cleared, then one entry per accepted candidate
   uint32_t rejected = 0;         ///< candidates dropped this frame
   uint32_t recentred = 0;        ///< seeds whose precise pass ran twice (RefinementInput::seeds)
+  uint32_t coarse = 0;           ///< candidates that took the placing pass only (RefinementInput::precise)
 };
 
 /// Errors: kBadInput (null pointers, empty image); kOutputOverflow when `cccs` fills up (the rest are counted in

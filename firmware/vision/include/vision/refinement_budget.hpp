@@ -10,8 +10,9 @@
 /// to r2 ~ 47 px and its weight walk every row up to r2 ~ 51 px), so a candidate's work is bounded (r2 <= 128 px,
 /// kMaxRefinedRadiusPx: <= 149 k pixel equivalents). The second pass's window is rescaled to the grey area, by at
 /// most 2x, so its rows and widths are counted at 17/12 (above sqrt 2). The candidates of a frame are refined only
-/// while the sum of their work fits limits::refinementPixelBudget; those beyond are dropped in order (the
-/// mid-level mask's, in raster order, come first) and counted. No allocation; allowed in the frame loop.
+/// while the sum of their work fits the frame's RefinementBudget (limits::refinementPixelBudget, and the
+/// instructions the frame budget leaves after the labelling); those beyond are dropped in order (the mid-level
+/// mask's, in raster order, come first) and counted. No allocation; allowed in the frame loop.
 #include <cstdint>
 
 #include "core/static_vector.hpp"
@@ -34,6 +35,10 @@ inline constexpr int64_t kWeightRowsSecond = 128;
 inline constexpr int64_t kMaxRefinedRadiusPx = 128;
 /// The cost model's fixed and per-row parts, in pixels of work (6.9 k and 600 instructions at 5.1 a pixel).
 inline constexpr int64_t kCandidateWorkPx = 1400;
+/// The placing pass alone costs more a pixel equivalent than both passes (its fixed part is spread over fewer rows):
+/// a coarse candidate is charged this much more (fitted as an upper bound by callgrind over 156 golden frames
+/// refined coarse only: up to 2.46 k more a candidate; ~29 k instructions for a ring of r2 = 9 px).
+inline constexpr int64_t kCoarseCandidateWorkPx = 2800;
 inline constexpr int64_t kRowWorkPx = 120;
 
 /// The stride that leaves at least `rows` rows across a zone `heightPx` rows high: max(1, heightPx / rows).
@@ -46,9 +51,32 @@ inline int rowStride(int64_t heightPx, int64_t rows) {
 /// grey area) instead of the placing pass and one precise pass.
 uint32_t refinementPixels(const CccCandidate& c, const Params& params, bool seed = false);
 
-/// Keeps the leading candidates whose refinement work fits `budgetPixels` (at most limits::kMaxRefinementPixels)
-/// and drops the rest; returns how many were dropped. `seeds`: they are seeds (refinementPixels).
-uint32_t keepWithinRefinementBudget(IVector<CccCandidate>& candidates, const Params& params,
-                                    uint32_t budgetPixels, bool seeds = false);
+/// What one frame's refinement may do: `pixels` pixel equivalents (limits::refinementPixelBudget, the memory and
+/// work capacity) and `work` instructions by limits::refinementWorkBound (what the frame budget leaves it).
+struct RefinementBudget {
+  uint32_t pixels = 0;
+  uint32_t work = 0;
+};
+/// The refinement's share of a `width` x `height` frame whose labelling's bound (limits::labellingWorkBound) is
+/// `labellingWork`: what that leaves of limits::kLabellingRefinementPool.
+RefinementBudget frameRefinementBudget(int width, int height, uint32_t labellingWork);
+
+/// What keepWithinRefinementBudget kept: the candidates dropped, how many of those kept take the precise pass (the
+/// leading ones; RefinementInput::precise), their work in pixel equivalents and its instruction bound
+/// (limits::refinementWorkBound).
+struct RefinementKept {
+  uint32_t dropped = 0;
+  uint32_t precise = 0;
+  uint32_t pixels = 0;
+  uint32_t work = 0;
+};
+/// Work of a candidate's placing pass alone (the coarse tier), pixel equivalents as refinementPixels.
+uint32_t placingPassPixels(const CccCandidate& c, const Params& params);
+/// Keeps the candidates' refinement within `budget` (pixels at most limits::kMaxRefinementPixels): every one in
+/// full when they fit; else the coarse tier, the leading candidates that fit with the placing pass only, the first
+/// of them with the precise pass too while that fits (kept.precise), and the rest dropped. `seeds`: they are seeds
+/// (refinementPixels), kept in full or dropped.
+RefinementKept keepWithinRefinementBudget(IVector<CccCandidate>& candidates, const Params& params,
+                                          const RefinementBudget& budget, bool seeds = false);
 
 }  // namespace arreg::vision
