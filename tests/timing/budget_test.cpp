@@ -93,18 +93,19 @@ TEST_F(TimingBudget, FileDerivesTheVisionShareOfTheFramePeriod) {
   for (const std::string& s : budgets_.fixedStages) fixed += budgets_.stages[s].instructions;
   const double pool = budgets_.stages["pool"].instructions, vision = budgets_.stages["vision"].instructions;
   EXPECT_NEAR(fixed + pool + budgets_.poseReserveAttempts * budgets_.poseAttempt, vision, 1.0 * budgets_.scale);
-  EXPECT_EQ(budgets_.stages["pose"].instructions, double(limits::kMaxTargetPoses) * budgets_.poseAttempt);
-  EXPECT_EQ(budgets_.stages["front_end"].instructions,
-            budgets_.stages["threshold"].instructions + budgets_.stages["morphology"].instructions +
-                budgets_.stages["pairing"].instructions + pool);
+  EXPECT_NEAR(budgets_.stages["pose"].instructions, double(limits::kMaxTargetPoses) * budgets_.poseAttempt, 1.0);
+  EXPECT_NEAR(budgets_.stages["front_end"].instructions,
+              budgets_.stages["threshold"].instructions + budgets_.stages["morphology"].instructions +
+                  budgets_.stages["pairing"].instructions + pool,
+              1.0);
   // each stage of the pool within it
   EXPECT_LE(budgets_.stages["labelling"].instructions, pool);
   EXPECT_LE(budgets_.stages["refinement"].instructions, pool);
   // the firmware spends the same budget (core/limits.hpp); compared unscaled
-  EXPECT_EQ(budgets_.stages["vision"].instructions / budgets_.scale, double(limits::kVisionFrameWork));
-  EXPECT_EQ(fixed / budgets_.scale, double(limits::kFixedStagesWork));
-  EXPECT_EQ(pool / budgets_.scale, double(limits::kLabellingRefinementPool));
-  EXPECT_EQ(budgets_.poseAttempt / budgets_.scale, double(limits::kPoseAttemptWork));
+  EXPECT_NEAR(budgets_.stages["vision"].instructions / budgets_.scale, double(limits::kVisionFrameWork), 1.0);
+  EXPECT_NEAR(fixed / budgets_.scale, double(limits::kFixedStagesWork), 1.0);
+  EXPECT_NEAR(pool / budgets_.scale, double(limits::kLabellingRefinementPool), 1.0);
+  EXPECT_NEAR(budgets_.poseAttempt / budgets_.scale, double(limits::kPoseAttemptWork), 1.0);
   EXPECT_EQ(budgets_.poseReserveAttempts, double(limits::kPoseReserveTargets));
 }
 

@@ -72,8 +72,8 @@ def main():
     budgets = json.load(open(os.path.join(HERE, "budgets.json")))
     cpi, hz = budgets["reference"]["cpi"], budgets["reference"]["clock_hz"]
     stage_budget = {k: v["instructions"] for k, v in budgets["stages"].items()}
-    stage_budget["front_end"] = sum(stage_budget[s] for s in budgets["groups"]["front_end"]["stages"])
-    stage_budget["vision"] = budgets["groups"]["vision"]["instructions"]
+    for name, group in budgets["groups"].items():  # a group's own budget, else its stages' sum
+        stage_budget[name] = group.get("instructions") or sum(stage_budget[s] for s in group["stages"])
     vision = budgets["groups"]["vision"]["stages"]
     print(f"CPI {cpi} at {hz / 1e9:.1f} GHz (estimated board cycles = instructions x CPI); "
           f"host times: median of {args.repeats} runs\n")

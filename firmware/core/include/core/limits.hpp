@@ -65,7 +65,7 @@ inline constexpr std::size_t kMaxRuns = 131072;
 /// a no-edge threshold tile is one colour (session 11; before, a smooth background's dither took them to 40 745 and
 /// the budget was a run per 6 pixels). At the budget the stage costs 0.83-0.94 M x86 instructions on the mid-level
 /// mask (noise, stripes, dots) and 1.36 M when the bias windows hold most of the runs (small masks: a row's
-/// overhead for a few runs), against its 1.0 M (docs/timing_budget.md; waived).
+/// overhead for a few runs), against its 1.4 M, charged to the frame budget's pool (labellingWorkBound below).
 constexpr uint32_t labellingRunBudget(int width, int height) {
   constexpr uint32_t kSmallFrameRuns = 4096;  // a frame of 256x256 or less: its rows' first runs and a few CCCs
   const uint32_t perPixels = std::max(uint32_t(width) * uint32_t(height) / 16, kSmallFrameRuns);
@@ -114,7 +114,9 @@ inline constexpr uint32_t kMaxPairingMomentWork = 6656;
 /// candidates), views as close as the tracked session's (FOCAL=550: r2 20-60 px) 521 k at most, and a full target
 /// file's 42 CCCs (2 patterns + 32 fiducials) at r2 ~ 15 px (29 k each) 1.2 M; 67 rings of r2 = 9 px (19 k each)
 /// or 15 CCCs of r2 = 50 px (85 k each). At twice the pixels (680 k) that target file would lose CCCs. A
-/// candidate's work is bounded (r2 <= 128 px: 149 k).
+/// candidate's work is bounded (r2 <= 128 px: 149 k). Since session 12 the frame budget's pool bounds the
+/// refinement's instructions too (refinementWorkBound below), which holds far fewer: the memory and work bound
+/// of a frame whose labelling is light.
 constexpr uint32_t refinementPixelBudget(int width, int height) {
   return 4 * uint32_t(width) * uint32_t(height) + 65536;
 }
@@ -195,7 +197,8 @@ inline constexpr std::size_t kMaxTargets = kMaxPatterns;
 /// undistorted, Hung-Yeh-Harwood, two LM refinements of up to 10 iterations in Q32; measured 1.19 M for 8 targets
 /// with lens distortion and 1 px centre noise), and the pose stage's budget is 600 k (docs/timing_budget.md):
 /// 600 k / 150 k = 4. The paper's scenario shows at most two patterns at once. Recognised targets beyond it
-/// (kMaxTargets = 8) are not posed that frame: counted (FrameRecord::targetsDropped, kOutputFull).
+/// (kMaxTargets = 8) are not posed that frame: counted (FrameRecord::targetsDropped, kOutputFull). Attempts,
+/// failed ones included, are bounded by the frame budget (poseAttemptsWithin): two always, up to this many.
 inline constexpr std::size_t kMaxTargetPoses = 4;
 /// Pose attempts a frame may make after its labelling and refinement bounds spent `frontEndWork` of the pool:
 /// kPoseReserveTargets, plus one for each kPoseAttemptWork the pool has left, at most kMaxTargetPoses.
