@@ -11,8 +11,9 @@
 /// kMaxRefinedRadiusPx: <= 149 k pixel equivalents). The second pass's window is rescaled to the grey area, by at
 /// most 2x, so its rows and widths are counted at 17/12 (above sqrt 2). The candidates of a frame are refined only
 /// while the sum of their work fits the frame's RefinementBudget (limits::refinementPixelBudget, and the
-/// instructions the frame budget leaves after the labelling); those beyond are dropped in order (the mid-level
-/// mask's, in raster order, come first) and counted. No allocation; allowed in the frame loop.
+/// instructions the frame budget leaves after the labelling): in full when all fit, else the later ones by the
+/// placing pass only (the coarse tier), and those beyond that are dropped in order (the mid-level mask's, in raster
+/// order, come first) and counted. No allocation; allowed in the frame loop.
 #include <cstdint>
 
 #include "core/static_vector.hpp"
