@@ -153,6 +153,7 @@ struct Tally {
   int frames = 0, skipped = 0;
   int targets = 0, found = 0, falseTargets = 0;
   int nearMissFrames = 0, nearMissFalse = 0, clutterFrames = 0, clutterFalse = 0;
+  int coarseFrames = 0, coarseCandidates = 0, droppedCandidates = 0;  ///< the frame budget's coarse tier and drops
   std::vector<double> rotDeg, transRel;          ///< end to end, found targets
   std::vector<double> centreErrPx;               ///< front end: each found target's P0..P4 vs truth
   std::vector<double> rotDegTruthIn, transRelTruthIn;  ///< pose alone, from the true centres
@@ -259,6 +260,9 @@ void PoseAccuracy::runFrame(const Frame& f, Kind kind, Tally& t) {
   const auto fe = fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, cccs_,
                            stats);
   ASSERT_TRUE(fe.isOk()) << "front end error " << int(fe.error());
+  t.coarseFrames += stats.refinementCoarse != 0 ? 1 : 0;
+  t.coarseCandidates += int(stats.refinementCoarse);
+  t.droppedCandidates += int(stats.refinementDropped);
   app::TargetPipelineReport report;
   (void)app::runTargetPipeline(cccs_, model_, ci_, rec_, est_, matches_, poses_, report);
   std::vector<bool> used(poses_.size(), false);
@@ -355,6 +359,8 @@ TEST_F(PoseAccuracy, FindsIdentifiesAndPosesRenderedTargets) {
               100 * percentile(t.transRel, 0.95), 100 * percentile(t.transRel, 1.0));
   std::printf("  diagnosis: front-end centre error px median %.4f p95 %.4f max %.4f\n",
               percentile(t.centreErrPx, 0.5), percentile(t.centreErrPx, 0.95), percentile(t.centreErrPx, 1.0));
+  std::printf("  diagnosis: the frame budget refined %d candidates by the coarse tier in %d frames, dropped %d\n",
+              t.coarseCandidates, t.coarseFrames, t.droppedCandidates);
   std::printf("  diagnosis: pose from true centres: rotation deg median %.4f p95 %.4f, translation %% median %.4f "
               "p95 %.4f\n",
               percentile(t.rotDegTruthIn, 0.5), percentile(t.rotDegTruthIn, 0.95),

@@ -94,6 +94,7 @@ TEST_F(TimingBudget, FileDerivesTheVisionShareOfTheFramePeriod) {
   const double pool = budgets_.stages["pool"].instructions, vision = budgets_.stages["vision"].instructions;
   EXPECT_NEAR(fixed + pool + budgets_.poseReserveAttempts * budgets_.poseAttempt, vision, 1.0 * budgets_.scale);
   EXPECT_NEAR(budgets_.stages["pose"].instructions, double(limits::kMaxTargetPoses) * budgets_.poseAttempt, 1.0);
+  EXPECT_NEAR(budgets_.stages["pose_attempt"].instructions, budgets_.poseAttempt, 1.0);
   EXPECT_NEAR(budgets_.stages["front_end"].instructions,
               budgets_.stages["threshold"].instructions + budgets_.stages["morphology"].instructions +
                   budgets_.stages["pairing"].instructions + pool,
@@ -241,6 +242,9 @@ TEST_F(TimingBudget, PoseOfEveryTargetAFrameHolds) {
   const ProbeRun run = measure("pose");
   EXPECT_EQ(run.fact("pose_full", "pose_targets"), long(limits::kMaxTargetPoses));
   EXPECT_GT(run.fact("pose_full", "pose_iterations"), long(limits::kMaxTargetPoses) * 2 * 4) << "long refinements";
+  // each attempt on its own within limits::kPoseAttemptWork (the frame budget's unit), failed ones too
+  EXPECT_EQ(run.fact("pose_attempts", "attempts"), long(limits::kMaxTargetPoses) + 2);
+  EXPECT_GE(run.fact("pose_attempts", "failed"), 2) << "the two impostors fail their pose check";
 }
 
 TEST_F(TimingBudget, OverlayAtEveryCapacity) {

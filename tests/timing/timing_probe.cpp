@@ -240,7 +240,9 @@ void trackingFrames(Marks& marks) {
   }
 }
 
-/// Eight targets (limits::kMaxTargetPoses) seen through a distorting lens with 1 px of centre noise, so the
+void poseAttempts(Marks& marks, StageRig& rig, const test::DCamera& cam, std::mt19937_64& rng);
+
+/// Four targets (limits::kMaxTargetPoses) seen through a distorting lens with 1 px of centre noise, so the
 /// refinement runs long: the pose stage's worst frame.
 void poseWorst(Marks& marks, StageRig& rig) {
   test::DCamera cam;
@@ -265,6 +267,27 @@ void poseWorst(Marks& marks, StageRig& rig) {
   fact("pose_full", "poses", ok);
   fact("pose_full", "pose_targets", (long long)rig.matches.size());
   fact("pose_full", "pose_iterations", iterations);
+  poseAttempts(marks, rig, cam, rng);
+}
+
+/// Each pose attempt on its own ("pose_attempt<i>:pose_attempt", limits::kPoseAttemptWork): the four targets
+/// above, and two impostors (a pattern's points 25 px off at random), whose pose fails its check.
+void poseAttempts(Marks& marks, StageRig& rig, const test::DCamera& cam, std::mt19937_64& rng) {
+  for (int k = 0; k < 2; ++k) {
+    const test::DPose p = test::randomPose(rng, 300, 1500, 65, 0.05);
+    (void)rig.matches.push_back(
+        test::matchFromPixels(test::projectPattern(cam, p, rig.model.patterns[0], &rng, 25.0), 0));
+  }
+  long long failed = 0;
+  for (std::size_t i = 0; i < rig.matches.size(); ++i) {
+    const std::string name = "pose_attempt" + std::to_string(i);
+    bool ok = false;
+    marks.section(name + ":pose_attempt",
+                  [&] { ok = rig.estimator.run(rig.matches[i], rig.model, rig.camera, rig.poses[0]).isOk(); });
+    failed += ok ? 0 : 1;
+  }
+  fact("pose_attempts", "attempts", (long long)rig.matches.size());
+  fact("pose_attempts", "failed", failed);
 }
 
 /// Overlay model at every capacity: kMaxOverlayVertices vertices and kMaxOverlayEdges edges as closed zigzag

@@ -131,9 +131,10 @@ inline constexpr uint32_t kMaxRefinementPixels = refinementPixelBudget(kMaxFrame
 // pool, and the targets after kPoseReserveTargets are posed only while the frame's work bound has room.
 inline constexpr uint32_t kVisionFrameWork = 3333333;
 /// Capture hand-off, threshold, morphology, pairing and target recognition (budgets.json).
-inline constexpr uint32_t kFixedStagesWork = 20000 + 300000 + 50000 + 200000 + 200000;
-/// A pose attempt (one match: undistortion, Hung-Yeh-Harwood, two refinements; the pose budget's 600 k / 4).
-inline constexpr uint32_t kPoseAttemptWork = 150000;
+inline constexpr uint32_t kFixedStagesWork = 10000 + 270000 + 20000 + 200000 + 200000;
+/// A pose attempt (one match: undistortion, Hung-Yeh-Harwood, two refinements), failed or not: 91-154 k measured
+/// on the pose scene's targets, 172.6 k on an impostor whose refinements run to kMaxPoseIterations.
+inline constexpr uint32_t kPoseAttemptWork = 180000;
 /// Pose attempts the frame always has (the paper's scenario shows two patterns at once).
 inline constexpr uint32_t kPoseReserveTargets = 2;
 /// Labelling and refinement together: the frame budget less the fixed stages and the reserved pose attempts.
@@ -193,10 +194,9 @@ inline constexpr std::size_t kMaxTargetCandidates = 16;
 inline constexpr std::size_t kMaxTargets = kMaxPatterns;
 
 // ---- Pose (firmware/pose) ---------------------------------------------------------------------------------------
-/// Poses per frame: one per recognised target, at most 4. Time: a pose costs up to ~150 k instructions (5 centres
-/// undistorted, Hung-Yeh-Harwood, two LM refinements of up to 10 iterations in Q32; measured 1.19 M for 8 targets
-/// with lens distortion and 1 px centre noise), and the pose stage's budget is 600 k (docs/timing_budget.md):
-/// 600 k / 150 k = 4. The paper's scenario shows at most two patterns at once. Recognised targets beyond it
+/// Poses per frame: one per recognised target, at most 4. Time: a pose attempt costs up to 180 k instructions
+/// (kPoseAttemptWork: 5 centres undistorted, Hung-Yeh-Harwood, two LM refinements in Q32; measured up to 172.6 k
+/// on an impostor), and the pose stage's budget is 720 k (docs/timing_budget.md): 720 k / 180 k = 4. The paper's scenario shows at most two patterns at once. Recognised targets beyond it
 /// (kMaxTargets = 8) are not posed that frame: counted (FrameRecord::targetsDropped, kOutputFull). Attempts,
 /// failed ones included, are bounded by the frame budget (poseAttemptsWithin): two always, up to this many.
 inline constexpr std::size_t kMaxTargetPoses = 4;
