@@ -81,8 +81,8 @@ std::size_t preciseThatFit(const IVector<CccCandidate>& candidates, std::size_t 
                            const RefinementBudget& budget, uint64_t& sum) {
   std::size_t precise = 0;
   for (; precise < n; ++precise) {
-    const CccCandidate& c = candidates[precise];
-    const uint64_t upgraded = sum - placingPassPixels(c, params) + refinementPixels(c, params);
+    const CandidateWork w = candidateWork(candidates[precise], params, false);  // both passes' work at once
+    const uint64_t upgraded = sum - capped(w.placing) + capped(w.whole);
     if (!fits(upgraded, n, budget)) break;
     sum = upgraded;
   }
