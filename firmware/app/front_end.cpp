@@ -70,8 +70,6 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
   stats.labellingNs += t1 - t;
   t = t1;
   stats.runs += uint32_t(labelling_.runs.size());
-  stats.labelledRows += uint32_t(mask.height());
-  ++stats.labelledMasks;
   stats.components += uint32_t(labelling_.components.size());
   if (!labelled) {
     fatal = true;
@@ -166,8 +164,9 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   stats.candidates = uint32_t(merge_.merged.size());
   stats.duplicateCandidates = merge_.duplicates;
   if (!paired) ++counters_.candidateOverflows;  // kCandidateOverflow only: refine the ones kept
+  // the frame's run budget counted the masks and their rows (in the comparison mode below, the last mask's only)
   stats.labellingWork =
-      limits::labellingWorkBound(stats.runs, stats.labelledRows, stats.labelledMasks, stats.biasWindowPixels);
+      limits::labellingWorkBound(stats.runs, runBudget_.rows(), runBudget_.masks(), stats.biasWindowPixels);
   vision::RefinementBudget budget = vision::frameRefinementBudget(frame.width, frame.height, stats.labellingWork);
   // the whole biased masks are a comparison mode outside the frame budget (three masks labelled in full)
   if (threshold_.kindBiased && !params_.biasWindows) budget.work = UINT32_MAX;

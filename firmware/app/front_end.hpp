@@ -55,8 +55,6 @@ struct FrontEndStats {
   uint32_t refinementRejects = 0;
   uint32_t refinementDropped = 0;  ///< candidates beyond the refinement's budget (refinement_budget.hpp)
   uint32_t refinementCoarse = 0;   ///< candidates refined by the placing pass only (the budget's coarse tier)
-  uint32_t labelledRows = 0;       ///< rows of the masks labelled (the mid-level mask and the bias windows)
-  uint32_t labelledMasks = 0;
   /// The frame budget's bounds (core/limits.hpp): the labelling's, by its runs, rows, masks and window pixels, and
   /// the refinement's, of the candidates kept; x86-64 instructions.
   uint32_t labellingWork = 0, refinementWork = 0;
