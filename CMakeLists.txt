@@ -32,11 +32,13 @@ target_link_libraries(arreg_firmware_flags INTERFACE arreg_warnings)
 
 add_subdirectory(firmware)
 add_subdirectory(hal)
+add_subdirectory(io)
 # The board's Debian package (arreg-fw, unit, config, models): `--target package`.
 add_subdirectory(packaging)
 if(ARREG_BUILD_SIM)
   add_subdirectory(sim)
 endif()
+add_subdirectory(apps)
 if(ARREG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

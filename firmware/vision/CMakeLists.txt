@@ -21,6 +21,7 @@ add_library(arreg_vision STATIC
   src/refinement_kernels_x86.cpp
   src/refinement_kernels_avx512.cpp
   src/refinement_kernels_neon.cpp
+  src/window_threshold.cpp
 )
 target_include_directories(arreg_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(arreg_vision PUBLIC arreg_core PRIVATE arreg_firmware_flags)

@@ -14,7 +14,7 @@
 // within 1 px, distance within 1 %), so the comparison is between detectors that both work; the exit code is 1 if
 // either missed a frame. Host benchmark (double, heap); built only when libapriltag-dev is installed.
 // the firmware headers first: core/fixed_eigen.hpp must precede any Eigen header
-#include "app/front_end.hpp"
+#include "frontend/front_end.hpp"
 #include "app/target_pipeline.hpp"
 #include "ccc_painter.hpp"
 #include "pose_reference.hpp"
@@ -120,7 +120,7 @@ double medianUs(int repeats, F&& body) {
 }
 
 struct Arreg {
-  app::FrontEnd frontEnd;
+  frontend::FrontEnd frontEnd;
   TargetModel model;
   CameraIntrinsics camera = test::DCamera{}.toFixed();
   target::Recogniser recogniser;
@@ -130,7 +130,7 @@ struct Arreg {
   StaticVector<pose::TargetPose, limits::kMaxTargetPoses> poses;
   Arreg() { test::fillDefaultModel(model); }
   void run(const test::TestImage& img) {
-    app::FrontEndStats stats;
+    frontend::FrontEndStats stats;
     app::TargetPipelineReport report;
     (void)frontEnd.run(img.cview(), CccGeometry{}, cccs, stats);
     (void)app::runTargetPipeline(cccs, model, camera, recogniser, estimator, matches, poses, report);

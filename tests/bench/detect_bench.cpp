@@ -1,4 +1,4 @@
-// Detect plus pose per 640x480 frame, the way `arreg detect` runs it (app::DetectPipelineImpl: front end,
+// Detect plus pose per 640x480 frame, the way `arreg detect` runs it (cli::DetectPipelineImpl: front end,
 // recognition, pose), over a set of typical rendered frames: the golden accuracy scenes (tests/support/
 // golden_scenes.hpp, seed 20261214: the default target plus three black fiducials, blur, noise, gradient, clutter
 // in two thirds) and clutter-only frames. Each frame runs `--repeat` times (the per-frame median of each stage is
@@ -19,9 +19,10 @@
 #include <memory>
 #include <vector>
 
-#include "app/detect_pipeline_impl.hpp"
+#include "cli/detect_pipeline_impl.hpp"
 #include "golden_scenes.hpp"
 #include "hal/linux/monotonic_clock.hpp"
+#include "stage_times.hpp"
 #include "synth_target.hpp"
 
 namespace arreg {
@@ -67,7 +68,7 @@ struct Fnv {
   }
 };
 
-void digestFrame(Fnv& d, const IVector<vision::Ccc>& cccs, const IVector<app::TargetJson>& targets) {
+void digestFrame(Fnv& d, const IVector<vision::Ccc>& cccs, const IVector<cli::TargetJson>& targets) {
   d.add(int64_t(cccs.size()));
   for (const vision::Ccc& c : cccs) {
     d.add(c.x.raw());
@@ -78,7 +79,7 @@ void digestFrame(Fnv& d, const IVector<vision::Ccc>& cccs, const IVector<app::Ta
     d.add(c.contrast);
   }
   d.add(int64_t(targets.size()));
-  for (const app::TargetJson& t : targets) {
+  for (const cli::TargetJson& t : targets) {
     for (const Point2& p : t.pointsPx) {
       d.add(p.x.raw());
       d.add(p.y.raw());
@@ -100,9 +101,10 @@ double percentile(std::vector<double> v, double p) {
 
 struct Bench {
   hal::linux_backend::MonotonicClock clock;
-  std::unique_ptr<app::DetectPipelineImpl> pipeline = std::make_unique<app::DetectPipelineImpl>(&clock);
+  test::StageTimes times{clock};
+  std::unique_ptr<cli::DetectPipelineImpl> pipeline = std::make_unique<cli::DetectPipelineImpl>(&times);
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
-  StaticVector<app::TargetJson, limits::kMaxTargetPoses> targets;
+  StaticVector<cli::TargetJson, limits::kMaxTargetPoses> targets;
   std::vector<double> perStage[kStages];  ///< per-frame medians, us
   std::vector<double> firstRun[kStages];  ///< per frame, its first run (cold caches and branch history), us
   Fnv digest;
@@ -119,19 +121,22 @@ struct Bench {
       const auto s = pipeline->run(v, cccs, targets);
       const uint64_t t1 = clock.nowNs();
       if (!s) std::fprintf(stderr, "detect_bench: pipeline error %d\n", int(s.error()));
-      const app::FrontEndStats& fs = pipeline->frontEndStats();
-      const uint64_t ns[kStages] = {fs.thresholdNs, fs.morphologyNs, fs.labellingNs, fs.pairingNs,
-                                    fs.refinementNs, fs.totalNs, (t1 - t0) - fs.totalNs, t1 - t0};
+      const frontend::FrontEndStats& fs = pipeline->frontEndStats();
+      using frontend::FrontEndStage;
+      const uint64_t ns[kStages] = {times.ns(FrontEndStage::kThreshold),  times.ns(FrontEndStage::kMorphology),
+                                    times.ns(FrontEndStage::kLabelling),  times.ns(FrontEndStage::kPairing),
+                                    times.ns(FrontEndStage::kRefinement), times.totalNs(),
+                                    (t1 - t0) - times.totalNs(),          t1 - t0};
       for (int k = 0; k < kStages; ++k) t[k].push_back(double(ns[k]) / 1000.0);
       if (r == 0) {
         for (int k = 0; k < kStages; ++k) firstRun[k].push_back(double(ns[k]) / 1000.0);
       }
-      perRun.push_back(double(fs.labellingNs) / double(std::max<uint32_t>(fs.runs, 1)));
+      perRun.push_back(double(times.ns(frontend::FrontEndStage::kLabelling)) / double(std::max<uint32_t>(fs.runs, 1)));
     }
     nsPerRun.push_back(percentile(perRun, 0.5));
     for (int k = 0; k < kStages; ++k) perStage[k].push_back(percentile(t[k], 0.5));
     digestFrame(digest, cccs, targets);
-    const app::FrontEndStats& fs = pipeline->frontEndStats();
+    const frontend::FrontEndStats& fs = pipeline->frontEndStats();
     runs.push_back(double(fs.runs));
     windows.push_back(double(fs.biasWindows));
     windowPixels.push_back(double(fs.biasWindowPixels));

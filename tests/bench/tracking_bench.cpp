@@ -88,11 +88,12 @@ void frameLoopPass(const std::vector<arreg::sim::Image>& images, double periodNs
       seeded.push_back(us);
     } else if (hit) {
       hits.push_back(us);
-      const arreg::track::RoiFrontEndStats& rs = h.roiStats();
-      thr.push_back(double(rs.thresholdNs) * 1e-3);
-      lab.push_back(double(rs.labellingNs) * 1e-3);
-      pair.push_back(double(rs.pairingNs) * 1e-3);
-      ref.push_back(double(rs.refinementNs) * 1e-3);
+      using arreg::frontend::FrontEndStage;
+      const arreg::test::StageTimes& rt = h.roiTimes();
+      thr.push_back(double(rt.ns(FrontEndStage::kThreshold)) * 1e-3);
+      lab.push_back(double(rt.ns(FrontEndStage::kLabelling)) * 1e-3);
+      pair.push_back(double(rt.ns(FrontEndStage::kPairing)) * 1e-3);
+      ref.push_back(double(rt.ns(FrontEndStage::kRefinement)) * 1e-3);
     } else {
       DetectTimes f;
       (void)h.full(luma, f);
@@ -162,19 +163,26 @@ int main(int argc, char** argv) {
     bool hit = false;
     DetectTimes tt;
     if (harness->predictor().tracking()) {
-      arreg::track::RoiFrontEndStats rs;  // of the fastest run
+      arreg::frontend::RoiFrontEndStats rs;  // of the fastest run
+      std::array<uint64_t, arreg::frontend::kFrontEndStageCount> stageNs{};
+      uint64_t fastestNs = 0;
       tt = fastest(reps, [&](DetectTimes& t) {
         hit = harness->tracked(luma, ns, t);
-        if (rs.totalNs == 0 || harness->roiStats().totalNs < rs.totalNs) rs = harness->roiStats();
+        const arreg::test::StageTimes& rt = harness->roiTimes();
+        if (fastestNs != 0 && rt.totalNs() >= fastestNs) return;
+        fastestNs = rt.totalNs();
+        rs = harness->roiStats();
+        for (std::size_t i = 0; i < stageNs.size(); ++i) stageNs[i] = rt.ns(arreg::frontend::FrontEndStage(i));
       });
       if (harness->attempted() && !harness->seededHit()) {
         roiPixels.push_back(rs.pixels);
         windows.push_back(rs.windows);
         masks.push_back(rs.masksLabelled);
-        roiThr.push_back(double(rs.thresholdNs) * 1e-3);
-        roiLab.push_back(double(rs.labellingNs) * 1e-3);
-        roiPair.push_back(double(rs.pairingNs) * 1e-3);
-        roiRef.push_back(double(rs.refinementNs) * 1e-3);
+        using arreg::frontend::FrontEndStage;
+        roiThr.push_back(double(stageNs[std::size_t(FrontEndStage::kThreshold)]) * 1e-3);
+        roiLab.push_back(double(stageNs[std::size_t(FrontEndStage::kLabelling)]) * 1e-3);
+        roiPair.push_back(double(stageNs[std::size_t(FrontEndStage::kPairing)]) * 1e-3);
+        roiRef.push_back(double(stageNs[std::size_t(FrontEndStage::kRefinement)]) * 1e-3);
       }
     }
     const DetectTimes ft = fastest(reps, [&](DetectTimes& t) { (void)harness->full(luma, t); });

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "app/front_end.hpp"
+#include "frontend/front_end.hpp"
 #include "golden_scenes.hpp"
 
 namespace arreg {
@@ -19,7 +19,7 @@ struct Fixture {
   vision::LabellingOutput labelling;
   vision::PairingOutput pairing;
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
-  app::FrontEnd frontEnd;
+  frontend::FrontEnd frontEnd;
 
   Fixture() {
     for (int i = 0;; ++i) {
@@ -103,7 +103,7 @@ void BM_FrontEndGrey(benchmark::State& s) {
   vision::Params p;
   p.kindBiasedMasks = s.range(0) != 0;
   f.frontEnd.setParams(p);
-  app::FrontEndStats stats;
+  frontend::FrontEndStats stats;
   for (auto _ : s) benchmark::DoNotOptimize(f.frontEnd.run(v, CccGeometry{}, f.cccs, stats));
   f.frontEnd.setParams(vision::Params{});
   s.counters["cccs"] = double(stats.cccs);
@@ -114,7 +114,7 @@ BENCHMARK(BM_FrontEndGrey)->Arg(1)->Arg(0);
 void BM_FrontEndYuyv(benchmark::State& s) {
   Fixture& f = fixture();
   const vision::ConstYuyvView v{f.yuyv.data(), f.image.width, f.image.height, std::ptrdiff_t(f.image.width) * 2};
-  app::FrontEndStats stats;
+  frontend::FrontEndStats stats;
   for (auto _ : s) benchmark::DoNotOptimize(f.frontEnd.run(v, CccGeometry{}, f.cccs, stats));
   s.counters["cccs"] = double(stats.cccs);
 }

@@ -47,16 +47,16 @@ if(TARGET arreg_session)
 endif()
 # Golden tests on rendered frames: need sim/ (ARREG_BUILD_SIM).
 if(TARGET arreg_sim)
-  arreg_add_gtest(ccc_accuracy_test LABEL golden SOURCES ccc_accuracy_test.cpp LIBS arreg_app arreg_sim)
+  arreg_add_gtest(ccc_accuracy_test LABEL golden SOURCES ccc_accuracy_test.cpp LIBS arreg_cli arreg_sim)
   set_tests_properties(${ccc_accuracy_test_TESTS} PROPERTIES TIMEOUT 300)
-  arreg_add_gtest(pose_accuracy_test LABEL golden SOURCES pose_accuracy_test.cpp LIBS arreg_app arreg_sim)
+  arreg_add_gtest(pose_accuracy_test LABEL golden SOURCES pose_accuracy_test.cpp LIBS arreg_cli arreg_sim)
   # arreg-fw's frame loop prints what `arreg poses` prints, for GREY and YUYV capture.
-  arreg_add_gtest(fw_parity_test LABEL golden SOURCES fw_parity_test.cpp LIBS arreg_app arreg_sim)
+  arreg_add_gtest(fw_parity_test LABEL golden SOURCES fw_parity_test.cpp LIBS arreg_cli arreg_sim)
   target_compile_options(fw_parity_test PRIVATE -fno-sanitize=vptr)  # firmware/: no RTTI
   set_tests_properties(${pose_accuracy_test_TESTS} PROPERTIES TIMEOUT 300)
 endif()
 # Host tool: which golden CCCs are missed and why (see the file comment).
 if(TARGET arreg_sim)
   add_executable(ccc_miss_report ccc_miss_report.cpp)
-  target_link_libraries(ccc_miss_report PRIVATE arreg_app arreg_sim arreg_test_support)
+  target_link_libraries(ccc_miss_report PRIVATE arreg_cli arreg_sim arreg_test_support)
 endif()

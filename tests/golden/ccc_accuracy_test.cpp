@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "app/front_end.hpp"
+#include "frontend/front_end.hpp"
 #include "fixed_double.hpp"
 #include "golden_scenes.hpp"
 
@@ -41,8 +41,8 @@ struct MaxWork {
 };
 MaxWork gMaxWork;
 
-bool run(app::FrontEnd& fe, const sim::Image& img, CccList& out) {
-  app::FrontEndStats stats;
+bool run(frontend::FrontEnd& fe, const sim::Image& img, CccList& out) {
+  frontend::FrontEndStats stats;
   const bool ok =
       fe.run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, out, stats).isOk();
   gMaxWork.runs = std::max(gMaxWork.runs, stats.runs);
@@ -85,11 +85,11 @@ void score(const sim::RenderResult& r, const CccList& out, Tally& t) {
 
 class CccAccuracy : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { fe_ = new app::FrontEnd(); }
+  static void SetUpTestSuite() { fe_ = new frontend::FrontEnd(); }
   static void TearDownTestSuite() { delete fe_; }
-  static app::FrontEnd* fe_;
+  static frontend::FrontEnd* fe_;
 };
-app::FrontEnd* CccAccuracy::fe_ = nullptr;
+frontend::FrontEnd* CccAccuracy::fe_ = nullptr;
 
 TEST_F(CccAccuracy, RecallRmsAndFalsePositives) {
   auto out = std::make_unique<CccList>();
@@ -132,11 +132,11 @@ TEST_F(CccAccuracy, RecallRmsAndFalsePositives) {
 TEST_F(CccAccuracy, LocalThresholdBeatsTheGlobalBaseline) {
   // gradient / low-contrast frames: strong illumination gradient and dim exposure
   auto out = std::make_unique<CccList>();
-  auto baseline = std::make_unique<app::FrontEnd>();
+  auto baseline = std::make_unique<frontend::FrontEnd>();
   vision::Params global;
   global.thresholdMode = vision::ThresholdMode::kGlobalFixed;
   baseline->setParams(global);
-  auto adaptive = std::make_unique<app::FrontEnd>();  // a kinder baseline: one global threshold per frame, its mean
+  auto adaptive = std::make_unique<frontend::FrontEnd>();  // a kinder baseline: one global threshold per frame, its mean
   Tally local, paper, perFrame;
   int frames = 0, baselineOverBudget = 0;
   for (int i = 0; i < 60; ++i) {
@@ -185,7 +185,7 @@ TEST_F(CccAccuracy, BiasWindowsRecoverSwallowedRings) {
   const auto f = test::renderGoldenFrame(kSeed, 26, true);
   ASSERT_TRUE(f.has_value());
   auto out = std::make_unique<CccList>();
-  auto midOnly = std::make_unique<app::FrontEnd>();
+  auto midOnly = std::make_unique<frontend::FrontEnd>();
   vision::Params p;
   p.kindBiasedMasks = false;
   midOnly->setParams(p);
@@ -198,7 +198,7 @@ TEST_F(CccAccuracy, BiasWindowsRecoverSwallowedRings) {
   };
   ASSERT_TRUE(run(*midOnly, f->render.image, *out));
   EXPECT_EQ(near(103.4, 213.0) + near(89.4, 203.5), 0);
-  app::FrontEndStats stats;
+  frontend::FrontEndStats stats;
   const sim::Image& img = f->render.image;
   ASSERT_TRUE(fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out,
                        stats).isOk());
@@ -211,7 +211,7 @@ TEST_F(CccAccuracy, BiasWindowsRecoverSwallowedRings) {
 // most 0.5 % of those (none on the 320 frames above when this was written), in less than a third of the pixels.
 TEST_F(CccAccuracy, BiasWindowsFindWhatTheWholeBiasedMasksFind) {
   auto windowed = std::make_unique<CccList>(), whole = std::make_unique<CccList>();
-  auto wholeMasks = std::make_unique<app::FrontEnd>();
+  auto wholeMasks = std::make_unique<frontend::FrontEnd>();
   vision::Params p;
   p.biasWindows = false;
   wholeMasks->setParams(p);
@@ -222,7 +222,7 @@ TEST_F(CccAccuracy, BiasWindowsFindWhatTheWholeBiasedMasksFind) {
     if (!f) continue;
     ++frames;
     const sim::Image& img = f->render.image;
-    app::FrontEndStats stats;
+    frontend::FrontEndStats stats;
     ASSERT_TRUE(fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{},
                          *windowed, stats).isOk());
     windowPixels += stats.biasWindowPixels;

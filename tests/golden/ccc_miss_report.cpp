@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "app/front_end.hpp"
+#include "frontend/front_end.hpp"
 #include "fixed_double.hpp"
 #include "golden_scenes.hpp"
 #include "vision/refinement_budget.hpp"
@@ -55,7 +55,7 @@ struct WorkTally {
 };
 
 template <class Out>
-void workOfFrame(const app::FrontEnd& fe, const Out& out, const vision::Params& params, const app::FrontEndStats& st,
+void workOfFrame(const frontend::FrontEnd& fe, const Out& out, const vision::Params& params, const frontend::FrontEndStats& st,
                  WorkTally& t) {
   uint32_t sum = 0, needed = 0;
   for (const auto& k : fe.candidates()) {
@@ -86,7 +86,7 @@ void printWork(WorkTally t) {
 
 int main(int argc, char** argv) {
   const int frames = argc > 1 ? std::atoi(argv[1]) : 320;
-  auto fe = std::make_unique<app::FrontEnd>();
+  auto fe = std::make_unique<frontend::FrontEnd>();
   auto out = std::make_unique<StaticVector<vision::Ccc, limits::kMaxCccs>>();
   vision::Params params;
   if (const char* e = std::getenv("WPCT")) params.whiteCccThresholdPercent = uint8_t(std::atoi(e));
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < frames; ++i) {
     const auto f = test::renderGoldenFrame(20261214, i, true, cam);
     if (!f) continue;
-    app::FrontEndStats st;
+    frontend::FrontEndStats st;
     const auto& img = f->render.image;
     (void)fe->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out, st);
     workOfFrame(*fe, *out, params, st, work);
@@ -158,8 +158,8 @@ int main(int argc, char** argv) {
                   f->render.platePoses[0].t.norm(), f->knobs.blurSigmaPx, f->knobs.noiseSigma, f->knobs.gain,
                   f->knobs.clutterCount, cand ? "refinement" : "mask");
       if (std::getenv("DUMP") && std::atoi(std::getenv("DUMP")) == i) {
-        const auto& m = fe->mask(std::getenv("MASK") == nullptr ? app::MaskStage::kThresholded
-                                : std::atoi(std::getenv("MASK")) == 1 ? app::MaskStage::kWhiteCcc : app::MaskStage::kBlackCcc);
+        const auto& m = fe->mask(std::getenv("MASK") == nullptr ? frontend::MaskStage::kThresholded
+                                : std::atoi(std::getenv("MASK")) == 1 ? frontend::MaskStage::kWhiteCcc : frontend::MaskStage::kBlackCcc);
         const int cx = int(std::lround(c.centrePx.x())), cy = int(std::lround(c.centrePx.y())), R = int(c.outerRadiusPx * 1.8) + 2;
         for (int y = std::max(0, cy - R); y <= std::min(img.height - 1, cy + R); ++y) {
           for (int x = std::max(0, cx - R); x <= std::min(img.width - 1, cx + R); ++x) std::printf("%c", m.get(x, y) ? '#' : '.');
@@ -176,7 +176,7 @@ int main(int argc, char** argv) {
   if (std::getenv("CLUTTER")) {
     for (int i = 0; i < 100; ++i) {
       const auto f = test::renderGoldenFrame(20261214 + 1, i, false);
-      app::FrontEndStats st;
+      frontend::FrontEndStats st;
       const auto& img = f->render.image;
       (void)fe->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out, st);
       falses += int(out->size());

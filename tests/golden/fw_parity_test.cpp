@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "app/detect_pipeline_impl.hpp"
+#include "cli/detect_pipeline_impl.hpp"
 #include "app/frame_loop.hpp"
 #include "app/pose_line.hpp"
 #include "golden_scenes.hpp"
@@ -55,7 +55,7 @@ using test::NullOutput;
 using test::StepClock;
 
 app::FrameLoop gLoop;
-app::DetectPipelineImpl gPipeline;
+cli::DetectPipelineImpl gPipeline;
 
 std::string lineOf(uint64_t hash, uint32_t cccs, IVector<app::PoseLineTarget>& targets) {
   std::array<char, app::kPoseLineBytes> buf{};
@@ -80,10 +80,10 @@ TEST(FwParity, FrameLoopPoseLinesEqualTheHostReferenceForGreyAndYuyv) {
   for (const auto& px : grey) {
     const ConstGreyView view{px.data(), intrinsics.width, intrinsics.height, intrinsics.width};
     StaticVector<vision::Ccc, limits::kMaxReportedCccs> cccs;
-    StaticVector<app::TargetJson, limits::kMaxReportedTargets> targets;
+    StaticVector<cli::TargetJson, limits::kMaxReportedTargets> targets;
     ASSERT_TRUE(gPipeline.run(view, cccs, targets).isOk());
     StaticVector<app::PoseLineTarget, limits::kMaxReportedTargets> lineTargets;
-    for (const app::TargetJson& t : targets) (void)lineTargets.push_back({t.pattern, t.rotation, t.translationMm});
+    for (const cli::TargetJson& t : targets) (void)lineTargets.push_back({t.pattern, t.rotation, t.translationMm});
     posed += int(targets.size());
     reference.push_back(lineOf(app::lumaHash(view, 1), uint32_t(cccs.size()), lineTargets));
   }

@@ -23,7 +23,7 @@
 #include <optional>
 #include <vector>
 
-#include "app/front_end.hpp"
+#include "frontend/front_end.hpp"
 #include "app/target_pipeline.hpp"
 #include "golden_scenes.hpp"
 #include "pose_reference.hpp"
@@ -163,8 +163,8 @@ struct Tally {
 class PoseAccuracy : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    fe_ = new app::FrontEnd();
-    diagFe_ = new app::FrontEnd();
+    fe_ = new frontend::FrontEnd();
+    diagFe_ = new frontend::FrontEnd();
     test::fillDefaultModel(model_);
   }
   static void TearDownTestSuite() {
@@ -176,8 +176,8 @@ class PoseAccuracy : public ::testing::Test {
   void printMiss(const Frame& f, int plate, const std::array<Eigen::Vector2d, 5>& truthPx,
                  const app::TargetPipelineReport& report) const;
 
-  static app::FrontEnd* fe_;
-  static app::FrontEnd* diagFe_;  ///< ARREG_E2E_DIAG: re-runs a missed frame with one tolerance opened
+  static frontend::FrontEnd* fe_;
+  static frontend::FrontEnd* diagFe_;  ///< ARREG_E2E_DIAG: re-runs a missed frame with one tolerance opened
   static TargetModel model_;
   const CameraIntrinsics ci_ = test::DCamera{}.toFixed();
   target::Recogniser rec_;
@@ -187,8 +187,8 @@ class PoseAccuracy : public ::testing::Test {
   StaticVector<target::TargetMatch, limits::kMaxTargets> matches_;
   StaticVector<pose::TargetPose, limits::kMaxTargetPoses> poses_;
 };
-app::FrontEnd* PoseAccuracy::fe_ = nullptr;
-app::FrontEnd* PoseAccuracy::diagFe_ = nullptr;
+frontend::FrontEnd* PoseAccuracy::fe_ = nullptr;
+frontend::FrontEnd* PoseAccuracy::diagFe_ = nullptr;
 TargetModel PoseAccuracy::model_;
 
 /// Why a target was missed: which of its CCCs the front end found, its size and view, what the pipeline did.
@@ -231,10 +231,10 @@ void PoseAccuracy::printMiss(const Frame& f, int plate, const std::array<Eigen::
       if (v == 6) p.contrastScaleMin = Q16::fromRatio(1, 10), p.contrastScaleMax = Q16::fromInt(4), p.minContrast = 1;
       if (v == 7) p.concentricTolRel = Q16::fromRatio(1, 2);
       if (v == 8) p.maxRefineShiftRel = Q16::fromInt(1);
-      app::FrontEnd& fe = *diagFe_;
+      frontend::FrontEnd& fe = *diagFe_;
       fe.setParams(p);
       StaticVector<vision::Ccc, limits::kMaxCccs> out;
-      app::FrontEndStats st;
+      frontend::FrontEndStats st;
       const sim::Image& img = f.render.image;
       (void)fe.run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, out, st);
       int n = 0;
@@ -256,7 +256,7 @@ void PoseAccuracy::printMiss(const Frame& f, int plate, const std::array<Eigen::
 void PoseAccuracy::runFrame(const Frame& f, Kind kind, Tally& t) {
   ++t.frames;
   const sim::Image& img = f.render.image;
-  app::FrontEndStats stats;
+  frontend::FrontEndStats stats;
   const auto fe = fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, cccs_,
                            stats);
   ASSERT_TRUE(fe.isOk()) << "front end error " << int(fe.error());

@@ -309,7 +309,7 @@ TEST_F(RoiTrackingSession, SeededTierMatchesTheFullFrame) {
 }
 
 TEST_F(RoiTrackingSession, NoiseFloorInsideTheExactnessCondition) {
-  EXPECT_LE(counts_.maxNoiseFloor, track::WindowThreshold::kMaxNoiseFloor);
+  EXPECT_LE(counts_.maxNoiseFloor, vision::WindowThreshold::kMaxNoiseFloor);
 }
 
 TEST_F(RoiTrackingSession, PredictedWindowsHoldTheTrueCccs) {

@@ -14,10 +14,10 @@ arreg_add_gtest(recogniser_property_test LABEL property
   LIBS arreg_target)
 arreg_add_gtest(pipeline_property_test LABEL property
   SOURCES pipeline_property_test.cpp
-  LIBS arreg_app)
+  LIBS arreg_cli)
 arreg_add_gtest(roi_exactness_property_test LABEL property
   SOURCES roi_exactness_property_test.cpp
-  LIBS arreg_app arreg_track)
+  LIBS arreg_cli arreg_track)
 # The 32-bit targets' software 128-bit integer against the builtin (only where the builtin exists to compare with).
 arreg_add_gtest(int128_property_test LABEL property SOURCES int128_property_test.cpp LIBS arreg_core)
 # The threshold stage against its plain per-pixel reference (masks, tile thresholds, no-edge tiles).

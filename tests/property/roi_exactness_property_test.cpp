@@ -13,11 +13,11 @@
 #include <random>
 #include <vector>
 
-#include "app/front_end.hpp"
+#include "frontend/front_end.hpp"
 #include "ccc_painter.hpp"
-#include "track/roi_front_end.hpp"
+#include "frontend/roi_front_end.hpp"
 #include "track/roi_predictor.hpp"
-#include "track/window_threshold.hpp"
+#include "vision/window_threshold.hpp"
 #include "vision/threshold.hpp"
 
 namespace arreg {
@@ -88,8 +88,8 @@ class RoiExactness : public ::testing::Test {
 
 TEST_F(RoiExactness, WindowCccsAreTheFullFrameOnes) {
   std::mt19937 rng(seed_);
-  auto fe = std::make_unique<app::FrontEnd>();
-  auto roi = std::make_unique<track::RoiFrontEnd>();
+  auto fe = std::make_unique<frontend::FrontEnd>();
+  auto roi = std::make_unique<frontend::RoiFrontEnd>();
   auto thr = std::make_unique<vision::ThresholdOutput>();
   const CccGeometry geometry;
   const vision::Params params = vision::Params::forGeometry(geometry);
@@ -98,7 +98,7 @@ TEST_F(RoiExactness, WindowCccsAreTheFullFrameOnes) {
   for (int n = 0; n < kScenes; ++n) {
     const Scene s = makeScene(rng);
     const ConstGreyView view{s.image.pixels.data(), kW, kH, kW};
-    app::FrontEndStats stats;
+    frontend::FrontEndStats stats;
     (void)fe->run(view, geometry, full, stats);
     (void)vision::run(vision::ThresholdInput{vision::LumaView::grey(view), &params}, *thr);
     maxNoiseFloor = std::max<int>(maxNoiseFloor, thr->noiseFloor);
@@ -118,8 +118,8 @@ TEST_F(RoiExactness, WindowCccsAreTheFullFrameOnes) {
     predictor.endFrame(1000);
     track::RoiPredictOutput pred;
     ASSERT_TRUE(predictor.run(track::RoiPredictInput{2000, kW, kH}, pred)) << "scene " << n;
-    track::RoiFrontEndStats rs;
-    ASSERT_TRUE(roi->run(track::RoiFrontEndInput{vision::LumaView::grey(view), &pred.windows, &params}, win, rs));
+    frontend::RoiFrontEndStats rs;
+    ASSERT_TRUE(roi->run(frontend::RoiFrontEndInput{vision::LumaView::grey(view), &pred.windows, &params}, win, rs));
     for (const vision::Ccc& c : win) {
       ++windowCccs;
       bool match = false;
@@ -144,7 +144,7 @@ TEST_F(RoiExactness, WindowCccsAreTheFullFrameOnes) {
   // misses: a ring on a tile whose bits depend on the noise floor (or cut by its window) is dropped, and the frame
   // loop then falls back to the full frame; measured 77 of 80 over the 16 scenes of seed 20261214
   EXPECT_GE(found * 100, expected * 90) << "the windows find at least 90 % of what the full frame finds";
-  EXPECT_LE(maxNoiseFloor, track::WindowThreshold::kMaxNoiseFloor) << "inside the exactness condition";
+  EXPECT_LE(maxNoiseFloor, vision::WindowThreshold::kMaxNoiseFloor) << "inside the exactness condition";
 }
 
 /// Window tiles [tx0, tx1) x [ty0, ty1) of a frame's tile grid.
@@ -166,7 +166,7 @@ TileWindow randomTileWindow(std::mt19937& rng, const vision::ThresholdOutput& th
 TEST_F(RoiExactness, WindowEdgeTilesHaveTheFullFrameThresholds) {
   std::mt19937 rng(seed_ + 1);
   auto thr = std::make_unique<vision::ThresholdOutput>();
-  auto wt = std::make_unique<track::WindowThreshold>();
+  auto wt = std::make_unique<vision::WindowThreshold>();
   vision::Params params = vision::Params::forGeometry(CccGeometry{});
   int edgeTiles = 0, maxNoiseFloor = 0;
   for (int n = 0; n < kScenes; ++n) {
@@ -206,7 +206,7 @@ TEST_F(RoiExactness, WindowEdgeTilesHaveTheFullFrameThresholds) {
 TEST_F(RoiExactness, SearchBoxMasksAreTheWindowsMasksCut) {
   std::mt19937 rng(seed_ + 2);
   auto thr = std::make_unique<vision::ThresholdOutput>();
-  auto whole = std::make_unique<track::WindowThreshold>(), boxed = std::make_unique<track::WindowThreshold>();
+  auto whole = std::make_unique<vision::WindowThreshold>(), boxed = std::make_unique<vision::WindowThreshold>();
   vision::Params params = vision::Params::forGeometry(CccGeometry{});
   int boxes = 0, exactPixels = 0;
   for (int n = 0; n < kScenes; ++n) {

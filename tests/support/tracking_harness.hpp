@@ -8,15 +8,16 @@
 #include <cstdint>
 #include <memory>
 
-#include "app/front_end.hpp"
+#include "frontend/front_end.hpp"
 #include "core/geometry.hpp"
 #include "core/limits.hpp"
 #include "core/static_vector.hpp"
 #include "pose/pose_estimator.hpp"
 #include "target/recogniser.hpp"
-#include "track/roi_front_end.hpp"
+#include "frontend/roi_front_end.hpp"
+#include "stage_times.hpp"
 #include "track/roi_predictor.hpp"
-#include "track/roi_seeds.hpp"
+#include "frontend/roi_seeds.hpp"
 #include "vision/luma.hpp"
 
 namespace arreg::test {
@@ -74,7 +75,7 @@ class TrackingHarness {
     }
     DetectTimes windowed;
     t0 = now();
-    (void)roi_.run(track::RoiFrontEndInput{frame, &prediction_.windows, &params_}, cccs_, roiStats_);
+    (void)roi_.run(frontend::RoiFrontEndInput{frame, &prediction_.windows, &params_}, cccs_, roiStats_);
     windowed.frontEnd = now() - t0;
     recogniseAndPose(windowed, true);
     t.frontEnd += windowed.frontEnd;
@@ -112,7 +113,9 @@ class TrackingHarness {
   std::size_t poseCount() const { return poseCount_; }
   const pose::TargetPose& pose(std::size_t i) const { return poses_[i]; }
   const track::RoiPredictOutput& prediction() const { return prediction_; }
-  const track::RoiFrontEndStats& roiStats() const { return roiStats_; }
+  const frontend::RoiFrontEndStats& roiStats() const { return roiStats_; }
+  /// The last windowed run's stage times.
+  const StageTimes& roiTimes() const { return roiTimes_; }
   track::RoiPredictor& predictor() { return predictor_; }
   bool timed = true;
 
@@ -131,7 +134,7 @@ class TrackingHarness {
   bool seededAttempt(const vision::LumaView& frame, DetectTimes& t) {
     auto t0 = now();
     uint32_t recentred = 0;
-    const bool confirmed = track::refineSeeds(frame, prediction_, *target_, params_, seeds_, cccs_, recentred);
+    const bool confirmed = frontend::refineSeeds(frame, prediction_, *target_, params_, seeds_, cccs_, recentred);
     recentred_ += recentred;
     t.frontEnd = now() - t0;
     if (!confirmed) return false;
@@ -171,13 +174,14 @@ class TrackingHarness {
   const TargetModel* target_;
   CameraIntrinsics camera_;
   vision::Params params_;
-  app::FrontEnd frontEnd_;
-  app::FrontEndStats feStats_;
+  frontend::FrontEnd frontEnd_;
+  frontend::FrontEndStats feStats_;
   track::RoiPredictor predictor_;
   track::RoiPredictOutput prediction_;
   SteadyClock clock_;
-  track::RoiFrontEnd roi_{&clock_};
-  track::RoiFrontEndStats roiStats_;
+  StageTimes roiTimes_{clock_};
+  frontend::RoiFrontEnd roi_{&roiTimes_};
+  frontend::RoiFrontEndStats roiStats_;
   target::Recogniser recogniser_;
   pose::PoseEstimator estimator_;
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs_;

@@ -11,7 +11,7 @@ if(TARGET arreg_sim AND NOT CMAKE_CROSSCOMPILING AND ARREG_SANITIZED EQUAL -1)
   find_program(ARREG_VALGRIND valgrind)
   add_executable(timing_probe timing_probe.cpp)
   target_include_directories(timing_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/support)
-  target_link_libraries(timing_probe PRIVATE arreg_app arreg_sim arreg_warnings)
+  target_link_libraries(timing_probe PRIVATE arreg_cli arreg_sim arreg_warnings)
   if(ARREG_VALGRIND)
     arreg_add_gtest(timing_budget_test LABEL timing SOURCES budget_test.cpp LIBS arreg_core arreg_sim)
     target_compile_definitions(timing_budget_test PRIVATE ARREG_VALGRIND="${ARREG_VALGRIND}"
@@ -31,7 +31,7 @@ file(READ ${ARREG_TIMING_BUDGET_FILE} ARREG_BUDGETS_JSON)
 string(JSON ARREG_STACK_BUDGET GET "${ARREG_BUDGETS_JSON}" memory stack_bytes)
 string(JSON ARREG_STATIC_RAM_BUDGET GET "${ARREG_BUDGETS_JSON}" memory static_ram_bytes)
 
-arreg_add_gtest(timing_stack_test LABEL timing SOURCES stack_test.cpp LIBS arreg_app)
+arreg_add_gtest(timing_stack_test LABEL timing SOURCES stack_test.cpp LIBS arreg_cli)
 target_include_directories(timing_stack_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(timing_stack_test PRIVATE ARREG_STACK_BUDGET_BYTES=${ARREG_STACK_BUDGET})
 

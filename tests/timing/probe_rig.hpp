@@ -1,6 +1,6 @@
 #pragma once
 /// The timing probe's two harnesses over the firmware:
-/// - StageRig sequences the stage APIs itself (vision::run(...) per stage, as app::FrontEnd does: threshold,
+/// - StageRig sequences the stage APIs itself (vision::run(...) per stage, as frontend::FrontEnd does: threshold,
 ///   morphology, then labelling and pairing+merge on the mid-level mask, the bias windows
 ///   (vision/bias_windows.hpp) and the labelling, pairing and merge of each window of a kind-biased mask,
 ///   refinement; then target::Recogniser and pose::PoseEstimator), one named section per stage;
@@ -32,9 +32,9 @@ struct StageRig {
   vision::CandidateMergeOutput merge;
   vision::BiasWindowOutput biasWindows;
   vision::PackedMask windowMask, alignedMask;
-  uint32_t shapeTestsLeft = 0;  ///< the frame's pairing budget, as app::FrontEnd keeps it
+  uint32_t shapeTestsLeft = 0;  ///< the frame's pairing budget, as frontend::FrontEnd keeps it
   uint32_t momentWorkLeft = 0;  ///< and its moment-walk budget
-  vision::FrameRunBudget runs;  ///< the frame's run budget, as app::FrontEnd keeps it
+  vision::FrameRunBudget runs;  ///< the frame's run budget, as frontend::FrontEnd keeps it
   uint32_t frontEndWork = 0;    ///< the last frame's labelling and refinement bounds (limits::poseAttemptsWithin)
   bool coarseTierOnly = false;  ///< every candidate by the placing pass only (calibrates the coarse tier's bound)
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
@@ -51,7 +51,7 @@ struct StageRig {
   /// windows' labelling, pairing and merge are one section, "labelling.windows", with the windows' choice in
   /// "pairing.windows".
   void vision(Marks& marks, const std::string& frame, const test::TestImage& img);
-  /// Thresholds, labels, pairs and merges every bias window (as app::FrontEnd does).
+  /// Thresholds, labels, pairs and merges every bias window (as frontend::FrontEnd does).
   void labelWindows(const vision::LumaView& luma, std::size_t& maxRuns, long long& overflows);
   /// Recognition on `cccs` ("<frame>:target") and the pose of every match ("<frame>:pose", all in one section).
   void targetAndPose(Marks& marks, const std::string& frame);

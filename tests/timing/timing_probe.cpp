@@ -25,7 +25,7 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   labelling.runs.resetOverflow();  // the counters of this frame
   labelling.components.resetOverflow();
   marks.section(frame + ":labelling.mid", [&] {
-    runs.reset(img.width, img.height);  // as app::FrontEnd: one budget for the mask and the windows (each repeat)
+    runs.reset(img.width, img.height);  // as frontend::FrontEnd: one budget for the mask and the windows (each repeat)
     labelled = runs.label(morphology.mask, labelling).isOk();
   });
   maxRuns = labelling.runs.size();
@@ -49,7 +49,7 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   }
   if (labelled && threshold.kindBiased) {
     marks.section(frame + ":pairing.windows", [&] {
-      // as app::FrontEnd: a spent pairing budget chooses no window
+      // as frontend::FrontEnd: a spent pairing budget chooses no window
       vision::run(vision::BiasWindowInput{&labelling.components, &pairing.candidates, img.width, img.height, &params,
                                           shapeTestsLeft == 0 || momentWorkLeft == 0},
                   biasWindows);
@@ -72,7 +72,7 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   }
   cccs.clear();
   const bool coarseOnly = coarseTierOnly || std::getenv("ARREG_PROBE_COARSE") != nullptr;
-  // as app::FrontEnd: the labelling's bound, and the refinement gets what it leaves of the frame budget's pool
+  // as frontend::FrontEnd: the labelling's bound, and the refinement gets what it leaves of the frame budget's pool
   const uint32_t windowPixels = labelled && threshold.kindBiased ? biasWindows.pixels : 0;
   const uint32_t labellingWork =
       limits::labellingWorkBound(runBudget - runs.left(), runs.rows(), runs.masks(), windowPixels);
@@ -120,13 +120,13 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
 
 void StageRig::labelWindows(const vision::LumaView& luma, std::size_t& maxRuns, long long& overflows) {
   for (const vision::BiasWindow& w : biasWindows.windows) {
-    // as app::FrontEnd: a spent pairing budget skips the window before its threshold and labelling
+    // as frontend::FrontEnd: a spent pairing budget skips the window before its threshold and labelling
     if (shapeTestsLeft == 0 || momentWorkLeft == 0) continue;
     if (!vision::biasWindowMask(luma, threshold, w, alignedMask, windowMask)) continue;
     const bool ok = runs.label(windowMask, labelling).isOk();
     maxRuns = std::max(maxRuns, labelling.runs.size());
     overflows += ok ? 0 : 1;
-    if (!ok && runs.spent()) return;  // the frame's run budget is spent: app::FrontEnd ends the frame
+    if (!ok && runs.spent()) return;  // the frame's run budget is spent: frontend::FrontEnd ends the frame
     if (!ok) continue;
     (void)vision::run(vision::PairingInput{&labelling, &windowMask, &params, w.white != 0, w.white == 0,
                                            shapeTestsLeft, momentWorkLeft},

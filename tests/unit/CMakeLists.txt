@@ -17,21 +17,21 @@ arreg_add_gtest(pose_math_test LABEL unit
   LIBS arreg_pose)
 arreg_add_gtest(hal_files_test LABEL unit
   SOURCES image_file_test.cpp json_reader_test.cpp
-  LIBS arreg_hal_files PNG::PNG)
+  LIBS arreg_io PNG::PNG)
 arreg_add_gtest(config_files_test LABEL unit
   SOURCES config_files_test.cpp fw_config_test.cpp
-  LIBS arreg_hal_files)
+  LIBS arreg_io)
 target_compile_definitions(config_files_test PRIVATE ARREG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 arreg_add_gtest(hal_linux_test LABEL unit
   SOURCES monotonic_clock_test.cpp hal_linux_test.cpp
   LIBS arreg_hal_linux)
 arreg_add_gtest(app_test LABEL unit
   SOURCES detection_json_test.cpp pose_line_test.cpp
-  LIBS arreg_app)
+  LIBS arreg_cli)
 # The program end to end, as a process (posix_spawn).
 arreg_add_gtest(cli_test LABEL unit
   SOURCES cli_test.cpp
-  LIBS arreg_hal_files PNG::PNG)
+  LIBS arreg_io PNG::PNG)
 target_compile_definitions(cli_test PRIVATE ARREG_EXE="$<TARGET_FILE:arreg>" ARREG_VERSION="${PROJECT_VERSION}"
                                             ARREG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 string(REPLACE ";" "|" arreg_emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
@@ -42,26 +42,26 @@ if(TARGET arreg_hal_sim)
   # hal/sim is built without RTTI; UBSan's vptr check (sanitizer builds) needs its typeinfo.
   target_compile_options(hal_sim_test PRIVATE -fno-sanitize=vptr)
 endif()
-arreg_add_gtest(track_test LABEL unit SOURCES track_test.cpp roi_predictor_test.cpp roi_seeds_test.cpp LIBS arreg_track)
+arreg_add_gtest(track_test LABEL unit SOURCES track_test.cpp roi_predictor_test.cpp roi_seeds_test.cpp LIBS arreg_track arreg_frontend)
 if(TARGET arreg_session)
   arreg_add_gtest(registration_test LABEL unit SOURCES registration_test.cpp LIBS arreg_session)
   target_compile_options(registration_test PRIVATE -fno-sanitize=vptr)
 endif()
 
 # Zero allocations on the frame path: malloc/calloc/realloc wrapped by the linker, operator new replaced.
-arreg_add_gtest(vision_alloc_test LABEL unit SOURCES vision_alloc_test.cpp LIBS arreg_app)
+arreg_add_gtest(vision_alloc_test LABEL unit SOURCES vision_alloc_test.cpp LIBS arreg_cli)
 target_link_options(vision_alloc_test PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
 # the replaced operator new is malloc-based, so its delete frees with free(): not a mismatch here
 target_compile_options(vision_alloc_test PRIVATE -Wno-mismatched-new-delete)
 
-arreg_add_gtest(front_end_test LABEL unit SOURCES front_end_test.cpp LIBS arreg_app)
-arreg_add_gtest(frame_loop_imu_test LABEL unit SOURCES frame_loop_imu_test.cpp LIBS arreg_app)
+arreg_add_gtest(front_end_test LABEL unit SOURCES front_end_test.cpp LIBS arreg_cli)
+arreg_add_gtest(frame_loop_imu_test LABEL unit SOURCES frame_loop_imu_test.cpp LIBS arreg_cli)
 arreg_add_gtest(recogniser_test LABEL unit
   SOURCES recogniser_test.cpp
   LIBS arreg_target)
 arreg_add_gtest(pose_estimator_test LABEL unit
   SOURCES pose_estimator_test.cpp
-  LIBS arreg_app)
+  LIBS arreg_cli)
 # MonotonicClock's vtable comes from a -fno-rtti library; UBSan's vptr check (sanitizer builds) needs its typeinfo.
 target_compile_options(hal_linux_test PRIVATE -fno-sanitize=vptr)
 if(TARGET arreg_sim)

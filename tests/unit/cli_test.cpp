@@ -17,8 +17,8 @@
 #include <thread>
 #include <vector>
 
-#include "hal/files/image_file.hpp"
-#include "hal/files/json_reader.hpp"
+#include "io/image_file.hpp"
+#include "io/json_reader.hpp"
 #include "temp_dir.hpp"
 
 extern char** environ;
@@ -78,7 +78,7 @@ RunResult runArreg(const TempDir& dir, const std::vector<std::string>& args) {
 /// One parsed report line.
 struct Line {
   std::string text;
-  hal::files::JsonDocument doc;
+  io::JsonDocument doc;
   bool parse(const std::string& t) {
     text = t;
     return doc.parse(text.data(), text.size()).isOk();
@@ -89,7 +89,7 @@ struct Line {
   }
   int64_t integer(const char* key) const {
     const uint32_t i = doc.find(0, key);
-    return i == hal::files::JsonDocument::kNone ? -1 : doc.at(i).number.floorToInt();
+    return i == io::JsonDocument::kNone ? -1 : doc.at(i).number.floorToInt();
   }
 };
 
@@ -133,9 +133,9 @@ TEST_F(CliTest, MixOfGoodAndBadFramesEachGetsALineAndBadOnesAreNamed) {
   const std::string good = dir.write("good.pgm", pgm(640, 480, char(200)));
   static GreyFrame png;
   ASSERT_TRUE(png.resize(640, 480));
-  hal::files::ErrorText msg;
+  io::ErrorText msg;
   const std::string goodPng = dir.file("good.png");
-  ASSERT_TRUE(hal::files::writeGreyPng(goodPng.c_str(), asConst(png.view()), msg).isOk()) << msg.c_str();
+  ASSERT_TRUE(io::writeGreyPng(goodPng.c_str(), asConst(png.view()), msg).isOk()) << msg.c_str();
   const std::string deep = dir.file("deep.png");
   write16BitPng(deep);
   const std::string fifo = dir.file("fifo.pgm");
@@ -169,8 +169,8 @@ TEST_F(CliTest, MixOfGoodAndBadFramesEachGetsALineAndBadOnesAreNamed) {
     ASSERT_TRUE(line.parse(r.lines[i])) << "not valid JSON: " << r.lines[i];
     EXPECT_EQ(line.str("frame"), cases[i].path);
     EXPECT_EQ(line.str("status"), cases[i].status) << r.lines[i];
-    EXPECT_NE(line.doc.find(0, "cccs"), hal::files::JsonDocument::kNone);
-    EXPECT_NE(line.doc.find(0, "targets"), hal::files::JsonDocument::kNone);
+    EXPECT_NE(line.doc.find(0, "cccs"), io::JsonDocument::kNone);
+    EXPECT_NE(line.doc.find(0, "targets"), io::JsonDocument::kNone);
     EXPECT_GE(line.integer("time_us"), 0);
     if (cases[i].status == "ok") {
       EXPECT_EQ(line.integer("width"), 640);
@@ -251,16 +251,16 @@ TEST_F(CliTest, DebugWritesTheFourFigure2Panels) {
   const RunResult r = runArreg(dir, {"detect", "--camera", camera, "--target", target, "--debug", out, frame});
   EXPECT_EQ(r.exitCode, 0) << r.err;
   static GreyFrame img;
-  hal::files::ErrorText msg;
+  io::ErrorText msg;
   for (const char* panel : {"a_original", "b_threshold", "c_filtered", "d_detected"}) {
     const std::string p = out + "/scene.01_" + panel + ".png";
-    ASSERT_TRUE(hal::files::readGreyImage(p.c_str(), img, msg).isOk()) << msg.c_str();
+    ASSERT_TRUE(io::readGreyImage(p.c_str(), img, msg).isOk()) << msg.c_str();
     EXPECT_EQ(img.width(), 640) << p;
     EXPECT_EQ(img.height(), 480) << p;
   }
-  ASSERT_TRUE(hal::files::readGreyImage((out + "/scene.01_a_original.png").c_str(), img, msg).isOk());
+  ASSERT_TRUE(io::readGreyImage((out + "/scene.01_a_original.png").c_str(), img, msg).isOk());
   EXPECT_EQ(img.view().at(5, 5), 90);
-  ASSERT_TRUE(hal::files::readGreyImage((out + "/scene.01_b_threshold.png").c_str(), img, msg).isOk());
+  ASSERT_TRUE(io::readGreyImage((out + "/scene.01_b_threshold.png").c_str(), img, msg).isOk());
   EXPECT_EQ(img.view().at(5, 5), 0);  // 90 < 128 with the placeholder's threshold
 }
 

@@ -5,10 +5,10 @@
 #include <cstring>
 #include <string>
 
-#include "hal/files/config_files.hpp"
+#include "io/config_files.hpp"
 #include "temp_dir.hpp"
 
-namespace arreg::hal::files {
+namespace arreg::io {
 namespace {
 
 constexpr int64_t kOne = int64_t(1) << 32;
@@ -170,4 +170,4 @@ TEST_F(ConfigTest, FileProblemsNameTheFile) {
 }
 
 }  // namespace
-}  // namespace arreg::hal::files
+}  // namespace arreg::io

@@ -5,10 +5,10 @@
 
 #include <string>
 
-#include "app/debug_panels.hpp"
-#include "app/detection_json.hpp"
+#include "cli/debug_panels.hpp"
+#include "cli/detection_json.hpp"
 
-namespace arreg::app {
+namespace arreg::cli {
 namespace {
 
 std::string fixedText(int64_t raw, int fracBits, int decimals) {
@@ -146,4 +146,4 @@ TEST(DebugPanels, CrosshairShapesAndClipping) {
 }
 
 }  // namespace
-}  // namespace arreg::app
+}  // namespace arreg::cli

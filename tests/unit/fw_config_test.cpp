@@ -5,11 +5,15 @@
 #include <cstring>
 #include <string>
 
-#include "hal/files/fw_config.hpp"
+#include "io/fw_config.hpp"
 #include "temp_dir.hpp"
 
-namespace arreg::hal::files {
+namespace arreg::io {
 namespace {
+
+using hal::BoardSpec;
+using hal::CameraFormatChoice;
+using hal::DisplayLayout;
 
 class FwConfigTest : public ::testing::Test {
  protected:
@@ -160,4 +164,4 @@ TEST_F(FwConfigTest, MissingFileIsNamed) {
 }
 
 }  // namespace
-}  // namespace arreg::hal::files
+}  // namespace arreg::io

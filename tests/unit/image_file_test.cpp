@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "hal/files/image_file.hpp"
+#include "io/image_file.hpp"
 #include "temp_dir.hpp"
 
-namespace arreg::hal::files {
+namespace arreg::io {
 namespace {
 
 using test::TempDir;
@@ -262,4 +262,4 @@ TEST_F(ImageFileTest, PngWriterRoundTripsGreyAndRgb) {
 }
 
 }  // namespace
-}  // namespace arreg::hal::files
+}  // namespace arreg::io

@@ -4,9 +4,9 @@
 #include <cstring>
 #include <string>
 
-#include "hal/files/json_reader.hpp"
+#include "io/json_reader.hpp"
 
-namespace arreg::hal::files {
+namespace arreg::io {
 namespace {
 
 int64_t rawOf(const char* text) {
@@ -157,4 +157,4 @@ TEST_F(JsonDocumentTest, TooManyValuesIsAnErrorNotATruncation) {
 }
 
 }  // namespace
-}  // namespace arreg::hal::files
+}  // namespace arreg::io

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "track/roi_seeds.hpp"
+#include "frontend/roi_seeds.hpp"
 
-namespace arreg::track {
+namespace arreg::frontend {
 namespace {
 
 Q32 q32(double v) { return Q32::fromRaw(int64_t(std::llround(v * 4294967296.0))); }
@@ -134,4 +134,4 @@ TEST(RoiSeeds, RefinedRadiiMustBeWithinAQuarterOfThePrediction) {
 }
 
 }  // namespace
-}  // namespace arreg::track
+}  // namespace arreg::frontend

@@ -7,7 +7,7 @@
 #include <memory>
 #include <new>
 
-#include "app/front_end.hpp"
+#include "frontend/front_end.hpp"
 #include "ccc_painter.hpp"
 
 extern "C" {
@@ -53,7 +53,7 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 namespace arreg {
 namespace {
 
-app::FrontEnd gFrontEnd;  // static storage, as on the board
+frontend::FrontEnd gFrontEnd;  // static storage, as on the board
 StaticVector<vision::Ccc, limits::kMaxCccs> gCccs;
 
 TEST(VisionAlloc, CountingWorks) {
@@ -79,7 +79,7 @@ TEST(VisionAlloc, FramePathAllocatesNothing) {
   std::vector<uint8_t> yuyv(std::size_t(640) * 2 * 480, 128);
   for (std::size_t k = 0; k < frames[0].pixels.size(); ++k) yuyv[2 * k] = frames[0].pixels[k];
   const vision::ConstYuyvView yv{yuyv.data(), 640, 480, 1280};
-  app::FrontEndStats stats;
+  frontend::FrontEndStats stats;
   std::size_t found = 0;
   gAllocations = 0;
   gCounting = true;

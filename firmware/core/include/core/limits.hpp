@@ -58,7 +58,7 @@ inline constexpr int kMaxTilesY = (kMaxFrameHeight + kThresholdTilePx - 1) / kTh
 /// every 10 px across a full 1280 px row on every row. Measured on the rendered golden frames (640x480, target +
 /// clutter + noise up to 6, no morphology): ~1-5k runs (4754 on the benchmark frame). 8 bytes each: 1 MB.
 inline constexpr std::size_t kMaxRuns = 131072;
-/// Runs labelled per frame, the mid-level mask and the bias windows together (app::FrontEnd, track::RoiFrontEnd;
+/// Runs labelled per frame, the mid-level mask and the bias windows together (frontend::FrontEnd, frontend::RoiFrontEnd;
 /// a frame that needs more fails with kRunOverflow, counted): the labelling stage's work bound, a run per 16
 /// pixels but at least 4096 (a small frame has a run a row at least), at most kMaxRuns. 640x480: 19 200. The golden
 /// frames need up to 15 345 (the 420 frames of the CCC accuracy test; 13 777 at FOCAL=300), 1.25x headroom, since

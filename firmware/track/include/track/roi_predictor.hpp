@@ -27,18 +27,13 @@
 #include "core/limits.hpp"
 #include "core/result.hpp"
 #include "core/static_vector.hpp"
+#include "frontend/roi_windows.hpp"
 
 namespace arreg::track {
 
-enum class RoiError : uint8_t {
-  kNothingTracked,    ///< no pattern registered in the last frame: search the full frame
-  kTooManyPatterns,   ///< more registered patterns than kMaxTrackedPatterns (counted)
-  kOutOfFrame,        ///< a predicted CCC window lies outside the frame: the target is leaving the view
-  kWindowTooLarge,    ///< a (merged) window exceeds kMaxRoiWindowPx
-  kTooManyWindows,    ///< more than kMaxRoiWindows windows (cannot happen with the limits as derived)
-  kBadInput,          ///< frame size outside the limits, a window not on the tile grid
-  kUnsupported,       ///< the front end's parameters are not supported in windows (morphology on)
-};
+using frontend::RoiError;
+using frontend::RoiPredictOutput;
+using frontend::RoiWindow;
 
 /// One observation of a registered pattern: its five CCC centres (P0..P4) and outer ring radii at capture time.
 struct PatternObservation {
@@ -46,22 +41,6 @@ struct PatternObservation {
   uint64_t captureNs = 0;    ///< frame clock
   std::array<Point2, 5> pointsPx{};   ///< px, Q32 (the recogniser's match)
   std::array<Q16, 5> outerRadiusPx{};  ///< px
-};
-
-/// A frame rectangle [x0, x1) x [y0, y1), px; its edges on the threshold tile grid or on the frame edge. The CCCs
-/// are searched in its box [bx0, bx1) x [by0, by1) inside it (tile rounding makes a window up to twice the area of
-/// its box); an empty box (bx1 <= bx0 or by1 <= by0) means the whole window.
-struct RoiWindow {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  uint8_t expectedCccs = 0;  ///< predicted CCCs inside (merged windows add up)
-  int bx0 = 0, by0 = 0, bx1 = 0, by1 = 0;
-  int width() const { return x1 - x0; }
-  int height() const { return y1 - y0; }
-  bool hasBox() const { return bx1 > bx0 && by1 > by0; }
-  /// The search box, the whole window when none is set.
-  RoiWindow searchBox() const {
-    return hasBox() ? RoiWindow{bx0, by0, bx1, by1, expectedCccs} : RoiWindow{x0, y0, x1, y1, expectedCccs};
-  }
 };
 
 struct RoiPredictorParams {
@@ -75,15 +54,6 @@ struct RoiPredictorParams {
 struct RoiPredictInput {
   uint64_t captureNs = 0;  ///< the frame to predict
   int frameWidth = 0, frameHeight = 0;
-};
-
-struct RoiPredictOutput {
-  StaticVector<RoiWindow, limits::kMaxRoiWindows> windows;
-  StaticVector<uint8_t, limits::kMaxTrackedPatterns> patterns;  ///< pattern indices the windows should show
-  /// Predicted centres (Q16 px) per tracked pattern, in the order of `patterns` (the seeds of roi_seeds.hpp, tests).
-  std::array<std::array<Point2, 5>, limits::kMaxTrackedPatterns> predictedPx{};
-  /// Predicted ring radii (px), the same order (the seeds of roi_seeds.hpp).
-  std::array<std::array<Q16, 5>, limits::kMaxTrackedPatterns> predictedRadiusPx{};
 };
 
 /// Counters since construction, one per failure reason.

@@ -110,7 +110,7 @@ uint32_t componentMoments(const LabellingOutput& out, uint32_t a, uint32_t b, Mo
 Status<VisionError> run(const LabellingInput& in, LabellingOutput& out);
 
 /// One frame's run budget (limits::labellingRunBudget), shared by every mask labelled in that frame (the mid-level
-/// mask and the bias windows of app::FrontEnd, the ROI windows of track::RoiFrontEnd): each labelling may produce
+/// mask and the bias windows of frontend::FrontEnd, the ROI windows of frontend::RoiFrontEnd): each labelling may produce
 /// what is left and is charged what it produced. Allowed in the frame loop.
 class FrameRunBudget {
  public:

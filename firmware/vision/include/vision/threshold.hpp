@@ -42,7 +42,7 @@ namespace arreg::vision {
 struct ThresholdInput {
   LumaView image;
   const Params* params = nullptr;
-  /// With kindBiased: write the whole biased masks too. app::FrontEnd passes !Params::biasWindows: with bias windows
+  /// With kindBiased: write the whole biased masks too. frontend::FrontEnd passes !Params::biasWindows: with bias windows
   /// it thresholds only the windows of the biased masks (bias_windows.hpp, biasWindowMask).
   bool writeBiasedMasks = true;
 };

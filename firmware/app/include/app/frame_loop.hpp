@@ -1,0 +1,245 @@
+#pragma once
+/// @file frame_loop.hpp
+/// The frame loop the board runs (and the simulation runs unchanged through hal/sim): per frame
+///   capture -> front end -> target recognition -> pose -> track (still-frame averaging) -> overlay (project and
+///   rasterise both eyes) -> present,
+/// with a profiling-clock timestamp per stage (the stages read no clock), the IMU link drained, and the registration status on the status LED.
+/// ROI tracking (FrameLoopConfig::roiTracking, on by default): while a pattern is registered, trackStep() refines
+/// its predicted CCCs straight from the prediction (the seeded tier, track/roi_seeds.hpp: no masks) or, with
+/// roiSeeds off, runs the front end only in windows around them (track/roi_predictor.hpp, roi_front_end.hpp), then
+/// recognition and pose; when that does not give every tracked pattern a pose, fullStep() searches the whole frame
+/// (a fallback; FrameRecord counts both). The window CCCs are bit-identical to the full frame's (see
+/// roi_front_end.hpp for the one condition); the seeded ones are as precise but not bit-identical, so byte-exact
+/// comparisons turn roiSeeds (and the pose's warm start) off.
+/// It talks only to hal/include (hal::Platform); it does not know which backend is linked.
+///
+/// Status (per frame; LED levels are what statusLed is set to):
+/// - kRegistered: at least one target's pose this frame; overlays drawn. LED on.
+/// - kLost: no pose this frame, but one within the last lostTimeoutNs (1 s): the target just left the view or was
+///   missed; nothing drawn (the paper draws no overlay without a pose). LED off.
+/// - kSearching: no pose for longer (or never). LED blinks: high while (captureNs / blinkHalfPeriodNs) is even
+///   (2 Hz with the default 250 ms), so the blink is tied to frame time and deterministic.
+/// Camera trigger line: high from the request of a frame until it arrives (a scope shows capture wait per frame).
+///
+/// Display time = captureNs + displayLatencyNs (default one 60 Hz frame period, 16.67 ms: the image is presented
+/// at the next refresh after processing). It is recorded per frame; the pose shown is the one measured at capture
+/// (no prediction yet), so motion shows up as registration error of about head speed x latency.
+///
+/// Lifecycle: the object holds every buffer (front-end workspace ~4.5 MB, projected overlays): make it static.
+/// init() opens the devices and starts the camera; then step() once per frame; shutdown() stops the devices.
+/// step() never allocates (checked by tests/golden/session_golden_test.cpp, which counts allocations).
+#include <array>
+#include <cstdint>
+
+#include "app/target_pipeline.hpp"
+#include "core/geometry.hpp"
+#include "core/limits.hpp"
+#include "core/result.hpp"
+#include "core/static_vector.hpp"
+#include "frontend/front_end.hpp"
+#include "frontend/roi_front_end.hpp"
+#include "hal/platform.hpp"
+#include "imu/imu_parser.hpp"
+#include "overlay/eye.hpp"
+#include "overlay/pc_models.hpp"
+#include "overlay/project_stage.hpp"
+#include "overlay/raster_stage.hpp"
+#include "pose/pose_estimator.hpp"
+#include "target/recogniser.hpp"
+#include "track/pose_filter.hpp"
+#include "track/roi_predictor.hpp"
+
+namespace arreg::app {
+
+enum class TrackStatus : uint8_t { kSearching, kRegistered, kLost };
+/// "searching", "registered", "lost".
+const char* statusName(TrackStatus s);
+
+enum class FrameLoopError : uint8_t {
+  kNotInitialised,
+  kBadConfig,     ///< missing model/overlays, or a camera/display size the buffers do not hold
+  kDeviceOpen,    ///< a device failed to open or start at init
+  kCamera,        ///< nextFrame failed (other than end of stream); the frame is skipped
+  kEndOfStream,   ///< the camera has no more frames (simulation, replay)
+  kDisplay,       ///< present failed
+};
+
+/// Stages timed per frame, in order.
+enum class Stage : uint8_t { kCapture, kFrontEnd, kTarget, kPose, kTrack, kOverlay, kPresent };
+inline constexpr std::size_t kStageCount = 7;
+/// "capture", "front_end", "target", "pose", "track", "overlay", "present".
+const char* stageName(Stage s);
+
+/// Faults the frame loop counts and goes on (FrameRecord::faults), since init.
+struct FrameFaults {
+  uint32_t gpio = 0;
+  uint32_t frontEnd = 0;
+  uint32_t windows = 0;
+  uint32_t raster = 0;
+  uint32_t imuOutputFull = 0;
+};
+
+/// One target shown this frame.
+struct DrawnTarget {
+  pose::TargetPose measured;               ///< the pose stage's output
+  track::PoseFilterOutput filtered;        ///< what is drawn
+  const overlay::OverlayModel* model = nullptr;  ///< nullptr: no overlay for this pattern (nothing drawn)
+  std::array<overlay::ProjectedOverlay, 2> eyes;  ///< [hal::Eye] projected segments and vertex positions
+};
+
+/// What one step() did; valid until the next step().
+struct FrameRecord {
+  uint32_t sequence = 0;
+  uint64_t captureNs = 0;  ///< frame clock
+  uint64_t displayNs = 0;  ///< captureNs + displayLatencyNs
+  TrackStatus status = TrackStatus::kSearching;
+  bool ledHigh = false;
+  uint32_t cccs = 0;
+  uint32_t matches = 0;
+  uint32_t poseFailures = 0;
+  uint32_t targetsDropped = 0;  ///< recognised beyond limits::kMaxDrawnTargets: not posed nor drawn this frame
+  uint32_t alternatesUsed = 0;  ///< recogniser runners-up posed in place of a match whose pose failed
+  uint32_t overlayCappedSegments = 0;  ///< segments not drawn: limits::kMaxRasterColumnsPerEye spent (both eyes)
+  uint32_t imuBytes = 0;
+  uint32_t imuSamples = 0;  ///< Xbus MTData2 samples decoded this frame (FrameLoop::imuSamples())
+  uint64_t frameHash = 0;   ///< FNV-1a 64 of the frame's luma (app/pose_line.hpp), when FrameLoopConfig::hashFrames
+  /// targets[0 .. targetCount): DrawnTarget holds fixed-capacity vectors and is not copied, so a plain array.
+  std::array<DrawnTarget, limits::kMaxDrawnTargets> targets;
+  std::size_t targetCount = 0;
+  std::array<uint32_t, kStageCount> stageUs{};  ///< profiling clock, microseconds per stage (a fallback frame
+                                                ///< adds the tracking attempt's and the full search's times)
+  /// ROI tracking: the frame was first processed in windows (trackingAttempted); its targets came from them
+  /// (tracked, a hit) or from the full-frame search that followed (a fallback).
+  bool trackingAttempted = false;
+  bool tracked = false;
+  uint32_t roiWindows = 0;  ///< windows of the attempt
+  uint32_t roiPixels = 0;   ///< pixels thresholded in them
+  bool seeded = false;      ///< a hit of the seeded tier (FrameLoopConfig::roiSeeds): no windows searched
+  uint32_t trackingHits = 0, trackingFallbacks = 0;  ///< since init
+  uint32_t seededHits = 0;  ///< of trackingHits, those of the seeded tier, since init
+  uint32_t totalUs = 0;
+  frontend::FrontEndStats frontEnd;
+  /// Recognition and pose as `arreg detect` counts them (target_pipeline.hpp).
+  TargetPipelineReport targetReport;
+  bool matchesCut = false;  ///< the recogniser's output was full: the best matches were kept
+  bool posesCut = false;    ///< matches left unposed: the pose output or the frame budget's attempts were full
+  /// Faults that did not stop the frame, counted since init: a status LED or trigger line that could not be set,
+  /// a front end that failed (run/component overflow: no CCCs that frame) or was cut short (candidate or output
+  /// overflow), tracking windows the windowed front end refused, overlay segments the rasteriser refused, IMU
+  /// samples beyond the per-read capacity.
+  FrameFaults faults;
+};
+
+struct FrameLoopConfig {
+  CameraIntrinsics camera;
+  const TargetModel* target = nullptr;           ///< not owned; alive while the loop runs
+  const overlay::OverlayLibrary* overlays = nullptr;  ///< not owned; models looked up by pattern id
+  overlay::StereoCalibration stereo;
+  uint64_t displayLatencyNs = 16666667;
+  uint64_t lostTimeoutNs = 1000000000;
+  uint64_t blinkHalfPeriodNs = 250000000;
+  uint32_t cameraTimeoutMs = 200;
+  track::PoseFilterParams filter;
+  /// ROI tracking mode (track/roi_predictor.hpp, roi_front_end.hpp): once a pattern is registered, the next frame
+  /// is searched only in windows around its predicted CCCs, and in full when that does not give every tracked
+  /// pattern a pose. The CCCs found in windows are bit-identical to the full-frame ones (under the condition in
+  /// roi_front_end.hpp); off: every frame is searched in full.
+  bool roiTracking = true;
+  /// ROI tracking by seeds (track/roi_seeds.hpp): a tracked frame refines each predicted CCC straight from its
+  /// prediction (no masks, labelling or pairing) instead of searching the windows; when that does not give every
+  /// tracked pattern a pose the full frame is searched (the windows are not tried as well: a fallback then costs
+  /// less than the windows' did). The seeded CCCs are as precise as the full frame's, not bit-identical: off (the
+  /// windows, bit-exact) for byte-exact comparisons.
+  bool roiSeeds = true;
+  /// While tracking, every this many frames the full frame is searched anyway, so that a pattern coming into
+  /// view next to a tracked one is found (0: never).
+  uint32_t fullSearchPeriodFrames = 30;
+  track::RoiPredictorParams roi;
+  /// What the IMU sends (Xsens MTData2 items); the parser's length table is built from it at init.
+  imu::XbusOutputConfig imu;
+  /// Hash each frame's luma into FrameRecord::frameHash (the board program's pose line; ~1 ns per pixel).
+  bool hashFrames = false;
+};
+
+/// Parameters of the stage objects, fixed at construction (the stages are built once and not reassigned).
+struct StageParams {
+  pose::PoseParams pose;
+  target::RecogniserParams recogniser;
+  overlay::RasterParams raster;
+};
+
+class FrameLoop {
+ public:
+  explicit FrameLoop(const StageParams& params = {});
+  FrameLoop(const FrameLoop&) = delete;
+  FrameLoop& operator=(const FrameLoop&) = delete;
+
+  /// Init time: validates the configuration, opens every device of `platform`, starts the camera.
+  Status<FrameLoopError> init(hal::Platform& platform, const FrameLoopConfig& config);
+  /// One frame. kEndOfStream when the camera is exhausted; kCamera / kDisplay are per-frame faults (the loop
+  /// can continue). Frame-loop call: no allocation.
+  Status<FrameLoopError> step();
+  const FrameRecord& last() const { return record_; }
+  /// The IMU parser's counters since init (packets accepted, rejections per reason).
+  const imu::ImuParserStats& imuStats() const { return imuParser_.stats(); }
+  /// The samples decoded during the last step().
+  const IVector<imu::ImuSample>& imuSamples() const { return imuSamples_; }
+  /// Stops the camera and closes the devices.
+  void shutdown();
+
+ private:
+  uint64_t profNow() { return platform_->profilingClock.nowNs(); }
+  void mark(Stage s, uint64_t& t);
+  void setLine(hal::GpioOutput& line, bool high);
+  void detect(const hal::CameraFrame& frame);
+  /// One frame in tracking mode: prediction from the last poses -> the seeded tier (seededStep), or with roiSeeds
+  /// off the windowed front end -> recognition -> pose. True (a hit) when every tracked pattern got a pose; false
+  /// leaves no targets (the caller searches the full frame).
+  bool trackStep(const hal::CameraFrame& frame, uint64_t& t);
+  /// The seeded tier of a tracking attempt: the predicted CCCs refined from their seeds, recognition, pose. True
+  /// when every tracked pattern got a pose.
+  bool seededStep(const hal::CameraFrame& frame, const vision::Params& params, uint64_t& t);
+  /// Counts a tracking attempt's hit or fallback; a fallback leaves no targets and restarts the motion model.
+  bool trackOutcome(bool hit);
+  /// Every pattern the prediction tracks has a pose this frame.
+  bool allTrackedPosed() const;
+  void fullStep(const hal::CameraFrame& frame, uint64_t& t);
+  void recognise();
+  void observeTargets();
+  void estimate(bool warm);
+  void track();
+  void draw();
+  void updateStatus();
+  void drainImu();
+
+  hal::Platform* platform_ = nullptr;
+  FrameLoopConfig config_;
+  frontend::FrontEnd frontEnd_;
+  target::Recogniser recogniser_;
+  pose::PoseEstimator estimator_;
+  overlay::ProjectStage project_;
+  overlay::RasterStage raster_;
+  std::array<track::PoseFilter, limits::kMaxPatterns> filters_;
+  track::RoiPredictor predictor_;
+  track::RoiPredictOutput prediction_;
+  frontend::RoiFrontEnd roiFrontEnd_;
+  frontend::RoiFrontEndStats roiStats_;
+  StaticVector<vision::CccCandidate, limits::kMaxRoiWindows> seeds_;  ///< the seeded tier's candidates
+  uint32_t framesSinceFullSearch_ = 0;
+  uint32_t frontEndWork_ = 0;  ///< this frame's labelling and refinement bounds (the frame budget's pose attempts)
+  StaticVector<pose::TargetPose, limits::kMaxDrawnTargets> poses_;
+  StaticVector<target::TargetMatch, limits::kMaxDrawnTargets> posedMatches_;  ///< the match of each of poses_
+  /// The last detect's poses: a tracked frame's warm starts (PoseParams::warmStart)
+  StaticVector<pose::TargetPose, limits::kMaxDrawnTargets> priors_;
+  StaticVector<vision::Ccc, limits::kMaxCccs> cccs_;
+  StaticVector<target::TargetMatch, limits::kMaxTargets> matches_;
+  FrameRecord record_;
+  bool everRegistered_ = false;
+  uint64_t lastRegisteredNs_ = 0;
+  std::array<uint8_t, limits::kImuReadChunkBytes> imuBuffer_{};
+  imu::ImuParser imuParser_;
+  StaticVector<imu::ImuSample, limits::kMaxImuSamplesPerRead> imuSamples_;
+  uint32_t imuOverruns_ = 0;  ///< the link's overrun count at the last drain: a change means bytes were lost
+};
+
+}  // namespace arreg::app

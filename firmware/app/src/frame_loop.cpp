@@ -1,0 +1,343 @@
+#include "app/frame_loop.hpp"
+
+#include "app/pose_line.hpp"
+#include "app/target_pipeline.hpp"
+#include "frontend/roi_seeds.hpp"
+
+namespace arreg::app {
+namespace {
+
+constexpr std::size_t idx(Stage s) { return std::size_t(s); }
+
+track::PoseQ32 toTrack(const pose::TargetPose& p) {
+  track::PoseQ32 q;
+  q.R = p.R;
+  q.tMm = p.tMm;
+  return q;
+}
+
+overlay::ObjectPose toOverlay(const track::PoseQ32& p) {
+  overlay::ObjectPose o;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) o.r.at(r, c) = p.R[std::size_t(r)][std::size_t(c)];
+  o.tMm = {p.tMm[0], p.tMm[1], p.tMm[2]};
+  return o;
+}
+
+/// The frame's luma as the vision stages read it (grey, or the even bytes of YUYV).
+vision::LumaView lumaOf(const hal::CameraFrame& frame) {
+  if (frame.format == hal::PixelFormat::kYuyv)
+    return vision::LumaView{frame.pixels.data, frame.pixels.width, frame.pixels.height, frame.pixels.stride, 2};
+  return vision::LumaView::grey(frame.pixels);
+}
+
+}  // namespace
+
+const char* statusName(TrackStatus s) {
+  switch (s) {
+    case TrackStatus::kRegistered: return "registered";
+    case TrackStatus::kLost: return "lost";
+    case TrackStatus::kSearching: break;
+  }
+  return "searching";
+}
+
+const char* stageName(Stage s) {
+  static constexpr const char* kNames[kStageCount] = {"capture", "front_end", "target", "pose",
+                                                      "track",   "overlay",   "present"};
+  return kNames[idx(s)];
+}
+
+FrameLoop::FrameLoop(const StageParams& params)
+    : frontEnd_(nullptr), recogniser_(params.recogniser), estimator_(params.pose), raster_(params.raster) {}
+
+Status<FrameLoopError> FrameLoop::init(hal::Platform& platform, const FrameLoopConfig& config) {
+  if (config.target == nullptr || config.overlays == nullptr || config.target->patterns.empty())
+    return FrameLoopError::kBadConfig;
+  if (config.camera.width > limits::kMaxFrameWidth || config.camera.height > limits::kMaxFrameHeight)
+    return FrameLoopError::kBadConfig;
+  platform_ = &platform;
+  config_ = config;
+  for (std::size_t i = 0; i < config.target->patterns.size(); ++i) {
+    const auto& pts = config.target->patterns[i].pointsMm;
+    filters_[i].configure(config.filter, config.camera.fx, config.camera.fy, {pts[0], pts[1], pts[2], pts[3]});
+  }
+  everRegistered_ = false;
+  lastRegisteredNs_ = 0;
+  predictor_ = track::RoiPredictor(config.roi);
+  framesSinceFullSearch_ = 0;
+  record_.trackingHits = record_.trackingFallbacks = 0;
+  if (!imuParser_.init(config.imu)) return FrameLoopError::kBadConfig;
+  imuOverruns_ = 0;
+  if (!platform.display.open() || !platform.statusLed.open() || !platform.cameraTrigger.open() ||
+      !platform.imu.open() || !platform.camera.start())
+    return FrameLoopError::kDeviceOpen;
+  const hal::DisplayInfo d = platform.display.info();
+  if (d.eyeWidth != config.stereo.left.display.width || d.eyeHeight != config.stereo.left.display.height)
+    return FrameLoopError::kBadConfig;
+  return Status<FrameLoopError>::ok();
+}
+
+/// A line that cannot be set is counted; the frame goes on (the lines are indicators, not part of the result).
+void FrameLoop::setLine(hal::GpioOutput& line, bool high) {
+  if (!line.set(high)) ++record_.faults.gpio;
+}
+
+void FrameLoop::mark(Stage s, uint64_t& t) {
+  const uint64_t now = profNow();
+  record_.stageUs[idx(s)] += uint32_t((now - t + 500) / 1000);
+  t = now;
+}
+
+Status<FrameLoopError> FrameLoop::step() {
+  if (platform_ == nullptr) return FrameLoopError::kNotInitialised;
+  hal::Platform& p = *platform_;
+  const uint64_t start = profNow();
+  uint64_t t = start;
+  record_.targetCount = 0;
+  record_.stageUs = {};
+  record_.trackingAttempted = record_.tracked = record_.seeded = false;
+  record_.roiWindows = record_.roiPixels = 0;
+  setLine(p.cameraTrigger, true);
+  Result<hal::CameraFrame, hal::CameraError> frame = p.camera.nextFrame(config_.cameraTimeoutMs);
+  setLine(p.cameraTrigger, false);
+  if (!frame) return frame.error() == hal::CameraError::kEndOfStream ? FrameLoopError::kEndOfStream
+                                                                     : FrameLoopError::kCamera;
+  record_.sequence = frame.value().sequence;
+  record_.captureNs = frame.value().captureNs;
+  record_.displayNs = record_.captureNs + config_.displayLatencyNs;
+  mark(Stage::kCapture, t);
+  const bool hit = config_.roiTracking && trackStep(frame.value(), t);
+  if (!hit) fullStep(frame.value(), t);
+  if (config_.hashFrames)
+    record_.frameHash = lumaHash(frame.value().pixels, frame.value().format == hal::PixelFormat::kYuyv ? 2 : 1);
+  p.camera.release(frame.value());  // the pixels are not needed past the front end
+  observeTargets();
+  track();
+  updateStatus();
+  mark(Stage::kTrack, t);
+  draw();
+  mark(Stage::kOverlay, t);
+  const Status<hal::DisplayError> shown = p.display.present();
+  setLine(p.statusLed, record_.ledHigh);
+  drainImu();
+  mark(Stage::kPresent, t);
+  record_.totalUs = uint32_t((t - start + 500) / 1000);
+  if (!shown) return FrameLoopError::kDisplay;
+  return Status<FrameLoopError>::ok();
+}
+
+void FrameLoop::detect(const hal::CameraFrame& frame) {
+  const CccGeometry& geometry = config_.target->ccc;
+  Status<frontend::FrontEndError> s = Status<frontend::FrontEndError>::ok();
+  if (frame.format == hal::PixelFormat::kYuyv) {
+    const vision::ConstYuyvView yuyv{frame.pixels.data, frame.pixels.width, frame.pixels.height, frame.pixels.stride};
+    s = frontEnd_.run(yuyv, geometry, cccs_, record_.frontEnd);
+  } else {
+    s = frontEnd_.run(frame.pixels, geometry, cccs_, record_.frontEnd);
+  }
+  // the overflows are also counted per capacity in record_.frontEnd; whatever CCCs were found are used
+  if (!s) ++record_.faults.frontEnd;
+  record_.cccs = uint32_t(cccs_.size());
+  frontEndWork_ = record_.frontEnd.labellingWork + record_.frontEnd.refinementWork;
+}
+
+bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
+  if (!predictor_.tracking()) return false;
+  if (config_.fullSearchPeriodFrames != 0 && ++framesSinceFullSearch_ >= config_.fullSearchPeriodFrames) return false;
+  const track::RoiPredictInput pin{record_.captureNs, frame.pixels.width, frame.pixels.height};
+  if (!predictor_.run(pin, prediction_)) return false;  // nothing to track, or the windows would not be bounded
+  record_.trackingAttempted = true;
+  const vision::Params params = vision::Params::forGeometry(config_.target->ccc, frontEnd_.params());
+  if (config_.roiSeeds) {
+    record_.tracked = record_.seeded = seededStep(frame, params, t);
+    return trackOutcome(record_.seeded);
+  }
+  const Status<frontend::RoiError> searched =
+      roiFrontEnd_.run(frontend::RoiFrontEndInput{lumaOf(frame), &prediction_.windows, &params}, cccs_, roiStats_);
+  if (!searched) {  // windows the front end cannot search (morphology on, a window off the grid): search in full
+    ++record_.faults.windows;
+    return trackOutcome(false);
+  }
+  record_.cccs = uint32_t(cccs_.size());
+  frontEndWork_ = roiStats_.labellingWork + roiStats_.refinementWork;
+  record_.roiWindows = roiStats_.windows;
+  record_.roiPixels = roiStats_.pixels;
+  mark(Stage::kFrontEnd, t);
+  recognise();
+  mark(Stage::kTarget, t);
+  estimate(true);
+  mark(Stage::kPose, t);
+  record_.tracked = allTrackedPosed();
+  return trackOutcome(record_.tracked);
+}
+
+bool FrameLoop::trackOutcome(bool hit) {
+  if (hit) {
+    ++record_.trackingHits;
+    if (record_.seeded) ++record_.seededHits;
+    return true;
+  }
+  ++record_.trackingFallbacks;
+  record_.targetCount = 0;
+  predictor_.forgetMotion();
+  return false;
+}
+
+bool FrameLoop::seededStep(const hal::CameraFrame& frame, const vision::Params& params, uint64_t& t) {
+  uint32_t recentred = 0;
+  const bool confirmed = frontend::refineSeeds(lumaOf(frame), prediction_, *config_.target, params, seeds_, cccs_,
+                                            recentred, &frontEndWork_);
+  record_.cccs = uint32_t(cccs_.size());
+  mark(Stage::kFrontEnd, t);
+  if (!confirmed) return false;  // a seed not refined, or not the CCC predicted
+  recognise();
+  mark(Stage::kTarget, t);
+  estimate(true);
+  mark(Stage::kPose, t);
+  return allTrackedPosed();
+}
+
+bool FrameLoop::allTrackedPosed() const {
+  for (const uint8_t pattern : prediction_.patterns) {
+    bool found = false;
+    for (std::size_t i = 0; i < record_.targetCount; ++i)
+      found = found || record_.targets[i].measured.patternIndex == pattern;
+    if (!found) return false;
+  }
+  return true;
+}
+
+void FrameLoop::fullStep(const hal::CameraFrame& frame, uint64_t& t) {
+  framesSinceFullSearch_ = 0;
+  detect(frame);
+  mark(Stage::kFrontEnd, t);
+  recognise();
+  mark(Stage::kTarget, t);
+  estimate(false);
+  mark(Stage::kPose, t);
+}
+
+/// The first half of the target pipeline `arreg detect` runs (target_pipeline.hpp). Its outcomes need no action
+/// here: kNoTarget is the normal "nothing in view", kOutputFull still leaves the best matches (counted in the
+/// report), and kBadModel cannot happen with a model that init() accepted.
+void FrameLoop::recognise() {
+  const Status<TargetPipelineError> recognised =
+      recogniseTargets(cccs_, *config_.target, recogniser_, matches_, record_.targetReport);
+  record_.matchesCut = !recognised && recognised.error() == TargetPipelineError::kOutputFull;
+  record_.matches = uint32_t(matches_.size());
+}
+
+/// The predictor learns this frame's registered patterns (their five centres and radii from the matches).
+void FrameLoop::observeTargets() {
+  for (std::size_t i = 0; i < record_.targetCount; ++i) {
+    const target::TargetMatch& m = posedMatches_[i];
+    track::PatternObservation o;
+    o.patternIndex = m.patternIndex;
+    o.captureNs = record_.captureNs;
+    o.pointsPx = m.pointsPx;
+    o.outerRadiusPx = m.outerRadiusPx;
+    predictor_.observe(o);
+  }
+  predictor_.endFrame(record_.captureNs);
+}
+
+/// The poses, as `arreg poses` takes them (target_pipeline.hpp: overlap check, runners-up for failed matches); a
+/// tracked frame (`warm`) starts each pattern's refinement from its pose in the last detect. The frame budget
+/// allows as many pose attempts as the front end's bounds left room for (limits::poseAttemptsWithin).
+void FrameLoop::estimate(bool warm) {
+  TargetPipelineReport& report = record_.targetReport;
+  // kNoPose is counted in the report (poseFailures); kOutputFull in notPosed and posesCut
+  const Status<TargetPipelineError> posed =
+      poseTargets(matches_, recogniser_.alternates(), *config_.target, config_.camera, estimator_, poses_,
+                  &posedMatches_, report, warm ? &priors_ : nullptr, limits::poseAttemptsWithin(frontEndWork_));
+  record_.posesCut = !posed && posed.error() == TargetPipelineError::kOutputFull;
+  priors_.clear();
+  for (const pose::TargetPose& p : poses_) (void)priors_.push_back(p);  // equal capacities
+  record_.poseFailures = report.poseFailures;
+  record_.targetsDropped = report.notPosed;
+  record_.alternatesUsed = report.alternatesUsed;
+  record_.targetCount = poses_.size();
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    record_.targets[i].model = nullptr;
+    record_.targets[i].measured = poses_[i];
+  }
+}
+
+void FrameLoop::track() {
+  for (std::size_t i = 0; i < record_.targetCount; ++i) {
+    DrawnTarget& d = record_.targets[i];
+    filters_[d.measured.patternIndex].update(toTrack(d.measured), d.filtered);
+    d.model = config_.overlays->find(config_.target->patterns[d.measured.patternIndex].id.data());
+  }
+}
+
+void FrameLoop::updateStatus() {
+  if (record_.targetCount > 0) {
+    record_.status = TrackStatus::kRegistered;
+    everRegistered_ = true;
+    lastRegisteredNs_ = record_.captureNs;
+  } else if (everRegistered_ && record_.captureNs - lastRegisteredNs_ < config_.lostTimeoutNs) {
+    record_.status = TrackStatus::kLost;
+  } else {
+    record_.status = TrackStatus::kSearching;
+  }
+  switch (record_.status) {
+    case TrackStatus::kRegistered: record_.ledHigh = true; break;
+    case TrackStatus::kLost: record_.ledHigh = false; break;
+    case TrackStatus::kSearching: record_.ledHigh = (record_.captureNs / config_.blinkHalfPeriodNs) % 2 == 0; break;
+  }
+}
+
+void FrameLoop::draw() {
+  const uint32_t cappedBefore = raster_.cappedSegments();
+  for (int e = 0; e < 2; ++e) {
+    const hal::Eye eye = hal::Eye(e);
+    const overlay::EyeCalibration& cal = e == 0 ? config_.stereo.left : config_.stereo.right;
+    const GreyView back = platform_->display.backBuffer(eye);
+    overlay::clearEye(back);
+    raster_.beginEye(limits::kMaxRasterColumnsPerEye);  // bounds the rasteriser's time; overflow counted
+    for (std::size_t i = 0; i < record_.targetCount; ++i) {
+      DrawnTarget& d = record_.targets[i];
+      overlay::ProjectedOverlay& out = d.eyes[std::size_t(e)];
+      out.clear();
+      if (d.model == nullptr) continue;
+      if (!project_.run(*d.model, toOverlay(d.filtered.pose), cal, out)) continue;
+      if (!raster_.run(out, back)) ++record_.faults.raster;  // ProjectStage clips: a refusal is a fault, counted
+    }
+  }
+  record_.overlayCappedSegments = raster_.cappedSegments() - cappedBefore;
+}
+
+void FrameLoop::drainImu() {
+  record_.imuBytes = 0;
+  imuSamples_.clear();
+  for (;;) {
+    uint64_t arrivalNs = 0;
+    const Result<std::size_t, hal::ImuLinkError> n = platform_->imu.read(imuBuffer_.data(), imuBuffer_.size(), arrivalNs);
+    if (n && n.value() > 0) {
+      record_.imuBytes += uint32_t(n.value());
+      // kOutputFull: samples past kMaxImuSamplesPerRead are dropped (the parser counts them in samplesDropped)
+      if (!imuParser_.feed(imuBuffer_.data(), n.value(), arrivalNs, imuSamples_)) ++record_.faults.imuOutputFull;
+    }
+    // The link counts lost bytes once it has handed out everything before them (hal/imu_link.hpp): the message in
+    // progress cannot be completed.
+    const uint32_t overruns = platform_->imu.stats().overruns;
+    if (overruns != imuOverruns_) imuParser_.notifyGap();
+    imuOverruns_ = overruns;
+    if (!n || n.value() == 0) break;
+  }
+  record_.imuSamples = uint32_t(imuSamples_.size());
+}
+
+void FrameLoop::shutdown() {
+  if (platform_ == nullptr) return;
+  platform_->camera.stop();
+  platform_->imu.close();
+  platform_->display.close();
+  platform_->statusLed.close();
+  platform_->cameraTrigger.close();
+  platform_ = nullptr;
+}
+
+}  // namespace arreg::app
