@@ -4,8 +4,7 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 ARREG_PRESETS=host
-# Only the main job's programs: on the development machine a fresh build of these takes about 40 s, and the
-# session about 11 s (the test command builds everything).
+# Only the main job's programs (the test command builds everything).
 ARREG_TARGETS="arreg arreg-session arreg-render"
 install_packages
 build_presets

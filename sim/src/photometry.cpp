@@ -51,7 +51,7 @@ void blurPass(std::vector<double>& img, const std::vector<double>& k, int radius
   }
 }
 
-/// The vertical pass, row by row so memory is read in order (a strided column walk was ~15% of a session's time).
+/// The vertical pass, row by row so memory is read in order (a strided column walk costs ~15% of a session's time).
 /// Each output pixel sums the same products in the same order as blurPass would, so the result is bit-identical.
 void columnPass(std::vector<double>& img, const std::vector<double>& k, int radius, int width, int height) {
   const std::vector<double> src = img;
@@ -75,7 +75,7 @@ void applyIllumination(std::vector<double>& img, int width, int height, const Il
   const double dir = illum.directionDeg * std::numbers::pi / 180.0;
   const double halfW = width / 2.0;
   const double cornerSq = halfW * halfW + (height / 2.0) * (height / 2.0);
-  // Hoisted out of the pixel loop (same values, so the same bits): sincos per pixel was ~5% of a session's time.
+  // Hoisted out of the pixel loop (same values, so the same bits): sincos per pixel costs ~5% of a session's time.
   const double cosDir = std::cos(dir);
   const double sinDir = std::sin(dir);
   for (int y = 0; y < height; ++y) {

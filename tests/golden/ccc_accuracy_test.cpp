@@ -168,9 +168,8 @@ TEST_F(CccAccuracy, LocalThresholdBeatsTheGlobalBaseline) {
   EXPECT_GT(local.recall(), paper.recall() + 0.2);
   EXPECT_GT(local.recall(), perFrame.recall() + 0.05);
   EXPECT_GE(local.recall(), 0.9);
-  // measured: 28 of the 60 frames (the mean threshold's specks fill the run budget of a run per 16 px; 1 at the
-  // run per 6 px before session 11, when the local tiles' own dither needed that much); more is a regression in
-  // the labelling's run budget, not the baseline's expected weakness
+  // measured: 28 of the 60 frames (the mean threshold's specks fill the run budget of a run per 16 px); more is a
+  // regression in the labelling's run budget, not the baseline's expected weakness
   EXPECT_LE(baselineOverBudget, 28);
 }
 
@@ -208,7 +207,7 @@ TEST_F(CccAccuracy, BiasWindowsRecoverSwallowedRings) {
 
 // The biased masks labelled only in the bias windows (the default) against the whole biased masks, on 120 target
 // frames of another seed: every CCC the windows give is one of the whole masks' CCCs, bit for bit, and they lose at
-// most 0.5 % of those (none on the 320 frames above when this was written), in less than a third of the pixels.
+// most 0.5 % of those, in less than a third of the pixels.
 TEST_F(CccAccuracy, BiasWindowsFindWhatTheWholeBiasedMasksFind) {
   auto windowed = std::make_unique<CccList>(), whole = std::make_unique<CccList>();
   auto wholeMasks = std::make_unique<app::FrontEnd>();

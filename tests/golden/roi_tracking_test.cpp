@@ -295,7 +295,7 @@ TEST_F(RoiTrackingSession, WarmStartedPosesMatchTheFullSolve) {
 }
 
 // The seeded tier (the frame loop's default) refines the predicted CCCs without masks: close to the full frame's
-// (its first pass starts from the prediction instead of the mask, session 10: max 0.006 px, RMS 0.002 px), as close
+// (its first pass starts from the prediction instead of the mask: max 0.006 px, RMS 0.002 px), as close
 // to the truth, and nearly every attempt a hit.
 TEST_F(RoiTrackingSession, SeededTierMatchesTheFullFrame) {
   const SeedAgreement& a = counts_.seeded;
@@ -365,8 +365,8 @@ TEST(RoiSeededTier, GoldenScenesMatchTheFullFrame) {
               posed, attempts, hits, a.cccs, a.maxPx, a.rmsToFull(), a.rmsToTruth(), a.fullRmsToTruth());
   ASSERT_GT(attempts, kFrames / 2);
   EXPECT_GE(hits * 100, attempts * 95);
-  // noise moves a small CCC's centre by a few hundredths when its second window shifts by a pixel (session 10:
-  // max 0.18 px, RMS 0.036 px to the full frame's), and the seeded CCCs are as close to the truth (0.053 against
+  // noise moves a small CCC's centre by a few hundredths when its second window shifts by a pixel (max 0.18 px,
+  // RMS 0.036 px to the full frame's), and the seeded CCCs are as close to the truth (0.053 against
   // 0.054 px RMS)
   EXPECT_LT(a.maxPx, 0.3);
   EXPECT_LT(a.rmsToFull(), 0.05);

@@ -117,8 +117,8 @@ def main():
         packets, rejected = int(st.get("imu_packets", -1)), int(st.get("imu_rejected", -1))
         # Every byte sent is either read or counted as an overrun: nothing vanishes unaccounted, whatever the load.
         check(imu_bytes + overruns == len(imu), f"imu_bytes {imu_bytes} + imu_overruns {overruns} = bytes sent {len(imu)}")
-        # The 32 KiB receive ring holds 2.8 s of the 115200-baud stream, far beyond any guest stall seen (the worst
-        # measured loss with the old 4 KiB ring was 6.9 KB on a host at load 9): no IMU byte may be lost.
+        # The 32 KiB receive ring holds 2.8 s of the 115200-baud stream, far beyond any guest stall seen (a 4 KiB
+        # ring loses up to 6.9 KB on a host at load 9): no IMU byte may be lost.
         # vivid's capture runs at 30 fps (the lowest HDMI timing that loops) while the feeder holds each session frame
         # until arreg-fw has printed its hash (closed loop), so the sequence gaps a slow TCG guest shows are repeats
         # of the held frame, never a session frame: those are counted (dropped=) and every fed frame is checked

@@ -1,6 +1,6 @@
 // Property tests of the pose stage on thousands of seeded random poses:
 // - the Q32 firmware against the same math on double (same quantised inputs);
-// - accuracy against ground truth with centre noise (the acceptance figures of issue 3);
+// - accuracy against ground truth with centre noise (the acceptance figures: median and p95 of rotation and distance);
 // - the ambiguity figure's behaviour.
 // Each test prints its seed and its worst case.
 #include <gtest/gtest.h>

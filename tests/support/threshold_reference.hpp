@@ -1,6 +1,6 @@
 #pragma once
-/// The threshold stage (vision/threshold.hpp) written out plainly, per pixel and per tile, in 4x grey levels as it
-/// was first built: the reference the optimised stage must match bit for bit (masks, tile thresholds, noise floor,
+/// The threshold stage (vision/threshold.hpp) written out plainly, per pixel and per tile, in 4x grey levels: the
+/// reference the optimised stage must match bit for bit (masks, tile thresholds, noise floor,
 /// no-edge tiles). Test-only; allocates; no kernels, no vectors.
 #include <algorithm>
 #include <cstdint>

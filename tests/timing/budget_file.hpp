@@ -1,7 +1,7 @@
 #pragma once
 /// tests/timing/budgets.json as the budget tests read it, with the two knobs that let a run show a test failing:
 /// ARREG_TIMING_BUDGET_SCALE=<factor> multiplies every budget and ceiling (0.5: every budget halved), and
-/// ARREG_TIMING_STRICT=1 ignores the today_ceiling waivers (each stage must then be within its design budget).
+/// ARREG_TIMING_STRICT=1 ignores the today_ceiling entries (each stage must then be within its design budget).
 /// ARREG_TIMING_BUDGETS=<path> reads another copy of the file. Host test code.
 #include <cmath>
 #include <cstdlib>
@@ -18,7 +18,7 @@ namespace arreg::timing {
 
 struct StageBudget {
   double instructions = 0;              ///< the design budget, x86-64 instructions per 640x480 frame
-  std::optional<double> todayCeiling;   ///< waiver: today's measured worst plus 10 %, while over the design budget
+  std::optional<double> todayCeiling;   ///< a ceiling above the design budget: the stage's measured worst plus 10 %
 };
 
 struct Budgets {

@@ -2,9 +2,9 @@
 // hit each capacity of limits.hpp, counted in instructions by callgrind (deterministic: the same binary and input
 // give the same count) and checked against tests/timing/budgets.json (derived in docs/timing_budget.md). Each
 // test also checks that its worst case really hit the capacity it is about, so the count shows what the
-// capacity bounds. A stage over its design budget fails, unless the file waives it with a today_ceiling (today's
-// worst + 10 %: still a failure above that; none is waived since the frame budget); ARREG_TIMING_STRICT=1 drops
-// the waivers, ARREG_TIMING_BUDGET_SCALE scales every budget (both show the tests failing). The frame budget's
+// capacity bounds. A stage over its design budget fails, unless the file gives it a today_ceiling (its measured
+// worst + 10 %: still a failure above that; budgets.json sets none); ARREG_TIMING_STRICT=1 ignores the ceilings,
+// ARREG_TIMING_BUDGET_SCALE scales every budget (both show the tests failing). The frame budget's
 // bounds of the labelling and the refinement are checked against their counts on every frame.
 #include <gtest/gtest.h>
 
@@ -67,11 +67,11 @@ class TimingBudget : public ::testing::Test {
     const double cycles = double(count) * budgets_.cpi;
     const double boardUs = cycles / budgets_.clockHz * 1e6;
     const bool over = double(count) > budget.instructions;
-    const bool waived = over && !budgets_.strict && budget.todayCeiling && double(count) <= *budget.todayCeiling;
+    const bool allowed = over && !budgets_.strict && budget.todayCeiling && double(count) <= *budget.todayCeiling;
     std::printf("%-22s %-11s %11llu instr  budget %10.0f  board %11.0f cycles %8.1f us  %s\n", frame.c_str(),
                 stage.c_str(), (unsigned long long)count, budget.instructions, cycles, boardUs,
-                !over ? "ok" : waived ? "OVER DESIGN BUDGET (waived: today_ceiling)" : "OVER BUDGET");
-    if (over && !waived) {
+                !over ? "ok" : allowed ? "OVER DESIGN BUDGET (allowed: today_ceiling)" : "OVER BUDGET");
+    if (over && !allowed) {
       ADD_FAILURE() << frame << ": " << stage << " counted " << count << " instructions, budget "
                     << budget.instructions
                     << (budget.todayCeiling && !budgets_.strict

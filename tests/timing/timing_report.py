@@ -83,7 +83,7 @@ def main():
         print(f"### {scenario}\n")
         if times is None or counts is None:
             print(f"not measured: timing_probe has no scenario '{scenario}' yet"
-                  + (" (ROI tracking mode: branch roi adds it)" if scenario == "tracking" else "") + "\n")
+                  + (" (the ROI tracking mode's scenario)" if scenario == "tracking" else "") + "\n")
             continue
         print("| frame | stage | host us | instructions | est. board cycles | est. board ms | budget (instr) |")
         print("|---|---|---:|---:|---:|---:|---:|")

@@ -115,7 +115,7 @@ TEST(Threshold, UniformAreasTakeTheirNeighboursThreshold) {
 /// A white disc in one corner and a smooth grey ramp (albedo 0.3 .. 0.8, noise 4) everywhere else: the ramp's tiles
 /// have no edge and borrow a threshold from the disc's tiles (~160, between the ramp and the disc), which the ramp
 /// crosses two thirds of the way along. Each takes one colour, the side of that threshold its own middle is on, in
-/// all three masks; compared pixel by pixel they had turned a band of the ramp into dither (the golden frames'
+/// all three masks; compared pixel by pixel they would turn a band of the ramp into dither (the golden frames'
 /// worst: 40 k runs, labelling 2.5x a typical frame's).
 TEST(Threshold, NoEdgeTilesAreOneColourEach) {
   auto out = std::make_unique<vision::ThresholdOutput>();

@@ -117,8 +117,8 @@ struct WordCursor {
   bool more() const { return t != 0; }
 };
 
-/// row() takes BusyCursor when the row above has at least kBusyRunsPerWord runs a mask word plus kBusyRuns (as
-/// session 5 chose its fused scan: noise, stripes and dots, not typical rows of ~10 runs over 10 words).
+/// row() takes BusyCursor when the row above has at least kBusyRunsPerWord runs a mask word plus kBusyRuns (noise,
+/// stripes and dots, not typical rows of ~10 runs over 10 words).
 constexpr uint32_t kBusyRunsPerWord = 4, kBusyRuns = 16;
 
 /// A row's RunStart entries: up to width runs, then kNoEdge twice (past any column), so that the row, as the row

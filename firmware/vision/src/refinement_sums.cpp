@@ -7,9 +7,8 @@
 //   row's ends, which move by about a pixel per row), then whole intervals are summed: the pixel count and the sums
 //   of u and u^2 in closed form, the grey sums by a short loop, the ring-ness weights by the row kernel.
 // The ends' short walks exit unpredictably: callgrind's branch model counts 3 008 mispredicted branches in the
-// level pass of a tracked frame by intervals and ~620 by rows (timing_probe tracking), for ~9 % more instructions.
-// In time (session 6, interleaved runs against the intervals): detect_bench's refinement 47 -> 36 us median, 63 ->
-// 46 us on a frame's first run; tracking_bench --reps 1 (each frame once) ~16 % less.
+// level pass of a tracked frame by intervals and ~620 by rows (timing_probe tracking), for ~9 % more instructions,
+// and the rows take less time.
 // Integer sums do not depend on the order of their terms, so every total is the reference's, bit for bit;
 // tests/property/refinement_sums_property_test.cpp checks both ways on random windows. Windows too narrow for
 // either to pay run the reference's per-pixel loop.

@@ -100,7 +100,7 @@ void horizontalStep(ThresholdOutput& out, std::size_t k0, int nx, const uint16_t
 /// `borrowed` of its nearest edge tile: one colour, the side of `borrowed` its own middle lies on, minRange past its
 /// own extreme. It holds nothing above the edge criterion, so its pixels have no structure to keep; compared
 /// against `borrowed` where that falls within their levels (a smooth background a little darker or brighter than
-/// the mid-level of a target tiles away) they were dither, up to 40 k runs a frame.
+/// the mid-level of a target tiles away) they would be dither, up to 40 k runs a frame.
 inline uint8_t oneColour(int ownLo, int ownHi, int borrowed, int minRange) {
   const bool white = ownLo + ownHi > 2 * borrowed;
   return uint8_t(white ? std::max(ownLo - minRange, 0) : std::min(ownHi + minRange, 255));

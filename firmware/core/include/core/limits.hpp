@@ -62,8 +62,8 @@ inline constexpr std::size_t kMaxRuns = 131072;
 /// a frame that needs more fails with kRunOverflow, counted): the labelling stage's work bound, a run per 16
 /// pixels but at least 4096 (a small frame has a run a row at least), at most kMaxRuns. 640x480: 19 200. The golden
 /// frames need up to 15 345 (the 420 frames of the CCC accuracy test; 13 777 at FOCAL=300), 1.25x headroom, since
-/// a no-edge threshold tile is one colour (session 11; before, a smooth background's dither took them to 40 745 and
-/// the budget was a run per 6 pixels). At the budget the stage costs 0.83-0.94 M x86 instructions on the mid-level
+/// a no-edge threshold tile is one colour (vision/threshold.hpp: a smooth background does not dither). At the budget
+/// the stage costs 0.83-0.94 M x86 instructions on the mid-level
 /// mask (noise, stripes, dots) and 1.36 M when the bias windows hold most of the runs (small masks: a row's
 /// overhead for a few runs), against its 1.4 M, charged to the frame budget's pool (labellingWorkBound below).
 constexpr uint32_t labellingRunBudget(int width, int height) {
@@ -74,7 +74,7 @@ constexpr uint32_t labellingRunBudget(int width, int height) {
 /// Connected components of both colours per frame, and equally the provisional labels the run labelling may open
 /// (a label opens at each run with no same-colour run above it, so labels >= components). Budget: 16384. A CCC
 /// target needs ~3 per CCC plus the background; clutter and noise specks yield a few hundred per 640x480 frame
-/// (306 on the benchmark frame; ~1500 before the uniform-tile threshold rule). 20 bytes each: 320 KB.
+/// (306 on the benchmark frame). 20 bytes each: 320 KB.
 inline constexpr std::size_t kMaxComponents = 16384;
 /// CCC candidates (centre/ring pairs that pass the mask tests) per frame: two 5-point patterns (10) plus
 /// kMaxFiducials (32) black fiducials = 42; 128 leaves room for clutter that survives the mask tests and is
@@ -98,7 +98,7 @@ inline constexpr uint32_t kMaxBiasWindowPixels = 76800;
 /// together), so 48 is 2.3x that and still holds a full target file's 42 CCCs (2 patterns + 32 fiducials) with 6
 /// clutter pairs. A frame of hundreds of rings stops at this many (48 x ~3.9 k = ~190 k instructions, inside the
 /// pairing stage's 200 k: docs/timing_budget.md), and then at most 48 candidates reach the merge and refinement.
-/// At 128 (kMaxCccCandidates) that frame cost 664 k.
+/// At 128 (kMaxCccCandidates) that frame would cost 664 k.
 inline constexpr uint32_t kMaxPairingShapeTests = 48;
 /// Rows plus runs per frame that pairing's moment walks may read (labelling.hpp componentMoments: the rows of the
 /// ring's box and the runs overlapping it, ~21 instructions each, ~45 a row and ~12 a run). The golden frames
@@ -114,7 +114,7 @@ inline constexpr uint32_t kMaxPairingMomentWork = 6656;
 /// candidates), views as close as the tracked session's (FOCAL=550: r2 20-60 px) 521 k at most, and a full target
 /// file's 42 CCCs (2 patterns + 32 fiducials) at r2 ~ 15 px (29 k each) 1.2 M; 67 rings of r2 = 9 px (19 k each)
 /// or 15 CCCs of r2 = 50 px (85 k each). At twice the pixels (680 k) that target file would lose CCCs. A
-/// candidate's work is bounded (r2 <= 128 px: 149 k). Since session 12 the frame budget's pool bounds the
+/// candidate's work is bounded (r2 <= 128 px: 149 k). The frame budget's pool bounds the
 /// refinement's instructions too (refinementWorkBound below), which holds far fewer: the memory and work bound
 /// of a frame whose labelling is light.
 constexpr uint32_t refinementPixelBudget(int width, int height) {
@@ -181,10 +181,9 @@ inline constexpr std::size_t kMaxColinearTriples = 16;
 /// (golden frames), but every side meets the other target's rings and clutter as plausible corners: two targets and
 /// 6 clutter rings need up to ~240 before both are found (recogniser_property_test: 96 % at 256, 86 % at 160, 50 % at
 /// 96; it asks 95 %). 256 cost up to ~213 k (lattice frame: 121 of them reach the homography), over the target
-/// stage's 200 k design budget (251 k before P4's estimate from per-corner terms and P0's scale test before
-/// P4's place); rows 107 k, rings 117 k: see docs/timing_budget.md. A cap on the
+/// stage's 200 k design budget; rows 107 k, rings 117 k: see docs/timing_budget.md. A cap on the
 /// homographies alone does not help: those scenes need ~120 of them (at 96 only 177/200 find both targets, at
-/// 128 the 192/200 of today), and the lattice frame takes 123. Beyond it the search
+/// 128 192/200), and the lattice frame takes 123. Beyond it the search
 /// stops and the cap is reported (RecogniserStats::quadCapHit).
 inline constexpr std::size_t kMaxQuadTests = 256;
 /// Candidate 5-point matches collected before overlapping ones are resolved: 2 per target in view (the true one

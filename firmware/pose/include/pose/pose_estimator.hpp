@@ -46,8 +46,8 @@ struct PoseParams {
   int maxIterations = 10;        ///< LM iterations per hypothesis (<= limits::kMaxPoseIterations)
   int undistortIterations = 10;  ///< per centre (<= limits::kMaxUndistortIterations)
   /// Largest accepted RMS. True targets reproject at 0.01-0.1 px (rendered frames: front-end centres good to
-  /// 0.05 px RMS; calibrated lens-model error adds ~0.1 px), so 0.5 px keeps a 5x margin. 1.5 px was too loose: a
-  /// 5-CCC set of clutter and target rings fitted at 1.0 px with the pose 76 degrees off (pipeline property test,
+  /// 0.05 px RMS; calibrated lens-model error adds ~0.1 px), so 0.5 px keeps a 5x margin. 1.5 px is too loose: a
+  /// 5-CCC set of clutter and target rings fits at 1.0 px with the pose 76 degrees off (pipeline property test,
   /// seed 31337, scene 2118 of the aarch64-generated inputs).
   Q32 maxReprojRmsPx = Q32::fromRatio(1, 2);
   /// Tracking mode's warm start: given a prior pose of the same pattern (the previous frame's), refine it directly

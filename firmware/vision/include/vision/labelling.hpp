@@ -20,9 +20,7 @@
 /// CCC's centre disc it is the ring. Cost: linear in the number of runs plus the words of the mask, and at most
 /// in.maxRuns runs. A row's run ends are found without a branch on the data (the words holding a colour change are
 /// listed, then walked by a select; busy rows by a branch per word; masks under 64 px in one word), which trades
-/// instructions for mispredicted branches: x86-64 instructions a run on the 640x480 timing frames' mid-level masks,
-/// session 6, 76.8 typical, 47.6 noise, 43.0 stripes (session 5: 67.1 / 46.4 / 40.3), callgrind's simulated
-/// mispredicts a run 0.67 / 0.57 / 0.04 (0.88 / 0.57 / 0.04); detect_bench's labelling 0.79 of session 5's time.
+/// instructions for mispredicted branches.
 #include <algorithm>
 #include <array>
 #include <cstdint>

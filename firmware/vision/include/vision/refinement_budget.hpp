@@ -3,8 +3,8 @@
 /// The work bound of the refinement stage. Its cost (refinement.cpp: two passes, each a level walk and a weight
 /// walk over the rows of the candidate's window) is a fixed part, a part per row walked (the interval ends of
 /// the zones, ~600 x86 instructions) and a part per pixel of those rows (~5): callgrind on single CCCs of outer
-/// radius 6..60 px fits 6.9 k + 600 rows + 5.1 pixels within 4 % (by intervals, session 4; the AVX2 rows of
-/// session 6 spend more a pixel and less a row, about the same a CCC: the rings frame 3.27 M -> 3.31 M). So a
+/// radius 6..60 px fits 6.9 k + 600 rows + 5.1 pixels within 4 % (by intervals; the AVX2 rows spend more a pixel
+/// and less a row, about the same a CCC). So a
 /// candidate's work is counted in pixel equivalents: kCandidateWorkPx + the sum over its row walks of rows x
 /// (box width + kRowWorkPx). The rows are those the strides below leave (a bounded number in the first pass; the second pass's level walk every row up
 /// to r2 ~ 47 px and its weight walk every row up to r2 ~ 51 px), so a candidate's work is bounded (r2 <= 128 px,

@@ -9,7 +9,7 @@
 /// frame's noise floor (lower quartile of the single tiles' ranges) is 'no-edge': it takes the threshold of the
 /// nearest tile that has contrast (two raster passes over the tile grid) and is then one colour, the side of that
 /// threshold its own middle lies on, so large uniform areas keep the colour of their surroundings instead of
-/// turning into noise (a smooth background whose level the borrowed threshold crosses had turned into dither). If
+/// turning into noise (a smooth background whose level the borrowed threshold crosses would turn into dither). If
 /// no tile has contrast the frame gets the mid-range of its extremes. Cost: one pass over the
 /// pixels for the tile statistics and one for the comparison, linear in pixel count, plus a fixed amount per tile
 /// (the tile passes take no per-tile branch on the image); about 0.3 M x86-64 instructions for a 640x480 frame
