@@ -13,7 +13,7 @@ ARREG_PACKAGES_HOST=(build-essential cmake ninja-build pkg-config python3 ca-cer
   qemu-system-x86 qemu-system-arm busybox-static)   # HIL tests (tests/hil): TCG VMs; busybox for guests + depmod
 ARREG_PACKAGES_BOARD=(g++-aarch64-linux-gnu qemu-user libgpiod-dev:arm64 libpng-dev:arm64 zlib1g-dev:arm64)
 # Benchmark-only and optional: the build and the tests do not need them (CMake skips what uses them when absent).
-# libapriltag-dev: tests/bench/apriltag_compare, arreg against AprilTag 3 on frames of the same scene.
+# libapriltag-dev: tests/bench/apriltag_compare.cpp, arreg against AprilTag 3 on frames of the same scene.
 ARREG_PACKAGES_BENCH=(libapriltag-dev)
 # The armhf Debian package (preset board-armhf): the 32-bit Arm cross compiler and :armhf libraries.
 ARREG_PACKAGES_ARMHF=(g++-arm-linux-gnueabihf libgpiod-dev:armhf libpng-dev:armhf zlib1g-dev:armhf)

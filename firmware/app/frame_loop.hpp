@@ -27,7 +27,7 @@
 ///
 /// Lifecycle: the object holds every buffer (front-end workspace ~4.5 MB, projected overlays): make it static.
 /// init() opens the devices and starts the camera; then step() once per frame; shutdown() stops the devices.
-/// step() never allocates (checked by tests/golden/session_alloc_test).
+/// step() never allocates (checked by tests/golden/session_golden_test.cpp).
 #include <array>
 #include <cstdint>
 

@@ -39,7 +39,7 @@ def accel(a):
 
 
 def qemu_command(a, mon, uart):
-    """The one place with the qemu command lines (measured recipes: shared/hil/NOTES.md A, B, C1, FB)."""
+    """The one place with the qemu command lines."""
     if a.arch == "x86":
         cmd = ["qemu-system-x86_64"] + accel(a) + ["-cpu", "max", "-smp", "2", "-m", "1024",
                "-kernel", a.kernel, "-initrd", a.initrd, "-append", "console=ttyS0 " + ROOT_ARGS,

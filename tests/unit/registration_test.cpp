@@ -1,4 +1,4 @@
-// The session's registration-error computation (sim/session/registration.cpp) against hand-derived numbers: the
+// The session's registration-error computation (session/registration.hpp) against hand-derived numbers: the
 // drawn positions come from firmware/overlay's ProjectStage, the truth side is double. A pose equal to the truth
 // must score ~0; a pose shifted sideways by dx at depth Z must score f * dx / Z on every vertex.
 #include <gtest/gtest.h>

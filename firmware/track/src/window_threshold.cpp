@@ -10,8 +10,9 @@ namespace {
 
 constexpr int kTile = limits::kThresholdTilePx;
 
-// The tile rules of vision/threshold.cpp (kLocalTiles), on 4x grey levels; tests/golden/roi_tracking_test.cpp
-// checks the windows' CCCs against the full frame bit for bit, which catches any drift between the two.
+// The tile rules of firmware/vision/src/threshold.cpp (kLocalTiles), on 4x grey levels;
+// tests/golden/roi_tracking_test.cpp checks the windows' CCCs against the full frame bit for bit, which catches any
+// drift between the two.
 
 /// Threshold of an edge tile with own range [ownLo, ownHi] and neighbourhood [lo, hi]: the mid-range, or for a
 /// tile that is uniform itself the one-colour threshold on the far side of the neighbourhood.

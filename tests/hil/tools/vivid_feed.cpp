@@ -14,7 +14,7 @@
 /// loop: a frame stays on until the program under test has printed its frame_hash into FILE (its stdout), at most
 /// MS ms (default 10000), so a slow guest still sees every frame.
 ///
-/// Set-up (--setup-only, before the capture side streams; the recipe of shared/hil/NOTES.md A): capture input 3 (HDMI 0), output 1 (HDMI 0), loop_video=1 and
+/// Set-up (--setup-only, before the capture side streams): capture input 3 (HDMI 0), output 1 (HDMI 0), loop_video=1 and
 /// osd_text_mode=2 (no text over the frame) on the capture node, the same format on both nodes with
 /// bytesperline/sizeimage cleared first (vivid keeps a stale larger stride otherwise), S_PARM on both.
 /// Faults: --pause-at N --pause-ms MS stops queueing before frame N for MS ms; --skip N never queues frame N.

@@ -6,7 +6,7 @@
 /// changes there. 32-bit targets (armhf) have no 128-bit type; there they are `soft::Int128T`, a two's-complement
 /// value class with the same semantics as the builtins for every operation the firmware uses: wrap-around + - *,
 /// division truncating toward zero, arithmetic >> for signed values, conversions that keep the low bits. The same
-/// inputs give the same bits on every target (checked against the builtin by tests/property/int128_property_test).
+/// inputs give the same bits on every target (checked against the builtin by tests/property/int128_property_test.cpp).
 /// Define ARREG_SOFT_INT128 to use the class on a 64-bit host too (that test does). All operations are constexpr and
 /// allocation free; allowed in the frame loop.
 #include <concepts>

@@ -5,7 +5,7 @@
 /// implementations give identical bits: `*Reference` visits every pixel of each row's span and tests its zone with
 /// the exact quadratic form (the definition), the default ones find each zone's pixels of a row as whole intervals
 /// with the same exact form and sum the intervals (refinement_sums.cpp). Integer only, no allocation, allowed in
-/// the frame loop. Exposed for the refinement stage and for tests/unit/refinement_sums_test.cpp only.
+/// the frame loop. Exposed for the refinement stage and for tests/property/refinement_sums_property_test.cpp only.
 #include <algorithm>
 #include <cstdint>
 
