@@ -28,6 +28,29 @@ add_test(NAME layering.firmware_includes
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)
 set_tests_properties(layering.firmware_includes PROPERTIES LABELS unit)
 
+# The repository describes the product (hygiene/process_words.py) and its comments name paths that exist
+# (hygiene/comment_paths.py). Each check runs on the tracked files (77, skipped, outside a git checkout) and on a
+# fixture whose hits it must report exactly (hygiene/expect_output.py), so a check that misses them fails.
+find_program(ARREG_PYTHON3 python3 REQUIRED)
+set(arreg_hygiene ${CMAKE_CURRENT_SOURCE_DIR}/hygiene)
+set(arreg_words_fixture ${arreg_hygiene}/fixtures/process_words)
+set(arreg_paths_fixture ${arreg_hygiene}/fixtures/comment_paths)
+add_test(NAME hygiene.process_words
+         COMMAND ${ARREG_PYTHON3} ${arreg_hygiene}/process_words.py ${PROJECT_SOURCE_DIR})
+add_test(NAME hygiene.process_words_catches
+         COMMAND ${ARREG_PYTHON3} ${arreg_hygiene}/expect_output.py 1 ${arreg_words_fixture}/expected.txt --
+                 ${ARREG_PYTHON3} ${arreg_hygiene}/process_words.py ${arreg_words_fixture}
+                 --files hits.cpp hits.sh passes.cpp binary.bin)
+add_test(NAME hygiene.comment_paths
+         COMMAND ${ARREG_PYTHON3} ${arreg_hygiene}/comment_paths.py ${PROJECT_SOURCE_DIR})
+add_test(NAME hygiene.comment_paths_catches
+         COMMAND ${ARREG_PYTHON3} ${arreg_hygiene}/expect_output.py 1 ${arreg_paths_fixture}/expected.txt --
+                 ${ARREG_PYTHON3} ${arreg_hygiene}/comment_paths.py ${arreg_paths_fixture}
+                 --files firmware/core/include/core/limits.hpp firmware/vision/src/stage.cpp tests/CMakeLists.txt
+                         tests/check.py tests/run.sh tests/unit/stage_test.cpp)
+set_tests_properties(hygiene.process_words hygiene.process_words_catches hygiene.comment_paths
+                     hygiene.comment_paths_catches PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
 foreach(dir unit property golden timing hil fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
