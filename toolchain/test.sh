@@ -13,7 +13,7 @@ status=0
 # by the host build; under ASan they take about ten times as long and find nothing the unit tests do not reach.
 # Nor the timing label: its instruction counts come from valgrind, which does not run ASan builds (and counts an
 # instrumented binary's instructions, not the firmware's). Nor the arm64 HIL VMs: they boot the board build's
-# package, the same bytes the host run's arm64 VMs boot, so under host-asan they repeated ~4 minutes of work; the
+# package, the same bytes the host run's arm64 VMs boot, so under host-asan they would repeat ~4 minutes of work; the
 # x86 VMs run the sanitizer build's own arreg-fw and stay.
 log "ctest: host"
 ctest --preset host -j "$(nproc)" || status=1
