@@ -22,11 +22,8 @@ function(arreg_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${ARG_LABEL} TIMEOUT 300)
 endfunction()
 
-# The layering rule of STYLE.md, checked in the build: firmware/ includes no kernel, iostream, thread, hal/linux
-# or sim headers.
-add_test(NAME layering.firmware_includes
-         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)
-set_tests_properties(layering.firmware_includes PROPERTIES LABELS unit)
+# The layering rule of STYLE.md, by include text and by CMake target links.
+add_subdirectory(layering)
 
 # The repository describes the product (hygiene/process_words.py) and its comments name paths that exist
 # (hygiene/comment_paths.py). Each check runs on the tracked files (77, skipped, outside a git checkout) and on a

@@ -1,6 +1,6 @@
 #pragma once
 /// @file config_reader.hpp
-/// Internal to hal/files: the validating reader shared by the camera, target and board-program config files. Every
+/// Internal to io/: the validating reader shared by the camera, target and board-program config files. Every
 /// failure formats "<file>: byte <offset>: <key path>: <problem>" into the caller's ErrorText once.
 #include <array>
 #include <cstdio>

@@ -89,7 +89,7 @@ struct Counts {
   double warmMaxDeg = 0, warmMaxMm = 0;
   int truthChecked = 0, truthOutside = 0, movingChecked = 0;
   int maxNoiseFloor = 0;
-  // the seeded tier (track/roi_seeds.hpp) against the full frame and the truth, over the same CCCs
+  // the seeded tier (frontend/roi_seeds.hpp) against the full frame and the truth, over the same CCCs
   int seededAttempts = 0, seededHits = 0, seededPoses = 0;
   uint64_t seededRecentred = 0;
   SeedAgreement seeded;

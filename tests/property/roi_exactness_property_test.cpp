@@ -4,7 +4,7 @@
 // position error), and
 // - every CCC the windowed front end reports is bit-identical to a full-frame one, and it finds the five;
 // - every window tile the windowed threshold calls an edge tile has the full frame's mid-level and white-CCC
-//   thresholds (the tile rules of track/window_threshold.hpp against vision/threshold.hpp).
+//   thresholds (the tile rules of vision/window_threshold.hpp against vision/threshold.hpp).
 #include <gtest/gtest.h>
 
 #include <cstdio>

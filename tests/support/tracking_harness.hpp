@@ -106,7 +106,7 @@ class TrackingHarness {
   const IVector<vision::CccCandidate>& seedList() const { return seeds_; }
   /// Seeds whose precise pass ran twice, over every seeded attempt so far.
   uint64_t recentred() const { return recentred_; }
-  /// tracked() runs the seeded tier (track/roi_seeds.hpp, FrameLoopConfig::roiSeeds) instead of the windows, as the
+  /// tracked() runs the seeded tier (frontend/roi_seeds.hpp, FrameLoopConfig::roiSeeds) instead of the windows, as the
   /// frame loop does by default; off (the default here) for the bit-exact windowed comparisons.
   bool seeds = false;
   const IVector<vision::Ccc>& cccs() const { return cccs_; }

@@ -15,7 +15,7 @@ arreg_add_gtest(vision_test LABEL unit
 arreg_add_gtest(pose_math_test LABEL unit
   SOURCES pose_math_test.cpp
   LIBS arreg_pose)
-arreg_add_gtest(hal_files_test LABEL unit
+arreg_add_gtest(io_files_test LABEL unit
   SOURCES image_file_test.cpp json_reader_test.cpp
   LIBS arreg_io PNG::PNG)
 arreg_add_gtest(config_files_test LABEL unit

@@ -162,7 +162,7 @@ TEST(Refinement, LargeCccsWithSampledRowsStayExact) {
   EXPECT_GE(c->refineRejected, 1u);
 }
 
-/// A seed (track/roi_seeds.hpp) of a round CCC of outer radius r2 at (x, y).
+/// A seed (frontend/roi_seeds.hpp) of a round CCC of outer radius r2 at (x, y).
 vision::CccCandidate seedAt(double x, double y, double r2) {
   vision::CccCandidate k;
   k.x = Q16::fromRaw(int32_t(std::llround(x * 65536)));

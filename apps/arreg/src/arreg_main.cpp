@@ -5,7 +5,7 @@
 //   arreg poses --camera CAMERA.json --target TARGET.json FRAME...
 //
 // `poses` prints the board program's pose line (app/pose_line.hpp) per frame, the host reference for arreg-fw.
-// One JSON line per frame on stdout (app/detection_json.hpp); messages on stderr, each naming the file. A bad frame
+// One JSON line per frame on stdout (cli/detection_json.hpp); messages on stderr, each naming the file. A bad frame
 // gets an error status and the next frame is still processed. Exit: 0 all frames ok, 1 some frame failed (or a
 // debug image or stdout could not be written), 2 usage or config error (nothing processed).
 #include <csignal>

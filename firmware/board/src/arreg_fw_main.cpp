@@ -1,5 +1,5 @@
 // `arreg-fw`: the board program, and its wiring file. The frame loop runs on the backend linked with it
-// (arreg_hal_linux: V4L2, termios, libgpiod, fbdev), configured from one JSON file (hal/files/fw_config.hpp).
+// (arreg_hal_linux: V4L2, termios, libgpiod, fbdev), configured from one JSON file (io/fw_config.hpp).
 //
 //   arreg-fw --config FILE [--max-frames N] [--check-config]
 //

@@ -220,7 +220,7 @@ bool levelsFlat(int64_t r2Q16, const PassResult& r) {
   return 4 * change <= contrast;
 }
 
-/// A seed (track/roi_seeds.hpp) has the grey area of the last frame and a predicted centre: the precise pass at
+/// A seed (frontend/roi_seeds.hpp) has the grey area of the last frame and a predicted centre: the precise pass at
 /// once, and once more around its result when it moved the centre more than seedToleranceQ16.
 bool refineSeed(const LumaView& img, const CccCandidate& seed, const Params& p, Ccc& out, uint32_t& recentred) {
   Window w;

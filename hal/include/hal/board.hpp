@@ -1,8 +1,8 @@
 #pragma once
 /// @file board.hpp
 /// The board program's devices as its config file names them, behind the HAL interfaces. The Linux backend
-/// (hal/linux/linux_platform.cpp, the wiring file) implements configureBoard() with every driver object static;
-/// firmware/app/arreg_fw_main.cpp uses only this declaration, so firmware/ never sees a kernel header.
+/// (hal/linux/src/linux_platform.cpp, the wiring file) implements configureBoard() with every driver object static;
+/// firmware/board/src/arreg_fw_main.cpp uses only this declaration, so firmware/ never sees a kernel header.
 ///
 /// Optional devices (IMU, GPIO lines, display) that cannot be opened are reported once through the log sink, the
 /// frame loop gets a stand-in that reports success and does nothing, and service() retries opening them every

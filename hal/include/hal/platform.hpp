@@ -1,7 +1,7 @@
 #pragma once
 /// @file platform.hpp
 /// The devices of one backend, wired in one file per backend (hal/sim/src/sim_platform.cpp,
-/// hal/linux/linux_platform.cpp): every driver object is statically allocated there, and the backend is chosen by
+/// hal/linux/src/linux_platform.cpp): every driver object is statically allocated there, and the backend is chosen by
 /// which library is linked.
 #include "hal/camera.hpp"
 #include "hal/clock.hpp"

@@ -11,7 +11,7 @@
 ///   imu.xbus          the Xsens Xbus MTData2 bytes the MTi model (sim/imu_session.hpp) emits over the scenario
 ///   imu_faults.xbus   the same packets with faults: 37 bytes of garbage (with false preambles) after every 50th
 ///                     packet from 10 on, one flipped byte inside every 50th packet from 25 on
-///   camera.json, target.json  the scenario's intrinsics and patterns in hal/files' formats (tests/data/*.json)
+///   camera.json, target.json  the scenario's intrinsics and patterns in io/ formats (tests/data/*.json)
 ///   summary.json      frame count and size; IMU packet and byte counts of both streams, intact packets in the
 ///                     faulty one
 #include <cstdint>

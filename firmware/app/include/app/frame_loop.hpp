@@ -5,7 +5,7 @@
 ///   rasterise both eyes) -> present,
 /// with a profiling-clock timestamp per stage (the stages read no clock), the IMU link drained, and the registration status on the status LED.
 /// ROI tracking (FrameLoopConfig::roiTracking, on by default): while a pattern is registered, trackStep() refines
-/// its predicted CCCs straight from the prediction (the seeded tier, track/roi_seeds.hpp: no masks) or, with
+/// its predicted CCCs straight from the prediction (the seeded tier, frontend/roi_seeds.hpp: no masks) or, with
 /// roiSeeds off, runs the front end only in windows around them (track/roi_predictor.hpp, roi_front_end.hpp), then
 /// recognition and pose; when that does not give every tracked pattern a pose, fullStep() searches the whole frame
 /// (a fallback; FrameRecord counts both). The window CCCs are bit-identical to the full frame's (see
@@ -145,7 +145,7 @@ struct FrameLoopConfig {
   /// pattern a pose. The CCCs found in windows are bit-identical to the full-frame ones (under the condition in
   /// roi_front_end.hpp); off: every frame is searched in full.
   bool roiTracking = true;
-  /// ROI tracking by seeds (track/roi_seeds.hpp): a tracked frame refines each predicted CCC straight from its
+  /// ROI tracking by seeds (frontend/roi_seeds.hpp): a tracked frame refines each predicted CCC straight from its
   /// prediction (no masks, labelling or pairing) instead of searching the windows; when that does not give every
   /// tracked pattern a pose the full frame is searched (the windows are not tried as well: a fallback then costs
   /// less than the windows' did). The seeded CCCs are as precise as the full frame's, not bit-identical: off (the

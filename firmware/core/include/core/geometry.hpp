@@ -1,7 +1,7 @@
 #pragma once
 /// @file geometry.hpp
 /// Plain data shared by the stages: camera intrinsics, the planar target model, 2-D points. Fixed point only.
-/// Filled at init from the camera and target files (hal/files); read-only in the frame loop.
+/// Filled at init from the camera and target files (io/); read-only in the frame loop.
 #include <array>
 #include <cstdint>
 

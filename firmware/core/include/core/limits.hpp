@@ -22,7 +22,7 @@ inline constexpr std::size_t kMaxPatterns = 8;
 inline constexpr std::size_t kPatternIdChars = 16;
 /// Extra black CCC fiducials per target file (paper §6: added for wider coverage); 32 covers a PC chassis densely.
 inline constexpr std::size_t kMaxFiducials = 32;
-/// Bytes of one camera or target file (hal/files): a full target file (8 patterns, 32 fiducials) is about 3 KiB
+/// Bytes of one camera or target file (io/): a full target file (8 patterns, 32 fiducials) is about 3 KiB
 /// pretty-printed; 64 KiB leaves room for generous formatting and ignored extra keys.
 inline constexpr std::size_t kMaxConfigFileBytes = 64 * 1024;
 /// JSON values of one config file (every object, array, key, string, number counts one). A full target file:

@@ -40,7 +40,7 @@ struct RefinementInput {
   LumaView image;
   const IVector<CccCandidate>* candidates = nullptr;
   const Params* params = nullptr;
-  /// The candidates are seeds (track/roi_seeds.hpp: a predicted centre and the last frame's grey area), not mask
+  /// The candidates are seeds (frontend/roi_seeds.hpp: a predicted centre and the last frame's grey area), not mask
   /// candidates: the first pass (which only places and scales the window) is skipped unless the precise pass moves
   /// the centre by more than max(1/4 px, r2 / 24), when it is run once more around its result.
   bool seeds = false;

@@ -1,0 +1,33 @@
+# Fails when a file under firmware/ includes what its module must not see (STYLE.md, Layout):
+# - no firmware file includes kernel, POSIX, iostream or thread headers, hal/linux, hal/sim, sim/, io/ or the host
+#   programs' headers (cli/, session/), except the board program's wiring file (firmware/board), which includes io/;
+# - the stages (every module but app/ and board/) include no hal/ header at all: they take no clock and no device,
+#   only the frame loop talks to the HAL.
+# usage: cmake -DROOT=<tree> -P includes.cmake   (ROOT may be a fixture tree laid out like the repository)
+cmake_minimum_required(VERSION 3.25)
+file(GLOB_RECURSE sources "${ROOT}/firmware/*.hpp" "${ROOT}/firmware/*.cpp" "${ROOT}/firmware/*.h")
+set(forbidden "#include[ \t]*[<\"](iostream|fstream|sstream|thread|mutex|future|linux/|sys/|asm/|hal/linux|hal/sim|sim/|gpiod|cli/|session/)")
+set(forbidden_io "#include[ \t]*[<\"]io/")
+set(forbidden_hal "#include[ \t]*[<\"]hal/")
+set(bad "")
+foreach(f ${sources})
+  file(RELATIVE_PATH rel "${ROOT}" "${f}")
+  file(STRINGS "${f}" hits REGEX "${forbidden}")
+  if(NOT rel MATCHES "^firmware/board/")
+    file(STRINGS "${f}" io_hits REGEX "${forbidden_io}")
+    list(APPEND hits ${io_hits})
+  endif()
+  if(NOT rel MATCHES "^firmware/(app|board)/")
+    file(STRINGS "${f}" hal_hits REGEX "${forbidden_hal}")
+    list(APPEND hits ${hal_hits})
+  endif()
+  if(hits)
+    list(APPEND bad "${rel}: ${hits}")
+  endif()
+endforeach()
+if(bad)
+  string(REPLACE ";" "\n" bad "${bad}")
+  message(FATAL_ERROR "firmware/ includes forbidden headers:\n${bad}")
+endif()
+list(LENGTH sources n)
+message(STATUS "layering: ${n} firmware files checked, none includes a forbidden header")

@@ -1,0 +1,63 @@
+# Fails when a library or program links what its layer must not (STYLE.md, Layout), read from the build's own
+# target graph: LINKS is a file of `set(links_<target> <direct link items>)` lines written at configure time by
+# tests/layering/CMakeLists.txt. Every firmware, HAL and io target may link only the targets its rule names (plus
+# the flag targets), and no firmware target reaches sim/, hal/sim or a host program's library through any path.
+# usage: cmake -DLINKS=<file> -P links.cmake
+cmake_minimum_required(VERSION 3.25)
+include("${LINKS}")
+set(flags arreg_firmware_flags arreg_warnings)
+set(allowed_arreg_core Eigen3::Eigen)
+set(allowed_arreg_vision arreg_core)
+set(allowed_arreg_frontend arreg_core arreg_vision)
+set(allowed_arreg_target arreg_core arreg_vision)
+set(allowed_arreg_pose arreg_core arreg_target)
+set(allowed_arreg_track arreg_core arreg_frontend)
+set(allowed_arreg_imu arreg_core)
+set(allowed_arreg_overlay arreg_core)
+set(allowed_arreg_app arreg_core arreg_vision arreg_frontend arreg_target arreg_pose arreg_overlay arreg_track
+    arreg_imu arreg_hal_interface)
+set(allowed_arreg-fw arreg_app arreg_io arreg_hal_linux)
+set(allowed_arreg_hal_interface arreg_core)
+set(allowed_arreg_hal_linux arreg_hal_interface PkgConfig::GPIOD)
+set(allowed_arreg_io arreg_core arreg_hal_interface PNG::PNG)
+set(firmware arreg_core arreg_vision arreg_frontend arreg_target arreg_pose arreg_track arreg_imu arreg_overlay
+    arreg_app arreg-fw)
+set(never_from_firmware arreg_sim arreg_hal_sim arreg_cli arreg_session)
+
+set(bad "")
+foreach(tgt IN LISTS checked_targets)
+  foreach(dep IN LISTS links_${tgt})
+    if(NOT dep IN_LIST allowed_${tgt} AND NOT dep IN_LIST flags)
+      list(APPEND bad "${tgt} links ${dep}, which its layer may not (allowed: ${allowed_${tgt}})")
+    endif()
+  endforeach()
+endforeach()
+
+# every target reachable from a firmware target, by any chain of links
+foreach(tgt IN LISTS firmware)
+  set(seen "")
+  set(todo ${links_${tgt}})
+  while(todo)
+    list(POP_FRONT todo dep)
+    if(dep IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${dep})
+    if(dep IN_LIST never_from_firmware)
+      list(APPEND bad "${tgt} reaches ${dep}: firmware never links sim/, hal/sim or host programs")
+    endif()
+    list(APPEND todo ${links_${dep}})
+  endwhile()
+endforeach()
+
+foreach(tgt IN LISTS firmware)
+  if(NOT tgt IN_LIST checked_targets)
+    list(APPEND bad "${tgt}: not in the link graph (a firmware target was renamed or removed: update the rules)")
+  endif()
+endforeach()
+if(bad)
+  string(REPLACE ";" "\n" bad "${bad}")
+  message(FATAL_ERROR "layering by links:\n${bad}")
+endif()
+list(LENGTH checked_targets n)
+message(STATUS "layering: ${n} targets' links checked")
