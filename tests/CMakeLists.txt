@@ -34,6 +34,18 @@ foreach(dir unit property golden timing hil fuzz)
   endif()
 endforeach()
 
+# The docs agree with the code: the budget tables of docs/timing_budget.md equal budgets.json and the firmware's
+# constants, every repository path the docs name exists, README.md stays short. The second test checks wrong
+# copies of the docs and passes only when the checker rejects each. Host builds only (it reads the source tree).
+find_program(ARREG_PYTHON3 python3)
+if(ARREG_PYTHON3 AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME docs.check COMMAND ${ARREG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
+                                   --repo ${PROJECT_SOURCE_DIR})
+  add_test(NAME docs.check_rejects_wrong_copies
+           COMMAND ${ARREG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py --self-test --repo ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs.check docs.check_rejects_wrong_copies PROPERTIES LABELS unit TIMEOUT 60)
+endif()
+
 # hal/linux against real drivers, a guest-side program for the VMs (not a ctest here: exits 77 without devices).
 add_subdirectory(device)
 
