@@ -13,6 +13,7 @@
 #include "budget_file.hpp"
 #include "callgrind_run.hpp"
 #include "core/limits.hpp"
+#include "core/work_model.hpp"
 
 namespace arreg::timing {
 namespace {
@@ -103,11 +104,11 @@ TEST_F(TimingBudget, FileDerivesTheVisionShareOfTheFramePeriod) {
   EXPECT_LE(budgets_.stages["labelling"].instructions, pool);
   EXPECT_LE(budgets_.stages["refinement"].instructions, pool);
   // the firmware spends the same budget (core/limits.hpp); compared unscaled
-  EXPECT_NEAR(budgets_.stages["vision"].instructions / budgets_.scale, double(limits::kVisionFrameWork), 1.0);
-  EXPECT_NEAR(fixed / budgets_.scale, double(limits::kFixedStagesWork), 1.0);
-  EXPECT_NEAR(pool / budgets_.scale, double(limits::kLabellingRefinementPool), 1.0);
-  EXPECT_NEAR(budgets_.poseAttempt / budgets_.scale, double(limits::kPoseAttemptWork), 1.0);
-  EXPECT_EQ(budgets_.poseReserveAttempts, double(limits::kPoseReserveTargets));
+  EXPECT_NEAR(budgets_.stages["vision"].instructions / budgets_.scale, double(work::kVisionFrameWork), 1.0);
+  EXPECT_NEAR(fixed / budgets_.scale, double(work::kFixedStagesWork), 1.0);
+  EXPECT_NEAR(pool / budgets_.scale, double(work::kLabellingRefinementPool), 1.0);
+  EXPECT_NEAR(budgets_.poseAttempt / budgets_.scale, double(work::kPoseAttemptWork), 1.0);
+  EXPECT_EQ(budgets_.poseReserveAttempts, double(work::kPoseReserveTargets));
 }
 
 TEST_F(TimingBudget, TypicalFrames) {
@@ -242,7 +243,7 @@ TEST_F(TimingBudget, PoseOfEveryTargetAFrameHolds) {
   const ProbeRun run = measure("pose");
   EXPECT_EQ(run.fact("pose_full", "pose_targets"), long(limits::kMaxTargetPoses));
   EXPECT_GT(run.fact("pose_full", "pose_iterations"), long(limits::kMaxTargetPoses) * 2 * 4) << "long refinements";
-  // each attempt on its own within limits::kPoseAttemptWork (the frame budget's unit), failed ones too
+  // each attempt on its own within work::kPoseAttemptWork (the frame budget's unit), failed ones too
   EXPECT_EQ(run.fact("pose_attempts", "attempts"), long(limits::kMaxTargetPoses) + 2);
   EXPECT_GE(run.fact("pose_attempts", "failed"), 2) << "the two impostors fail their pose check";
 }

@@ -15,6 +15,7 @@
 #include "probe_marks.hpp"
 #include "replay_platform.hpp"
 #include "synth_target.hpp"
+#include "core/work_model.hpp"
 
 namespace arreg::timing {
 
@@ -35,7 +36,7 @@ struct StageRig {
   uint32_t shapeTestsLeft = 0;  ///< the frame's pairing budget, as frontend::FrontEnd keeps it
   uint32_t momentWorkLeft = 0;  ///< and its moment-walk budget
   vision::FrameRunBudget runs;  ///< the frame's run budget, as frontend::FrontEnd keeps it
-  uint32_t frontEndWork = 0;    ///< the last frame's labelling and refinement bounds (limits::poseAttemptsWithin)
+  uint32_t frontEndWork = 0;    ///< the last frame's labelling and refinement bounds (work::poseAttemptsWithin)
   bool coarseTierOnly = false;  ///< every candidate by the placing pass only (calibrates the coarse tier's bound)
   StaticVector<vision::Ccc, limits::kMaxCccs> cccs;
   TargetModel model;

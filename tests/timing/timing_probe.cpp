@@ -9,6 +9,7 @@
 #include "probe_rig.hpp"
 #include "pose_reference.hpp"
 #include "probe_scenes.hpp"
+#include "core/work_model.hpp"
 
 namespace arreg::timing {
 
@@ -75,7 +76,7 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
   // as frontend::FrontEnd: the labelling's bound, and the refinement gets what it leaves of the frame budget's pool
   const uint32_t windowPixels = labelled && threshold.kindBiased ? biasWindows.pixels : 0;
   const uint32_t labellingWork =
-      limits::labellingWorkBound(runBudget - runs.left(), runs.rows(), runs.masks(), windowPixels);
+      work::labellingWorkBound(runBudget - runs.left(), runs.rows(), runs.masks(), windowPixels);
   frontEndWork = labellingWork;
   fact(frame, "labelling_bound", labellingWork);
   if (labelFailures == 0) {
@@ -91,7 +92,7 @@ void StageRig::vision(Marks& marks, const std::string& frame, const test::TestIm
         in.precise = 0;
         kept.pixels = 0;
         for (const vision::CccCandidate& c : merge.merged) kept.pixels += vision::placingPassPixels(c, params);
-        kept.work = limits::refinementWorkBound(kept.pixels, uint32_t(merge.merged.size()));
+        kept.work = work::refinementWorkBound(kept.pixels, uint32_t(merge.merged.size()));
       }
       (void)vision::run(in, out);
     });
@@ -157,7 +158,7 @@ void StageRig::targetAndPose(Marks& marks, const std::string& frame) {
   fact(frame, "matches_overflow", matches.overflowCount());
   long long ok = 0, iterations = 0;
   // as app::poseTargets: the attempts the frame budget leaves (a pose scene without a front end: all of them)
-  const std::size_t attempts = std::min<std::size_t>(matches.size(), limits::poseAttemptsWithin(frontEndWork));
+  const std::size_t attempts = std::min<std::size_t>(matches.size(), work::poseAttemptsWithin(frontEndWork));
   fact(frame, "pose_attempts", (long long)attempts);
   marks.section(frame + ":pose", [&] {
     ok = iterations = 0;
@@ -270,7 +271,7 @@ void poseWorst(Marks& marks, StageRig& rig) {
   poseAttempts(marks, rig, cam, rng);
 }
 
-/// Each pose attempt on its own ("pose_attempt<i>:pose_attempt", limits::kPoseAttemptWork): the four targets
+/// Each pose attempt on its own ("pose_attempt<i>:pose_attempt", work::kPoseAttemptWork): the four targets
 /// above, and two impostors (a pattern's points 25 px off at random), whose pose fails its check.
 void poseAttempts(Marks& marks, StageRig& rig, const test::DCamera& cam, std::mt19937_64& rng) {
   for (int k = 0; k < 2; ++k) {

@@ -13,6 +13,7 @@
 #include "fixed_double.hpp"
 #include "stage_chain.hpp"
 #include "vision/refinement_budget.hpp"
+#include "core/work_model.hpp"
 
 namespace arreg {
 namespace {
@@ -282,11 +283,11 @@ void expectMaximalCoarseTier(const vision::RefinementKept& kept, std::size_t off
   const uint32_t placing = vision::placingPassPixels(roundCandidate(9), p);
   const uint32_t n = uint32_t(offered) - kept.dropped;
   auto fits = [&](uint64_t px, uint32_t count) {
-    return px <= budget.pixels && (count == 0 || limits::refinementWorkBound(uint32_t(px), count) <= budget.work);
+    return px <= budget.pixels && (count == 0 || work::refinementWorkBound(uint32_t(px), count) <= budget.work);
   };
   ASSERT_LE(kept.precise, n);
   EXPECT_EQ(kept.pixels, kept.precise * whole + (n - kept.precise) * placing);
-  EXPECT_EQ(kept.work, n == 0 ? 0u : limits::refinementWorkBound(kept.pixels, n));
+  EXPECT_EQ(kept.work, n == 0 ? 0u : work::refinementWorkBound(kept.pixels, n));
   EXPECT_TRUE(fits(kept.pixels, n));
   if (n < offered) {
     EXPECT_FALSE(fits(uint64_t(n + 1) * placing, n + 1)) << "one more would fit, coarse";
@@ -316,10 +317,10 @@ TEST(RefinementBudget, OverThePixelBudgetTheCoarseTierKeepsWhatFits) {
 // The frame budget (core/limits.hpp): the refinement gets the instructions the labelling's bound leaves of the pool.
 TEST(RefinementBudget, TheFrameBudgetKeepsWhatTheLabellingLeaves) {
   const vision::Params p;
-  for (const uint32_t labelling : {0u, 800000u, 1400000u, 2000000u, limits::kLabellingRefinementPool}) {
+  for (const uint32_t labelling : {0u, 800000u, 1400000u, 2000000u, work::kLabellingRefinementPool}) {
     auto list = nineList(48);
     const vision::RefinementBudget b = vision::frameRefinementBudget(640, 480, labelling);
-    EXPECT_EQ(b.work, limits::kLabellingRefinementPool - labelling);
+    EXPECT_EQ(b.work, work::kLabellingRefinementPool - labelling);
     EXPECT_EQ(b.pixels, limits::refinementPixelBudget(640, 480));
     const auto kept = vision::keepWithinRefinementBudget(*list, p, b);
     EXPECT_LE(kept.work, b.work) << "labelling " << labelling;
@@ -327,7 +328,7 @@ TEST(RefinementBudget, TheFrameBudgetKeepsWhatTheLabellingLeaves) {
     std::printf("labelling bound %u: %zu of 48 r2 9 px kept, %u precise, refinement bound %u\n", labelling,
                 list->size(), kept.precise, kept.work);
   }
-  EXPECT_EQ(vision::frameRefinementBudget(640, 480, limits::kLabellingRefinementPool + 1).work, 0u);
+  EXPECT_EQ(vision::frameRefinementBudget(640, 480, work::kLabellingRefinementPool + 1).work, 0u);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "cli/detect_pipeline_impl.hpp"
 
 #include "core/limits.hpp"
+#include "core/work_model.hpp"
 
 namespace arreg::cli {
 
@@ -85,7 +86,7 @@ Status<PipelineError> DetectPipelineImpl::run(ConstGreyView frame, IVector<visio
   if (const auto s = runFrontEnd(frame, cccs); !s) return s;
   const auto tp =
       app::runTargetPipeline(cccs, target_, camera_, recogniser_, estimator_, matches_, poses_, report_,
-                        limits::poseAttemptsWithin(stats_.labellingWork + stats_.refinementWork));
+                        work::poseAttemptsWithin(stats_.labellingWork + stats_.refinementWork));
   if (!tp) {
     switch (tp.error()) {
       case app::TargetPipelineError::kNoTarget:  // nothing in view, or only impostors that failed the pose check

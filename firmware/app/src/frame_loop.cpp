@@ -3,6 +3,7 @@
 #include "app/pose_line.hpp"
 #include "app/target_pipeline.hpp"
 #include "frontend/roi_seeds.hpp"
+#include "core/work_model.hpp"
 
 namespace arreg::app {
 namespace {
@@ -244,13 +245,13 @@ void FrameLoop::observeTargets() {
 
 /// The poses, as `arreg poses` takes them (target_pipeline.hpp: overlap check, runners-up for failed matches); a
 /// tracked frame (`warm`) starts each pattern's refinement from its pose in the last detect. The frame budget
-/// allows as many pose attempts as the front end's bounds left room for (limits::poseAttemptsWithin).
+/// allows as many pose attempts as the front end's bounds left room for (work::poseAttemptsWithin).
 void FrameLoop::estimate(bool warm) {
   TargetPipelineReport& report = record_.targetReport;
   // kNoPose is counted in the report (poseFailures); kOutputFull in notPosed and posesCut
   const Status<TargetPipelineError> posed =
       poseTargets(matches_, recogniser_.alternates(), *config_.target, config_.camera, estimator_, poses_,
-                  &posedMatches_, report, warm ? &priors_ : nullptr, limits::poseAttemptsWithin(frontEndWork_));
+                  &posedMatches_, report, warm ? &priors_ : nullptr, work::poseAttemptsWithin(frontEndWork_));
   record_.posesCut = !posed && posed.error() == TargetPipelineError::kOutputFull;
   priors_.clear();
   for (const pose::TargetPose& p : poses_) (void)priors_.push_back(p);  // equal capacities

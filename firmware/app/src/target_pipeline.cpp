@@ -1,4 +1,5 @@
 #include "app/target_pipeline.hpp"
+#include "core/work_model.hpp"
 
 namespace arreg::app {
 namespace {
@@ -18,7 +19,7 @@ bool acceptPose(const target::TargetMatch& m, const TargetModel& model, const Ca
                 pose::PoseEstimator& estimator, PoseSink& out) {
   if ((m.cccMask & out.used) != 0) return false;
   // no pose is taken that could not be stored, nor beyond the frame budget's attempts: each costs up to
-  // limits::kPoseAttemptWork, whether it verifies or not
+  // work::kPoseAttemptWork, whether it verifies or not
   if (out.poses.full() || out.attemptsLeft == 0) {
     out.full = true;
     ++out.report.notPosed;

@@ -1,6 +1,7 @@
 #include "frontend/front_end.hpp"
 
 #include <algorithm>
+#include "core/work_model.hpp"
 
 namespace arreg::frontend {
 namespace {
@@ -160,7 +161,7 @@ Status<FrontEndError> FrontEnd::runLuma(const vision::LumaView& frame, const Ccc
   if (!paired) ++counters_.candidateOverflows;  // kCandidateOverflow only: refine the ones kept
   // the frame's run budget counted the masks and their rows (in the comparison mode below, the last mask's only)
   stats.labellingWork =
-      limits::labellingWorkBound(stats.runs, runBudget_.rows(), runBudget_.masks(), stats.biasWindowPixels);
+      work::labellingWorkBound(stats.runs, runBudget_.rows(), runBudget_.masks(), stats.biasWindowPixels);
   vision::RefinementBudget budget = vision::frameRefinementBudget(frame.width, frame.height, stats.labellingWork);
   // the whole biased masks are a comparison mode outside the frame budget (three masks labelled in full)
   if (threshold_.kindBiased && !params_.biasWindows) budget.work = UINT32_MAX;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "vision/refinement_budget.hpp"
+#include "core/work_model.hpp"
 
 namespace arreg::frontend {
 namespace {
@@ -117,7 +118,7 @@ Status<RoiError> RoiFrontEnd::run(const RoiFrontEndInput& in, IVector<vision::Cc
   // the full frame's refinement budget (refinement_budget.hpp), after the windows' labelling bound (their pixels
   // as the bias windows': thresholded and labelled)
   const uint32_t spentRuns = limits::labellingRunBudget(in.frame.width, in.frame.height) - runBudget_.left();
-  stats.labellingWork = limits::labellingWorkBound(spentRuns, runBudget_.rows(), runBudget_.masks(), stats.pixels);
+  stats.labellingWork = work::labellingWorkBound(spentRuns, runBudget_.rows(), runBudget_.masks(), stats.pixels);
   const vision::RefinementKept kept = vision::keepWithinRefinementBudget(
       all_, *in.params, vision::frameRefinementBudget(in.frame.width, in.frame.height, stats.labellingWork));
   stats.refinementWork = kept.work;

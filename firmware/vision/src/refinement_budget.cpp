@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/limits.hpp"
+#include "core/work_model.hpp"
 
 namespace arreg::vision {
 namespace {
@@ -40,7 +41,7 @@ uint32_t capped(int64_t work) { return uint32_t(std::min<int64_t>(work, int64_t(
 /// Whether `n` candidates of `pixels` pixel equivalents in all fit `budget` (pixels and the instruction bound).
 bool fits(uint64_t pixels, std::size_t n, const RefinementBudget& budget) {
   if (pixels > std::min(budget.pixels, limits::kMaxRefinementPixels)) return false;
-  return limits::refinementWorkBound(uint32_t(pixels), uint32_t(n)) <= budget.work;
+  return work::refinementWorkBound(uint32_t(pixels), uint32_t(n)) <= budget.work;
 }
 
 }  // namespace
@@ -54,7 +55,7 @@ uint32_t placingPassPixels(const CccCandidate& c, const Params& params) {
 }
 
 RefinementBudget frameRefinementBudget(int width, int height, uint32_t labellingWork) {
-  const uint32_t pool = limits::kLabellingRefinementPool;
+  const uint32_t pool = work::kLabellingRefinementPool;
   return RefinementBudget{limits::refinementPixelBudget(width, height),
                           labellingWork < pool ? pool - labellingWork : 0};
 }
@@ -104,7 +105,7 @@ RefinementKept keepWithinRefinementBudget(IVector<CccCandidate>& candidates, con
   RefinementKept kept;
   kept.precise = uint32_t(precise);
   kept.pixels = uint32_t(sum);
-  kept.work = limits::refinementWorkBound(kept.pixels, uint32_t(n));
+  kept.work = work::refinementWorkBound(kept.pixels, uint32_t(n));
   kept.dropped = uint32_t(candidates.size() - n);
   candidates.truncate(n);
   return kept;

@@ -6,6 +6,7 @@
 
 #include "core/geometry.hpp"
 #include "core/limits.hpp"
+#include "core/work_model.hpp"
 #include "core/result.hpp"
 #include "core/static_vector.hpp"
 #include "pose/pose_estimator.hpp"
@@ -41,7 +42,7 @@ Status<TargetPipelineError> recogniseTargets(const IVector<vision::Ccc>& cccs, c
 /// (cleared) gets the accepted poses and `posed` (optional, cleared) their matches, in the same order. Adds to
 /// `report`'s pose counters. `priors` (optional; tracking mode: the previous frame's poses, not aliasing `poses`):
 /// a match whose pattern has one is warm-started from it (PoseParams::warmStart). At most `maxAttempts` poses are
-/// estimated, failed ones included (the frame budget's limits::poseAttemptsWithin); the matches beyond are not
+/// estimated, failed ones included (the frame budget's work::poseAttemptsWithin); the matches beyond are not
 /// posed, counted in `report.notPosed`, and the result is kOutputFull.
 Status<TargetPipelineError> poseTargets(const IVector<target::TargetMatch>& matches,
                                         const IVector<target::TargetMatch>& alternates, const TargetModel& model,

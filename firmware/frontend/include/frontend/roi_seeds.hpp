@@ -18,6 +18,7 @@
 /// Integer arithmetic only; no allocation. Frame-loop call.
 #include "core/geometry.hpp"
 #include "core/static_vector.hpp"
+#include "core/work_model.hpp"
 #include "frontend/roi_windows.hpp"
 #include "vision/ccc.hpp"
 #include "vision/luma.hpp"
@@ -46,7 +47,7 @@ void prefetchSeedWindows(const vision::LumaView& frame, const IVector<vision::Cc
 /// The seeded tier's front end, as the frame loop runs it: `seeds` from the prediction, kept within the frame's
 /// refinement budget, their windows prefetched, refined (RefinementInput::seeds) into `cccs` (cleared first) and
 /// confirmed (seedsConfirmed). True when confirmed; `recentred` adds the seeds whose precise pass ran twice;
-/// `refinementWork` (optional) gets the refinement's bound (limits::refinementWorkBound, for the frame budget).
+/// `refinementWork` (optional) gets the refinement's bound (work::refinementWorkBound, for the frame budget).
 bool refineSeeds(const vision::LumaView& frame, const RoiPredictOutput& prediction, const TargetModel& target,
                  const vision::Params& params, IVector<vision::CccCandidate>& seeds, IVector<vision::Ccc>& cccs,
                  uint32_t& recentred, uint32_t* refinementWork = nullptr);

@@ -17,6 +17,7 @@
 #include <cstdint>
 
 #include "core/static_vector.hpp"
+#include "core/work_model.hpp"
 #include "vision/pairing.hpp"
 #include "vision/params.hpp"
 
@@ -53,18 +54,18 @@ inline int rowStride(int64_t heightPx, int64_t rows) {
 uint32_t refinementPixels(const CccCandidate& c, const Params& params, bool seed = false);
 
 /// What one frame's refinement may do: `pixels` pixel equivalents (limits::refinementPixelBudget, the memory and
-/// work capacity) and `work` instructions by limits::refinementWorkBound (what the frame budget leaves it).
+/// work capacity) and `work` instructions by work::refinementWorkBound (what the frame budget leaves it).
 struct RefinementBudget {
   uint32_t pixels = 0;
   uint32_t work = 0;
 };
-/// The refinement's share of a `width` x `height` frame whose labelling's bound (limits::labellingWorkBound) is
-/// `labellingWork`: what that leaves of limits::kLabellingRefinementPool.
+/// The refinement's share of a `width` x `height` frame whose labelling's bound (work::labellingWorkBound) is
+/// `labellingWork`: what that leaves of work::kLabellingRefinementPool.
 RefinementBudget frameRefinementBudget(int width, int height, uint32_t labellingWork);
 
 /// What keepWithinRefinementBudget kept: the candidates dropped, how many of those kept take the precise pass (the
 /// leading ones; RefinementInput::precise), their work in pixel equivalents and its instruction bound
-/// (limits::refinementWorkBound).
+/// (work::refinementWorkBound).
 struct RefinementKept {
   uint32_t dropped = 0;
   uint32_t precise = 0;
