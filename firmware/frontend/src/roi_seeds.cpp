@@ -130,9 +130,10 @@ bool refineSeeds(const vision::LumaView& frame, const RoiPredictOutput& predicti
   if (refinementWork != nullptr) *refinementWork = kept.work;
   prefetchSeedWindows(frame, seeds);
   vision::RefinementOutput refined{&cccs};
-  (void)vision::run(vision::RefinementInput{frame, &seeds, &params, true}, refined);  // rejects are counted below
+  // a refusal (the output full) leaves seeds unrefined, which seedsConfirmed would refuse as well
+  const Status<vision::VisionError> r = vision::run(vision::RefinementInput{frame, &seeds, &params, true}, refined);
   recentred += refined.recentred;
-  return seedsConfirmed(prediction, cccs);
+  return r && seedsConfirmed(prediction, cccs);
 }
 
 }  // namespace arreg::frontend
