@@ -345,15 +345,7 @@ void weightSumsByIntervals(const LumaView& img, const Window& w, const Plane& c,
       row.inW = t.inW;
       row.inWU = t.inWK + u0 * t.inW;
     }
-    s.ring += row.ring;
-    s.ringU += row.ringU;
-    s.ringV += row.ring * v;
-    s.inN += row.inN;
-    s.inU += row.inU;
-    s.inV += row.inN * v;
-    s.inW += row.inW;
-    s.inWU += row.inWU;
-    s.inWV += row.inW * v;
+    s.addRow(row, v);
   });
 }
 

@@ -124,15 +124,7 @@ void weightSumsWith(const LumaView& img, const Window& w, const Plane& c, const 
     WeightSums row;
     weightRow(img.row(y), img.stepBytes, lo, hi, lo - w.x0,
               WeightRow{RowForm(e, y, lo), c.at(lo - w.x0, v), c.b, inv.invLo, inv.invStepQ16}, tIn, tOut, row);
-    s.ring += row.ring;
-    s.ringU += row.ringU;
-    s.ringV += row.ring * v;
-    s.inN += row.inN;
-    s.inU += row.inU;
-    s.inV += row.inN * v;
-    s.inW += row.inW;
-    s.inWU += row.inWU;
-    s.inWV += row.inW * v;
+    s.addRow(row, v);
   }
 }
 

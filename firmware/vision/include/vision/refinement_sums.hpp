@@ -85,6 +85,19 @@ struct WeightSums {
   int64_t inN = 0, inU = 0, inV = 0;             ///< inner zone: pixels, sum u, sum v
   int64_t inW = 0, inWU = 0, inWV = 0;           ///< inner zone: sum w, sum w u, sum w v
   int64_t centre = 0, centreU = 0, centreV = 0;  ///< centre-ness 1 - mu w over the inner zone (set by the caller)
+
+  /// Adds one row's sums (`row`'s v sums unset), the row at v (px from the window's origin).
+  void addRow(const WeightSums& row, int64_t v) {
+    ring += row.ring;
+    ringU += row.ringU;
+    ringV += row.ring * v;
+    inN += row.inN;
+    inU += row.inU;
+    inV += row.inN * v;
+    inW += row.inW;
+    inWU += row.inWU;
+    inWV += row.inW * v;
+  }
 };
 
 /// Threshold on the quadratic form (px^4 Q24) for normalised radius^2 s2 (Q16).
