@@ -49,7 +49,9 @@ unpack() {  # unpack DIR PKG...: dpkg-deb -x each package's deb into DIR
 fetch "linux-image-$KV-amd64" || skip "cannot download linux-image-$KV-amd64"
 fetch "linux-headers-$KV-amd64" "linux-headers-$KV-common" "linux-kbuild-$KMAJ" "linux-source-$KMAJ" gpiod
 HAVE_ARM=0
-if dpkg --print-foreign-architectures | grep -qx arm64 && command -v qemu-system-aarch64 >/dev/null; then
+# Not `dpkg ... | grep -q`: dpkg writes one line at a time, and under pipefail a grep that quits at the first match
+# makes dpkg's next write a SIGPIPE, so the test fails on a loaded machine.
+if grep -qx arm64 <<<"$(dpkg --print-foreign-architectures)" && command -v qemu-system-aarch64 >/dev/null; then
   fetch "linux-image-$KV-arm64:arm64" "linux-headers-$KV-arm64:arm64" "busybox-static:arm64" "gpiod:arm64" && HAVE_ARM=1
 fi
 
