@@ -70,7 +70,10 @@ vm_test() {  # vm_test ARCH KIND(session|faults)
       (cd "$bd" && cpack --config CPackConfig.cmake >/dev/null) || log "cpack in $bd failed"
     fi
     local deb; deb=$(ls -t "$bd"/arreg-fw_*_arm64.deb 2>/dev/null | head -1 || true)
-    if [ -n "$deb" ]; then mode=fw; dpkg-deb -x "$deb" "$d/pkg"; tree=$d/pkg; log "arm64 package: $deb"; fi
+    # No stand-in on arm64: the board build is what these tests are for, so its absence fails at once.
+    [ -n "$deb" ] || { log "FAILED: no board package $bd/arreg-fw_*_arm64.deb$([ -x "$bd/bin/arreg-fw" ] || \
+      echo " and no $bd/bin/arreg-fw"): build it with \`cmake --build --preset board-aarch64\`"; exit 1; }
+    mode=fw; dpkg-deb -x "$deb" "$d/pkg"; tree=$d/pkg; log "arm64 package: $deb"
   fi
   [ -f "$SESSION/reference.jsonl" ] || [ $mode = standin ] || { log "arreg-fw present but no host reference"; exit 1; }
   local imu=$SESSION/imu.xbus; [ "$kind" = faults ] && imu=$SESSION/imu_faults.xbus
