@@ -48,6 +48,10 @@ add_test(NAME hygiene.comment_paths_catches
 set_tests_properties(hygiene.process_words hygiene.process_words_catches hygiene.comment_paths
                      hygiene.comment_paths_catches PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
+# hal/linux against real drivers, a guest-side program for the VMs (hil.x86_device runs it; it is no ctest of its
+# own: the build host has none of its devices). Before hil/, which names its target.
+add_subdirectory(device)
+
 foreach(dir unit property golden timing hil fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
@@ -65,9 +69,6 @@ if(ARREG_PYTHON3 AND NOT CMAKE_CROSSCOMPILING)
            COMMAND ${ARREG_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py --self-test --repo ${PROJECT_SOURCE_DIR})
   set_tests_properties(docs.check docs.check_rejects_wrong_copies PROPERTIES LABELS unit TIMEOUT 60)
 endif()
-
-# hal/linux against real drivers, a guest-side program for the VMs (not a ctest here: exits 77 without devices).
-add_subdirectory(device)
 
 # Benchmarks (Google Benchmark), only with ARREG_BUILD_BENCH.
 if(ARREG_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

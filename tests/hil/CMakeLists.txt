@@ -37,15 +37,20 @@ set(arreg_cli "")
 if(TARGET arreg)
   set(arreg_cli $<TARGET_FILE:arreg>)
 endif()
+set(device_test "")
+if(TARGET hal_linux_device_test)
+  set(device_test $<TARGET_FILE:hal_linux_device_test>)
+endif()
 set(run ${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh)
 set(env ARREG_HIL_CACHE=${ARREG_HIL_CACHE} ARREG_HIL_WORK=${CMAKE_CURRENT_BINARY_DIR}
         ARREG_HIL_BIN=${CMAKE_BINARY_DIR}/bin ARREG_HIL_FW=${fw} ARREG_HIL_ARREG=${arreg_cli}
-        ARREG_HIL_BOARD_DIR=${ARREG_HIL_BOARD_DIR} ARREG_ROOT=${PROJECT_SOURCE_DIR})
+        ARREG_HIL_DEVICE_TEST=${device_test} ARREG_HIL_BOARD_DIR=${ARREG_HIL_BOARD_DIR} ARREG_ROOT=${PROJECT_SOURCE_DIR})
 
 # The fixture downloads (once, cached) and renders the session frames, the IMU bytes and the host reference.
 add_test(NAME hil.prepare COMMAND ${CMAKE_COMMAND} -E env ${env} bash ${run} prepare)
 set_tests_properties(hil.prepare PROPERTIES LABELS hil FIXTURES_SETUP hil TIMEOUT 900 SKIP_RETURN_CODE 77)
-foreach(t x86_session arm64_session x86_faults arm64_faults)
+# x86_device: hal_linux_device_test (tests/device/) against the x86 VM's vivid, gpio-sim and framebuffer.
+foreach(t x86_session arm64_session x86_faults arm64_faults x86_device)
   add_test(NAME hil.${t} COMMAND ${CMAKE_COMMAND} -E env ${env} bash ${run} ${t})
   # RESOURCE_LOCK: one VM at a time (2 cores: two TCG guests would starve each other and the paced feeders).
   set_tests_properties(hil.${t} PROPERTIES LABELS hil FIXTURES_REQUIRED hil TIMEOUT 330 SKIP_RETURN_CODE 77

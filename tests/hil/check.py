@@ -3,12 +3,15 @@
 failed one.
 
   check.py --kind session|faults --mode fw|standin --arch x86|arm64 --session DIR --vm DIR --imu FILE
+  check.py --kind device --vm DIR
 
 fw mode (arreg-fw in the guest): every fed frame captured at least once; for each captured frame whose
 frame_hash is a session frame, the pose line equals the host reference (`arreg poses`) byte for byte; stats
 counters (dropped=0, imu_bytes = bytes sent, imu_packets = packets sent, imu_rejected = 0 for the clean stream;
 for the faulty stream rejections > 0 and every intact packet parsed); LED line sampled from the sim side follows
 the logged LED transitions; input edges counted; the screen dump shows overlay pixels in both eye areas.
+device (hal_linux_device_test in the guest): exit 0, GoogleTest's summary says a nonzero number of tests passed,
+none failed and none skipped (every device exists in that VM, so a skip is a broken set-up, and 77 a failure).
 standin mode (v4l2_grab + busybox): the same capture completeness and frame counters, the IMU bytes arrive intact
 (size and md5), the GPIO output and edges are seen from the other side, the screen dump shows what was written.
 """
@@ -69,11 +72,38 @@ def compress(values):
     return out
 
 
+def check_device(vm):
+    """The guest's hal_linux_device_test run: its exit code and GoogleTest's own summary lines."""
+    result = json.loads(read(os.path.join(vm, "result.json"), "{}") or "{}")
+    log = read(os.path.join(vm, "out", "device_test.log"))
+    check(result.get("exit") == 0, f"hal_linux_device_test exit code 0 (got {result.get('exit')}; 77 = every test "
+          f"skipped, a device missing), wall {result.get('wall_s')} s")
+    ran = re.search(r"^\[==========\] (\d+) tests? from \d+ test suites? ran", log, re.M)
+    passed = re.search(r"^\[  PASSED  \] (\d+) tests?", log, re.M)
+    skipped = re.findall(r"^\[  SKIPPED \] (?!\d+ tests?, listed)(\S+)", log, re.M)
+    failed = re.findall(r"^\[  FAILED  \] (?!\d+ tests?, listed)(\S+)", log, re.M)
+    n_ran, n_passed = int(ran.group(1)) if ran else 0, int(passed.group(1)) if passed else 0
+    check(n_ran > 0, f"GoogleTest ran {n_ran} tests")
+    check(n_passed > 0 and n_passed == n_ran, f"[  PASSED  ] {n_passed} of {n_ran} tests")
+    check(not skipped, f"no test skipped ({sorted(set(skipped))})")
+    check(not failed, f"no test failed ({sorted(set(failed))})")
+    print(f"INFO boot: {result.get('host_s')} (host s), guest uptime {result.get('uptime')}")
+    print(("FAILED: " + "; ".join(failures)) if failures else "ALL PASSED")
+    return 1 if failures else 0
+
+
 def main():
     p = argparse.ArgumentParser()
-    for k in ("kind", "mode", "arch", "session", "vm", "imu"):
-        p.add_argument("--" + k, required=True)
+    p.add_argument("--kind", required=True, choices=["session", "faults", "device"])
+    p.add_argument("--vm", required=True)
+    for k in ("mode", "arch", "session", "imu"):
+        p.add_argument("--" + k)
     a = p.parse_args()
+    if a.kind == "device":
+        return check_device(a.vm)
+    missing = [k for k in ("mode", "arch", "session", "imu") if getattr(a, k) is None]
+    if missing:
+        p.error(f"--kind {a.kind} needs --{', --'.join(missing)}")
     out = os.path.join(a.vm, "out")
     result = json.loads(read(os.path.join(a.vm, "result.json"), "{}") or "{}")
     summary = json.loads(read(os.path.join(a.session, "summary.json")))

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # One HIL test: builds the guest initramfs, boots the VM (tests/hil/vm.py), checks the results (tests/hil/check.py).
-#   run_test.sh prepare | x86_session | arm64_session | x86_faults | arm64_faults
+#   run_test.sh prepare | x86_session | arm64_session | x86_faults | arm64_faults | x86_device
 # Environment (set by tests/hil/CMakeLists.txt): ARREG_HIL_CACHE, ARREG_HIL_WORK, ARREG_HIL_BIN, ARREG_HIL_FW
-# (host arreg-fw, may be empty), ARREG_HIL_ARREG (host arreg, for `arreg poses`), ARREG_HIL_BOARD_DIR, ARREG_ROOT.
+# (host arreg-fw, may be empty), ARREG_HIL_ARREG (host arreg, for `arreg poses`), ARREG_HIL_DEVICE_TEST (host
+# hal_linux_device_test), ARREG_HIL_BOARD_DIR, ARREG_ROOT.
 # Exit 0 pass, 1 fail, 77 skip (no qemu-system or no kernel image). Logs stay in $ARREG_HIL_WORK/<test>/.
 set -euo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -123,11 +124,33 @@ ENV
   return $rc
 }
 
+# hal_linux_device_test in the x86 VM against vivid, gpio-sim and bochs-drm's fb0 (tests/hil/guest/device.sh).
+device_test() {
+  local d=$WORK/$TEST prog=${ARREG_HIL_DEVICE_TEST:-}
+  [ -n "$prog" ] && [ -x "$prog" ] || \
+    { log "FAILED: no hal_linux_device_test at '$prog' (build the target hal_linux_device_test)"; exit 1; }
+  # shellcheck disable=SC1091
+  source "$ARREG_HIL_CACHE/env.sh"
+  [ -n "$HIL_GSIM_AMD64" ] || \
+    { log "FAILED: no gpio-sim module for amd64 (see $ARREG_HIL_CACHE/gsim-amd64/build.log)"; exit 1; }
+  rm -rf "$d"; mkdir -p "$d"
+  bash "$HERE/mkinitramfs.sh" --arch amd64 --kdir "$HIL_KDIR_AMD64" --kver "$HIL_KV-amd64" \
+    --busybox "$(command -v busybox)" --out "$d/initrd.gz" --module configfs --module vivid --module bochs --ko "$HIL_GSIM_AMD64" --bin "$prog" \
+    --file "$HERE/guest/lib.sh:/hil/lib.sh" --file "$HERE/guest/device.sh:/hil/run.sh"
+  local rc=0
+  python3 "$HERE/vm.py" --arch x86 --kernel "$HIL_KERNEL_AMD64" --initrd "$d/initrd.gz" --workdir "$d/vm" --fb \
+    --timeout 280 || rc=$?
+  python3 "$HERE/check.py" --kind device --vm "$d/vm" || rc=1
+  [ $rc = 0 ] || log "FAILED: logs in $d/vm (console.log, out/, result.json)"
+  return $rc
+}
+
 case $TEST in
   prepare) prepare;;
   x86_session) vm_test x86 session;;
   arm64_session) vm_test arm64 session;;
   x86_faults) vm_test x86 faults;;
   arm64_faults) vm_test arm64 faults;;
+  x86_device) device_test;;
   *) echo "run_test.sh: unknown test $TEST" >&2; exit 2;;
 esac
