@@ -7,5 +7,5 @@ add_library(arreg_app STATIC
   src/text_writer.cpp)
 target_include_directories(arreg_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(arreg_app PUBLIC arreg_core arreg_vision arreg_frontend arreg_target arreg_pose arreg_overlay
-                      arreg_track arreg_imu arreg_hal_interface
+                      arreg_track arreg_imu arreg_fusion arreg_hal_interface
                       PRIVATE arreg_firmware_flags)

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "session/registration.hpp"
 #include "session/session_runner.hpp"
 #include "sim/scenario.hpp"
 
@@ -95,6 +96,27 @@ TEST_F(ShortSession, RegisteredWhenFullyInView) {
               s.registeredPct);
   ASSERT_GT(s.fullyInViewFrames, 200);
   EXPECT_GE(s.registeredPct, 99.0);
+}
+
+TEST_F(ShortSession, InertialPredictionHoldsRegistrationWhileTheHeadTurns) {
+  const SessionStats& s = result_->stats;
+  const Distribution& none = s.motionPrediction[std::size_t(Prediction::kNone)];
+  const Distribution& vision = s.motionPrediction[std::size_t(Prediction::kVision)];
+  const Distribution& inertial = s.motionPrediction[std::size_t(Prediction::kInertial)];
+  std::printf("motion p95: none %.2f, vision-only %.2f, inertial %.2f px (n %d); still p95 inertial %.3f px\n",
+              none.p95, vision.p95, inertial.p95, none.n, s.stillPrediction[2].p95);
+  ASSERT_GT(none.n, 100);
+  EXPECT_GT(none.p95, 10.0) << "the cut turns the head fast enough for the latency to show";
+  EXPECT_LE(inertial.p95, none.p95 / 10);
+  EXPECT_LE(inertial.p95, vision.p95 / 2);
+  EXPECT_LE(s.stillPrediction[std::size_t(Prediction::kInertial)].p95, 0.15) << "a still head gets no turn";
+  int predicted = 0, drawn = 0;
+  for (const FrameOutcome& f : result_->frames) {
+    if (f.tS < 0.05) continue;  // the first frames come before the gyro's second sample
+    drawn += f.pattern.empty() ? 0 : 1;
+    predicted += f.inertialDrawn ? 1 : 0;
+  }
+  EXPECT_EQ(predicted, drawn) << "the gyro covered every drawn frame";
 }
 
 TEST_F(ShortSession, StillFrameRegistrationWithinOneDisplayPixel) {

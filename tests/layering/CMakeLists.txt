@@ -1,7 +1,7 @@
 # The layering rule of STYLE.md, checked in the build twice: by include text (includes.cmake) and by the CMake
 # target graph (links.cmake, on the links this configure step records). Each check also runs on a fixture that
 # breaks the rule and must be caught.
-set(layering_targets arreg_core arreg_vision arreg_frontend arreg_target arreg_pose arreg_track arreg_imu
+set(layering_targets arreg_core arreg_vision arreg_frontend arreg_target arreg_pose arreg_track arreg_imu arreg_fusion
     arreg_overlay arreg_app arreg-fw arreg_hal_interface arreg_hal_linux arreg_io arreg_cli arreg_sim arreg_hal_sim
     arreg_session)
 set(links_text "")

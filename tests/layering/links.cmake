@@ -13,14 +13,16 @@ set(allowed_arreg_target arreg_core arreg_vision)
 set(allowed_arreg_pose arreg_core arreg_target)
 set(allowed_arreg_track arreg_core arreg_frontend)
 set(allowed_arreg_imu arreg_core)
+set(allowed_arreg_fusion arreg_core arreg_imu)
 set(allowed_arreg_overlay arreg_core)
 set(allowed_arreg_app arreg_core arreg_vision arreg_frontend arreg_target arreg_pose arreg_overlay arreg_track
-    arreg_imu arreg_hal_interface)
+    arreg_imu arreg_fusion arreg_hal_interface)
 set(allowed_arreg-fw arreg_app arreg_io arreg_hal_linux)
 set(allowed_arreg_hal_interface arreg_core)
 set(allowed_arreg_hal_linux arreg_hal_interface PkgConfig::GPIOD)
 set(allowed_arreg_io arreg_core arreg_hal_interface PNG::PNG)
-set(firmware arreg_core arreg_vision arreg_frontend arreg_target arreg_pose arreg_track arreg_imu arreg_overlay
+set(firmware arreg_core arreg_vision arreg_frontend arreg_target arreg_pose arreg_track arreg_imu arreg_fusion
+    arreg_overlay
     arreg_app arreg-fw)
 set(never_from_firmware arreg_sim arreg_hal_sim arreg_cli arreg_session)
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "hal/sim/sim_platform.hpp"
+#include "session/registration.hpp"
 #include "sim/image_io.hpp"
 
 namespace arreg::session {
@@ -24,15 +25,6 @@ std::string poseJson(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
   s += "],\"t_mm\":[";
   for (int i = 0; i < 3; ++i) s += (i ? "," : "") + num(t[i], 6);
   return s + "]}";
-}
-
-sim::Pose toPose(const track::PoseQ32& p) {
-  sim::Pose out;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) out.R(i, j) = toDouble(p.R[std::size_t(i)][std::size_t(j)]);
-    out.t[i] = toDouble(p.tMm[std::size_t(i)]);
-  }
-  return out;
 }
 
 std::string strList(const std::vector<std::string>& v) {
@@ -77,7 +69,7 @@ bool OutputWriter::open(std::string& error) {
 
 std::vector<PosedModel> OutputWriter::posedModels(const app::FrameRecord& r) const {
   std::vector<PosedModel> v;
-  for (std::size_t i = 0; i < r.targetCount; ++i) v.push_back({r.targets[i].model, toPose(r.targets[i].filtered.pose)});
+  for (std::size_t i = 0; i < r.targetCount; ++i) v.push_back({r.targets[i].model, toSimPose(r.targets[i].filtered.pose)});
   return v;
 }
 
@@ -92,7 +84,7 @@ void OutputWriter::logLine(const app::FrameRecord& r, const FrameOutcome& fo, co
   int trueObject = -1;
   if (r.targetCount > 0) {
     const app::DrawnTarget& d = r.targets[0];
-    const sim::Pose est = toPose(d.filtered.pose);
+    const sim::Pose est = toSimPose(d.filtered.pose);
     s += ",\"pose\":" + poseJson(est.R, est.t);
     s.pop_back();
     s += ",\"raw_t_mm\":[" + num(toDouble(d.measured.tMm[0])) + "," + num(toDouble(d.measured.tMm[1])) + "," +
@@ -123,6 +115,15 @@ void OutputWriter::logLine(const app::FrameRecord& r, const FrameOutcome& fo, co
   } else {
     s += ",\"registration_error_px\":null,\"registration_error_max_px\":null";
   }
+  if (fo.havePredictionError) {
+    s += ",\"prediction_error_px\":{";
+    for (std::size_t k = 0; k < kPredictionCount; ++k)
+      s += std::string(k ? "," : "") + "\"" + predictionName(Prediction(k)) + "\":" + num(fo.predictionErrorPx[k]);
+    s += "}";
+  } else {
+    s += ",\"prediction_error_px\":null";
+  }
+  s += ",\"inertial\":" + std::string(r.targetCount > 0 && r.targets[0].inertial ? "true" : "false");
   s += ",\"imu_bytes\":" + std::to_string(r.imuBytes);
   // Real host timings last, so a determinism check can strip them: everything before is reproducible.
   s += ",\"stage_us\":{";

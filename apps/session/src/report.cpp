@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "session/outputs.hpp"
+#include "session/registration.hpp"
 
 namespace arreg::session {
 namespace {
@@ -155,7 +156,15 @@ bool writeSummaryJson(const std::string& path, const sim::Scenario& sc, const Se
     << ",\"last_A\":" << st.lastA << ",\"frames_B\":" << st.framesB << ",\"first_B\":" << st.firstB
     << ",\"last_B\":" << st.lastB << ",\"still_frames\":" << st.stillFrames << ",\"still_error_px\":{\"left\":"
     << d(st.stillError[0]) << ",\"right\":" << d(st.stillError[1]) << "},\"motion_error_px\":{\"left\":"
-    << d(st.motionError[0]) << ",\"right\":" << d(st.motionError[1]) << "},\"stage_us\":{";
+    << d(st.motionError[0]) << ",\"right\":" << d(st.motionError[1]) << "},\"prediction_error_px\":{";
+  for (int still = 1; still >= 0; --still) {
+    o << (still ? "\"still\":{" : ",\"motion\":{");
+    for (std::size_t k = 0; k < kPredictionCount; ++k)
+      o << (k ? "," : "") << "\"" << predictionName(Prediction(k)) << "\":"
+        << d(still ? st.stillPrediction[k] : st.motionPrediction[k]);
+    o << "}";
+  }
+  o << "},\"stage_us\":{";
   for (std::size_t k = 0; k < app::kStageCount; ++k) o << (k ? "," : "") << "\"" << app::stageName(app::Stage(k)) << "\":" << d(st.stageUs[k]);
   o << ",\"total\":" << d(st.totalUs) << "},\"tracking\":{\"hits\":" << st.trackingHits
     << ",\"seeded_hits\":" << st.seededHits

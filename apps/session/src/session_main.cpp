@@ -73,6 +73,9 @@ int main(int argc, char** argv) {
   std::printf("  motion error mean/p95/max left %.2f/%.2f/%.2f px, right %.2f/%.2f/%.2f px (n = %d)\n",
               s.motionError[0].mean, s.motionError[0].p95, s.motionError[0].max, s.motionError[1].mean,
               s.motionError[1].p95, s.motionError[1].max, s.motionError[0].n);
+  std::printf("  motion p95 by prediction, both eyes: none %.2f px, vision-only %.2f px, inertial %.2f px (n = %d)\n",
+              s.motionPrediction[0].p95, s.motionPrediction[1].p95, s.motionPrediction[2].p95,
+              s.motionPrediction[0].n);
   std::printf("  ROI tracking: %d frames tracked (%d by the seeded tier), %d fallbacks; detect (front end + target + "
               "pose) median %.0f us tracked, %.0f us full frame (this machine, all threads busy rendering)\n",
               s.trackingHits, s.seededHits, s.trackingFallbacks, s.trackedDetectUs.p50, s.fullDetectUs.p50);

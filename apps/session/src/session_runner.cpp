@@ -29,8 +29,42 @@ int objectFor(const sim::SessionModel& world, const std::string& id, double tS) 
 
 std::string patternId(const TargetModel& t, uint8_t index) { return std::string(t.patterns[index].id.data()); }
 
+/// The last two capture-time poses of each pattern, for the vision-only prediction.
+struct VisionTrack {
+  struct Entry {
+    int count = 0;
+    double prevS = 0, lastS = 0;
+    sim::Pose prev, last;
+  };
+  std::array<Entry, limits::kMaxPatterns> patterns;
+
+  /// Records the pose of `pattern` at tS and returns it continued to displayS at the last two poses' velocity
+  /// (the pose itself when the one before is missing or more than kMaxGapS older).
+  sim::Pose predict(std::size_t pattern, double tS, const sim::Pose& pose, double displayS) {
+    static constexpr double kMaxGapS = 0.1;
+    Entry& e = patterns[pattern];
+    e.prev = e.last;
+    e.prevS = e.lastS;
+    e.last = pose;
+    e.lastS = tS;
+    e.count = std::min(e.count + 1, 2);
+    if (e.count < 2 || tS - e.prevS > kMaxGapS) return pose;
+    return extrapolatePose(e.prev, e.prevS, e.last, e.lastS, displayS);
+  }
+};
+
+/// The three predictions' errors of one drawn target, added to acc (Prediction order, both eyes).
+void scorePredictions(const app::DrawnTarget& d, const FirmwareSetup& setup, const sim::Pose& truePose,
+                      const sim::Pose& vision, std::array<EyeError, kPredictionCount>& acc) {
+  const std::array<sim::Pose, kPredictionCount> shown = {toSimPose(d.filtered.pose), vision, toSimPose(d.drawn)};
+  for (std::size_t k = 0; k < kPredictionCount; ++k) {
+    accumulatePoseError(*d.model, d.eyes[0], setup.loop.stereo.left, shown[k], truePose, acc[k]);
+    accumulatePoseError(*d.model, d.eyes[1], setup.loop.stereo.right, shown[k], truePose, acc[k]);
+  }
+}
+
 FrameOutcome score(const app::FrameRecord& r, const sim::SessionModel& world, const FirmwareSetup& setup,
-                   const sim::FrameTruth& truth) {
+                   const sim::FrameTruth& truth, VisionTrack& visionTrack) {
   FrameOutcome fo;
   fo.frame = int(r.sequence);
   fo.tS = double(r.captureNs) * 1e-9;
@@ -49,6 +83,7 @@ FrameOutcome score(const app::FrameRecord& r, const sim::SessionModel& world, co
     if (truth.objects[i].fullyInView) fo.inView.push_back(world.scenario().objects[i].patternId);
   const double displayS = double(r.displayNs) * 1e-9;
   std::array<EyeError, 2> acc{};
+  std::array<EyeError, kPredictionCount> predicted{};
   for (std::size_t i = 0; i < r.targetCount; ++i) {
     const app::DrawnTarget& d = r.targets[i];
     const std::string id = patternId(setup.target, d.measured.patternIndex);
@@ -57,11 +92,21 @@ FrameOutcome score(const app::FrameRecord& r, const sim::SessionModel& world, co
       fo.filterSamples = d.filtered.samples;
     }
     const int obj = objectFor(world, id, displayS);
-    if (d.model == nullptr || obj < 0) continue;
+    if (d.model == nullptr || obj < 0) {
+      visionTrack.predict(d.measured.patternIndex, fo.tS, toSimPose(d.filtered.pose), displayS);  // history only
+      continue;
+    }
     const sim::Pose truePose = world.cameraFromObject(std::size_t(obj), displayS);
     accumulateEyeError(*d.model, d.eyes[0], setup.loop.stereo.left, truePose, acc[0]);
     accumulateEyeError(*d.model, d.eyes[1], setup.loop.stereo.right, truePose, acc[1]);
+    const sim::Pose vision = visionTrack.predict(d.measured.patternIndex, fo.tS, toSimPose(d.filtered.pose), displayS);
+    scorePredictions(d, setup, truePose, vision, predicted);
   }
+  fo.havePredictionError = predicted[0].vertices > 0;
+  fo.inertialDrawn = r.targetCount > 0;
+  for (std::size_t i = 0; i < r.targetCount; ++i) fo.inertialDrawn = fo.inertialDrawn && r.targets[i].inertial;
+  for (std::size_t k = 0; k < kPredictionCount; ++k)
+    fo.predictionErrorPx[k] = predicted[k].vertices > 0 ? predicted[k].meanPx() : std::nan("");
   fo.haveError = acc[0].vertices > 0 || acc[1].vertices > 0;
   for (int e = 0; e < 2; ++e) {
     fo.errorPx[std::size_t(e)] = acc[std::size_t(e)].vertices > 0 ? acc[std::size_t(e)].meanPx() : std::nan("");
@@ -96,6 +141,7 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
   SessionStats s;
   s.frames = int(frames.size());
   std::array<std::vector<double>, 2> still, motion;
+  std::array<std::vector<double>, kPredictionCount> stillPrediction, motionPrediction;
   std::array<std::vector<double>, app::kStageCount> stage;
   std::vector<double> total, trackedDetect, fullDetect;
   for (const FrameOutcome& f : frames) {
@@ -111,6 +157,9 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
     if (f.still) ++s.stillFrames;
     for (int e = 0; e < 2; ++e)
       if (f.haveError) (f.still ? still : motion)[std::size_t(e)].push_back(f.errorPx[std::size_t(e)]);
+    for (std::size_t k = 0; k < kPredictionCount; ++k)
+      if (f.havePredictionError)
+        (f.still ? stillPrediction : motionPrediction)[k].push_back(f.predictionErrorPx[k]);
     for (std::size_t k = 0; k < app::kStageCount; ++k) stage[k].push_back(f.stageUs[k]);
     total.push_back(f.totalUs);
     if (f.pattern == "A") {
@@ -127,6 +176,10 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
   for (int e = 0; e < 2; ++e) {
     s.stillError[std::size_t(e)] = distribution(still[std::size_t(e)]);
     s.motionError[std::size_t(e)] = distribution(motion[std::size_t(e)]);
+  }
+  for (std::size_t k = 0; k < kPredictionCount; ++k) {
+    s.stillPrediction[k] = distribution(stillPrediction[k]);
+    s.motionPrediction[k] = distribution(motionPrediction[k]);
   }
   for (std::size_t k = 0; k < app::kStageCount; ++k) s.stageUs[k] = distribution(stage[k]);
   s.totalUs = distribution(total);
@@ -161,6 +214,7 @@ bool runSession(const sim::Scenario& scenario, const SessionOptions& options, Se
   OutputWriter out(options, world, *setup);
   if (!out.open(error)) return false;
   result.frames.clear();
+  VisionTrack visionTrack;
   for (;;) {
     if (options.beforeStep) options.beforeStep();
     const Status<app::FrameLoopError> s = loop.step();
@@ -172,7 +226,7 @@ bool runSession(const sim::Scenario& scenario, const SessionOptions& options, Se
     }
     const app::FrameRecord& r = loop.last();
     const sim::FrameTruth truth = world.truthAt(double(r.captureNs) * 1e-9, double(r.displayNs) * 1e-9);
-    result.frames.push_back(score(r, world, *setup, truth));
+    result.frames.push_back(score(r, world, *setup, truth, visionTrack));
     if (!out.frame(r, result.frames.back(), truth, error)) return false;
   }
   loop.shutdown();

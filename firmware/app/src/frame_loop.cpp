@@ -69,6 +69,11 @@ Status<FrameLoopError> FrameLoop::init(hal::Platform& platform, const FrameLoopC
   framesSinceFullSearch_ = 0;
   record_.trackingHits = record_.trackingFallbacks = 0;
   if (!imuParser_.init(config.imu)) return FrameLoopError::kBadConfig;
+  imuClock_.configure(config.imuLinkDelayNs);
+  gyro_.configure(config.gyro);
+  history_ = {};
+  record_.predictionGaps = 0;
+  record_.lastGap = fusion::GyroGap::kNone;
   imuOverruns_ = 0;
   if (!platform.display.open() || !platform.statusLed.open() || !platform.cameraTrigger.open() ||
       !platform.imu.open() || !platform.camera.start())
@@ -107,6 +112,7 @@ Status<FrameLoopError> FrameLoop::step() {
   record_.sequence = frame.value().sequence;
   record_.captureNs = frame.value().captureNs;
   record_.displayNs = record_.captureNs + config_.displayLatencyNs;
+  drainImu();  // the gyro up to this capture, for the prediction to display time
   mark(Stage::kCapture, t);
   const bool hit = config_.roiTracking && trackStep(frame.value(), t);
   if (!hit) fullStep(frame.value(), t);
@@ -115,13 +121,13 @@ Status<FrameLoopError> FrameLoop::step() {
   p.camera.release(frame.value());  // the pixels are not needed past the front end
   observeTargets();
   track();
+  predict();
   updateStatus();
   mark(Stage::kTrack, t);
   draw();
   mark(Stage::kOverlay, t);
   const Status<hal::DisplayError> shown = p.display.present();
   setLine(p.statusLed, record_.ledHigh);
-  drainImu();
   mark(Stage::kPresent, t);
   record_.totalUs = uint32_t((t - start + 500) / 1000);
   if (!shown) return FrameLoopError::kDisplay;
@@ -303,7 +309,7 @@ void FrameLoop::draw() {
       overlay::ProjectedOverlay& out = d.eyes[std::size_t(e)];
       out.clear();
       if (d.model == nullptr) continue;
-      if (!project_.run(*d.model, toOverlay(d.filtered.pose), cal, out)) continue;
+      if (!project_.run(*d.model, toOverlay(d.drawn), cal, out)) continue;
       if (!raster_.run(out, back)) ++record_.faults.raster;  // ProjectStage clips: a refusal is a fault, counted
     }
   }
@@ -319,7 +325,9 @@ void FrameLoop::drainImu() {
     if (n && n.value() > 0) {
       record_.imuBytes += uint32_t(n.value());
       // kOutputFull: samples past kMaxImuSamplesPerRead are dropped (the parser counts them in samplesDropped)
+      const std::size_t before = imuSamples_.size();
       if (!imuParser_.feed(imuBuffer_.data(), n.value(), arrivalNs, imuSamples_)) ++record_.faults.imuOutputFull;
+      for (std::size_t i = before; i < imuSamples_.size(); ++i) addGyroSample(imuSamples_[i]);
     }
     // The link counts lost bytes once it has handed out everything before them (hal/imu_link.hpp): the message in
     // progress cannot be completed.
@@ -329,6 +337,62 @@ void FrameLoop::drainImu() {
     if (!n || n.value() == 0) break;
   }
   record_.imuSamples = uint32_t(imuSamples_.size());
+  record_.gyroRejected = gyro_.rejected();
+}
+
+void FrameLoop::addGyroSample(const imu::ImuSample& s) {
+  gyro_.add(imuClock_.sampleTimeNs(s), s.rateRadPerS);
+}
+
+namespace {
+
+fusion::Vec3<Q32> times(const fusion::Mat3<Q32>& m, const std::array<Q32, 3>& v) {
+  fusion::Vec3<Q32> r;
+  for (std::size_t i = 0; i < 3; ++i) r[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
+  return r;
+}
+
+}  // namespace
+
+/// Each drawn pose carried from capture to display time. The object is still in the world and the camera turns as
+/// the gyro says; the camera's own travel comes from the vision track: the last two poses, the older one turned
+/// by the gyro's rotation between their captures, differ by the travel of one frame interval, continued to the
+/// display time. Without gyro data for a span the pose measured at capture is drawn, and counted.
+void FrameLoop::predict() {
+  for (std::size_t i = 0; i < record_.targetCount; ++i) {
+    DrawnTarget& d = record_.targets[i];
+    PoseHistory& h = history_[d.measured.patternIndex];
+    const PoseHistory before = h;
+    h = PoseHistory{true, record_.captureNs, d.filtered.pose};
+    d.drawn = d.filtered.pose;
+    d.inertial = false;
+    if (!config_.inertialPrediction) continue;
+    fusion::Mat3<Q32> ahead;
+    const fusion::GyroGap gap = gyro_.motion(record_.captureNs, record_.displayNs, ahead);
+    if (gap != fusion::GyroGap::kNone) {
+      ++record_.predictionGaps;
+      record_.lastGap = gap;
+      continue;
+    }
+    std::array<Q32, 3> t = d.filtered.pose.tMm;
+    fusion::Mat3<Q32> since;
+    const uint64_t intervalNs = record_.captureNs - before.captureNs;
+    if (before.valid && intervalNs > 0 && intervalNs <= kMaxTravelIntervalNs &&
+        gyro_.motion(before.captureNs, record_.captureNs, since) == fusion::GyroGap::kNone) {
+      const fusion::Vec3<Q32> carried = times(since, before.pose.tMm);  // where the old position would be now
+      const Q32 k = Q32(int(record_.displayNs - record_.captureNs)) / Q32(int(intervalNs));
+      for (std::size_t j = 0; j < 3; ++j) t[j] = t[j] + (t[j] - carried[j]) * k;
+    }
+    for (std::size_t r = 0; r < 3; ++r) {
+      for (std::size_t c = 0; c < 3; ++c) {
+        const std::array<Q32, 3> column = {d.filtered.pose.R[0][c], d.filtered.pose.R[1][c], d.filtered.pose.R[2][c]};
+        d.drawn.R[r][c] = times(ahead, column)[r];
+      }
+    }
+    const fusion::Vec3<Q32> moved = times(ahead, t);
+    d.drawn.tMm = {moved[0], moved[1], moved[2]};
+    d.inertial = true;
+  }
 }
 
 void FrameLoop::shutdown() {

@@ -9,6 +9,7 @@
 #include "overlay/model.hpp"
 #include "overlay/project_stage.hpp"
 #include "sim/pose.hpp"
+#include "track/pose_filter.hpp"
 
 namespace arreg::session {
 
@@ -27,5 +28,24 @@ bool trueDisplayPx(const overlay::EyeCalibration& eye, const sim::Pose& truth, c
 /// Adds the errors of every drawn vertex of `drawn` (projected from `model`) that lies inside the display.
 void accumulateEyeError(const overlay::OverlayModel& model, const overlay::ProjectedOverlay& drawn,
                         const overlay::EyeCalibration& eye, const sim::Pose& truth, EyeError& acc);
+
+/// The predictions scored side by side on every frame (the frame loop draws one of them): the pose measured at
+/// capture (none), that pose continued at the constant velocity of the last two (vision), and the gyro's
+/// prediction the frame loop drew (inertial).
+enum class Prediction : uint8_t { kNone, kVision, kInertial };
+inline constexpr std::size_t kPredictionCount = 3;
+/// "none", "vision", "inertial".
+const char* predictionName(Prediction p);
+
+sim::Pose toSimPose(const track::PoseQ32& p);
+
+/// Adds the error of `shown` against `truth` at every vertex of `drawn` that lies on the display (the vertices the
+/// firmware drew), both projected in double, so the three predictions are scored on the same points.
+void accumulatePoseError(const overlay::OverlayModel& model, const overlay::ProjectedOverlay& drawn,
+                         const overlay::EyeCalibration& eye, const sim::Pose& shown, const sim::Pose& truth,
+                         EyeError& acc);
+
+/// The pose `last` (at lastS) continued to tS at the constant rotation rate and velocity from `prev` (at prevS).
+sim::Pose extrapolatePose(const sim::Pose& prev, double prevS, const sim::Pose& last, double lastS, double tS);
 
 }  // namespace arreg::session

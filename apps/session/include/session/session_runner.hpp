@@ -41,6 +41,10 @@ struct FrameOutcome {
   bool haveError = false;               ///< registration error computed (something drawn on a display)
   std::array<double, 2> errorPx{};      ///< mean over drawn vertices, [left, right]
   std::array<double, 2> errorMaxPx{};
+  /// The three predictions' errors (registration.hpp, Prediction order), mean over both eyes' drawn vertices.
+  bool havePredictionError = false;
+  bool inertialDrawn = false;  ///< every drawn target was drawn with the gyro's prediction
+  std::array<double, 3> predictionErrorPx{};
   std::array<uint32_t, app::kStageCount> stageUs{};
   uint32_t totalUs = 0;
   uint32_t filterSamples = 0;
@@ -69,6 +73,8 @@ struct SessionStats {
   int stillFrames = 0;
   std::array<Distribution, 2> stillError;   ///< per eye, frames with still && haveError
   std::array<Distribution, 2> motionError;  ///< per eye, frames with !still && haveError
+  /// Per prediction (registration.hpp), both eyes: still and moving frames.
+  std::array<Distribution, 3> stillPrediction, motionPrediction;
   std::array<Distribution, app::kStageCount> stageUs;
   Distribution totalUs;
   int firstA = -1, lastA = -1, firstB = -1, lastB = -1;  ///< frames where pattern A / B was drawn

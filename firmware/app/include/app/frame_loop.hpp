@@ -22,8 +22,9 @@
 /// Camera trigger line: high from the request of a frame until it arrives (a scope shows capture wait per frame).
 ///
 /// Display time = captureNs + displayLatencyNs (default one 60 Hz frame period, 16.67 ms: the image is presented
-/// at the next refresh after processing). It is recorded per frame; the pose shown is the one measured at capture
-/// (no prediction yet), so motion shows up as registration error of about head speed x latency.
+/// at the next refresh after processing; the latency is a configuration value per display, and includes the
+/// processing). With inertialPrediction on (the default) each pose is drawn where the gyro says it will be then
+/// (fusion/gyro_predictor.hpp), so head rotation no longer shows up as registration error of head speed x latency.
 ///
 /// Lifecycle: the object holds every buffer (front-end workspace ~4.5 MB, projected overlays): make it static.
 /// init() opens the devices and starts the camera; then step() once per frame; shutdown() stops the devices.
@@ -38,6 +39,8 @@
 #include "core/static_vector.hpp"
 #include "frontend/front_end.hpp"
 #include "frontend/roi_front_end.hpp"
+#include "fusion/gyro_predictor.hpp"
+#include "fusion/imu_clock.hpp"
 #include "hal/platform.hpp"
 #include "imu/imu_parser.hpp"
 #include "overlay/eye.hpp"
@@ -82,7 +85,11 @@ struct FrameFaults {
 /// One target shown this frame.
 struct DrawnTarget {
   pose::TargetPose measured;               ///< the pose stage's output
-  track::PoseFilterOutput filtered;        ///< what is drawn
+  track::PoseFilterOutput filtered;        ///< the pose at capture time (still-frame averaged)
+  /// What is drawn: `filtered.pose` carried to display time by the gyro (FrameLoopConfig::inertialPrediction),
+  /// or `filtered.pose` itself when the gyro cannot say (then `inertial` is false).
+  track::PoseQ32 drawn;
+  bool inertial = false;
   const overlay::OverlayModel* model = nullptr;  ///< nullptr: no overlay for this pattern (nothing drawn)
   std::array<overlay::ProjectedOverlay, 2> eyes;  ///< [hal::Eye] projected segments and vertex positions
 };
@@ -102,6 +109,11 @@ struct FrameRecord {
   uint32_t overlayCappedSegments = 0;  ///< segments not drawn: limits::kMaxRasterColumnsPerEye spent (both eyes)
   uint32_t imuBytes = 0;
   uint32_t imuSamples = 0;  ///< Xbus MTData2 samples decoded this frame (FrameLoop::imuSamples())
+  /// Targets drawn this frame without the inertial prediction although it is on, and why the gyro could not say
+  /// (the last reason seen); gyro samples refused as out of order, since init.
+  uint32_t predictionGaps = 0;
+  fusion::GyroGap lastGap = fusion::GyroGap::kNone;
+  uint32_t gyroRejected = 0;
   uint64_t frameHash = 0;   ///< FNV-1a 64 of the frame's luma (app/pose_line.hpp), when FrameLoopConfig::hashFrames
   /// targets[0 .. targetCount): DrawnTarget holds fixed-capacity vectors and is not copied, so a plain array.
   std::array<DrawnTarget, limits::kMaxDrawnTargets> targets;
@@ -157,6 +169,13 @@ struct FrameLoopConfig {
   track::RoiPredictorParams roi;
   /// What the IMU sends (Xsens MTData2 items); the parser's length table is built from it at init.
   imu::XbusOutputConfig imu;
+  /// Draw each pose predicted to display time by the gyro (fusion/gyro_predictor.hpp); off: the pose measured at
+  /// capture is drawn.
+  bool inertialPrediction = true;
+  /// The gyro's mounting and bias learning (camera-IMU rotation, still threshold).
+  fusion::GyroParams<Q32> gyro;
+  /// Transfer delay of one IMU message from the sensor to the driver, ns (fusion/imu_clock.hpp).
+  uint64_t imuLinkDelayNs = 0;
   /// Hash each frame's luma into FrameRecord::frameHash (the board program's pose line; ~1 ns per pixel).
   bool hashFrames = false;
 };
@@ -211,6 +230,8 @@ class FrameLoop {
   void draw();
   void updateStatus();
   void drainImu();
+  void predict();
+  void addGyroSample(const imu::ImuSample& s);
 
   hal::Platform* platform_ = nullptr;
   FrameLoopConfig config_;
@@ -238,6 +259,17 @@ class FrameLoop {
   uint64_t lastRegisteredNs_ = 0;
   std::array<uint8_t, limits::kImuReadChunkBytes> imuBuffer_{};
   imu::ImuParser imuParser_;
+  fusion::ImuClock imuClock_;
+  fusion::GyroPredictor<Q32> gyro_;
+  /// The last drawn capture-time pose of each pattern: the vision track the camera's travel is taken from.
+  struct PoseHistory {
+    bool valid = false;
+    uint64_t captureNs = 0;
+    track::PoseQ32 pose;
+  };
+  std::array<PoseHistory, limits::kMaxPatterns> history_{};
+  /// An older pose than this (6 frames at 60 Hz) says nothing about the camera's travel now.
+  static constexpr uint64_t kMaxTravelIntervalNs = 100000000;
   StaticVector<imu::ImuSample, limits::kMaxImuSamplesPerRead> imuSamples_;
   uint32_t imuOverruns_ = 0;  ///< the link's overrun count at the last drain: a change means bytes were lost
 };

@@ -215,6 +215,10 @@ inline constexpr std::size_t kXbusMaxFrameBytes = kXbusMaxPayloadBytes + 5;
 /// ImuSample capacity of one frame-loop read: 100 Hz output (MTi 1-series inertial rate used here) over a worst-case
 /// 100 ms loop stall is 10 messages; 32 leaves room for 1 kHz high-rate output at a 30 ms loop.
 inline constexpr std::size_t kMaxImuSamplesPerRead = 32;
+/// Gyro samples the inertial prediction keeps (fusion/gyro_predictor.hpp): it needs the samples from a capture to
+/// the newest one, at most the display latency plus a frame (~50 ms); 64 hold 0.64 s at the simulated 100 Hz and
+/// 64 ms at the device's fastest 1 kHz output.
+inline constexpr std::size_t kGyroHistory = 64;
 
 // ---- ROI tracking (firmware/track) ---------------------------------------------------------------------------
 /// Patterns tracked at once in the windows: the paper's scene shows at most two objects together (cover A and

@@ -1,0 +1,160 @@
+#pragma once
+/// @file gyro_predictor_impl.hpp
+/// GyroPredictor's member definitions, for its instantiations (src/gyro_predictor.cpp: Q32; tests: double).
+#include <algorithm>
+#include <cmath>  // std::sqrt for the reference scalar; Fixed<> brings its own by ADL
+
+#include "fusion/gyro_predictor.hpp"
+
+namespace arreg::fusion {
+namespace detail {
+
+template <typename S>
+Vec3<S> add(const Vec3<S>& a, const Vec3<S>& b) {
+  return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
+}
+
+template <typename S>
+Vec3<S> sub(const Vec3<S>& a, const Vec3<S>& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+
+template <typename S>
+Vec3<S> scaled(const Vec3<S>& a, S k) {
+  return {a[0] * k, a[1] * k, a[2] * k};
+}
+
+template <typename S>
+Vec3<S> times(const Mat3<S>& m, const Vec3<S>& v) {
+  Vec3<S> r;
+  for (std::size_t i = 0; i < 3; ++i) r[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
+  return r;
+}
+
+template <typename S>
+S absOf(S v) {
+  using std::abs;
+  return abs(v);
+}
+
+template <typename S>
+S sqrtOf(S v) {
+  using std::sqrt;
+  return sqrt(v);
+}
+
+/// Nanoseconds as seconds in S (n < 2^31).
+template <typename S>
+S seconds(int64_t ns) {
+  return S(int(ns)) / S(1000000000);
+}
+
+template <typename S>
+struct Quat {
+  S w = S(1), x = S(0), y = S(0), z = S(0);
+};
+
+/// q * exp(theta / 2) for a small rotation vector theta (rad): the series to third order, whose error
+/// (|theta|^5 / 3840) stays below 1e-9 for the 0.1 rad a stretch turns at 600 deg/s over 10 ms.
+template <typename S>
+Quat<S> turned(const Quat<S>& q, const Vec3<S>& theta) {
+  const S t2 = theta[0] * theta[0] + theta[1] * theta[1] + theta[2] * theta[2];
+  const S dw = S(1) - t2 / S(8);
+  const Vec3<S> d = scaled(theta, S(1) / S(2) - t2 / S(48));
+  return {q.w * dw - q.x * d[0] - q.y * d[1] - q.z * d[2], q.w * d[0] + q.x * dw + q.y * d[2] - q.z * d[1],
+          q.w * d[1] - q.x * d[2] + q.y * dw + q.z * d[0], q.w * d[2] + q.x * d[1] - q.y * d[0] + q.z * dw};
+}
+
+/// The transpose of q's rotation matrix (q normalised first): the inverse rotation.
+template <typename S>
+Mat3<S> inverseMatrixOf(Quat<S> q) {
+  const S n = sqrtOf(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+  q = {q.w / n, q.x / n, q.y / n, q.z / n};
+  const S two(2);
+  return {{{S(1) - two * (q.y * q.y + q.z * q.z), two * (q.x * q.y + q.w * q.z), two * (q.x * q.z - q.w * q.y)},
+           {two * (q.x * q.y - q.w * q.z), S(1) - two * (q.x * q.x + q.z * q.z), two * (q.y * q.z + q.w * q.x)},
+           {two * (q.x * q.z + q.w * q.y), two * (q.y * q.z - q.w * q.x), S(1) - two * (q.x * q.x + q.y * q.y)}}};
+}
+
+}  // namespace detail
+
+template <typename S>
+void GyroPredictor<S>::add(uint64_t timeNs, const Vec3<S>& rateImu) {
+  if (count_ > 0 && timeNs <= at(count_ - 1).tNs) {
+    ++rejected_;
+    return;
+  }
+  if (count_ > 0 && timeNs - at(count_ - 1).tNs > params_.maxGapNs) count_ = 0;  // a gap: the old rates say nothing
+  const Vec3<S> rate = detail::times(params_.cameraFromImu, rateImu);
+  learnBias(rate);
+  ring_[head_] = Sample{timeNs, rate};
+  head_ = (head_ + 1) % kCapacity;
+  if (count_ < kCapacity) ++count_;
+}
+
+template <typename S>
+void GyroPredictor<S>::learnBias(const Vec3<S>& rate) {
+  const S limit = params_.stillRateRadPerS;
+  const bool still =
+      detail::absOf(rate[0]) < limit && detail::absOf(rate[1]) < limit && detail::absOf(rate[2]) < limit;
+  stillRun_ = still ? stillRun_ + 1 : 0;
+  if (stillRun_ < params_.stillSamples) return;
+  const S step = S(1) / S(1 << params_.biasShift);
+  bias_ = detail::add(bias_, detail::scaled(detail::sub(rate, bias_), step));
+}
+
+/// Every bias-corrected rate from the sample before `t0Ns` to the newest is inside the dead band.
+template <typename S>
+bool GyroPredictor<S>::still(uint64_t t0Ns) const {
+  const S band = params_.deadbandRadPerS;
+  for (std::size_t i = count_; i-- > 0;) {
+    const Vec3<S> r = detail::sub(at(i).rate, bias_);
+    if (!(detail::absOf(r[0]) < band && detail::absOf(r[1]) < band && detail::absOf(r[2]) < band)) return false;
+    if (at(i).tNs <= t0Ns) break;
+  }
+  return true;
+}
+
+/// The bias-corrected rate at tNs (>= the oldest sample): interpolated between the samples around it, or
+/// extrapolated along the newest two.
+template <typename S>
+Vec3<S> GyroPredictor<S>::rateAt(uint64_t tNs) const {
+  std::size_t i = 1;
+  while (i + 1 < count_ && at(i).tNs < tNs) ++i;
+  // past the newest sample: the slope over the last kSlopeSamples stretches, a noise the single last difference
+  // would amplify by the horizon over one sample period
+  const bool ahead = tNs > at(count_ - 1).tNs;
+  const Sample& a = at(ahead ? count_ - 1 - std::min<std::size_t>(kSlopeSpan, count_ - 1) : i - 1);
+  const Sample& b = at(i);
+  const S u = S(int(int64_t(tNs) - int64_t(a.tNs))) / S(int(b.tNs - a.tNs));
+  return detail::sub(detail::add(a.rate, detail::scaled(detail::sub(b.rate, a.rate), u)), bias_);
+}
+
+template <typename S>
+GyroGap GyroPredictor<S>::motion(uint64_t t0Ns, uint64_t t1Ns, Mat3<S>& M) const {
+  M = identity3<S>();
+  if (count_ < 2) return GyroGap::kTooFewSamples;
+  if (t0Ns < at(0).tNs) return GyroGap::kBeforeHistory;
+  const uint64_t newest = at(count_ - 1).tNs;
+  if (t1Ns > newest + params_.maxExtrapolationNs || t0Ns > newest + params_.maxExtrapolationNs)
+    return GyroGap::kTooFarAhead;
+  if (still(t0Ns)) return GyroGap::kNone;  // the identity: below the dead band the gyro shows only its noise
+  detail::Quat<S> q;
+  uint64_t a = t0Ns;
+  Vec3<S> rateA = rateAt(a);
+  // stretches end at every sample time inside (t0, t1) and at t1: the rate is linear inside each
+  for (std::size_t i = 0; i <= count_ && a < t1Ns; ++i) {
+    const uint64_t b = i < count_ && at(i).tNs < t1Ns ? at(i).tNs : t1Ns;
+    if (b <= a) continue;
+    const Vec3<S> rateB = rateAt(b);
+    const Vec3<S> theta = detail::scaled(detail::add(rateA, rateB), detail::seconds<S>(int64_t(b - a)) / S(2));
+    q = detail::turned(q, theta);
+    a = b;
+    rateA = rateB;
+  }
+  // the camera turned by q; a world-fixed point turns the other way in camera coordinates
+  M = detail::inverseMatrixOf(q);
+  return GyroGap::kNone;
+}
+
+}  // namespace arreg::fusion
