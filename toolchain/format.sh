@@ -3,7 +3,8 @@
 # Usage: toolchain/format.sh [--check] [FILE...]
 #   --check  change nothing: list the files that are not formatted and exit 1 if there is any.
 #   FILE...  only these files (default: every tracked *.cpp, *.hpp, *.h, *.cc).
-# The style is tuned for clang-format 14 (Debian 12); another version may format some lines differently.
+# ARREG_CLANG_FORMAT: the clang-format binary. The style is tuned for clang-format 14 (Debian 12); another
+# version may format some lines differently.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -11,7 +12,7 @@ check=0
 if [ "${1:-}" = "--check" ]; then check=1; shift; fi
 case "${1:-}" in -*) echo "usage: $0 [--check] [FILE...]" >&2; exit 2 ;; esac
 
-fmt=$(command -v clang-format-14 || command -v clang-format || true)
+fmt=${ARREG_CLANG_FORMAT:-$(command -v clang-format-14 || command -v clang-format || true)}
 if [ -z "$fmt" ]; then
   echo "format.sh: clang-format not found (Debian package clang-format)" >&2
   exit 2

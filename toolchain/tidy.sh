@@ -3,7 +3,7 @@
 # BUILD_DIR/compile_commands.json (a GCC host build: the top-level CMakeLists exports it).
 # Usage: toolchain/tidy.sh BUILD_DIR [DIR...]   (DIRs relative to the repository root; default: firmware hal io)
 # Exit 0 when every file passes, 1 when a check fails or a file does not parse, 2 on a usage error.
-# ARREG_TIDY_JOBS: files checked in parallel (default 2).
+# ARREG_TIDY_JOBS: files checked in parallel (default 2); ARREG_CLANG_TIDY: the clang-tidy binary.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -17,7 +17,7 @@ dirs=("$@")
 [ ${#dirs[@]} -gt 0 ] || dirs=(firmware hal io)
 jobs=${ARREG_TIDY_JOBS:-2}
 
-tidy=$(command -v clang-tidy-14 || command -v clang-tidy || true)
+tidy=${ARREG_CLANG_TIDY:-$(command -v clang-tidy-14 || command -v clang-tidy || true)}
 if [ -z "$tidy" ]; then
   echo "tidy.sh: clang-tidy not found (Debian package clang-tidy)" >&2
   exit 2
