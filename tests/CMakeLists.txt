@@ -1,4 +1,4 @@
-# GoogleTest + CTest. Labels: unit, property, golden, timing, hil, fuzz.
+# GoogleTest + CTest. Labels: unit, property, golden, timing, hil, fuzz, lint.
 # GoogleTest is built from Debian's source package (googletest) so host, sanitizer and board builds all get one
 # compiled with their own compiler and flags.
 set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
@@ -27,6 +27,9 @@ endfunction()
 add_test(NAME layering.firmware_includes
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)
 set_tests_properties(layering.firmware_includes PROPERTIES LABELS unit)
+
+# clang-format and clang-tidy over the tree (host build only; tests/lint/CMakeLists.txt).
+add_subdirectory(lint)
 
 foreach(dir unit property golden timing hil fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
