@@ -10,6 +10,7 @@ export ARREG_ROOT
 ARREG_PACKAGES_HOST=(build-essential cmake ninja-build pkg-config python3 ca-certificates
   libeigen3-dev libgpiod-dev libpng-dev zlib1g-dev googletest libgtest-dev libbenchmark-dev
   libgif-dev valgrind
+  clang-format clang-tidy   # tests/lint; clang-tidy-14 pulls libclang-common-14-dev (clang's immintrin.h etc.)
   qemu-system-x86 qemu-system-arm busybox-static)   # HIL tests (tests/hil): TCG VMs; busybox for guests + depmod
 ARREG_PACKAGES_BOARD=(g++-aarch64-linux-gnu qemu-user libgpiod-dev:arm64 libpng-dev:arm64 zlib1g-dev:arm64)
 # Benchmark-only and optional: the build and the tests do not need them (CMake skips what uses them when absent).

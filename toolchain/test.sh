@@ -15,6 +15,7 @@ status=0
 # instrumented binary's instructions, not the firmware's). Nor the arm64 HIL VMs: they boot the board build's
 # package, the same bytes the host run's arm64 VMs boot, so under host-asan they repeated ~4 minutes of work; the
 # x86 VMs run the sanitizer build's own arreg-fw and stay.
+# The lint tests (clang-format, clang-tidy: tests/lint) exist in the host build only, so they run once.
 log "ctest: host"
 ctest --preset host -j "$(nproc)" || status=1
 log "ctest: host-asan (all but golden, timing and the arm64 HIL VMs)"
