@@ -46,7 +46,7 @@ if [ -n "$bad" ]; then
   printf '%s\n' "$bad"
   exit 1
 fi
-if [ $status -ne 0 ]; then  # clang-format failed otherwise (a missing file, a bad .clang-format)
+if [ "$status" -ne 0 ]; then  # clang-format failed otherwise (a missing file, a bad .clang-format)
   printf '%s\n' "$out" >&2
   exit 2
 fi

@@ -44,7 +44,8 @@ for e in json.load(open(src)):
     args = [a for a in args if a != "-Werror" and not a.startswith(gcc_only)]
     kept.append({"directory": e["directory"], "file": path, "arguments": args})
 if not kept:
-    sys.exit("tidy.sh: no translation unit of %s in %s" % (" ".join(dirs), src))
+    print("tidy.sh: no translation unit of %s in %s" % (" ".join(dirs), src), file=sys.stderr)
+    sys.exit(2)
 json.dump(kept, open(dst, "w"), indent=1)
 open(os.path.join(os.path.dirname(dst), "files"), "w").write("".join(e["file"] + "\n" for e in kept))
 print("tidy.sh: %d translation units of %s" % (len(kept), " ".join(dirs)), file=sys.stderr)
