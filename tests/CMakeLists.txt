@@ -1,4 +1,4 @@
-# GoogleTest + CTest. Labels: unit, property, golden, timing, hil, fuzz.
+# GoogleTest + CTest. Labels: unit, property, golden, timing, hil, fuzz, lint.
 # GoogleTest is built from Debian's source package (googletest) so host, sanitizer and board builds all get one
 # compiled with their own compiler and flags.
 set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
@@ -51,6 +51,9 @@ set_tests_properties(hygiene.process_words hygiene.process_words_catches hygiene
 # hal/linux against real drivers, a guest-side program for the VMs (hil.x86_device runs it; it is no ctest of its
 # own: the build host has none of its devices). Before hil/, which names its target.
 add_subdirectory(device)
+
+# clang-format and clang-tidy over the tree (host build only; tests/lint/CMakeLists.txt).
+add_subdirectory(lint)
 
 foreach(dir unit property golden timing hil fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
