@@ -21,7 +21,7 @@ fi
 files=()
 if [ $# -gt 0 ]; then
   files=("$@")
-elif git -C "$ROOT" rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+elif git -C "$ROOT" rev-parse --git-dir >/dev/null 2>&1; then
   mapfile -t files < <(git -C "$ROOT" ls-files -- '*.cpp' '*.hpp' '*.h' '*.cc' | sed "s|^|$ROOT/|")
 else  # an exported source tree: every C++ file but the build and output folders
   mapfile -t files < <(find "$ROOT" \( -path "$ROOT/build" -o -path "$ROOT/out" -o -path "$ROOT/.*" \) -prune -o \

@@ -25,8 +25,7 @@ Status<ConfigError> readCcc(Reader& r, const KeyPath& root, CccGeometry& out) {
   return Status<ConfigError>::ok();
 }
 
-Status<ConfigError> readPattern(Reader& r, Index p, const KeyPath& path, const TargetModel& sofar,
-                                PatternModel& out) {
+Status<ConfigError> readPattern(Reader& r, Index p, const KeyPath& path, const TargetModel& sofar, PatternModel& out) {
   if (auto s = r.expectType(p, JsonType::kObject, path); !s) return s;
   Index id = kNone, pts = kNone;
   if (auto s = r.member(p, path, "id", JsonType::kString, true, id); !s) return s;
@@ -144,8 +143,7 @@ Status<ConfigError> parseTargetJson(const char* name, const char* text, std::siz
   return readTarget(r, out);
 }
 
-Status<ConfigError> readCameraFile(const char* path, CameraIntrinsics& out, ConfigScratch& scratch,
-                                   ErrorText& msg) {
+Status<ConfigError> readCameraFile(const char* path, CameraIntrinsics& out, ConfigScratch& scratch, ErrorText& msg) {
   std::size_t length = 0;
   if (auto s = readText(path, scratch, length, msg); !s) return s;
   return parseCameraJson(path, scratch.text.data(), length, out, scratch, msg);

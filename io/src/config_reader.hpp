@@ -23,8 +23,7 @@ struct KeyPath {
   KeyPath() = default;
   KeyPath(const KeyPath& parent, const char* key) {
     // Truncation is acceptable for a message; using the result keeps -Wformat-truncation quiet about it.
-    if (std::snprintf(text.data(), text.size(), parent.text[0] != '\0' ? "%s.%s" : "%s%s", parent.text.data(),
-                      key) < 0)
+    if (std::snprintf(text.data(), text.size(), parent.text[0] != '\0' ? "%s.%s" : "%s%s", parent.text.data(), key) < 0)
       text[0] = '\0';
   }
   KeyPath(const KeyPath& parent, uint32_t index) {
@@ -80,8 +79,8 @@ class Reader {
 
   Status<ConfigError> positive(Index obj, const KeyPath& objPath, const char* key, Q32& out) {
     if (auto s = number(obj, objPath, key, true, out); !s) return s;
-    if (out.raw() <= 0) return failWithValue(ConfigError::kInvalidValue, doc_.find(obj, key), KeyPath(objPath, key),
-                                             "must be positive");
+    if (out.raw() <= 0)
+      return failWithValue(ConfigError::kInvalidValue, doc_.find(obj, key), KeyPath(objPath, key), "must be positive");
     return Status<ConfigError>::ok();
   }
 
@@ -90,12 +89,12 @@ class Reader {
     Q32 v;
     if (auto s = number(obj, objPath, key, true, v); !s) return s;
     const Index i = doc_.find(obj, key);
-    if ((v.raw() & kFracMask) != 0) return failWithValue(ConfigError::kWrongType, i, KeyPath(objPath, key),
-                                                         "expected an integer");
+    if ((v.raw() & kFracMask) != 0)
+      return failWithValue(ConfigError::kWrongType, i, KeyPath(objPath, key), "expected an integer");
     std::array<char, 64> p{};
     std::snprintf(p.data(), p.size(), "must be between 1 and %d", max);
-    if (v.raw() <= 0 || v.floorToInt() > max) return failWithValue(ConfigError::kInvalidValue, i,
-                                                                   KeyPath(objPath, key), p.data());
+    if (v.raw() <= 0 || v.floorToInt() > max)
+      return failWithValue(ConfigError::kInvalidValue, i, KeyPath(objPath, key), p.data());
     out = int(v.floorToInt());
     return Status<ConfigError>::ok();
   }
@@ -121,7 +120,7 @@ class Reader {
 };
 
 inline Status<ConfigError> parseDocument(const char* name, const char* text, std::size_t length, ConfigScratch& scratch,
-                                  ErrorText& msg) {
+                                         ErrorText& msg) {
   if (scratch.doc.parse(text, length)) return Status<ConfigError>::ok();
   msg.set("%s: byte %zu: invalid JSON: %s", name, scratch.doc.errorOffset(), scratch.doc.errorWhat());
   return ConfigError::kSyntax;

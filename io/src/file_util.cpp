@@ -64,8 +64,7 @@ Status<FileError> readWholeFile(const char* path, char* buf, std::size_t capacit
   uint64_t size = 0;
   if (const auto s = openRegularFile(path, file, size, msg); !s) return s;
   if (size > capacity) {
-    msg.set("%s: file is %llu bytes, larger than the %zu bytes allowed", path, (unsigned long long)size,
-            capacity);
+    msg.set("%s: file is %llu bytes, larger than the %zu bytes allowed", path, (unsigned long long)size, capacity);
     return FileError::kTooLarge;
   }
   length = std::fread(buf, 1, capacity, file.get());

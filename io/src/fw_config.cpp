@@ -8,14 +8,14 @@ namespace arreg::io {
 namespace {
 
 using hal::BoardSpec;
-using hal::kMaxCameraBuffers;
-using hal::kSerialBauds;
 using hal::CameraFormatChoice;
 using hal::CameraSpec;
 using hal::DisplayLayout;
 using hal::DisplaySpec;
 using hal::GpioLineSpec;
 using hal::ImuSpec;
+using hal::kMaxCameraBuffers;
+using hal::kSerialBauds;
 using namespace detail;  // NOLINT: the shared reader (config_reader.hpp)
 
 /// Reads the members of one config object; all helpers leave the default in place when an optional key is absent.
@@ -28,7 +28,8 @@ class FwReader {
     if (auto s = r_.number(obj, p, key, false, v); !s) return s;
     const Index i = r_.doc().find(obj, key);
     if (i == kNone) return Status<ConfigError>::ok();
-    if ((v.raw() & kFracMask) != 0) return r_.failWithValue(ConfigError::kWrongType, i, KeyPath(p, key), "expected an integer");
+    if ((v.raw() & kFracMask) != 0)
+      return r_.failWithValue(ConfigError::kWrongType, i, KeyPath(p, key), "expected an integer");
     if (v.floorToInt() < min || v.floorToInt() > max) {
       std::array<char, 80> msg{};
       std::snprintf(msg.data(), msg.size(), "must be between %lld and %lld", (long long)min, (long long)max);
@@ -172,7 +173,8 @@ Status<ConfigError> readDisplay(FwReader& f, DisplaySpec& d) {
   }
   static constexpr const char* kLayouts[] = {"side_by_side", "two_devices", nullptr};
   int layout = 0;
-  if (auto s = f.choice(obj, p, "layout", kLayouts, layout, "expected \"side_by_side\" or \"two_devices\""); !s) return s;
+  if (auto s = f.choice(obj, p, "layout", kLayouts, layout, "expected \"side_by_side\" or \"two_devices\""); !s)
+    return s;
   d.layout = DisplayLayout(layout);
   if ((d.layout == DisplayLayout::kTwoDevices) != (n == 2))
     return f.r().fail(ConfigError::kInvalidValue, obj, p,
@@ -188,7 +190,8 @@ Status<ConfigError> readStereo(FwReader& f, StereoSpec& st) {
   Reader& r = f.r();
   if (auto s = r.number(obj, p, "ipd_mm", false, st.ipdMm); !s) return s;
   if (st.ipdMm.raw() < 0)
-    return r.failWithValue(ConfigError::kInvalidValue, r.doc().find(obj, "ipd_mm"), KeyPath(p, "ipd_mm"), "must not be negative");
+    return r.failWithValue(ConfigError::kInvalidValue, r.doc().find(obj, "ipd_mm"), KeyPath(p, "ipd_mm"),
+                           "must not be negative");
   if (const Index i = r.doc().find(obj, "camera_offset_mm"); i != kNone)
     if (auto s = f.vec3(i, KeyPath(p, "camera_offset_mm"), st.cameraOffsetMm); !s) return s;
   if (const Index i = r.doc().find(obj, "eye_from_camera_r"); i != kNone) {
@@ -207,7 +210,8 @@ Status<ConfigError> readStereo(FwReader& f, StereoSpec& st) {
 }
 
 /// `rel` against the folder of `configPath` ("dir/rel"); absolute paths are kept.
-Status<ConfigError> resolve(Reader& r, const char* configPath, const char* key, std::array<char, limits::kMaxPathBytes>& out) {
+Status<ConfigError> resolve(Reader& r, const char* configPath, const char* key,
+                            std::array<char, limits::kMaxPathBytes>& out) {
   std::array<char, limits::kMaxPathBytes> rel{};
   const KeyPath root;
   Index i = kNone;
@@ -236,11 +240,11 @@ Status<ConfigError> readAll(Reader& r, const char* name, FwConfig& c) {
   Index log = kNone;
   if (auto s = f.object(0, root, "log", log); !s) return s;
   if (log != kNone)
-    if (auto s = f.integerAs(log, KeyPath(root, "log"), "stats_every_frames", 0, 1000000, c.statsEveryFrames); !s) return s;
+    if (auto s = f.integerAs(log, KeyPath(root, "log"), "stats_every_frames", 0, 1000000, c.statsEveryFrames); !s)
+      return s;
   static const char* const kTracking[] = {"off", "seeds", "windows", nullptr};
   int tracking = int(c.tracking);
-  if (auto s = f.choice(0, root, "tracking", kTracking, tracking, "expected \"off\", \"seeds\" or \"windows\"");
-      !s)
+  if (auto s = f.choice(0, root, "tracking", kTracking, tracking, "expected \"off\", \"seeds\" or \"windows\""); !s)
     return s;
   c.tracking = TrackingChoice(tracking);
   return f.integerAs(0, root, "retry_period_ms", 0, 600000, c.board.retryPeriodMs);

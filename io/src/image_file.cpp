@@ -298,8 +298,9 @@ Status<ImageError> writePng(const char* path, const uint8_t* data, int width, in
   png_init_io(c.png, file.get());
   // Debug images: fast compression matters more than size.
   png_set_compression_level(c.png, 3);
-  png_set_IHDR(c.png, c.info, png_uint_32(width), png_uint_32(height), 8, rgb ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(c.png, c.info, png_uint_32(width), png_uint_32(height), 8,
+               rgb ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
   png_write_info(c.png, c.info);
   for (int y = 0; y < height; ++y) png_write_row(c.png, data + std::ptrdiff_t(y) * stride);
   png_write_end(c.png, nullptr);
@@ -364,8 +365,8 @@ Status<ImageError> writeGreyPng(const char* path, ConstGreyView image, ErrorText
   return writePng(path, image.data, image.width, image.height, image.stride, false, msg);
 }
 
-Status<ImageError> writeRgbPng(const char* path, const uint8_t* rgb, int width, int height,
-                               std::ptrdiff_t strideBytes, ErrorText& msg) {
+Status<ImageError> writeRgbPng(const char* path, const uint8_t* rgb, int width, int height, std::ptrdiff_t strideBytes,
+                               ErrorText& msg) {
   return writePng(path, rgb, width, height, strideBytes, true, msg);
 }
 

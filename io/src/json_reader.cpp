@@ -118,10 +118,10 @@ class JsonDocument::Parser {
     for (uint32_t m = 0; m < d_.values_[obj].count; ++m) {
       const uint32_t other = d_.memberKey(obj, m);
       const bool bFits = d_.copyString(other, b.data(), b.size());
-      if (aFits && bFits ? std::strcmp(a.data(), b.data()) == 0
-                         : (d_.values_[key].length == d_.values_[other].length &&
-                            std::memcmp(t_ + d_.values_[key].offset, t_ + d_.values_[other].offset,
-                                        d_.values_[key].length) == 0))
+      if (aFits && bFits
+              ? std::strcmp(a.data(), b.data()) == 0
+              : (d_.values_[key].length == d_.values_[other].length &&
+                 std::memcmp(t_ + d_.values_[key].offset, t_ + d_.values_[other].offset, d_.values_[key].length) == 0))
         return true;
     }
     return false;
@@ -174,8 +174,8 @@ class JsonDocument::Parser {
 
   Status<JsonError> number(uint32_t idx) {
     std::size_t end = pos_;
-    while (end < n_ && (isDigit(t_[end]) || t_[end] == '-' || t_[end] == '+' || t_[end] == '.' ||
-                        t_[end] == 'e' || t_[end] == 'E'))
+    while (end < n_ &&
+           (isDigit(t_[end]) || t_[end] == '-' || t_[end] == '+' || t_[end] == '.' || t_[end] == 'e' || t_[end] == 'E'))
       ++end;
     const auto r = parseJsonNumber(t_ + pos_, end - pos_);
     if (!r) {

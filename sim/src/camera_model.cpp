@@ -4,9 +4,7 @@
 
 namespace arreg::sim {
 
-bool CameraModel::hasDistortion() const {
-  return k1 != 0.0 || k2 != 0.0 || p1 != 0.0 || p2 != 0.0 || k3 != 0.0;
-}
+bool CameraModel::hasDistortion() const { return k1 != 0.0 || k2 != 0.0 || p1 != 0.0 || p2 != 0.0 || k3 != 0.0; }
 
 Eigen::Vector2d CameraModel::distortNormalized(const Eigen::Vector2d& xn) const {
   const double x = xn.x();

@@ -65,8 +65,7 @@ bool checkerEdgeNear(const ClutterShape& s, const Eigen::Vector2d& q, double rho
     return false;
   }
   const double cell = 2.0 * half / s.cells;
-  return gridLineDistance(q.x() + half, cell, s.cells) <= rho ||
-         gridLineDistance(q.y() + half, cell, s.cells) <= rho;
+  return gridLineDistance(q.x() + half, cell, s.cells) <= rho || gridLineDistance(q.y() + half, cell, s.cells) <= rho;
 }
 
 bool arcEdgeNear(const ClutterShape& s, const Eigen::Vector2d& q, double rho) {
@@ -77,8 +76,7 @@ bool arcEdgeNear(const ClutterShape& s, const Eigen::Vector2d& q, double rho) {
   }
   const Eigen::Vector2d e0(1.0, 0.0);
   const Eigen::Vector2d e1(std::cos(s.spanRad), std::sin(s.spanRad));
-  return segmentDistance(q, rIn * e0, s.radiusPx * e0) <= rho ||
-         segmentDistance(q, rIn * e1, s.radiusPx * e1) <= rho;
+  return segmentDistance(q, rIn * e0, s.radiusPx * e0) <= rho || segmentDistance(q, rIn * e1, s.radiusPx * e1) <= rho;
 }
 
 }  // namespace
@@ -98,17 +96,12 @@ std::optional<double> clutterAlbedoAt(const ClutterShape& s, const Eigen::Vector
       ink = std::hypot(q.x() / s.radiusPx, q.y() / b) < 1.0;
       break;
     }
-    case ClutterKind::Arc:
-      ink = inArc(s, q);
-      break;
+    case ClutterKind::Arc: ink = inArc(s, q); break;
     case ClutterKind::EccentricRing:
       ink = q.norm() >= s.ratio * s.radiusPx || (q - s.discOffsetPx).norm() < s.discRadiusPx;
       break;
-    case ClutterKind::Text:
-      ink = minStrokeDistance(s, p) < s.strokeHalfWidthPx;
-      break;
-    case ClutterKind::Checker:
-      return checkerAt(s, q);
+    case ClutterKind::Text: ink = minStrokeDistance(s, p) < s.strokeHalfWidthPx; break;
+    case ClutterKind::Checker: return checkerAt(s, q);
   }
   return ink ? std::optional<double>(s.inkAlbedo) : std::nullopt;
 }
@@ -120,15 +113,13 @@ bool clutterEdgeNear(const ClutterShape& s, const Eigen::Vector2d& p, double rho
   }
   const Eigen::Vector2d q = toLocal(s, p);
   switch (s.kind) {
-    case ClutterKind::Disc:
-      return std::abs(dc - s.radiusPx) <= rho;
+    case ClutterKind::Disc: return std::abs(dc - s.radiusPx) <= rho;
     case ClutterKind::Ellipse: {
       // |grad f| <= 1 / b for f = |diag(1/a, 1/b) q|, so f changes by at most rho / b over the disc.
       const double b = s.ratio * s.radiusPx;
       return std::abs(std::hypot(q.x() / s.radiusPx, q.y() / b) - 1.0) <= rho / b;
     }
-    case ClutterKind::Arc:
-      return arcEdgeNear(s, q, rho);
+    case ClutterKind::Arc: return arcEdgeNear(s, q, rho);
     case ClutterKind::EccentricRing:
       return std::abs(dc - s.radiusPx) <= rho || std::abs(dc - s.ratio * s.radiusPx) <= rho ||
              std::abs((q - s.discOffsetPx).norm() - s.discRadiusPx) <= rho;
@@ -136,8 +127,7 @@ bool clutterEdgeNear(const ClutterShape& s, const Eigen::Vector2d& p, double rho
       const double d = minStrokeDistance(s, p);  // 1-Lipschitz
       return std::abs(d - s.strokeHalfWidthPx) <= rho;
     }
-    case ClutterKind::Checker:
-      return checkerEdgeNear(s, q, rho);
+    case ClutterKind::Checker: return checkerEdgeNear(s, q, rho);
   }
   return true;
 }

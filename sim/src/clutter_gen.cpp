@@ -17,22 +17,22 @@ Stroke seg(double x0, double y0, double x1, double y1) { return {Eigen::Vector2d
 /// Letters with no closed loop (no O/0/D/B/P/Q/R/A/4/6/8/9), drawn in a 0.6 x 1 cell, y down.
 const std::vector<Glyph>& glyphs() {
   static const std::vector<Glyph> table = {
-      {seg(0, 0, 0, 1), seg(0, 0, .6, 0), seg(0, .5, .45, .5), seg(0, 1, .6, 1)},  // E
-      {seg(0, 0, 0, 1), seg(0, 0, .6, 0), seg(0, .5, .45, .5)},                      // F
-      {seg(0, 0, 0, 1), seg(.6, 0, .6, 1), seg(0, .5, .6, .5)},                      // H
-      {seg(.3, 0, .3, 1), seg(.1, 0, .5, 0), seg(.1, 1, .5, 1)},                     // I
-      {seg(0, 0, 0, 1), seg(0, .55, .6, 0), seg(.2, .4, .6, 1)},                     // K
-      {seg(0, 0, 0, 1), seg(0, 1, .6, 1)},                                           // L
-      {seg(0, 1, 0, 0), seg(0, 0, .3, .6), seg(.3, .6, .6, 0), seg(.6, 0, .6, 1)},   // M
-      {seg(0, 1, 0, 0), seg(0, 0, .6, 1), seg(.6, 1, .6, 0)},                        // N
-      {seg(0, 0, .6, 0), seg(.3, 0, .3, 1)},                                         // T
-      {seg(0, 0, .3, 1), seg(.3, 1, .6, 0)},                                         // V
+      {seg(0, 0, 0, 1), seg(0, 0, .6, 0), seg(0, .5, .45, .5), seg(0, 1, .6, 1)},         // E
+      {seg(0, 0, 0, 1), seg(0, 0, .6, 0), seg(0, .5, .45, .5)},                           // F
+      {seg(0, 0, 0, 1), seg(.6, 0, .6, 1), seg(0, .5, .6, .5)},                           // H
+      {seg(.3, 0, .3, 1), seg(.1, 0, .5, 0), seg(.1, 1, .5, 1)},                          // I
+      {seg(0, 0, 0, 1), seg(0, .55, .6, 0), seg(.2, .4, .6, 1)},                          // K
+      {seg(0, 0, 0, 1), seg(0, 1, .6, 1)},                                                // L
+      {seg(0, 1, 0, 0), seg(0, 0, .3, .6), seg(.3, .6, .6, 0), seg(.6, 0, .6, 1)},        // M
+      {seg(0, 1, 0, 0), seg(0, 0, .6, 1), seg(.6, 1, .6, 0)},                             // N
+      {seg(0, 0, .6, 0), seg(.3, 0, .3, 1)},                                              // T
+      {seg(0, 0, .3, 1), seg(.3, 1, .6, 0)},                                              // V
       {seg(0, 0, .15, 1), seg(.15, 1, .3, .4), seg(.3, .4, .45, 1), seg(.45, 1, .6, 0)},  // W
-      {seg(0, 0, .6, 1), seg(.6, 0, 0, 1)},                                          // X
-      {seg(0, 0, .3, .5), seg(.6, 0, .3, .5), seg(.3, .5, .3, 1)},                   // Y
-      {seg(0, 0, .6, 0), seg(.6, 0, 0, 1), seg(0, 1, .6, 1)},                        // Z
-      {seg(.15, .2, .35, 0), seg(.35, 0, .35, 1)},                                   // 1
-      {seg(0, 0, .6, 0), seg(.6, 0, .2, 1)},                                         // 7
+      {seg(0, 0, .6, 1), seg(.6, 0, 0, 1)},                                               // X
+      {seg(0, 0, .3, .5), seg(.6, 0, .3, .5), seg(.3, .5, .3, 1)},                        // Y
+      {seg(0, 0, .6, 0), seg(.6, 0, 0, 1), seg(0, 1, .6, 1)},                             // Z
+      {seg(.15, .2, .35, 0), seg(.35, 0, .35, 1)},                                        // 1
+      {seg(0, 0, .6, 0), seg(.6, 0, .2, 1)},                                              // 7
   };
   return table;
 }
@@ -40,8 +40,8 @@ const std::vector<Glyph>& glyphs() {
 /// Writes 2..5 random glyphs, centred on the shape, rotated by angleRad, into s.strokesPx.
 void makeText(ClutterShape& s, Rng& rng) {
   const int n = rng.uniformInt(2, 5);
-  const double advance = 0.85;                // glyph pitch in cell heights
-  const double width = n * advance - 0.25;    // text box, cell heights
+  const double advance = 0.85;                                          // glyph pitch in cell heights
+  const double width = n * advance - 0.25;                              // text box, cell heights
   const double h = 2.0 * (s.radiusPx * 0.92) / std::hypot(width, 1.0);  // box diagonal fits the bound
   s.strokeHalfWidthPx = std::max(0.8, 0.07 * h);
   const double c = std::cos(s.angleRad);
@@ -62,8 +62,7 @@ void makeText(ClutterShape& s, Rng& rng) {
 
 void setKindParameters(ClutterShape& s, Rng& rng) {
   switch (s.kind) {
-    case ClutterKind::Disc:
-      break;
+    case ClutterKind::Disc: break;
     case ClutterKind::Ellipse:
       s.ratio = rng.uniform(0.3, 0.7);  // clearly non-circular
       break;
@@ -75,16 +74,12 @@ void setKindParameters(ClutterShape& s, Rng& rng) {
       s.ratio = rng.uniform(0.55, 0.75);
       const double rIn = s.ratio * s.radiusPx;
       const double e = rng.uniform(0.4, 0.5) * rIn;  // brief: offset >= 40 % of the inner radius
-      s.discOffsetPx = {e, 0.0};                      // along the rotated x axis
-      s.discRadiusPx = rIn - e - 0.08 * rIn;          // disc stays inside the hole with a gap
+      s.discOffsetPx = {e, 0.0};                     // along the rotated x axis
+      s.discRadiusPx = rIn - e - 0.08 * rIn;         // disc stays inside the hole with a gap
       break;
     }
-    case ClutterKind::Text:
-      makeText(s, rng);
-      break;
-    case ClutterKind::Checker:
-      s.cells = rng.uniformInt(3, 6);
-      break;
+    case ClutterKind::Text: makeText(s, rng); break;
+    case ClutterKind::Checker: s.cells = rng.uniformInt(3, 6); break;
   }
 }
 

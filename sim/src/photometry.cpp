@@ -33,8 +33,8 @@ std::vector<double> gaussianKernel(double sigma, int radius) {
 }
 
 /// One 1-D pass: count lines of n samples, sample j of line l at data[l * lineStep + j * step].
-void blurPass(std::vector<double>& img, const std::vector<double>& k, int radius, int n, int count,
-              std::size_t step, std::size_t lineStep) {
+void blurPass(std::vector<double>& img, const std::vector<double>& k, int radius, int n, int count, std::size_t step,
+              std::size_t lineStep) {
   std::vector<double> line(static_cast<std::size_t>(n));
   for (int l = 0; l < count; ++l) {
     const std::size_t base = l * lineStep;

@@ -20,8 +20,7 @@ Pose lookAt(const CameraModel& cam, const ViewSpec& view) {
   const Eigen::Vector2d xn = cam.undistortPixel(view.centrePx);
   const Eigen::Vector3d ray = Eigen::Vector3d(xn.x(), xn.y(), 1.0).normalized();
   const double axisRad = degToRad(view.tiltAxisDeg);
-  const Eigen::AngleAxisd tilt(degToRad(view.tiltDeg),
-                               Eigen::Vector3d(std::cos(axisRad), std::sin(axisRad), 0.0));
+  const Eigen::AngleAxisd tilt(degToRad(view.tiltDeg), Eigen::Vector3d(std::cos(axisRad), std::sin(axisRad), 0.0));
   const Eigen::AngleAxisd roll(degToRad(view.rollDeg), Eigen::Vector3d::UnitZ());
   Pose pose;
   pose.R = (tilt * roll).toRotationMatrix();

@@ -17,10 +17,10 @@ enum class Cover { Outside, Inside, Mixed };
 struct PlateCache {
   const Plate* plate = nullptr;
   PlateRect rect;
-  Eigen::Vector3d normal;                   // plate normal in the camera frame
-  double offset = 0.0;                      // normal . t
-  std::vector<Eigen::Vector2d> cornerMm;    // (W+1) x (H+1) pixel-corner rays hit on the plane, mm
-  std::vector<std::uint8_t> cornerValid;    // hit in front of the camera
+  Eigen::Vector3d normal;                 // plate normal in the camera frame
+  double offset = 0.0;                    // normal . t
+  std::vector<Eigen::Vector2d> cornerMm;  // (W+1) x (H+1) pixel-corner rays hit on the plane, mm
+  std::vector<std::uint8_t> cornerValid;  // hit in front of the camera
   std::vector<std::pair<Eigen::Vector2d, std::vector<double>>> edges;  // circle centre, its edge radii
 };
 

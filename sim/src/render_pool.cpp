@@ -29,7 +29,8 @@ void RenderPool::work() {
     {
       std::unique_lock<std::mutex> lock(mutex_);
       changed_.wait(lock, [&] {
-        return stopping_ || (nextToRender_ < frameCount_ && slots_[std::size_t(nextToRender_) % slots_.size()].frame < 0);
+        return stopping_ ||
+               (nextToRender_ < frameCount_ && slots_[std::size_t(nextToRender_) % slots_.size()].frame < 0);
       });
       if (stopping_) return;
       k = nextToRender_++;

@@ -1,8 +1,8 @@
 #include "sim/scenario.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 namespace arreg::sim {

@@ -77,8 +77,7 @@ BoxPx plateFootprintPx(const CameraModel& cam, const Plate& plate) {
 
 std::optional<double> plateAlbedoAt(const Plate& plate, const PlateRect& rect, const Eigen::Vector2d& pMm,
                                     const Albedos& albedos) {
-  if (pMm.x() < rect.minMm.x() || pMm.y() < rect.minMm.y() || pMm.x() >= rect.maxMm.x() ||
-      pMm.y() >= rect.maxMm.y()) {
+  if (pMm.x() < rect.minMm.x() || pMm.y() < rect.minMm.y() || pMm.x() >= rect.maxMm.x() || pMm.y() >= rect.maxMm.y()) {
     return std::nullopt;
   }
   const double r1sq = plate.ccc.innerRadiusMm * plate.ccc.innerRadiusMm;

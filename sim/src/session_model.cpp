@@ -139,7 +139,8 @@ FrameTruth SessionModel::truthAt(double tS, double stillUntilS) const {
     for (std::size_t w = 0; w < plate.whiteCccsMm.size() && full; ++w) {
       for (int s = 0; s < 16 && full; ++s) {
         const double a = 2.0 * std::numbers::pi * s / 16.0;
-        const Eigen::Vector2d m = plate.whiteCccsMm[w] + plate.ccc.outerRadiusMm * Eigen::Vector2d(std::cos(a), std::sin(a));
+        const Eigen::Vector2d m =
+            plate.whiteCccsMm[w] + plate.ccc.outerRadiusMm * Eigen::Vector2d(std::cos(a), std::sin(a));
         if (occluded(scene, p, plate.pose.apply(m))) full = false;
       }
     }

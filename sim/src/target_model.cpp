@@ -2,18 +2,16 @@
 
 namespace arreg::sim {
 
-double blackSurroundRadiusMm(const CccSpec& ccc) {
-  return ccc.outerRadiusMm + (ccc.outerRadiusMm - ccc.innerRadiusMm);
-}
+double blackSurroundRadiusMm(const CccSpec& ccc) { return ccc.outerRadiusMm + (ccc.outerRadiusMm - ccc.innerRadiusMm); }
 
 Target defaultTarget() {
   Target target;
-  target.patterns.push_back(
-      {"A", {Eigen::Vector2d(-80, -50), Eigen::Vector2d(80, -50), Eigen::Vector2d(80, 50),
-             Eigen::Vector2d(-80, 50), Eigen::Vector2d(20, -50)}});
-  target.patterns.push_back(
-      {"B", {Eigen::Vector2d(-80, -50), Eigen::Vector2d(80, -50), Eigen::Vector2d(80, 50),
-             Eigen::Vector2d(-80, 50), Eigen::Vector2d(-20, -50)}});
+  target.patterns.push_back({"A",
+                             {Eigen::Vector2d(-80, -50), Eigen::Vector2d(80, -50), Eigen::Vector2d(80, 50),
+                              Eigen::Vector2d(-80, 50), Eigen::Vector2d(20, -50)}});
+  target.patterns.push_back({"B",
+                             {Eigen::Vector2d(-80, -50), Eigen::Vector2d(80, -50), Eigen::Vector2d(80, 50),
+                              Eigen::Vector2d(-80, 50), Eigen::Vector2d(-20, -50)}});
   return target;
 }
 

@@ -9,9 +9,7 @@ namespace {
 
 double rad(double deg) { return deg * std::numbers::pi / 180.0; }
 
-bool sameKey(const Keyframe& a, const Keyframe& b) {
-  return a.positionMm == b.positionMm && a.yprDeg == b.yprDeg;
-}
+bool sameKey(const Keyframe& a, const Keyframe& b) { return a.positionMm == b.positionMm && a.yprDeg == b.yprDeg; }
 
 }  // namespace
 
@@ -44,8 +42,8 @@ Pose Trajectory::at(double tS) const {
     return p;
   }
   // First keyframe strictly after tS; the interval is [k-1, k].
-  const auto it = std::upper_bound(keys_.begin(), keys_.end(), tS,
-                                   [](double t, const Keyframe& k) { return t < k.tS; });
+  const auto it =
+      std::upper_bound(keys_.begin(), keys_.end(), tS, [](double t, const Keyframe& k) { return t < k.tS; });
   const std::size_t k = std::size_t(it - keys_.begin());
   const Keyframe& a = keys_[k - 1];
   const Keyframe& b = keys_[k];

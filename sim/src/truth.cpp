@@ -19,8 +19,8 @@ CccTruth truthFor(const CameraModel& cam, const Plate& plate, const Eigen::Vecto
     const Eigen::Vector3d xc = plate.pose.apply(m);
     const Eigen::Vector2d px = cam.project(xc);
     sum += (px - t.centrePx).norm();
-    const bool inside = xc.z() > 0.0 && px.x() >= -0.5 && px.y() >= -0.5 && px.x() <= cam.width - 0.5 &&
-                        px.y() <= cam.height - 0.5;
+    const bool inside =
+        xc.z() > 0.0 && px.x() >= -0.5 && px.y() >= -0.5 && px.x() <= cam.width - 0.5 && px.y() <= cam.height - 0.5;
     t.fullyInFrame = t.fullyInFrame && inside;
   }
   t.outerRadiusPx = sum / kSamples;

@@ -41,15 +41,9 @@ void appendItem(std::vector<std::uint8_t>& payload, std::uint16_t did, const std
 std::vector<std::uint8_t> encodeReal(double value, RealFormat format) {
   std::vector<std::uint8_t> out;
   switch (format) {
-    case RealFormat::kFloat32:
-      putBe(out, std::bit_cast<std::uint32_t>(float(value)), 4);
-      break;
-    case RealFormat::kFloat64:
-      putBe(out, std::bit_cast<std::uint64_t>(value), 8);
-      break;
-    case RealFormat::kFp1220:
-      putBe(out, std::uint32_t(std::int32_t(roundScaled(value, 20, 2048.0))), 4);
-      break;
+    case RealFormat::kFloat32: putBe(out, std::bit_cast<std::uint32_t>(float(value)), 4); break;
+    case RealFormat::kFloat64: putBe(out, std::bit_cast<std::uint64_t>(value), 8); break;
+    case RealFormat::kFp1220: putBe(out, std::uint32_t(std::int32_t(roundScaled(value, 20, 2048.0))), 4); break;
     case RealFormat::kFp1632: {
       // 48-bit two's complement: 32 fraction bits first, then the 16-bit integer part.
       const auto raw = std::uint64_t(roundScaled(value, 32, 32768.0));

@@ -14,9 +14,9 @@
 // within 1 px, distance within 1 %), so the comparison is between detectors that both work; the exit code is 1 if
 // either missed a frame. Host benchmark (double, heap); built only when libapriltag-dev is installed.
 // the firmware headers first: core/fixed_eigen.hpp must precede any Eigen header
-#include "frontend/front_end.hpp"
 #include "app/target_pipeline.hpp"
 #include "ccc_painter.hpp"
+#include "frontend/front_end.hpp"
 #include "pose_reference.hpp"
 #include "sim/scene.hpp"
 #include "sim/target_model.hpp"
@@ -28,9 +28,9 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <random>
 #include <vector>
@@ -144,8 +144,7 @@ bool aprilFound(const zarray_t* dets, const test::DCamera& cam, const Truth& tru
     zarray_get(dets, i, &det);
     if (det->id != 0) continue;
     const Eigen::Vector3d c = truth.t;  // the tag centre is the plate origin
-    centrePx = std::hypot(det->c[0] - (cam.fx * c.x() / c.z() + cam.cx),
-                          det->c[1] - (cam.fy * c.y() / c.z() + cam.cy));
+    centrePx = std::hypot(det->c[0] - (cam.fx * c.x() / c.z() + cam.cx), det->c[1] - (cam.fy * c.y() / c.z() + cam.cy));
     apriltag_detection_info_t info{det, kTagBlackMm / 1000.0, cam.fx, cam.fy, cam.cx, cam.cy};
     apriltag_pose_t pose;
     estimate_tag_pose(&info, &pose);
@@ -178,18 +177,17 @@ int run(int frames, int repeats) {
     const Truth truth = randomPose(rng);
     const auto hInv = inverseHomography(cam, truth);
     paint.seed = uint32_t(f + 1);
-    const test::TestImage ccc =
-        test::paintPlanar(640, 480, hInv, [&](double x, double y) { return scene.cccAlbedo(x, y); }, paint);
-    const test::TestImage tag =
-        test::paintPlanar(640, 480, hInv, [&](double x, double y) { return scene.tagAlbedo(x, y); }, paint);
+    const test::TestImage ccc = test::paintPlanar(
+        640, 480, hInv, [&](double x, double y) { return scene.cccAlbedo(x, y); }, paint);
+    const test::TestImage tag = test::paintPlanar(
+        640, 480, hInv, [&](double x, double y) { return scene.tagAlbedo(x, y); }, paint);
     std::vector<uint8_t> tagPixels = tag.pixels;
     image_u8_t imView{640, 480, 640, tagPixels.data()};
     image_u8_t* im = &imView;
 
     const double a = medianUs(repeats, [&] { arreg->run(ccc); });
-    const bool arregOk =
-        !arreg->poses.empty() && arreg->poses[0].patternIndex == 0 &&
-        std::abs(test::translationOf(arreg->poses[0]).norm() - truth.t.norm()) < 0.01 * truth.t.norm();
+    const bool arregOk = !arreg->poses.empty() && arreg->poses[0].patternIndex == 0 &&
+                         std::abs(test::translationOf(arreg->poses[0]).norm() - truth.t.norm()) < 0.01 * truth.t.norm();
     const double t = medianUs(repeats, [&] { apriltag_detections_destroy(apriltag_detector_detect(detector, im)); });
     double distMm = 0, centrePx = 1e9;
     bool aprilOk = false;
@@ -208,9 +206,11 @@ int run(int frames, int repeats) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
   };
-  std::printf("median over %d frames: arreg detect + pose %.1f us, AprilTag 3 (tag36h11, decimate 2) %.1f us, with "
-              "pose %.1f us: AprilTag / arreg = %.1f (%.1f with pose)\n", frames, median(arregUs), median(aprilUs),
-              median(aprilPoseUs), median(aprilUs) / median(arregUs), median(aprilPoseUs) / median(arregUs));
+  std::printf(
+      "median over %d frames: arreg detect + pose %.1f us, AprilTag 3 (tag36h11, decimate 2) %.1f us, with "
+      "pose %.1f us: AprilTag / arreg = %.1f (%.1f with pose)\n",
+      frames, median(arregUs), median(aprilUs), median(aprilPoseUs), median(aprilUs) / median(arregUs),
+      median(aprilPoseUs) / median(arregUs));
   if (misses > 0) std::printf("%d detections missed or wrong: the comparison is not like for like\n", misses);
   apriltag_detector_destroy(detector);
   tag36h11_destroy(family);

@@ -55,8 +55,8 @@ Options parse(int argc, char** argv) {
 
 /// The stages timed; "target + pose" is the pipeline's run() minus the front end.
 enum Stage { kThreshold, kMorphology, kLabelling, kPairing, kRefinement, kFrontEnd, kTargetPose, kDetect, kStages };
-const char* const kStageNames[kStages] = {"threshold",  "morphology",   "labelling (3 masks)", "pairing + merge",
-                                          "refinement", "front end",    "recognition + pose",  "detect + pose"};
+const char* const kStageNames[kStages] = {"threshold",  "morphology", "labelling (3 masks)", "pairing + merge",
+                                          "refinement", "front end",  "recognition + pose",  "detect + pose"};
 
 struct Fnv {
   uint64_t h = 1469598103934665603ULL;
@@ -110,7 +110,7 @@ struct Bench {
   Fnv digest;
   uint64_t cccTotal = 0, targetTotal = 0;
   std::vector<double> runs, windows, windowPixels;  ///< per frame: runs labelled, bias windows and their pixels
-  std::vector<double> nsPerRun;  ///< per-frame median labelling ns / runs labelled (all masks)
+  std::vector<double> nsPerRun;                     ///< per-frame median labelling ns / runs labelled (all masks)
 
   /// Runs one frame `repeat` times; keeps each stage's median over the repeats.
   void frame(const sim::Image& img, int repeat) {
@@ -169,11 +169,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   for (const sim::Image& img : frames) b.frame(img, o.repeat);
-  std::printf("detect + pose per 640x480 frame: %zu frames (%d with the target, %d clutter-only), %d runs each, "
-              "%llu CCCs and %llu targets found\n",
-              frames.size(), int(frames.size()) - o.clutterOnly, o.clutterOnly, o.repeat,
-              static_cast<unsigned long long>(b.cccTotal),
-              static_cast<unsigned long long>(b.targetTotal));
+  std::printf(
+      "detect + pose per 640x480 frame: %zu frames (%d with the target, %d clutter-only), %d runs each, "
+      "%llu CCCs and %llu targets found\n",
+      frames.size(), int(frames.size()) - o.clutterOnly, o.clutterOnly, o.repeat,
+      static_cast<unsigned long long>(b.cccTotal), static_cast<unsigned long long>(b.targetTotal));
   // the median of a frame's runs: its caches and branch history warm from the runs before. A frame loop sees each
   // frame once, fresh from the camera: the first run's column is that case (the frames were rendered up front)
   std::printf("%-22s %10s %10s %12s\n", "stage", "median us", "p95 us", "first run us");

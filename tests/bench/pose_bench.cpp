@@ -42,8 +42,8 @@ void BM_Recognise(benchmark::State& state) {
   }
   if (out.size() != 2) state.SkipWithError("expected two targets");
   state.SetItemsProcessed(int64_t(state.iterations()) * 2);
-  state.counters["us_per_target"] = benchmark::Counter(double(state.iterations()) * 2, benchmark::Counter::kIsRate |
-                                                                                         benchmark::Counter::kInvert);
+  state.counters["us_per_target"] =
+      benchmark::Counter(double(state.iterations()) * 2, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Recognise)->Arg(0)->Arg(6)->Arg(14)->Unit(benchmark::kMicrosecond);
 
@@ -78,8 +78,8 @@ void BM_Pipeline(benchmark::State& state) {
   }
   if (poses.size() != 2) state.SkipWithError("expected two poses");
   state.SetItemsProcessed(int64_t(state.iterations()) * 2);
-  state.counters["us_per_target"] = benchmark::Counter(double(state.iterations()) * 2, benchmark::Counter::kIsRate |
-                                                                                         benchmark::Counter::kInvert);
+  state.counters["us_per_target"] =
+      benchmark::Counter(double(state.iterations()) * 2, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Pipeline)->Unit(benchmark::kMicrosecond);
 

@@ -104,10 +104,11 @@ void frameLoopPass(const std::vector<arreg::sim::Image>& images, double periodNs
     h.observe(ns);
   }
   const Dist a = dist(hits), b = dist(full), c = dist(all), d = dist(seeded);
-  std::printf("each frame once, nothing between frames: tracking hits %zu median %.2f p95 %.2f us (seeded tier %zu "
-              "median %.2f; windowed hits' threshold %.2f, labelling %.2f, pairing+merge %.2f, refinement %.2f); "
-              "other frames %zu median %.2f us; mean per frame %.1f us\n", a.n, a.p50, a.p95, d.n, d.p50,
-              dist(thr).p50, dist(lab).p50, dist(pair).p50, dist(ref).p50, b.n, b.p50, c.mean);
+  std::printf(
+      "each frame once, nothing between frames: tracking hits %zu median %.2f p95 %.2f us (seeded tier %zu "
+      "median %.2f; windowed hits' threshold %.2f, labelling %.2f, pairing+merge %.2f, refinement %.2f); "
+      "other frames %zu median %.2f us; mean per frame %.1f us\n",
+      a.n, a.p50, a.p95, d.n, d.p50, dist(thr).p50, dist(lab).p50, dist(pair).p50, dist(ref).p50, b.n, b.p50, c.mean);
 }
 
 }  // namespace
@@ -221,24 +222,28 @@ int main(int argc, char** argv) {
   if (seeds) {
     seededTier.print("  of the hits: seeded tier");
     const Dist one = dist(seededOne), two = dist(seededTwo);
-    std::printf("seeded hits tracking one pattern: %zu, p50 %.2f p95 %.2f us; two patterns: %zu, p50 %.2f p95 %.2f "
-                "us; seeds re-centred %llu\n", one.n, one.p50, one.p95, two.n, two.p50, two.p95,
-                (unsigned long long)harness->recentred());
+    std::printf(
+        "seeded hits tracking one pattern: %zu, p50 %.2f p95 %.2f us; two patterns: %zu, p50 %.2f p95 %.2f "
+        "us; seeds re-centred %llu\n",
+        one.n, one.p50, one.p95, two.n, two.p50, two.p95, (unsigned long long)harness->recentred());
   }
   const Dist f = dist(full.total), t = dist(tracked.total), s = dist(perFrame);
   std::printf("tracking hits %d (seeded tier %zu, windows %zu), fallbacks %d, full-frame only %zu\n", hits,
               seededTier.total.size(), std::size_t(hits) - seededTier.total.size(), fallbacks,
               images.size() - std::size_t(hits) - std::size_t(fallbacks));
   const arreg::track::RoiPredictorStats& ps = harness->predictor().stats();
-  std::printf("predictions refused (those frames searched in full): out of frame %u, window too large %u, too many "
-              "patterns %u, too many windows %u\n", ps.outOfFrame, ps.windowTooLarge, ps.tooManyPatterns,
-              ps.tooManyWindows);
+  std::printf(
+      "predictions refused (those frames searched in full): out of frame %u, window too large %u, too many "
+      "patterns %u, too many windows %u\n",
+      ps.outOfFrame, ps.windowTooLarge, ps.tooManyPatterns, ps.tooManyWindows);
   std::printf("windowed attempts (the windows tier, hit or not):\n");
   std::printf("windows per tracked frame p50 %.0f (masks labelled p50 %.0f), window pixels p50 %.0f (p95 %.0f) of %d\n",
-              dist(windows).p50, dist(masks).p50,
-              dist(roiPixels).p50, dist(roiPixels).p95, images.empty() ? 0 : images[0].width * images[0].height);
-  std::printf("windowed front end p50 per stage (fastest run): threshold %.2f, labelling %.2f, pairing+merge "
-              "%.2f, refinement %.2f us\n", dist(roiThr).p50, dist(roiLab).p50, dist(roiPair).p50, dist(roiRef).p50);
+              dist(windows).p50, dist(masks).p50, dist(roiPixels).p50, dist(roiPixels).p95,
+              images.empty() ? 0 : images[0].width * images[0].height);
+  std::printf(
+      "windowed front end p50 per stage (fastest run): threshold %.2f, labelling %.2f, pairing+merge "
+      "%.2f, refinement %.2f us\n",
+      dist(roiThr).p50, dist(roiLab).p50, dist(roiPair).p50, dist(roiRef).p50);
   std::printf("speed-up, median full frame / median tracking mode: %.1fx\n", t.p50 > 0 ? f.p50 / t.p50 : 0.0);
   std::printf("session detect per frame as the frame loop runs it: mean %.1f us (full frame: mean %.1f us), %.1fx\n",
               s.mean, f.mean, s.mean > 0 ? f.mean / s.mean : 0.0);

@@ -79,8 +79,7 @@ void BM_Pairing(benchmark::State& s) {
   Fixture& f = fixture();
   auto out = std::make_unique<vision::PairingOutput>();
   for (auto _ : s) {
-    benchmark::DoNotOptimize(
-        vision::run(vision::PairingInput{&f.labelling, &f.morphology.mask, &f.params}, *out));
+    benchmark::DoNotOptimize(vision::run(vision::PairingInput{&f.labelling, &f.morphology.mask, &f.params}, *out));
   }
   s.counters["candidates"] = double(out->candidates.size());
 }

@@ -39,8 +39,9 @@ TEST(DeviceCamera, StreamsFramesInPlaceWithSequenceAndMonotonicTime) {
   std::snprintf(spec.device.data(), spec.device.size(), "%s", dev.c_str());
   spec.input = std::atoi(env("ARREG_TEST_VIDEO_INPUT", "-1").c_str());
   const std::string format = env("ARREG_TEST_VIDEO_FORMAT", "auto");
-  spec.format = format == "grey" ? CameraFormatChoice::kGrey : format == "yuyv" ? CameraFormatChoice::kYuyv
-                                                                               : CameraFormatChoice::kAuto;
+  spec.format = format == "grey"   ? CameraFormatChoice::kGrey
+                : format == "yuyv" ? CameraFormatChoice::kYuyv
+                                   : CameraFormatChoice::kAuto;
   spec.fps = std::atoi(env("ARREG_TEST_VIDEO_FPS", "25").c_str());
   V4l2Camera cam;
   cam.configure(spec, nullptr);

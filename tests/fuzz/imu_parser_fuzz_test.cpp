@@ -34,7 +34,8 @@ std::vector<uint8_t> payloadFor(const XbusOutputConfig& cfg, Gen& g) {
   if (cfg.sampleTimeFine) item(xbus::kDidSampleTimeFine, 4);
   item(uint16_t(xbus::kDidAcceleration | uint16_t(cfg.accelerationPrecision)),
        3 * xbus::realBytes(cfg.accelerationPrecision));
-  item(uint16_t(xbus::kDidRateOfTurn | uint16_t(cfg.rateOfTurnPrecision)), 3 * xbus::realBytes(cfg.rateOfTurnPrecision));
+  item(uint16_t(xbus::kDidRateOfTurn | uint16_t(cfg.rateOfTurnPrecision)),
+       3 * xbus::realBytes(cfg.rateOfTurnPrecision));
   if (cfg.statusWord) item(xbus::kDidStatusWord, 4);
   return p;
 }

@@ -11,8 +11,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "frontend/front_end.hpp"
 #include "fixed_double.hpp"
+#include "frontend/front_end.hpp"
 #include "golden_scenes.hpp"
 
 namespace arreg {
@@ -115,10 +115,11 @@ TEST_F(CccAccuracy, RecallRmsAndFalsePositives) {
               double(clutter.falses) / kClutterFrames);
   std::printf("most work a frame: %u runs labelled (budget %u), %u moment-walk rows and runs (budget %u)\n",
               gMaxWork.runs, limits::labellingRunBudget(640, 480), gMaxWork.momentWork, limits::kMaxPairingMomentWork);
-  std::printf("  %u pairs through the moment tests (budget %u), %u bias suspects (budget %zu), %u bias windows (budget "
-              "%zu)\n",
-              gMaxWork.shapeTests, limits::kMaxPairingShapeTests, gMaxWork.biasSuspects, limits::kMaxBiasSuspects,
-              gMaxWork.biasWindows, limits::kMaxBiasWindows);
+  std::printf(
+      "  %u pairs through the moment tests (budget %u), %u bias suspects (budget %zu), %u bias windows (budget "
+      "%zu)\n",
+      gMaxWork.shapeTests, limits::kMaxPairingShapeTests, gMaxWork.biasSuspects, limits::kMaxBiasSuspects,
+      gMaxWork.biasWindows, limits::kMaxBiasWindows);
   for (int b = 0; b < 8; ++b) {
     if (target.bins[b] == 0) continue;
     std::printf("  r2 %s%d px: %d/%d = %.3f\n", b == 7 ? ">= " : "in [", b, target.binsFound[b], target.bins[b],
@@ -136,7 +137,8 @@ TEST_F(CccAccuracy, LocalThresholdBeatsTheGlobalBaseline) {
   vision::Params global;
   global.thresholdMode = vision::ThresholdMode::kGlobalFixed;
   baseline->setParams(global);
-  auto adaptive = std::make_unique<frontend::FrontEnd>();  // a kinder baseline: one global threshold per frame, its mean
+  auto adaptive =
+      std::make_unique<frontend::FrontEnd>();  // a kinder baseline: one global threshold per frame, its mean
   Tally local, paper, perFrame;
   int frames = 0, baselineOverBudget = 0;
   for (int i = 0; i < 60; ++i) {
@@ -160,10 +162,11 @@ TEST_F(CccAccuracy, LocalThresholdBeatsTheGlobalBaseline) {
     baselineOverBudget += run(*adaptive, g->render.image, *out) ? 0 : 1;
     score(g->render, *out, perFrame);
   }
-  std::printf("harsh light, %d frames: recall local tiles %.4f (%d/%d), paper's global threshold 127 %.4f (%d/%d), "
-              "global threshold at each frame's mean %.4f (%d/%d)\n",
-              frames, local.recall(), local.found, local.truths, paper.recall(), paper.found, paper.truths,
-              perFrame.recall(), perFrame.found, perFrame.truths);
+  std::printf(
+      "harsh light, %d frames: recall local tiles %.4f (%d/%d), paper's global threshold 127 %.4f (%d/%d), "
+      "global threshold at each frame's mean %.4f (%d/%d)\n",
+      frames, local.recall(), local.found, local.truths, paper.recall(), paper.found, paper.truths, perFrame.recall(),
+      perFrame.found, perFrame.truths);
   std::printf("  the mean-threshold baseline failed on %d frames over the run budget\n", baselineOverBudget);
   EXPECT_GT(local.recall(), paper.recall() + 0.2);
   EXPECT_GT(local.recall(), perFrame.recall() + 0.05);
@@ -199,8 +202,8 @@ TEST_F(CccAccuracy, BiasWindowsRecoverSwallowedRings) {
   EXPECT_EQ(near(103.4, 213.0) + near(89.4, 203.5), 0);
   frontend::FrontEndStats stats;
   const sim::Image& img = f->render.image;
-  ASSERT_TRUE(fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out,
-                       stats).isOk());
+  ASSERT_TRUE(
+      fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out, stats).isOk());
   EXPECT_EQ(near(103.4, 213.0) + near(89.4, 203.5), 2);
   EXPECT_GT(stats.biasWindows, 0u);
 }
@@ -222,8 +225,9 @@ TEST_F(CccAccuracy, BiasWindowsFindWhatTheWholeBiasedMasksFind) {
     ++frames;
     const sim::Image& img = f->render.image;
     frontend::FrontEndStats stats;
-    ASSERT_TRUE(fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{},
-                         *windowed, stats).isOk());
+    ASSERT_TRUE(
+        fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *windowed, stats)
+            .isOk());
     windowPixels += stats.biasWindowPixels;
     framePixels += uint64_t(img.width) * uint64_t(img.height);
     ASSERT_TRUE(run(*wholeMasks, img, *whole));

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "frontend/front_end.hpp"
 #include "fixed_double.hpp"
+#include "frontend/front_end.hpp"
 #include "golden_scenes.hpp"
 #include "vision/refinement_budget.hpp"
 
@@ -40,9 +40,10 @@ void printErrorStats(const std::vector<CentreError>& all) {
     for (double v : e) sq += v * v;
     const auto at = [&](double q) { return e[std::min(e.size() - 1, std::size_t(q * double(e.size())))]; };
     std::printf("centre error %s: n %zu rms %.4f median %.4f p95 %.4f max %.4f px\n",
-                b < 0 ? "r2 >= 5 px" : (std::string("r2 in [") + std::to_string(int(bands[b])) + ", " +
-                                        (b == 3 ? std::string("inf") : std::to_string(int(bands[b + 1]))) + ")")
-                                           .c_str(),
+                b < 0 ? "r2 >= 5 px"
+                      : (std::string("r2 in [") + std::to_string(int(bands[b])) + ", " +
+                         (b == 3 ? std::string("inf") : std::to_string(int(bands[b + 1]))) + ")")
+                            .c_str(),
                 e.size(), std::sqrt(sq / double(e.size())), at(0.5), at(0.95), e.back());
   }
 }
@@ -55,8 +56,8 @@ struct WorkTally {
 };
 
 template <class Out>
-void workOfFrame(const frontend::FrontEnd& fe, const Out& out, const vision::Params& params, const frontend::FrontEndStats& st,
-                 WorkTally& t) {
+void workOfFrame(const frontend::FrontEnd& fe, const Out& out, const vision::Params& params,
+                 const frontend::FrontEndStats& st, WorkTally& t) {
   uint32_t sum = 0, needed = 0;
   for (const auto& k : fe.candidates()) {
     sum += vision::refinementPixels(k, params);
@@ -76,10 +77,10 @@ void printWork(WorkTally t) {
   const auto at = [](const std::vector<uint32_t>& v, double q) {
     return v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
   };
-  std::printf("refinement work (pixel equivalents) per frame: all candidates median %u p95 %u max %u; up to the last "
-              "CCC median %u p95 %u max %u; candidates dropped by the budget %u\n",
-              at(t.all, 0.5), at(t.all, 0.95), t.all.back(), at(t.needed, 0.5), at(t.needed, 0.95), t.needed.back(),
-              t.dropped);
+  std::printf(
+      "refinement work (pixel equivalents) per frame: all candidates median %u p95 %u max %u; up to the last "
+      "CCC median %u p95 %u max %u; candidates dropped by the budget %u\n",
+      at(t.all, 0.5), at(t.all, 0.95), t.all.back(), at(t.needed, 0.5), at(t.needed, 0.95), t.needed.back(), t.dropped);
 }
 
 }  // namespace
@@ -113,10 +114,11 @@ int main(int argc, char** argv) {
     (void)fe->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, *out, st);
     workOfFrame(*fe, *out, params, st, work);
     if (std::getenv("RUNS")) {
-      std::printf("frame %3d runs %u components %u candidates %u cccs %u work %u bounds %u + %u dropped %u noise %.1f "
-                  "blur %.2f clutter %d\n", i, st.runs, st.components, st.candidates, st.cccs, work.all.back(),
-                  st.labellingWork, st.refinementWork, st.refinementDropped, f->knobs.noiseSigma,
-                  f->knobs.blurSigmaPx, f->knobs.clutterCount);
+      std::printf(
+          "frame %3d runs %u components %u candidates %u cccs %u work %u bounds %u + %u dropped %u noise %.1f "
+          "blur %.2f clutter %d\n",
+          i, st.runs, st.components, st.candidates, st.cccs, work.all.back(), st.labellingWork, st.refinementWork,
+          st.refinementDropped, f->knobs.noiseSigma, f->knobs.blurSigmaPx, f->knobs.clutterCount);
     }
     const Eigen::Vector3d n = f->render.platePoses[0].R.col(2);
     const Eigen::Vector3d los = f->render.platePoses[0].t.normalized();
@@ -124,12 +126,14 @@ int main(int argc, char** argv) {
     for (const auto& o : *out) {  // detections near no truth of their kind: false CCCs
       bool matched = false;
       for (const auto& c : f->render.cccs) {
-        matched = matched || ((o.kind == vision::CccKind::kWhite) == c.white &&
-                              std::hypot(test::toDouble(o.x) - c.centrePx.x(), test::toDouble(o.y) - c.centrePx.y()) < 1.0);
+        matched =
+            matched || ((o.kind == vision::CccKind::kWhite) == c.white &&
+                        std::hypot(test::toDouble(o.x) - c.centrePx.x(), test::toDouble(o.y) - c.centrePx.y()) < 1.0);
       }
       if (!matched) {
-        std::printf("frame %3d false %s CCC at (%.1f, %.1f) r2 %.2f\n", i, o.kind == vision::CccKind::kWhite ? "white" : "black",
-                    test::toDouble(o.x), test::toDouble(o.y), test::toDouble(o.outerRadiusPx));
+        std::printf("frame %3d false %s CCC at (%.1f, %.1f) r2 %.2f\n", i,
+                    o.kind == vision::CccKind::kWhite ? "white" : "black", test::toDouble(o.x), test::toDouble(o.y),
+                    test::toDouble(o.outerRadiusPx));
       }
     }
     for (const auto& c : f->render.cccs) {
@@ -153,18 +157,23 @@ int main(int argc, char** argv) {
       for (const auto& k : fe->candidates()) {
         if (std::hypot(test::toDouble(k.x) - c.centrePx.x(), test::toDouble(k.y) - c.centrePx.y()) < 2.0) cand = true;
       }
-      std::printf("frame %3d %s r2 %.2f at (%.1f, %.1f) view %4.1f dist %4.0f blur %.2f noise %.1f gain %.2f clutter %d: %s\n",
-                  i, c.white ? "white" : "black", c.outerRadiusPx, c.centrePx.x(), c.centrePx.y(), view,
-                  f->render.platePoses[0].t.norm(), f->knobs.blurSigmaPx, f->knobs.noiseSigma, f->knobs.gain,
-                  f->knobs.clutterCount, cand ? "refinement" : "mask");
+      std::printf(
+          "frame %3d %s r2 %.2f at (%.1f, %.1f) view %4.1f dist %4.0f blur %.2f noise %.1f gain %.2f clutter %d: %s\n",
+          i, c.white ? "white" : "black", c.outerRadiusPx, c.centrePx.x(), c.centrePx.y(), view,
+          f->render.platePoses[0].t.norm(), f->knobs.blurSigmaPx, f->knobs.noiseSigma, f->knobs.gain,
+          f->knobs.clutterCount, cand ? "refinement" : "mask");
       if (std::getenv("DUMP") && std::atoi(std::getenv("DUMP")) == i) {
-        const auto& m = fe->mask(std::getenv("MASK") == nullptr ? frontend::MaskStage::kThresholded
-                                : std::atoi(std::getenv("MASK")) == 1 ? frontend::MaskStage::kWhiteCcc : frontend::MaskStage::kBlackCcc);
-        const int cx = int(std::lround(c.centrePx.x())), cy = int(std::lround(c.centrePx.y())), R = int(c.outerRadiusPx * 1.8) + 2;
+        const auto& m = fe->mask(std::getenv("MASK") == nullptr        ? frontend::MaskStage::kThresholded
+                                 : std::atoi(std::getenv("MASK")) == 1 ? frontend::MaskStage::kWhiteCcc
+                                                                       : frontend::MaskStage::kBlackCcc);
+        const int cx = int(std::lround(c.centrePx.x())), cy = int(std::lround(c.centrePx.y())),
+                  R = int(c.outerRadiusPx * 1.8) + 2;
         for (int y = std::max(0, cy - R); y <= std::min(img.height - 1, cy + R); ++y) {
-          for (int x = std::max(0, cx - R); x <= std::min(img.width - 1, cx + R); ++x) std::printf("%c", m.get(x, y) ? '#' : '.');
+          for (int x = std::max(0, cx - R); x <= std::min(img.width - 1, cx + R); ++x)
+            std::printf("%c", m.get(x, y) ? '#' : '.');
           std::printf("   ");
-          for (int x = std::max(0, cx - R); x <= std::min(img.width - 1, cx + R); ++x) std::printf("%4d", img.pixels[y * img.width + x]);
+          for (int x = std::max(0, cx - R); x <= std::min(img.width - 1, cx + R); ++x)
+            std::printf("%4d", img.pixels[y * img.width + x]);
           std::printf("\n");
         }
       }

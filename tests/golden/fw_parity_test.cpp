@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "cli/detect_pipeline_impl.hpp"
 #include "app/frame_loop.hpp"
 #include "app/pose_line.hpp"
+#include "cli/detect_pipeline_impl.hpp"
 #include "golden_scenes.hpp"
 #include "loop_test_devices.hpp"
 #include "overlay/pc_models.hpp"

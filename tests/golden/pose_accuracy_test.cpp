@@ -23,8 +23,8 @@
 #include <optional>
 #include <vector>
 
-#include "frontend/front_end.hpp"
 #include "app/target_pipeline.hpp"
+#include "frontend/front_end.hpp"
 #include "golden_scenes.hpp"
 #include "pose_reference.hpp"
 #include "sim/pose.hpp"
@@ -72,8 +72,8 @@ bool overlaps(const sim::BoxPx& a, const sim::BoxPx& b) {
 }
 
 /// A plate at a random pose clear of the footprints in `avoid`; nullopt when the sampler gives up.
-std::optional<sim::Plate> placePlate(const sim::CameraModel& cam, sim::Plate plate, const std::vector<sim::BoxPx>& avoid,
-                                     sim::Rng& rng) {
+std::optional<sim::Plate> placePlate(const sim::CameraModel& cam, sim::Plate plate,
+                                     const std::vector<sim::BoxPx>& avoid, sim::Rng& rng) {
   for (int attempt = 0; attempt < 400; ++attempt) {
     const auto pose = sim::randomPose(cam, sim::cccOutlineMm(plate, 32), poseRanges(), rng);
     if (!pose) return std::nullopt;
@@ -154,8 +154,8 @@ struct Tally {
   int targets = 0, found = 0, falseTargets = 0;
   int nearMissFrames = 0, nearMissFalse = 0, clutterFrames = 0, clutterFalse = 0;
   int coarseFrames = 0, coarseCandidates = 0, droppedCandidates = 0;  ///< the frame budget's coarse tier and drops
-  std::vector<double> rotDeg, transRel;          ///< end to end, found targets
-  std::vector<double> centreErrPx;               ///< front end: each found target's P0..P4 vs truth
+  std::vector<double> rotDeg, transRel;                               ///< end to end, found targets
+  std::vector<double> centreErrPx;                     ///< front end: each found target's P0..P4 vs truth
   std::vector<double> rotDegTruthIn, transRelTruthIn;  ///< pose alone, from the true centres
   std::vector<double> rotDegNoisy, transRelNoisy;      ///< from the true centres + noise of the measured size
 };
@@ -196,13 +196,12 @@ void PoseAccuracy::printMiss(const Frame& f, int plate, const std::array<Eigen::
                              const app::TargetPipelineReport& report) const {
   const sim::Pose& truth = f.render.platePoses[std::size_t(plate)];
   const double tiltDeg = std::acos(std::min(1.0, std::abs(truth.R(2, 2)))) * 180 / test::kPi;
-  const double viewDeg =
-      std::acos(std::min(1.0, std::abs(truth.R.col(2).dot(truth.t.normalized())))) * 180 / test::kPi;
-  std::printf("  miss: pattern %d, distance %.0f mm, tilt %.1f deg, view angle %.1f deg, matches %u, pose failures "
-              "%u, poses %zu; CCCs:",
-              f.patternOfPlate[std::size_t(plate)], truth.t.norm(), tiltDeg, viewDeg, report.matches,
-              report.poseFailures,
-              poses_.size());
+  const double viewDeg = std::acos(std::min(1.0, std::abs(truth.R.col(2).dot(truth.t.normalized())))) * 180 / test::kPi;
+  std::printf(
+      "  miss: pattern %d, distance %.0f mm, tilt %.1f deg, view angle %.1f deg, matches %u, pose failures "
+      "%u, poses %zu; CCCs:",
+      f.patternOfPlate[std::size_t(plate)], truth.t.norm(), tiltDeg, viewDeg, report.matches, report.poseFailures,
+      poses_.size());
   for (const sim::CccTruth& c : f.render.cccs) {
     if (c.plateIndex != plate || !c.white) continue;
     double best = 1e9;
@@ -210,10 +209,12 @@ void PoseAccuracy::printMiss(const Frame& f, int plate, const std::array<Eigen::
       best = std::min(best, std::hypot(test::toDouble(d.x) - c.centrePx.x(), test::toDouble(d.y) - c.centrePx.y()));
     bool candidate = false;  // the pairing stage had it (so the grey refinement rejected it)
     for (const vision::CccCandidate& d : fe_->candidates())
-      candidate = candidate || std::hypot(test::toDouble(d.x) - c.centrePx.x(),
-                                          test::toDouble(d.y) - c.centrePx.y()) <= 2 * kMatchPx;
+      candidate = candidate || std::hypot(test::toDouble(d.x) - c.centrePx.x(), test::toDouble(d.y) - c.centrePx.y()) <=
+                                   2 * kMatchPx;
     std::printf(" P%d r%.1f %s", c.pointIndex, c.outerRadiusPx,
-                best <= kMatchPx ? "ok" : candidate ? "refine-rejected" : "not-paired");
+                best <= kMatchPx ? "ok"
+                : candidate      ? "refine-rejected"
+                                 : "not-paired");
   }
   std::printf("; noise %.1f blur %.2f gain %.2f clutter %d", f.knobs.noiseSigma, f.knobs.blurSigmaPx, f.knobs.gain,
               f.knobs.clutterCount);
@@ -257,8 +258,8 @@ void PoseAccuracy::runFrame(const Frame& f, Kind kind, Tally& t) {
   ++t.frames;
   const sim::Image& img = f.render.image;
   frontend::FrontEndStats stats;
-  const auto fe = fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, cccs_,
-                           stats);
+  const auto fe =
+      fe_->run(ConstGreyView{img.pixels.data(), img.width, img.height, img.width}, CccGeometry{}, cccs_, stats);
   ASSERT_TRUE(fe.isOk()) << "front end error " << int(fe.error());
   t.coarseFrames += stats.refinementCoarse != 0 ? 1 : 0;
   t.coarseCandidates += int(stats.refinementCoarse);
@@ -333,9 +334,12 @@ TEST_F(PoseAccuracy, FindsIdentifiesAndPosesRenderedTargets) {
   const struct {
     Kind kind;
     int count;
-  } plan[] = {{Kind::kA, kFramesA},          {Kind::kB, kFramesB},
-              {Kind::kBoth, kFramesBoth},    {Kind::kClutter, kClutterFrames},
-              {Kind::kFourCorners, kNearMissFrames / 2}, {Kind::kFifthOffLine, kNearMissFrames / 2}};
+  } plan[] = {{Kind::kA, kFramesA},
+              {Kind::kB, kFramesB},
+              {Kind::kBoth, kFramesBoth},
+              {Kind::kClutter, kClutterFrames},
+              {Kind::kFourCorners, kNearMissFrames / 2},
+              {Kind::kFifthOffLine, kNearMissFrames / 2}};
   for (const auto& step : plan)
     for (int i = 0; i < step.count; ++i) {
       const auto f = renderFrame(s, i, step.kind);
@@ -347,28 +351,30 @@ TEST_F(PoseAccuracy, FindsIdentifiesAndPosesRenderedTargets) {
       if (HasFatalFailure()) return;
     }
   const double foundPct = t.targets ? 100.0 * t.found / t.targets : 0.0;
-  std::printf("seed %llu: %d frames (%d skipped by the pose sampler)\n", static_cast<unsigned long long>(s),
-              t.frames, t.skipped);
-  std::printf("  found+identified %d/%d = %.2f%%, false targets %d (clutter-only frames %d: %d; near-miss frames "
-              "%d: %d)\n",
-              t.found, t.targets, foundPct, t.falseTargets, t.clutterFrames, t.clutterFalse, t.nearMissFrames,
-              t.nearMissFalse);
+  std::printf("seed %llu: %d frames (%d skipped by the pose sampler)\n", static_cast<unsigned long long>(s), t.frames,
+              t.skipped);
+  std::printf(
+      "  found+identified %d/%d = %.2f%%, false targets %d (clutter-only frames %d: %d; near-miss frames "
+      "%d: %d)\n",
+      t.found, t.targets, foundPct, t.falseTargets, t.clutterFrames, t.clutterFalse, t.nearMissFrames, t.nearMissFalse);
   std::printf("  rotation error deg: median %.4f p95 %.4f max %.4f\n", percentile(t.rotDeg, 0.5),
               percentile(t.rotDeg, 0.95), percentile(t.rotDeg, 1.0));
   std::printf("  translation error %%: median %.4f p95 %.4f max %.4f\n", 100 * percentile(t.transRel, 0.5),
               100 * percentile(t.transRel, 0.95), 100 * percentile(t.transRel, 1.0));
-  std::printf("  diagnosis: front-end centre error px median %.4f p95 %.4f max %.4f\n",
-              percentile(t.centreErrPx, 0.5), percentile(t.centreErrPx, 0.95), percentile(t.centreErrPx, 1.0));
+  std::printf("  diagnosis: front-end centre error px median %.4f p95 %.4f max %.4f\n", percentile(t.centreErrPx, 0.5),
+              percentile(t.centreErrPx, 0.95), percentile(t.centreErrPx, 1.0));
   std::printf("  diagnosis: the frame budget refined %d candidates by the coarse tier in %d frames, dropped %d\n",
               t.coarseCandidates, t.coarseFrames, t.droppedCandidates);
-  std::printf("  diagnosis: pose from true centres: rotation deg median %.4f p95 %.4f, translation %% median %.4f "
-              "p95 %.4f\n",
-              percentile(t.rotDegTruthIn, 0.5), percentile(t.rotDegTruthIn, 0.95),
-              100 * percentile(t.transRelTruthIn, 0.5), 100 * percentile(t.transRelTruthIn, 0.95));
-  std::printf("  diagnosis: pose from true centres + Gaussian noise of the measured RMS: rotation deg median %.4f "
-              "p95 %.4f, translation %% median %.4f p95 %.4f\n",
-              percentile(t.rotDegNoisy, 0.5), percentile(t.rotDegNoisy, 0.95), 100 * percentile(t.transRelNoisy, 0.5),
-              100 * percentile(t.transRelNoisy, 0.95));
+  std::printf(
+      "  diagnosis: pose from true centres: rotation deg median %.4f p95 %.4f, translation %% median %.4f "
+      "p95 %.4f\n",
+      percentile(t.rotDegTruthIn, 0.5), percentile(t.rotDegTruthIn, 0.95), 100 * percentile(t.transRelTruthIn, 0.5),
+      100 * percentile(t.transRelTruthIn, 0.95));
+  std::printf(
+      "  diagnosis: pose from true centres + Gaussian noise of the measured RMS: rotation deg median %.4f "
+      "p95 %.4f, translation %% median %.4f p95 %.4f\n",
+      percentile(t.rotDegNoisy, 0.5), percentile(t.rotDegNoisy, 0.95), 100 * percentile(t.transRelNoisy, 0.5),
+      100 * percentile(t.transRelNoisy, 0.95));
   EXPECT_GE(t.targets, 350);  // the plan's frames did render
   EXPECT_GE(foundPct, 99.0);
   EXPECT_LE(percentile(t.rotDeg, 0.5), 0.05);

@@ -18,12 +18,12 @@
 #include <memory>
 #include <vector>
 
+#include "golden_scenes.hpp"
 #include "session/firmware_setup.hpp"
 #include "session/session_runner.hpp"
 #include "sim/render_pool.hpp"
 #include "sim/scenario.hpp"
 #include "sim/session_model.hpp"
-#include "golden_scenes.hpp"
 #include "tracking_harness.hpp"
 #include "vision/threshold.hpp"
 
@@ -132,7 +132,8 @@ class RoiTrackingSession : public ::testing::Test {
       for (std::size_t o = 0; o < scenario_.objects.size(); ++o) {
         if (scenario_.objects[o].patternId != id || !world_->visible(o, tS)) continue;
         const sim::Pose pose = world_->cameraFromObject(o, tS);
-        for (const Eigen::Vector2d& p : scenario_.pattern(id)->pointsMm) out.push_back(scenario_.camera.project(pose.apply(p)));
+        for (const Eigen::Vector2d& p : scenario_.pattern(id)->pointsMm)
+          out.push_back(scenario_.camera.project(pose.apply(p)));
       }
     }
     return out;
@@ -218,7 +219,8 @@ class RoiTrackingSession : public ::testing::Test {
     // three harnesses: one searches every frame in full, one tracks as the frame loop does with the pose's warm
     // start off (bit-exact poses), one with it on (as the frame loop runs by default)
     auto full = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi);
-    auto tracker = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi, false);
+    auto tracker =
+        std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi, false);
     auto warm = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi, true);
     auto seeded = std::make_unique<test::TrackingHarness>(setup_->target, setup_->loop.camera, setup_->loop.roi, true);
     seeded->seeds = true;
@@ -251,21 +253,23 @@ class RoiTrackingSession : public ::testing::Test {
       compareSeeded(*seeded, luma, ns, tS, fullCccs, fullPoses);
       pool.release(k);
     }
-    std::printf("frames %d, tracking attempts %d, hits %d; window CCCs %d, not in the full-frame result %d; "
-                "pose mismatches %d; true centres checked %d (%d moving), outside their window %d; max noise "
-                "floor %d\n",
-                counts_.frames, counts_.attempts, counts_.hits, counts_.windowCccs, counts_.mismatches,
-                counts_.poseMismatches, counts_.truthChecked, counts_.movingChecked, counts_.truthOutside,
-                counts_.maxNoiseFloor);
+    std::printf(
+        "frames %d, tracking attempts %d, hits %d; window CCCs %d, not in the full-frame result %d; "
+        "pose mismatches %d; true centres checked %d (%d moving), outside their window %d; max noise "
+        "floor %d\n",
+        counts_.frames, counts_.attempts, counts_.hits, counts_.windowCccs, counts_.mismatches, counts_.poseMismatches,
+        counts_.truthChecked, counts_.movingChecked, counts_.truthOutside, counts_.maxNoiseFloor);
     std::printf("warm-started poses: %d hits, %d poses; largest difference to the full solve %.2e deg, %.2e mm\n",
                 counts_.warmHits, counts_.warmPoses, counts_.warmMaxDeg, counts_.warmMaxMm);
     const SeedAgreement& a = counts_.seeded;
-    std::printf("seeded tier: %d attempts, %d hits; %d CCCs (%llu re-centred), to the full frame's max %.4f px RMS %.4f px; to the "
-                "truth RMS %.4f px (the full frame's same CCCs %.4f px); %d poses, largest difference to the full "
-                "solve %.3f deg, %.3f mm\n",
-                counts_.seededAttempts, counts_.seededHits, a.cccs, (unsigned long long)counts_.seededRecentred,
-                a.maxPx, a.rmsToFull(), a.rmsToTruth(), a.fullRmsToTruth(), counts_.seededPoses,
-                counts_.seededMaxDeg, counts_.seededMaxMm);
+    std::printf(
+        "seeded tier: %d attempts, %d hits; %d CCCs (%llu re-centred), to the full frame's max %.4f px RMS %.4f px; to "
+        "the "
+        "truth RMS %.4f px (the full frame's same CCCs %.4f px); %d poses, largest difference to the full "
+        "solve %.3f deg, %.3f mm\n",
+        counts_.seededAttempts, counts_.seededHits, a.cccs, (unsigned long long)counts_.seededRecentred, a.maxPx,
+        a.rmsToFull(), a.rmsToTruth(), a.fullRmsToTruth(), counts_.seededPoses, counts_.seededMaxDeg,
+        counts_.seededMaxMm);
   }
 
   static inline sim::Scenario scenario_;
@@ -360,9 +364,10 @@ TEST(RoiSeededTier, GoldenScenesMatchTheFullFrame) {
     for (const vision::Ccc& c : h->cccs()) a.add(c, full, truth);
     h->observe(t0 + 2 * kFrameNs);
   }
-  std::printf("golden scenes: %d posed, %d tracking attempts, %d seeded hits; %d CCCs, to the full frame's max %.4f "
-              "px RMS %.4f px; to the truth RMS %.4f px (the full frame's %.4f px)\n",
-              posed, attempts, hits, a.cccs, a.maxPx, a.rmsToFull(), a.rmsToTruth(), a.fullRmsToTruth());
+  std::printf(
+      "golden scenes: %d posed, %d tracking attempts, %d seeded hits; %d CCCs, to the full frame's max %.4f "
+      "px RMS %.4f px; to the truth RMS %.4f px (the full frame's %.4f px)\n",
+      posed, attempts, hits, a.cccs, a.maxPx, a.rmsToFull(), a.rmsToTruth(), a.fullRmsToTruth());
   ASSERT_GT(attempts, kFrames / 2);
   EXPECT_GE(hits * 100, attempts * 95);
   // noise moves a small CCC's centre by a few hundredths when its second window shifts by a pixel (max 0.18 px,
@@ -380,8 +385,9 @@ TEST(RoiTrackingFallback, TargetJumpFallsBackToFullFrameAndStaysRegistered) {
   ASSERT_TRUE(sim::loadScenario(ARREG_SHORT_SCENARIO, sc, error)) << error;
   sc.durationS = 1.2;
   const double jumpS = 0.5 * (double(sc.frameTimeNs(48)) + double(sc.frameTimeNs(49))) * 1e-9;
-  sc.pc = sim::Trajectory({sim::Keyframe{0.0, {0, 0, 550}, {0, 0, 0}}, sim::Keyframe{jumpS - 1e-4, {0, 0, 550}, {0, 0, 0}},
-                           sim::Keyframe{jumpS, {50, 0, 550}, {0, 0, 0}}, sim::Keyframe{2.0, {50, 0, 550}, {0, 0, 0}}});
+  sc.pc =
+      sim::Trajectory({sim::Keyframe{0.0, {0, 0, 550}, {0, 0, 0}}, sim::Keyframe{jumpS - 1e-4, {0, 0, 550}, {0, 0, 0}},
+                       sim::Keyframe{jumpS, {50, 0, 550}, {0, 0, 0}}, sim::Keyframe{2.0, {50, 0, 550}, {0, 0, 0}}});
   session::SessionOptions opt;
   opt.fullSearchPeriodFrames = 0;  // no scheduled full search to hide the fallback
   session::SessionResult r;

@@ -2,10 +2,10 @@
 // "stage_us" member stripped, every PNG and the GIF, byte for byte.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 #include <sstream>
 #include <string>
 

@@ -42,7 +42,10 @@ class ShortSession : public ::testing::Test {
     ASSERT_TRUE(sim::loadScenario(ARREG_SHORT_SCENARIO, scenario, error)) << error;
     scenario_ = new sim::Scenario(scenario);
     SessionOptions opt;  // no outDir: nothing written
-    opt.beforeStep = [] { tCounting = true; ++steps_; };
+    opt.beforeStep = [] {
+      tCounting = true;
+      ++steps_;
+    };
     opt.afterStep = [] { tCounting = false; };
     result_ = new SessionResult;
     ASSERT_TRUE(runSession(scenario, opt, *result_, error)) << error;
@@ -137,7 +140,10 @@ TEST_F(ShortSession, StatusLedFollowsTheDocumentedRule) {
   for (const FrameOutcome& f : result_->frames) {
     switch (f.status) {
       case app::TrackStatus::kRegistered: EXPECT_TRUE(f.ledHigh) << f.frame; break;
-      case app::TrackStatus::kLost: EXPECT_FALSE(f.ledHigh) << f.frame; ++lost; break;
+      case app::TrackStatus::kLost:
+        EXPECT_FALSE(f.ledHigh) << f.frame;
+        ++lost;
+        break;
       case app::TrackStatus::kSearching: {
         // Blink at 2 Hz on the frame clock: high in even 250 ms slots.
         const bool high = (uint64_t(std::llround(f.tS * 1e9)) / 250000000ull) % 2 == 0;

@@ -26,11 +26,11 @@ std::uint64_t seed() {
 using Format = sim::xbus::RealFormat;
 
 struct Planted {
-  std::size_t start = 0;    ///< offset in the stream
-  std::size_t length = 0;   ///< bytes as written (after corruption)
-  bool intact = true;       ///< bytes identical to the encoder's output
-  bool exposed = false;     ///< overlapped by the claimed span of a corrupted header (see markExposure())
-  int kind = -1;            ///< corruption applied: 0 flips, 1 insert, 2 delete, 3 burst before, -1 none
+  std::size_t start = 0;   ///< offset in the stream
+  std::size_t length = 0;  ///< bytes as written (after corruption)
+  bool intact = true;      ///< bytes identical to the encoder's output
+  bool exposed = false;    ///< overlapped by the claimed span of a corrupted header (see markExposure())
+  int kind = -1;           ///< corruption applied: 0 flips, 1 insert, 2 delete, 3 burst before, -1 none
   std::uint16_t counter = 0;
   std::uint32_t sampleTimeFine = 0;
   std::array<std::int64_t, 6> raw{};  ///< expected Q32 raw: specific force x y z, rate x y z
@@ -116,8 +116,7 @@ void markExposure(Stream& s, std::size_t mtData2Len) {
     if (!s.packets[i].intact) continue;
     for (std::size_t k = 0; k < s.packets[i].length; ++k) owner[s.packets[i].start + k] = int(i);
   }
-  const std::pair<std::uint8_t, std::size_t> table[] = {
-      {0x36, mtData2Len}, {0x3E, 0}, {0x31, 0}, {0x11, 0}, {0x42, 1}};
+  const std::pair<std::uint8_t, std::size_t> table[] = {{0x36, mtData2Len}, {0x3E, 0}, {0x31, 0}, {0x11, 0}, {0x42, 1}};
   for (std::size_t p = 0; p + 3 < s.bytes.size(); ++p) {
     if (owner[p] >= 0 || s.bytes[p] != 0xFA || s.bytes[p + 1] != 0xFF) continue;
     for (const auto& [mid, len] : table) {
@@ -151,8 +150,8 @@ Outcome parseInChunks(const std::vector<std::uint8_t>& bytes, const XbusOutputCo
     off += n;
   }
   o.stats = parser.stats();
-  EXPECT_EQ(o.stats.bytesFed, o.stats.bytesAccepted + o.stats.bytesSkipped + o.stats.bytesRejected +
-                                  parser.bufferedBytes());
+  EXPECT_EQ(o.stats.bytesFed,
+            o.stats.bytesAccepted + o.stats.bytesSkipped + o.stats.bytesRejected + parser.bufferedBytes());
   return o;
 }
 
@@ -173,7 +172,8 @@ SampleTally tallySamples(const Stream& s, const std::vector<ImuSample>& samples)
     const std::size_t i = x.packetCounter;  // counters are 0..n-1, unique in the stream
     bool genuine = i < s.packets.size() && s.packets[i].intact && x.sampleTimeFine == s.packets[i].sampleTimeFine;
     for (std::size_t k = 0; genuine && k < 3; ++k) {
-      genuine = x.specificForceMps2[k].raw() == s.packets[i].raw[k] && x.rateRadPerS[k].raw() == s.packets[i].raw[k + 3];
+      genuine =
+          x.specificForceMps2[k].raw() == s.packets[i].raw[k] && x.rateRadPerS[k].raw() == s.packets[i].raw[k + 3];
     }
     if (!genuine) {
       ++t.falseAccepts;
@@ -231,11 +231,12 @@ void runCorruptedStream(Format format, bool statusWord, bool limits, const char*
   const SampleTally st = tallySamples(s, o.samples);
   const PacketTally pt = tallyPackets(s, st.seen);
   const auto& r = o.stats.rejected;
-  std::printf("[ %-10s ] %d packets, %zu bytes; corruption: %d flips, %d inserts, %d deletes, %d bursts\n", label,
-              n, s.bytes.size(), s.flips, s.inserts, s.deletes, s.bursts);
-  std::printf("[ %-10s ] intact %d (exposed %d), decoded %zu; lost intact: %d unexposed, %d exposed; next intact "
-              "packet decoded after %d of %d corruption runs\n",
-              label, pt.intact, pt.exposed, o.samples.size(), pt.lost, pt.lostExposed, pt.recovered, pt.runs);
+  std::printf("[ %-10s ] %d packets, %zu bytes; corruption: %d flips, %d inserts, %d deletes, %d bursts\n", label, n,
+              s.bytes.size(), s.flips, s.inserts, s.deletes, s.bursts);
+  std::printf(
+      "[ %-10s ] intact %d (exposed %d), decoded %zu; lost intact: %d unexposed, %d exposed; next intact "
+      "packet decoded after %d of %d corruption runs\n",
+      label, pt.intact, pt.exposed, o.samples.size(), pt.lost, pt.lostExposed, pt.recovered, pt.runs);
   std::printf("[ %-10s ] false accepts %d (by corruption: flips %d, inserts %d, deletes %d)\n", label, st.falseAccepts,
               st.falseByKind[0], st.falseByKind[1], st.falseByKind[2]);
   std::printf("[ %-10s ] rejections: bus id %u, unknown id %u, length %u, checksum %u, truncated %u, item %u\n", label,
@@ -322,8 +323,9 @@ TEST(ImuStreamProperty, AnySingleCorruptedByteLosesOnlyItsOwnPacket) {
       run(m, "inserted", j, v);
     }
   }
-  std::printf("[ one byte ] %d single-byte faults over the %zu bytes of a packet, %d lost a neighbour or were accepted\n",
-              cases, b.size(), failures);
+  std::printf(
+      "[ one byte ] %d single-byte faults over the %zu bytes of a packet, %d lost a neighbour or were accepted\n",
+      cases, b.size(), failures);
   EXPECT_EQ(failures, 0);
 }
 
@@ -332,10 +334,11 @@ TEST(ImuStreamProperty, PureGarbageYieldsNoPackets) {
   const std::vector<std::uint8_t> garbage = randomBytes(rng, 4 << 20);  // 4 MiB
   const Outcome o = parseInChunks(garbage, XbusOutputConfig{}, rng);
   const ImuParserStats& st = o.stats;
-  std::printf("[ garbage  ] %zu bytes: %u messages accepted, %u samples; candidates %llu (bus id %u, unknown id %u, "
-              "length %u, checksum %u, item %u)\n",
-              garbage.size(), st.messagesAccepted, st.samples, static_cast<unsigned long long>(st.bytesRejected),
-              st.rejected[0], st.rejected[1], st.rejected[2], st.rejected[3], st.rejected[5]);
+  std::printf(
+      "[ garbage  ] %zu bytes: %u messages accepted, %u samples; candidates %llu (bus id %u, unknown id %u, "
+      "length %u, checksum %u, item %u)\n",
+      garbage.size(), st.messagesAccepted, st.samples, static_cast<unsigned long long>(st.bytesRejected),
+      st.rejected[0], st.rejected[1], st.rejected[2], st.rejected[3], st.rejected[5]);
   EXPECT_EQ(st.messagesAccepted, 0u);
   EXPECT_EQ(o.samples.size(), 0u);
   // About one preamble in 256 bytes, and almost all die on the bus id.
@@ -367,9 +370,10 @@ TEST(ImuStreamProperty, ChecksumFalseAcceptRate) {
   const Outcome ob = parseInChunks(b, cfg, rng);
   const double rateA = double(oa.stats.samples) / trials;
   const double p = 1.0 / 256.0;
-  std::printf("[ checksum ] item headers intact: %u of %d accepted (rate %.5f, 1/256 = %.5f); random payload: %u "
-              "of %d accepted, %u reached the item check\n",
-              oa.stats.samples, trials, rateA, p, ob.stats.samples, trials, ob.stats.rejected[5]);
+  std::printf(
+      "[ checksum ] item headers intact: %u of %d accepted (rate %.5f, 1/256 = %.5f); random payload: %u "
+      "of %d accepted, %u reached the item check\n",
+      oa.stats.samples, trials, rateA, p, ob.stats.samples, trials, ob.stats.rejected[5]);
   EXPECT_NEAR(rateA, p, 5 * std::sqrt(p * (1 - p) / trials));
   EXPECT_EQ(ob.stats.samples, 0u);
 }

@@ -22,9 +22,27 @@ BU toBuiltin(U v) { return (BU(v.hi()) << 64) | v.lo(); }
 
 std::vector<B> operands(std::mt19937_64& rng) {
   const B one = 1;
-  std::vector<B> v = {0, 1, -1, 2, -2, 3, 7, -7, 1000000007, INT64_MAX, INT64_MIN, B(UINT64_MAX), -B(UINT64_MAX),
-                      one << 63, -(one << 63), one << 64, -(one << 64), (one << 126), -(one << 126),
-                      B(~BU(0) >> 1), -B(~BU(0) >> 1)};
+  std::vector<B> v = {0,
+                      1,
+                      -1,
+                      2,
+                      -2,
+                      3,
+                      7,
+                      -7,
+                      1000000007,
+                      INT64_MAX,
+                      INT64_MIN,
+                      B(UINT64_MAX),
+                      -B(UINT64_MAX),
+                      one << 63,
+                      -(one << 63),
+                      one << 64,
+                      -(one << 64),
+                      (one << 126),
+                      -(one << 126),
+                      B(~BU(0) >> 1),
+                      -B(~BU(0) >> 1)};
   for (int i = 0; i < 300; ++i) {
     const int bits = int(rng() % 127) + 1;  // magnitudes of every size
     BU x = (BU(rng()) << 64) | rng();

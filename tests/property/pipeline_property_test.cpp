@@ -49,22 +49,25 @@ TEST(PipelineProperty, PosesEveryTargetAndNoImpostorThroughABarrelLens) {
     alternates += int(report.alternatesUsed);
     for (const pose::TargetPose& p : poses) {
       const double rot = test::rotationDiffDeg(test::rotationOf(p), truth.R);
-      const bool right = p.patternIndex == pat && rot < 2 && (test::translationOf(p) - truth.t).norm() < 0.02 * truth.t.norm();
+      const bool right =
+          p.patternIndex == pat && rot < 2 && (test::translationOf(p) - truth.t).norm() < 0.02 * truth.t.norm();
       if (right) {
         ++posed;
         worstRot = std::max(worstRot, rot);
       } else {
         ++wrong;
-        std::printf("wrong pose in scene %d: pattern %d (true %d), rotation error %.3f deg, translation error %.3f%%,"
-                    " distance %.0f mm, reprojection %.3f px\n", scenes, p.patternIndex, pat, rot,
-                    100.0 * (test::translationOf(p) - truth.t).norm() / truth.t.norm(), truth.t.norm(),
-                    test::toDouble(p.reprojRmsPx));
+        std::printf(
+            "wrong pose in scene %d: pattern %d (true %d), rotation error %.3f deg, translation error %.3f%%,"
+            " distance %.0f mm, reprojection %.3f px\n",
+            scenes, p.patternIndex, pat, rot, 100.0 * (test::translationOf(p) - truth.t).norm() / truth.t.norm(),
+            truth.t.norm(), test::toDouble(p.reprojRmsPx));
       }
     }
   }
-  std::printf("seed %llu: %d scenes (k1 -0.25, 0.05 px noise, 8 clutter CCCs): posed %d, wrong poses %d, "
-              "alternates used %d, worst rotation error %.3f deg\n",
-              static_cast<unsigned long long>(kSeed), scenes, posed, wrong, alternates, worstRot);
+  std::printf(
+      "seed %llu: %d scenes (k1 -0.25, 0.05 px noise, 8 clutter CCCs): posed %d, wrong poses %d, "
+      "alternates used %d, worst rotation error %.3f deg\n",
+      static_cast<unsigned long long>(kSeed), scenes, posed, wrong, alternates, worstRot);
   EXPECT_GE(posed, scenes * 995 / 1000);
   EXPECT_EQ(wrong, 0);
   EXPECT_GT(alternates, 0);  // the fallback path was exercised (an impostor beat a true target to shared CCCs)

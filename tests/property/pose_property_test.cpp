@@ -43,8 +43,7 @@ Compare compareFixedToReference(const DCamera& cam, int n, double sigmaPx, uint6
     const Status<PoseError> st = est.run(m, model, ci, fp);
     EXPECT_TRUE(st.isOk()) << "pose " << i << " seed " << seed;
     PoseSolution<double> ref;
-    EXPECT_EQ(estimatePlanarPose<double>(test::referenceProblem(m, model.patterns[pat], ci), ref),
-              EstimateStatus::kOk);
+    EXPECT_EQ(estimatePlanarPose<double>(test::referenceProblem(m, model.patterns[pat], ci), ref), EstimateStatus::kOk);
     const Eigen::Matrix3d fr = test::rotationOf(fp);
     const Eigen::Vector3d ft = test::translationOf(fp);
     double rot = test::rotationDiffDeg(fr, ref.best.R);
@@ -63,10 +62,10 @@ Compare compareFixedToReference(const DCamera& cam, int n, double sigmaPx, uint6
 }
 
 void expectAgreement(const char* what, const Compare& c, uint64_t seed) {
-  std::printf("[%s] seed %llu: worst rotation difference %.3e deg, worst translation difference %.3e %% (pose #%d), "
-              "equal-fit branch swaps %d\n",
-              what, static_cast<unsigned long long>(seed), c.worstRotDeg, 100 * c.worstTransRel, c.worstIndex,
-              c.branchSwaps);
+  std::printf(
+      "[%s] seed %llu: worst rotation difference %.3e deg, worst translation difference %.3e %% (pose #%d), "
+      "equal-fit branch swaps %d\n",
+      what, static_cast<unsigned long long>(seed), c.worstRotDeg, 100 * c.worstTransRel, c.worstIndex, c.branchSwaps);
   EXPECT_LT(c.worstRotDeg, 0.01) << what << " seed " << seed;
   EXPECT_LT(c.worstTransRel, 1e-4) << what << " seed " << seed;
 }
@@ -114,10 +113,10 @@ Accuracy accuracy(const DCamera& cam, int n, double sigmaPx, uint64_t seed) {
     trans.push_back((test::translationOf(fp) - truth.t).norm() / truth.t.norm());
   }
   const Accuracy a{percentile(rot, 0.5), percentile(rot, 0.95), percentile(trans, 0.5), percentile(trans, 0.95)};
-  std::printf("seed %llu, sigma %.3f px, %d poses: rotation error median %.4f deg, p95 %.4f deg; translation median "
-              "%.4f %%, p95 %.4f %% of distance\n",
-              static_cast<unsigned long long>(seed), sigmaPx, n, a.rotMedian, a.rotP95, 100 * a.transMedian,
-              100 * a.transP95);
+  std::printf(
+      "seed %llu, sigma %.3f px, %d poses: rotation error median %.4f deg, p95 %.4f deg; translation median "
+      "%.4f %%, p95 %.4f %% of distance\n",
+      static_cast<unsigned long long>(seed), sigmaPx, n, a.rotMedian, a.rotP95, 100 * a.transMedian, 100 * a.transP95);
   return a;
 }
 

@@ -68,9 +68,10 @@ void findsEveryTarget(const test::DCamera& cam, uint64_t seed) {
     }
     found += ok;
   }
-  std::printf("seed %llu (k1 %.2f): %d scenes (one target + 8 clutter CCCs, 0.05 px noise): found %d, other "
-              "matches %d, a missed scene #%d\n",
-              static_cast<unsigned long long>(seed), cam.k1, scenes, found, wrong, worstScene);
+  std::printf(
+      "seed %llu (k1 %.2f): %d scenes (one target + 8 clutter CCCs, 0.05 px noise): found %d, other "
+      "matches %d, a missed scene #%d\n",
+      static_cast<unsigned long long>(seed), cam.k1, scenes, found, wrong, worstScene);
   EXPECT_GE(found, scenes * 995 / 1000) << "seed " << seed;
   // Matches made of clutter would be rejected later by the pose's reprojection check; here they must be rare.
   EXPECT_LE(wrong, scenes / 100) << "seed " << seed;
@@ -187,11 +188,13 @@ TEST(RecogniserProperty, PrefilterNeverRejectsWhatTheHomographyAccepts) {
     splitDiffers += sideUMayLieIn(t2, t3, &loQ, &hiQ, 1) != near;
     splitDiffers += sideUMayLieIn(t2, t3, &lo, &hi, 1) != sideUMayLieIn({loc[1], loc[2], loc[3]}, loc[4], &lo, &hi, 1);
   }
-  std::printf("prefilter: %d quadrilaterals, %d wrongly rejected at the margin +-0.05, %d at +-0.0125, %d rejected "
-              "0.15 beside\n", tested, missed, missedQuarter, sharp);
+  std::printf(
+      "prefilter: %d quadrilaterals, %d wrongly rejected at the margin +-0.05, %d at +-0.0125, %d rejected "
+      "0.15 beside\n",
+      tested, missed, missedQuarter, sharp);
   EXPECT_GT(tested, 300000);
   EXPECT_EQ(missed, 0);
-  EXPECT_LE(missedQuarter, 5);  // the margin is 4x the error seen but for a handful of near-degenerate shapes
+  EXPECT_LE(missedQuarter, 5);        // the margin is 4x the error seen but for a handful of near-degenerate shapes
   EXPECT_GT(sharp, tested * 9 / 10);  // the estimate rejects (it is not a test that always says maybe)
   EXPECT_EQ(splitDiffers, 0) << "the per-corner form of the estimate must give the same verdicts";
 }

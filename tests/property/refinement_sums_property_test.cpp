@@ -83,8 +83,8 @@ Window makeWindow(std::mt19937& rng, int width, int height, double& cx, double& 
   w.e.spanQ24 = int64_t((Int128(w.e.det) << 24) / (Int128(w.e.cyy) * w.e.cyy));
   const double rho = 0.3 + 0.5 * u(rng), wd = 1 - rho;
   auto q16 = [](double s) { return std::llround(s * s * 65536); };
-  w.z = {q16(rho / 2), q16(rho + wd / 4), q16(rho + 0.75 * wd), q16(1 + wd / 4), q16(1 + 0.75 * wd), q16((1 + rho) / 2),
-         q16(1 + wd / 2)};
+  w.z = {q16(rho / 2),       q16(rho + wd / 4),  q16(rho + 0.75 * wd), q16(1 + wd / 4),
+         q16(1 + 0.75 * wd), q16((1 + rho) / 2), q16(1 + wd / 2)};
   if (rng() % 16 == 0) std::swap(w.z.core, w.z.surroundLo);  // unordered zones: the reference decides
   w.x0 = int(std::lround(cx));
   w.y0 = int(std::lround(cy));

@@ -13,12 +13,12 @@
 #include <random>
 #include <vector>
 
-#include "frontend/front_end.hpp"
 #include "ccc_painter.hpp"
+#include "frontend/front_end.hpp"
 #include "frontend/roi_front_end.hpp"
 #include "track/roi_predictor.hpp"
-#include "vision/window_threshold.hpp"
 #include "vision/threshold.hpp"
+#include "vision/window_threshold.hpp"
 
 namespace arreg {
 namespace {
@@ -131,15 +131,19 @@ TEST_F(RoiExactness, WindowCccsAreTheFullFrameOnes) {
     for (const auto& w : s.whites) {
       bool inFull = false, inWin = false;
       for (const vision::Ccc& f : full)
-        inFull = inFull || (f.kind == vision::CccKind::kWhite && std::hypot(f.x.raw() / 65536.0 - w[0], f.y.raw() / 65536.0 - w[1]) < 1.0);
+        inFull = inFull || (f.kind == vision::CccKind::kWhite &&
+                            std::hypot(f.x.raw() / 65536.0 - w[0], f.y.raw() / 65536.0 - w[1]) < 1.0);
       for (const vision::Ccc& c : win)
-        inWin = inWin || (c.kind == vision::CccKind::kWhite && std::hypot(c.x.raw() / 65536.0 - w[0], c.y.raw() / 65536.0 - w[1]) < 1.0);
+        inWin = inWin || (c.kind == vision::CccKind::kWhite &&
+                          std::hypot(c.x.raw() / 65536.0 - w[0], c.y.raw() / 65536.0 - w[1]) < 1.0);
       expected += inFull ? 1 : 0;
       found += inFull && inWin ? 1 : 0;
     }
   }
-  std::printf("%d scenes: window CCCs %d, painted white CCCs found by the full frame %d, by the windows %d; max noise "
-              "floor %d\n", kScenes, windowCccs, expected, found, maxNoiseFloor);
+  std::printf(
+      "%d scenes: window CCCs %d, painted white CCCs found by the full frame %d, by the windows %d; max noise "
+      "floor %d\n",
+      kScenes, windowCccs, expected, found, maxNoiseFloor);
   ASSERT_GT(windowCccs, 0);
   // misses: a ring on a tile whose bits depend on the noise floor (or cut by its window) is dropped, and the frame
   // loop then falls back to the full frame; measured 77 of 80 over the 16 scenes of seed 20261214
@@ -184,11 +188,13 @@ TEST_F(RoiExactness, WindowEdgeTilesHaveTheFullFrameThresholds) {
         for (int tx = tx0; tx < tx1; ++tx) {
           if (!wt->edge(tx - tx0, ty - ty0)) continue;
           ++edgeTiles;
-          EXPECT_EQ(thr->tileDistance[std::size_t(ty) * thr->tilesX + tx], 0) << "an edge tile here is one in the frame";
+          EXPECT_EQ(thr->tileDistance[std::size_t(ty) * thr->tilesX + tx], 0)
+              << "an edge tile here is one in the frame";
           // every pixel of the tile has the full frame's bit in both masks
           for (int y = ty * 16; y < std::min(kH, ty * 16 + 16); ++y) {
             for (int x = tx * 16; x < std::min(kW, tx * 16 + 16); ++x) {
-              ASSERT_EQ(m.get(x - tx0 * 16, y - ty0 * 16), thr->mask.get(x, y)) << "scene " << n << " " << x << "," << y;
+              ASSERT_EQ(m.get(x - tx0 * 16, y - ty0 * 16), thr->mask.get(x, y))
+                  << "scene " << n << " " << x << "," << y;
               ASSERT_EQ(wm.get(x - tx0 * 16, y - ty0 * 16), thr->whiteCccMask.get(x, y)) << "scene " << n;
             }
           }
@@ -217,7 +223,8 @@ TEST_F(RoiExactness, SearchBoxMasksAreTheWindowsMasksCut) {
       const TileWindow t = randomTileWindow(rng, *thr);
       const int x0 = t.tx0 * 16, y0 = t.ty0 * 16, x1 = std::min(kW, t.tx1 * 16), y1 = std::min(kH, t.ty1 * 16);
       // a box inside the window: any first pixel of its first tile, any end in its last
-      const int bx0 = x0 + int(rng() % uint32_t(std::min(16, x1 - x0))), by0 = y0 + int(rng() % uint32_t(std::min(16, y1 - y0)));
+      const int bx0 = x0 + int(rng() % uint32_t(std::min(16, x1 - x0))),
+                by0 = y0 + int(rng() % uint32_t(std::min(16, y1 - y0)));
       const int bx1 = std::max(bx0 + 1, x1 - int(rng() % 16)), by1 = std::max(by0 + 1, y1 - int(rng() % 16));
       whole->prepare(luma, x0, y0, x1, y1, params);
       boxed->prepare(luma, x0, y0, x1, y1, bx0, by0, bx1, by1, params);

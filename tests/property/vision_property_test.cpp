@@ -119,8 +119,8 @@ TEST_F(LabellingProperty, AreasAndMomentsAddUp) {
         ASSERT_NE(b->out.components[c.enclosing].white, c.white);
       }
     }
-    ASSERT_EQ(area[1], white);                          // white components add up to the white pixels
-    ASSERT_EQ(area[0] + area[1], int64_t(w) * h);       // both colours add up to the frame
+    ASSERT_EQ(area[1], white);                     // white components add up to the white pixels
+    ASSERT_EQ(area[0] + area[1], int64_t(w) * h);  // both colours add up to the frame
     const int64_t n = int64_t(w) * h, ex = n * (w - 1) / 2, ey = n * (h - 1) / 2;
     ASSERT_EQ(sx, ex);
     ASSERT_EQ(sy, ey);
@@ -155,8 +155,7 @@ TEST_F(LabellingProperty, EveryComponentFieldMatchesAFloodFill) {
         vision::Moments mc, me;
         vision::componentMoments(b->out, uint32_t(i), c.enclosing, mc, me);
         const test::NaiveComponent& re = ref[c.enclosing];
-        ASSERT_EQ(got, (test::NaiveComponent{c.white, mc.area, mc.sumX, mc.sumY, mc.sumXX,
-                                         mc.sumXY, mc.sumYY}))
+        ASSERT_EQ(got, (test::NaiveComponent{c.white, mc.area, mc.sumX, mc.sumY, mc.sumXX, mc.sumXY, mc.sumYY}))
             << "iteration " << iter << " component " << i << " with its enclosing one";
         ASSERT_EQ(re, (test::NaiveComponent{re.white, me.area, me.sumX, me.sumY, me.sumXX, me.sumXY, me.sumYY}))
             << "iteration " << iter << " enclosing component " << c.enclosing;
@@ -172,7 +171,8 @@ TEST_F(LabellingProperty, EveryComponentFieldMatchesAFloodFill) {
     for (int y = 0; y < h; ++y) {
       for (uint32_t k = b->out.rowStart[std::size_t(y)]; k < b->out.rowStart[std::size_t(y) + 1]; ++k) {
         const vision::Run& r = b->out.runs[k];
-        for (int x = r.x0; x < r.x1; ++x) ASSERT_EQ(int(vision::componentOf(b->out, r)), labels[std::size_t(y) * w + x]);
+        for (int x = r.x0; x < r.x1; ++x)
+          ASSERT_EQ(int(vision::componentOf(b->out, r)), labels[std::size_t(y) * w + x]);
       }
     }
   }

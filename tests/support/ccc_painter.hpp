@@ -68,9 +68,9 @@ inline AlbedoFn eccentricShape(double cx, double cy, double r1, double r2, doubl
 struct PaintOptions {
   double background = 0.85;  ///< albedo where no shape is
   int supersample = 8;
-  double gain = 255.0;       ///< grey = gain * albedo * illumination + offset
+  double gain = 255.0;  ///< grey = gain * albedo * illumination + offset
   double offset = 0.0;
-  double gradientX = 0.0;    ///< illumination = 1 + gradientX * (x - W/2) / (W/2) + gradientY * (y - H/2) / (H/2)
+  double gradientX = 0.0;  ///< illumination = 1 + gradientX * (x - W/2) / (W/2) + gradientY * (y - H/2) / (H/2)
   double gradientY = 0.0;
   double noiseSigma = 0.0;
   uint32_t seed = 1;
@@ -99,8 +99,8 @@ inline TestImage paint(int width, int height, const std::vector<AlbedoFn>& shape
           acc += a;
         }
       }
-      const double illum = 1.0 + o.gradientX * (x - width / 2.0) / (width / 2.0) +
-                           o.gradientY * (y - height / 2.0) / (height / 2.0);
+      const double illum =
+          1.0 + o.gradientX * (x - width / 2.0) / (width / 2.0) + o.gradientY * (y - height / 2.0) / (height / 2.0);
       double g = o.gain * acc / (s * s) * illum + o.offset;
       if (o.noiseSigma > 0.0) g += o.noiseSigma * noise(rng);
       img.at(x, y) = uint8_t(std::clamp(std::lround(g), 0L, 255L));

@@ -15,13 +15,13 @@
 namespace arreg::test {
 
 struct SceneKnobs {
-  bool target = true;        ///< false: clutter-only frame
+  bool target = true;  ///< false: clutter-only frame
   int clutterCount = 0;
   double blurSigmaPx = 0.0;
   double noiseSigma = 0.0;
-  double gradient = 0.0;     ///< relative illumination change centre -> side
+  double gradient = 0.0;  ///< relative illumination change centre -> side
   double vignette = 0.0;
-  double gain = 1.0;         ///< exposure gain (under/over exposure)
+  double gain = 1.0;  ///< exposure gain (under/over exposure)
   double offset = 0.0;
 };
 
@@ -43,8 +43,7 @@ inline SceneKnobs drawKnobs(sim::Rng& rng, bool target) {
 /// Adds seeded clutter (clear of the `avoid` footprints) and a background texture to `scene`, then renders it
 /// with the photometry of `knobs`. Draws from `rng` in a fixed order, so a seed always gives the same frame.
 inline sim::RenderResult renderWithKnobs(const sim::CameraModel& cam, sim::Scene& scene,
-                                         const std::vector<sim::BoxPx>& avoid, const SceneKnobs& knobs,
-                                         sim::Rng& rng) {
+                                         const std::vector<sim::BoxPx>& avoid, const SceneKnobs& knobs, sim::Rng& rng) {
   sim::ClutterOptions co;
   co.count = knobs.clutterCount;
   co.seed = rng.next();

@@ -81,10 +81,8 @@ inline std::optional<std::array<RefPoint2, 2>> clipSegment(const RefDisplay& d, 
       continue;
     }
     const double t = qk[i] / pk[i];
-    if (pk[i] < 0.0)
-      t0 = std::max(t0, t);
-    else
-      t1 = std::min(t1, t);
+    if (pk[i] < 0.0) t0 = std::max(t0, t);
+    else t1 = std::min(t1, t);
   }
   if (t0 > t1) return std::nullopt;
   return std::array<RefPoint2, 2>{RefPoint2{p.x + t0 * dx, p.y + t0 * dy}, RefPoint2{p.x + t1 * dx, p.y + t1 * dy}};

@@ -27,8 +27,8 @@ inline target::TargetMatch matchFromPixels(const std::array<Eigen::Vector2d, 5>&
   target::TargetMatch m;
   m.patternIndex = pattern;
   for (int i = 0; i < 5; ++i)
-    m.pointsPx[i] = Point2{fromDouble<Q16>(px[i].x()).convert<32, int64_t>(),
-                           fromDouble<Q16>(px[i].y()).convert<32, int64_t>()};
+    m.pointsPx[i] =
+        Point2{fromDouble<Q16>(px[i].x()).convert<32, int64_t>(), fromDouble<Q16>(px[i].y()).convert<32, int64_t>()};
   return m;
 }
 

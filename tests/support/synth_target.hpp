@@ -74,8 +74,8 @@ inline DPose randomPose(std::mt19937_64& rng, double minDist, double maxDist, do
                         double maxOffAxis = 0.25) {
   std::uniform_real_distribution<double> uni(0, 1);
   const double dist = minDist + (maxDist - minDist) * uni(rng);
-  const Eigen::Vector3d ray = Eigen::Vector3d(maxOffAxis * (2 * uni(rng) - 1), maxOffAxis * 0.75 * (2 * uni(rng) - 1), 1)
-                                  .normalized();
+  const Eigen::Vector3d ray =
+      Eigen::Vector3d(maxOffAxis * (2 * uni(rng) - 1), maxOffAxis * 0.75 * (2 * uni(rng) - 1), 1).normalized();
   const double roll = 2 * kPi * uni(rng);
   const double tilt = maxTiltDeg * kPi / 180 * std::sqrt(uni(rng));
   const double tiltAxisAngle = 2 * kPi * uni(rng);

@@ -13,8 +13,8 @@ namespace arreg::test {
 
 struct ReferenceThreshold {
   int tilesX = 0, tilesY = 0;
-  std::vector<uint8_t> mid, white, black;  ///< per tile, row-major
-  std::vector<uint16_t> distance;          ///< 0 for an edge tile; empty for kGlobalFixed
+  std::vector<uint8_t> mid, white, black;      ///< per tile, row-major
+  std::vector<uint16_t> distance;              ///< 0 for an edge tile; empty for kGlobalFixed
   std::vector<std::vector<uint8_t>> masks[3];  ///< [mask][y][x], 0 or 1
   int noiseFloor = 0;
   uint32_t noEdgeTiles = 0;

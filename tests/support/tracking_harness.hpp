@@ -8,16 +8,16 @@
 #include <cstdint>
 #include <memory>
 
-#include "frontend/front_end.hpp"
 #include "core/geometry.hpp"
 #include "core/limits.hpp"
 #include "core/static_vector.hpp"
-#include "pose/pose_estimator.hpp"
-#include "target/recogniser.hpp"
+#include "frontend/front_end.hpp"
 #include "frontend/roi_front_end.hpp"
-#include "stage_times.hpp"
-#include "track/roi_predictor.hpp"
 #include "frontend/roi_seeds.hpp"
+#include "pose/pose_estimator.hpp"
+#include "stage_times.hpp"
+#include "target/recogniser.hpp"
+#include "track/roi_predictor.hpp"
 #include "vision/luma.hpp"
 
 namespace arreg::test {
@@ -26,9 +26,9 @@ namespace arreg::test {
 class SteadyClock : public hal::Clock {
  public:
   uint64_t nowNs() override {
-    return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                        std::chrono::steady_clock::now().time_since_epoch())
-                        .count());
+    return uint64_t(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+            .count());
   }
 };
 
@@ -64,7 +64,8 @@ class TrackingHarness {
     t = DetectTimes{};
     if (!predictor_.tracking()) return false;
     auto t0 = now();
-    const bool predicted = bool(predictor_.run(track::RoiPredictInput{captureNs, frame.width, frame.height}, prediction_));
+    const bool predicted =
+        bool(predictor_.run(track::RoiPredictInput{captureNs, frame.width, frame.height}, prediction_));
     t.predict = now() - t0;
     if (!predicted) return false;
     attempted_ = true;

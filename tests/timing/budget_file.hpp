@@ -17,8 +17,8 @@
 namespace arreg::timing {
 
 struct StageBudget {
-  double instructions = 0;              ///< the design budget, x86-64 instructions per 640x480 frame
-  std::optional<double> todayCeiling;   ///< a ceiling above the design budget: the stage's measured worst plus 10 %
+  double instructions = 0;             ///< the design budget, x86-64 instructions per 640x480 frame
+  std::optional<double> todayCeiling;  ///< a ceiling above the design budget: the stage's measured worst plus 10 %
 };
 
 struct Budgets {

@@ -71,10 +71,11 @@ class TimingBudget : public ::testing::Test {
     const bool allowed = over && !budgets_.strict && budget.todayCeiling && double(count) <= *budget.todayCeiling;
     std::printf("%-22s %-11s %11llu instr  budget %10.0f  board %11.0f cycles %8.1f us  %s\n", frame.c_str(),
                 stage.c_str(), (unsigned long long)count, budget.instructions, cycles, boardUs,
-                !over ? "ok" : allowed ? "OVER DESIGN BUDGET (allowed: today_ceiling)" : "OVER BUDGET");
+                !over     ? "ok"
+                : allowed ? "OVER DESIGN BUDGET (allowed: today_ceiling)"
+                          : "OVER BUDGET");
     if (over && !allowed) {
-      ADD_FAILURE() << frame << ": " << stage << " counted " << count << " instructions, budget "
-                    << budget.instructions
+      ADD_FAILURE() << frame << ": " << stage << " counted " << count << " instructions, budget " << budget.instructions
                     << (budget.todayCeiling && !budgets_.strict
                             ? " and today's ceiling " + std::to_string(uint64_t(*budget.todayCeiling))
                             : std::string());

@@ -67,9 +67,9 @@ inline void readFacts(const std::string& path, ProbeRun& run) {
 inline ProbeRun runUnderCallgrind(const std::string& valgrind, const std::string& probe, const std::string& scenario) {
   ProbeRun run;
   test::TempDir dir;
-  const std::string cmd = valgrind + " --tool=callgrind --instr-atstart=no --callgrind-out-file=" +
-                          dir.file("cg.out") + " " + probe + " " + scenario + " > " + dir.file("facts.txt") +
-                          " 2> " + dir.file("valgrind.txt");
+  const std::string cmd = valgrind + " --tool=callgrind --instr-atstart=no --callgrind-out-file=" + dir.file("cg.out") +
+                          " " + probe + " " + scenario + " > " + dir.file("facts.txt") + " 2> " +
+                          dir.file("valgrind.txt");
   const int status = std::system(cmd.c_str());
   run.exitCode = status == -1 ? -1 : WEXITSTATUS(status);
   if (run.exitCode != 0) {

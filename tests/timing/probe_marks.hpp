@@ -68,8 +68,7 @@ class Marks {
 class CountingClock : public hal::Clock {
  public:
   /// `stageNames[i]` names the i-th interval of a step (after the step's first read).
-  CountingClock(Marks& marks, std::vector<std::string> stageNames)
-      : marks_(marks), names_(std::move(stageNames)) {}
+  CountingClock(Marks& marks, std::vector<std::string> stageNames) : marks_(marks), names_(std::move(stageNames)) {}
   /// The next step's dumps are named "<frame>:<stage>".
   void beginStep(const std::string& frame) {
     full_.clear();
@@ -82,9 +81,9 @@ class CountingClock : public hal::Clock {
     const bool counting = marks_.underValgrind();
     if (counting && reads_ > 0 && reads_ <= full_.size()) CALLGRIND_DUMP_STATS_AT(full_[reads_ - 1].c_str());
     if (counting) CALLGRIND_ZERO_STATS;
-    const uint64_t now = uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                      std::chrono::steady_clock::now().time_since_epoch())
-                                      .count());
+    const uint64_t now = uint64_t(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+            .count());
     if (!counting && reads_ > 0 && reads_ <= full_.size()) {
       marks_.addTime(full_[reads_ - 1], double(now - last_) / 1e3);
     }

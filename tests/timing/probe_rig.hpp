@@ -12,10 +12,10 @@
 #include <string>
 
 #include "ccc_painter.hpp"
+#include "core/work_model.hpp"
 #include "probe_marks.hpp"
 #include "replay_platform.hpp"
 #include "synth_target.hpp"
-#include "core/work_model.hpp"
 
 namespace arreg::timing {
 

@@ -6,18 +6,21 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "probe_rig.hpp"
-#include "pose_reference.hpp"
-#include "probe_scenes.hpp"
 #include "core/work_model.hpp"
+#include "pose_reference.hpp"
+#include "probe_rig.hpp"
+#include "probe_scenes.hpp"
 
 namespace arreg::timing {
 
 void StageRig::vision(Marks& marks, const std::string& frame, const test::TestImage& img) {
   const vision::LumaView luma = vision::LumaView::grey(img.cview());
-  marks.section(frame + ":threshold", [&] { (void)vision::run(vision::ThresholdInput{luma, &params, !params.biasWindows}, threshold); });
-  marks.section(frame + ":morphology",
-                [&] { (void)vision::run(vision::MorphologyInput{&threshold.mask, &params}, morphology); });
+  marks.section(frame + ":threshold", [&] {
+    (void)vision::run(vision::ThresholdInput{luma, &params, !params.biasWindows}, threshold);
+  });
+  marks.section(frame + ":morphology", [&] {
+    (void)vision::run(vision::MorphologyInput{&threshold.mask, &params}, morphology);
+  });
   merge.clear();
   std::size_t maxRuns = 0, maxComponents = 0, maxCandidates = 0;
   long long runOverflow = 0, componentOverflow = 0, candidateOverflow = 0, labelFailures = 0;
@@ -129,8 +132,8 @@ void StageRig::labelWindows(const vision::LumaView& luma, std::size_t& maxRuns, 
     overflows += ok ? 0 : 1;
     if (!ok && runs.spent()) return;  // the frame's run budget is spent: frontend::FrontEnd ends the frame
     if (!ok) continue;
-    (void)vision::run(vision::PairingInput{&labelling, &windowMask, &params, w.white != 0, w.white == 0,
-                                           shapeTestsLeft, momentWorkLeft},
+    (void)vision::run(vision::PairingInput{&labelling, &windowMask, &params, w.white != 0, w.white == 0, shapeTestsLeft,
+                                           momentWorkLeft},
                       pairing);
     shapeTestsLeft -= std::min(shapeTestsLeft, pairing.shapeTests);
     momentWorkLeft -= std::min(momentWorkLeft, pairing.momentWork);
@@ -182,8 +185,10 @@ void LoopRig::step(const std::string& frame, const test::TestImage& img) {
   profiling.beginStep(frame);
   if (!replay.step(img)) std::fprintf(stderr, "timing_probe: %s: FrameLoop::step failed\n", frame.c_str());
   if (profiling.reads() != app::kStageCount + 1) {  // the dumps would be misnamed
-    std::fprintf(stderr, "timing_probe: FrameLoop::step read its profiling clock %zu times, expected one per stage "
-                 "plus one (%zu): update LoopRig's stage names\n", profiling.reads(), app::kStageCount + 1);
+    std::fprintf(stderr,
+                 "timing_probe: FrameLoop::step read its profiling clock %zu times, expected one per stage "
+                 "plus one (%zu): update LoopRig's stage names\n",
+                 profiling.reads(), app::kStageCount + 1);
     std::exit(3);
   }
   const app::FrameRecord& r = replay.loop.last();
@@ -310,8 +315,7 @@ bool fullModel(overlay::OverlayModel& m) {
 void overlayWorst(Marks& marks, LoopRig& loop) {
   auto model = std::make_unique<overlay::OverlayModel>();
   if (!fullModel(*model)) std::fprintf(stderr, "timing_probe: full overlay model did not build\n");
-  const overlay::StereoCalibration stereo =
-      overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
+  const overlay::StereoCalibration stereo = overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
   overlay::ObjectPose pose;
   pose.tMm = overlay::vec3Mm(0, 60, 1000);  // 1 m ahead, level with the eyes (the camera sits 60 mm higher)
   overlay::ProjectStage project;
@@ -365,8 +369,10 @@ int run(const std::string& scenario, int repeats) {
     frames.emplace_back("windows", biasWindowsFrame(4));
     frames.emplace_back("windows_over", biasWindowsFrame(2));
   } else if (scenario != "recogniser" && scenario != "pose" && scenario != "overlay" && scenario != "tracking") {
-    std::fprintf(stderr, "timing_probe: unknown scenario '%s' (typical, noise, stripes, dots, rings, windows, "
-                 "recogniser, pose, overlay, tracking, golden, busiest, busiest_coarse)\n", scenario.c_str());
+    std::fprintf(stderr,
+                 "timing_probe: unknown scenario '%s' (typical, noise, stripes, dots, rings, windows, "
+                 "recogniser, pose, overlay, tracking, golden, busiest, busiest_coarse)\n",
+                 scenario.c_str());
     return 2;
   }
   marks.startCounting();

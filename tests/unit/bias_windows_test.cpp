@@ -83,8 +83,8 @@ TEST(BiasWindows, FoundCccsBorderSpecksAndLargeRegionsAreNotSuspects) {
   (void)r.comps.push_back(box(14, 14, 16, 16, true));   // 1: its centre
   vision::Component edge = box(0, 40, 8, 48, false);
   edge.touchesBorder = 1;
-  (void)r.comps.push_back(edge);                            // 2: touches the frame edge
-  (void)r.comps.push_back(box(200, 200, 201, 200, true, 2));  // 3: 2 px speck
+  (void)r.comps.push_back(edge);                                // 2: touches the frame edge
+  (void)r.comps.push_back(box(200, 200, 201, 200, true, 2));    // 3: 2 px speck
   (void)r.comps.push_back(box(300, 100, 360, 130, true, 900));  // 4: 61 px wide: larger than any blob
   vision::CccCandidate cand;
   cand.ring = 0;

@@ -33,10 +33,10 @@ TEST(CandidateMerge, KeepsTheFirstOfOneCccAndSeparatesKindsAndNeighbours) {
   ASSERT_TRUE(mid.push_back(at(50, 50, CccKind::kWhite)));
   ASSERT_TRUE(mid.push_back(at(90, 50, CccKind::kBlack)));
   ASSERT_TRUE(vision::run(vision::CandidateMergeInput{&mid, &p}, *out).isOk());
-  ASSERT_TRUE(biased.push_back(at(51.5, 51.5, CccKind::kWhite)));   // 2.1 px: the same CCC
-  ASSERT_TRUE(biased.push_back(at(50.5, 50, CccKind::kBlack)));     // other kind: another CCC
-  ASSERT_TRUE(biased.push_back(at(50, 53.5, CccKind::kWhite)));     // 3.5 px > 3 px: another CCC
-  ASSERT_TRUE(biased.push_back(at(120, 50, CccKind::kWhite)));      // new
+  ASSERT_TRUE(biased.push_back(at(51.5, 51.5, CccKind::kWhite)));  // 2.1 px: the same CCC
+  ASSERT_TRUE(biased.push_back(at(50.5, 50, CccKind::kBlack)));    // other kind: another CCC
+  ASSERT_TRUE(biased.push_back(at(50, 53.5, CccKind::kWhite)));    // 3.5 px > 3 px: another CCC
+  ASSERT_TRUE(biased.push_back(at(120, 50, CccKind::kWhite)));     // new
   ASSERT_TRUE(vision::run(vision::CandidateMergeInput{&biased, &p}, *out).isOk());
   ASSERT_EQ(out->merged.size(), 5u);
   EXPECT_EQ(out->duplicates, 1u);

@@ -1,8 +1,8 @@
 // `arreg detect` end to end, as a separate process: a mix of good and bad frames, config errors, usage errors,
 // --help/--version and --debug panels. Checks exit codes, one JSON line per frame (parsed with the strict reader),
 // the status of each frame and that stderr names each bad file.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <png.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -238,8 +238,7 @@ TEST_F(CliTest, BadConfigFilesExitTwoNamingFileAndProblem) {
 TEST_F(CliTest, HelpAndVersion) {
   RunResult r = runArreg(dir, {"--help"});
   EXPECT_EQ(r.exitCode, 0);
-  EXPECT_EQ(r.out.rfind("usage: arreg detect --camera CAMERA.json --target TARGET.json [--debug DIR] FRAME...", 0),
-            0u);
+  EXPECT_EQ(r.out.rfind("usage: arreg detect --camera CAMERA.json --target TARGET.json [--debug DIR] FRAME...", 0), 0u);
   r = runArreg(dir, {"--version"});
   EXPECT_EQ(r.exitCode, 0);
   EXPECT_EQ(r.out, std::string("arreg ") + ARREG_VERSION + "\n");

@@ -82,8 +82,8 @@ TEST_F(ConfigTest, CameraErrorsNameFileOffsetKeyAndProblem) {
               ConfigError::kInvalidValue, "cam.json: byte 36: fx: must be positive, got -800");
   expectError(camera(R"({"width": 640, "height": 480, "fx": 800, "fy": 0, "cx": 1, "cy": 1})"),
               ConfigError::kInvalidValue, "cam.json: byte 47: fy: must be positive, got 0");
-  expectError(camera(R"({"width": 640.5, "height": 480, "fx": 1, "fy": 1, "cx": 1, "cy": 1})"),
-              ConfigError::kWrongType, "cam.json: byte 10: width: expected an integer, got 640.5");
+  expectError(camera(R"({"width": 640.5, "height": 480, "fx": 1, "fy": 1, "cx": 1, "cy": 1})"), ConfigError::kWrongType,
+              "cam.json: byte 10: width: expected an integer, got 640.5");
   expectError(camera(R"({"width": 4000, "height": 480, "fx": 1, "fy": 1, "cx": 1, "cy": 1})"),
               ConfigError::kInvalidValue, "cam.json: byte 10: width: must be between 1 and 1280, got 4000");
   expectError(camera(R"({"width": 640, "height": 480, "fx": 1, "fy": 1, "cx": 700, "cy": 1})"),
@@ -96,16 +96,19 @@ TEST_F(ConfigTest, CameraErrorsNameFileOffsetKeyAndProblem) {
 
 TEST_F(ConfigTest, TargetErrorsNameKeyPaths) {
   expectError(target(R"({"ccc": {"inner_radius_mm": 12, "outer_radius_mm": 6}, )" + kPatterns + "}"),
-              ConfigError::kInvalidValue, "tgt.json: byte 8: ccc: inner_radius_mm must be smaller than outer_radius_mm");
+              ConfigError::kInvalidValue,
+              "tgt.json: byte 8: ccc: inner_radius_mm must be smaller than outer_radius_mm");
   expectError(target(R"({"ccc": {"inner_radius_mm": 6}, )" + kPatterns + "}"), ConfigError::kMissingField,
               "tgt.json: byte 8: ccc: missing \"outer_radius_mm\"");
   expectError(target(R"({"ccc": {"inner_radius_mm": 6, "outer_radius_mm": 12}, "patterns": [)"
                      R"({"id": "A", "points_mm": [[0,0],[1,0],[1,1],[0,1],[0.5,0]]},)"
                      R"({"id": "B", "points_mm": [[0,0],[1,0],[1,1],[0,1]]}]})"),
-              ConfigError::kInvalidValue, "tgt.json: byte 153: patterns[1].points_mm: expected exactly 5 points, got 4");
+              ConfigError::kInvalidValue,
+              "tgt.json: byte 153: patterns[1].points_mm: expected exactly 5 points, got 4");
   expectError(target(R"({"ccc": {"inner_radius_mm": 6, "outer_radius_mm": 12}, "patterns": [)"
                      R"({"id": "A", "points_mm": [[0,0],[1,0],[1,1],[0,1],[0.5,"x"]]}]})"),
-              ConfigError::kWrongType, "tgt.json: byte 123: patterns[0].points_mm[4][1]: expected a number, got a string");
+              ConfigError::kWrongType,
+              "tgt.json: byte 123: patterns[0].points_mm[4][1]: expected a number, got a string");
   expectError(target(R"({"ccc": {"inner_radius_mm": 6, "outer_radius_mm": 12}, "patterns": [)"
                      R"({"id": "A", "points_mm": [[0,0],[1,0],[1,1],[0,1],[0.5]]}]})"),
               ConfigError::kInvalidValue, "tgt.json: byte 118: patterns[0].points_mm[4]: expected [x, y], got [0.5]");
@@ -141,8 +144,7 @@ TEST_F(ConfigTest, TooManyPatternsOrFiducialsIsACapacityError) {
   const auto t = target(pats + "]}");
   ASSERT_FALSE(t.isOk());
   EXPECT_EQ(t.error(), ConfigError::kCapacity);
-  EXPECT_NE(std::string(msg.c_str()).find("patterns: 9 patterns, at most 8 allowed"), std::string::npos)
-      << msg.c_str();
+  EXPECT_NE(std::string(msg.c_str()).find("patterns: 9 patterns, at most 8 allowed"), std::string::npos) << msg.c_str();
 }
 
 TEST_F(ConfigTest, FileProblemsNameTheFile) {

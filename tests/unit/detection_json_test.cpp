@@ -26,9 +26,9 @@ TEST(FormatFixed, RoundsToNearestTiesAwayFromZeroWithoutNegativeZero) {
   EXPECT_EQ(fixedText(3, 16, 4), "0.0000");
   EXPECT_EQ(fixedText(4, 16, 4), "0.0001");
   EXPECT_EQ(fixedText(-4, 16, 4), "-0.0001");
-  EXPECT_EQ(fixedText(2048, 16, 4), "0.0313");   // 0.03125 exactly: tie, away from zero
+  EXPECT_EQ(fixedText(2048, 16, 4), "0.0313");  // 0.03125 exactly: tie, away from zero
   EXPECT_EQ(fixedText(-2048, 16, 4), "-0.0313");
-  EXPECT_EQ(fixedText(163840, 16, 0), "3");      // 2.5
+  EXPECT_EQ(fixedText(163840, 16, 0), "3");  // 2.5
   EXPECT_EQ(fixedText(-163840, 16, 0), "-3");
   EXPECT_EQ(fixedText(-1217193732, 32, 6), "-0.283400");
   EXPECT_EQ(fixedText(INT64_MIN, 32, 3), "-2147483648.000");
@@ -113,7 +113,8 @@ TEST(TargetsJson, FormatsPointsRotationTranslationWithTheirDecimals) {
   ASSERT_NE(t, nullptr);
   t->pattern = {'A'};
   for (int i = 0; i < 5; ++i) t->pointsPx[i] = Point2{Q32::fromInt(10 * i), Q32::fromRatio(-1, 3)};
-  t->rotation = {{{Q32::one(), Q32(), Q32()}, {Q32(), Q32::fromRatio(-1, 2), Q32::fromRatio(-1, 1000000000)},
+  t->rotation = {{{Q32::one(), Q32(), Q32()},
+                  {Q32(), Q32::fromRatio(-1, 2), Q32::fromRatio(-1, 1000000000)},
                   {Q32(), Q32::fromRatio(2, 3), Q32::fromRatio(-1, 2)}}};
   t->translationMm = {Q32::fromRatio(1, 8), Q32::fromInt(-20), Q32::fromRatio(12345678, 10)};
   t->reprojRmsPx = Q32::fromRatio(1, 4);

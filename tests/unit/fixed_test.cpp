@@ -56,20 +56,20 @@ TEST(Fixed, Q32ArithmeticWithinHalfLsbOfReference) { sweepArithmetic<Q32>(30000.
 
 TEST(Fixed, ExplicitConstructionAndRounding) {
   EXPECT_EQ(Q16::fromInt(3).raw(), 3 << 16);
-  EXPECT_EQ(Q16::fromRatio(1, 3).raw(), 21845);   // 65536/3 = 21845.33
-  EXPECT_EQ(Q16::fromRatio(2, 3).raw(), 43691);   // 43690.67
+  EXPECT_EQ(Q16::fromRatio(1, 3).raw(), 21845);  // 65536/3 = 21845.33
+  EXPECT_EQ(Q16::fromRatio(2, 3).raw(), 43691);  // 43690.67
   EXPECT_EQ(Q16::fromRatio(-1, 3).raw(), -21845);
   EXPECT_EQ(Q16::fromRatio(1, 131072).raw(), 1);  // exactly half an LSB: ties away from zero
   EXPECT_EQ(Q16::fromRatio(-1, 131072).raw(), -1);
-  EXPECT_EQ(Q16::fromRaw(0x18000).roundToInt(), 2);   // 1.5 -> 2
-  EXPECT_EQ(Q16::fromRaw(-0x18000).roundToInt(), -1); // -1.5 -> -1 (ties toward +infinity)
+  EXPECT_EQ(Q16::fromRaw(0x18000).roundToInt(), 2);    // 1.5 -> 2
+  EXPECT_EQ(Q16::fromRaw(-0x18000).roundToInt(), -1);  // -1.5 -> -1 (ties toward +infinity)
   EXPECT_EQ(Q16::fromRaw(-0x18000).floorToInt(), -2);
 }
 
 TEST(Fixed, MultiplyRoundsTiesTowardPlusInfinity) {
   const Q16 half = Q16::fromRatio(1, 2), lsb = Q16::epsilon();
-  EXPECT_EQ((half * lsb).raw(), 1);    // 0.5 LSB -> 1
-  EXPECT_EQ((-half * lsb).raw(), 0);   // -0.5 LSB -> 0
+  EXPECT_EQ((half * lsb).raw(), 1);   // 0.5 LSB -> 1
+  EXPECT_EQ((-half * lsb).raw(), 0);  // -0.5 LSB -> 0
 }
 
 TEST(Fixed, OverflowWrapsAndSaturatesOnlyWhenAsked) {
@@ -146,7 +146,8 @@ TEST(Fixed, IntegerSqrt128MatchesTheBitwiseRoot) {
     for (int64_t d = -3; d <= 3; ++d) check((one << b) + U(uint64_t(d)) - (d < 0 ? one << 64 : U(0)));
   }
   check(~U(0));
-  for (uint64_t r : {uint64_t(1) << 32, uint64_t(0xFFFFFFFFFFFFFFFF), uint64_t(0xB504F333F9DE6484), uint64_t(3) << 40}) {
+  for (uint64_t r :
+       {uint64_t(1) << 32, uint64_t(0xFFFFFFFFFFFFFFFF), uint64_t(0xB504F333F9DE6484), uint64_t(3) << 40}) {
     const U sq = U(r) * U(r), mid = sq + U(r);
     for (uint64_t d = 0; d < 3; ++d) {
       check(sq + U(d));

@@ -107,10 +107,10 @@ TEST(FrontEnd, DebugMasksAreTheStageOutputs) {
   ASSERT_TRUE(fe->run(img.cview(), CccGeometry{}, *out, stats).isOk());
   test::TestImage m(320, 240, 7);
   fe->unpackMask(frontend::MaskStage::kThresholded, m.view());
-  EXPECT_EQ(m.at(80, 90), 255);   // white centre
-  EXPECT_EQ(m.at(95, 90), 0);     // black ring
-  EXPECT_EQ(m.at(5, 5), 255);     // white background
-  EXPECT_EQ(m.at(220, 150), 0);   // black centre of the black CCC
+  EXPECT_EQ(m.at(80, 90), 255);  // white centre
+  EXPECT_EQ(m.at(95, 90), 0);    // black ring
+  EXPECT_EQ(m.at(5, 5), 255);    // white background
+  EXPECT_EQ(m.at(220, 150), 0);  // black centre of the black CCC
   for (uint8_t v : m.pixels) ASSERT_TRUE(v == 0 || v == 255);
   fe->unpackMask(frontend::MaskStage::kFiltered, m.view());
   EXPECT_EQ(m.at(95, 90), 0);

@@ -37,7 +37,8 @@ template <typename A, typename B>
 double angleBetween(const Mat3<A>& a, const Mat3<B>& b) {
   double trace = 0;
   for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) trace += toD(a[std::size_t(k)][std::size_t(i)]) * toD(b[std::size_t(k)][std::size_t(i)]);
+    for (int k = 0; k < 3; ++k)
+      trace += toD(a[std::size_t(k)][std::size_t(i)]) * toD(b[std::size_t(k)][std::size_t(i)]);
   return std::acos(std::clamp((trace - 1) / 2, -1.0, 1.0));
 }
 
@@ -130,7 +131,8 @@ TEST(GyroPredictor, FixedPointFollowsTheDoubleReferenceOverALongRunOfTurns) {
     t += kPeriodNs;
     const double s = double(t) * 1e-9;
     const double gate = std::fmod(s, 10.0) < 8.0 ? 1.0 : 0.0;
-    const double wz = gate * 3.49 * std::sin(2.1 * s), wx = gate * 1.5 * std::sin(5.3 * s + 1), wy = gate * 0.8 * std::sin(17 * s);
+    const double wz = gate * 3.49 * std::sin(2.1 * s), wx = gate * 1.5 * std::sin(5.3 * s + 1),
+                 wy = gate * 0.8 * std::sin(17 * s);
     ref.add(t, {wx, wy, wz});
     fix.add(t, rate<Q32>(wx, wy, wz));
     if (i % 3 != 0 || i < 10) continue;

@@ -91,7 +91,8 @@ class FwCliTest : public ::testing::Test {
   std::string config(const std::string& device, int openTimeoutMs, const std::string& extra = "") {
     return dir.write("fw.json", R"({"camera": {"device": ")" + device + R"(", "open_timeout_ms": )" +
                                     std::to_string(openTimeoutMs) + R"(}, "intrinsics": "camera.json",
-        "target": "target.json", "imu": {"port": "/dev/arreg-no-such-tty", "baud": 115200})" + extra + "}");
+        "target": "target.json", "imu": {"port": "/dev/arreg-no-such-tty", "baud": 115200})" +
+                                    extra + "}");
   }
   TempDir dir;
 };
@@ -105,18 +106,22 @@ TEST_F(FwCliTest, CheckConfigExitsZeroSilentlyOrTwoNamingTheProblem) {
   r = runFw(dir, {"--config", dir.file("fw2.json"), "--check-config"});
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_EQ(r.out, "");
-  EXPECT_NE(r.err.find("arreg-fw: error config " + dir.file("fw2.json") + ": " + dir.file("nope.json")), std::string::npos)
+  EXPECT_NE(r.err.find("arreg-fw: error config " + dir.file("fw2.json") + ": " + dir.file("nope.json")),
+            std::string::npos)
       << r.err;
   // A bad key: file, byte offset, key path.
   dir.write("fw3.json", R"({"camera": {"device": "/dev/video0", "fps": 0}, "intrinsics": "c", "target": "t"})");
   r = runFw(dir, {"--config=" + dir.file("fw3.json"), "--check-config"});
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find(dir.file("fw3.json") + ": byte 44: camera.fps: must be between 1 and 1000, got 0"), std::string::npos)
+  EXPECT_NE(r.err.find(dir.file("fw3.json") + ": byte 44: camera.fps: must be between 1 and 1000, got 0"),
+            std::string::npos)
       << r.err;
   // The camera size must be the intrinsics' size.
   r = runFw(dir, {"--config", config("/dev/video0", 100, R"(, "x": {"camera": 1})"), "--check-config"});
   EXPECT_EQ(r.exitCode, 0) << r.err;
-  dir.write("fw4.json", R"({"camera": {"device": "/dev/video0", "width": 320, "height": 240}, "intrinsics": "camera.json", "target": "target.json"})");
+  dir.write(
+      "fw4.json",
+      R"({"camera": {"device": "/dev/video0", "width": 320, "height": 240}, "intrinsics": "camera.json", "target": "target.json"})");
   r = runFw(dir, {"--config", dir.file("fw4.json"), "--check-config"});
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("camera is 320x240 but the intrinsics"), std::string::npos) << r.err;
@@ -136,11 +141,13 @@ TEST_F(FwCliTest, MissingCameraExitsThreeAfterItsStartupWindow) {
   const FwRun r = runFw(dir, {"--config", config("/dev/arreg-no-such-video", 300)});
   EXPECT_EQ(r.exitCode, 3) << r.err;
   EXPECT_EQ(r.out, "");
-  EXPECT_NE(r.err.find("arreg-fw: warn camera /dev/arreg-no-such-video: cannot start (open: No such file or directory), "
-                       "retrying for 300 ms\n"),
+  EXPECT_NE(r.err.find(
+                "arreg-fw: warn camera /dev/arreg-no-such-video: cannot start (open: No such file or directory), "
+                "retrying for 300 ms\n"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("arreg-fw: error camera /dev/arreg-no-such-video: not available after 300 ms"), std::string::npos)
+  EXPECT_NE(r.err.find("arreg-fw: error camera /dev/arreg-no-such-video: not available after 300 ms"),
+            std::string::npos)
       << r.err;
 }
 

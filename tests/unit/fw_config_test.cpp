@@ -58,7 +58,7 @@ TEST_F(FwConfigTest, MinimalConfigGetsTheDocumentedDefaults) {
   EXPECT_EQ(b.retryPeriodMs, 1000u);
   EXPECT_EQ(cfg.statsEveryFrames, 60u);
   EXPECT_EQ(cfg.tracking, TrackingChoice::kOff);
-  EXPECT_STREQ(cfg.intrinsicsPath.data(), "/etc/arreg/camera.json");  // relative: the config's folder
+  EXPECT_STREQ(cfg.intrinsicsPath.data(), "/etc/arreg/camera.json");    // relative: the config's folder
   EXPECT_STREQ(cfg.targetPath.data(), "/usr/share/arreg/target.json");  // absolute: kept
   EXPECT_FALSE(cfg.stereo.haveTanHalfFovX);
   EXPECT_EQ(cfg.stereo.ipdMm, Q32::fromInt(64));
@@ -145,13 +145,15 @@ TEST_F(FwConfigTest, ErrorsNameTheFileOffsetKeyAndProblem) {
   EXPECT_NE(error(with(R"("display": {"devices": ["/dev/fb0"], "layout": "two_devices"})"), ConfigError::kInvalidValue)
                 .find("display: \"side_by_side\" takes one device, \"two_devices\" takes two"),
             std::string::npos);
-  EXPECT_NE(error(with(R"("display": {"devices": []})"), ConfigError::kInvalidValue).find("display.devices: expected 1 or 2"),
-            std::string::npos);
+  EXPECT_NE(
+      error(with(R"("display": {"devices": []})"), ConfigError::kInvalidValue).find("display.devices: expected 1 or 2"),
+      std::string::npos);
   EXPECT_NE(error(with(R"("stereo": {"camera_offset_mm": [1, 2]})"), ConfigError::kInvalidValue)
                 .find("stereo.camera_offset_mm: expected 3 numbers"),
             std::string::npos);
-  EXPECT_EQ(error(R"({"camera": {"device": "/dev/video0"}, )", ConfigError::kSyntax).rfind("/etc/arreg/fw.json: byte ", 0),
-            0u);
+  EXPECT_EQ(
+      error(R"({"camera": {"device": "/dev/video0"}, )", ConfigError::kSyntax).rfind("/etc/arreg/fw.json: byte ", 0),
+      0u);
 }
 
 TEST_F(FwConfigTest, MissingFileIsNamed) {

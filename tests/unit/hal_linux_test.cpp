@@ -270,7 +270,9 @@ TEST(V4l2Camera, NonexistentDeviceAndNonVideoDeviceAreReported) {
 
 std::vector<std::string> gLogged;
 void collect(LogLevel level, const char* message) {
-  gLogged.push_back(std::string(level == LogLevel::kWarn ? "warn " : level == LogLevel::kInfo ? "info " : "error ") +
+  gLogged.push_back(std::string(level == LogLevel::kWarn   ? "warn "
+                                : level == LogLevel::kInfo ? "info "
+                                                           : "error ") +
                     message);
 }
 
@@ -301,7 +303,8 @@ TEST(LinuxBoard, AbsentOptionalDevicesAreReportedOnceAndTheLoopSeesWorkingStandI
     board.service();
   }
   ASSERT_EQ(gLogged.size(), 3u);
-  EXPECT_EQ(gLogged[0], "warn imu /dev/arreg-no-such-tty: cannot open (No such file or directory), retrying every 0 ms");
+  EXPECT_EQ(gLogged[0],
+            "warn imu /dev/arreg-no-such-tty: cannot open (No such file or directory), retrying every 0 ms");
   EXPECT_EQ(gLogged[1].rfind("warn gpio status_led arreg-no-such-chip line 1: cannot open (", 0), 0u) << gLogged[1];
   EXPECT_EQ(gLogged[2],
             "warn display /dev/arreg-no-such-fb: cannot open: open (No such file or directory), retrying every 0 ms");

@@ -16,8 +16,7 @@ namespace {
 using test::TempDir;
 
 std::string pgm(int w, int h, int maxval, const std::string& pixels, const std::string& comment = "") {
-  return "P5\n" + comment + std::to_string(w) + " " + std::to_string(h) + "\n" + std::to_string(maxval) + "\n" +
-         pixels;
+  return "P5\n" + comment + std::to_string(w) + " " + std::to_string(h) + "\n" + std::to_string(maxval) + "\n" + pixels;
 }
 
 std::string ramp(int n) {
@@ -77,8 +76,7 @@ TEST_F(ImageFileTest, TruncatedPgmNamesFileOffsetAndCounts) {
   const auto s = readGreyImage(p.c_str(), frame, msg);
   ASSERT_FALSE(s.isOk());
   EXPECT_EQ(s.error(), ImageError::kTruncated);
-  EXPECT_EQ(std::string(msg.c_str()),
-            p + ": truncated pixel data at byte 1015: expected 307200 bytes, got 1000");
+  EXPECT_EQ(std::string(msg.c_str()), p + ": truncated pixel data at byte 1015: expected 307200 bytes, got 1000");
   EXPECT_STREQ(imageErrorName(s.error()), "truncated");
 }
 

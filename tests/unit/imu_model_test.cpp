@@ -133,7 +133,7 @@ TEST(ImuModel, NoiseSigmaBiasAndScaleAreAsConfigured) {
 }
 
 TEST(ImuModel, SaturatesAtTheRangeOnTheWireToo) {
-  ImuModelConfig cfg;  // +-2000 deg/s, +-16 g
+  ImuModelConfig cfg;                                                       // +-2000 deg/s, +-16 g
   ImuModel model(cfg, spinAbout(Eigen::Quaterniond::Identity(), 2, 50.0));  // 2865 deg/s about z
   ImuPacket p = model.nextPacket();
   EXPECT_DOUBLE_EQ(p.measurement.rateRadPerS.z(), cfg.gyro.range);

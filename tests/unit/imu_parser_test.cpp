@@ -81,13 +81,13 @@ TEST(ImuParser, FixedPointFormatsAreExact) {
   EXPECT_EQ(s.specificForceMps2[0].raw(), (int64_t(3) << 31));
   EXPECT_EQ(s.specificForceMps2[1].raw(), -(int64_t(1) << 31));
   EXPECT_EQ(s.specificForceMps2[2].raw(), -(int64_t(32768) << 32) + 1);
-  EXPECT_EQ(s.rateRadPerS[0].raw(), 1);                                  // one LSB, 2^-32 rad/s
-  EXPECT_EQ(s.rateRadPerS[1].raw(), (int64_t(32768) << 32) - 1);        // largest 16.32 value
+  EXPECT_EQ(s.rateRadPerS[0].raw(), 1);                           // one LSB, 2^-32 rad/s
+  EXPECT_EQ(s.rateRadPerS[1].raw(), (int64_t(32768) << 32) - 1);  // largest 16.32 value
   EXPECT_EQ(s.rateRadPerS[2].raw(), 0);
 
   // Fp1220 ([FP]): int32 scaled by 2^20. 0x00100000 = 1.0, 0xFFF00000 = -1.0, 0x80000000 = -2048.
-  std::vector<uint8_t> p{0x40, 0x21, 12, 0x00, 0x10, 0, 0, 0xFF, 0xF0, 0, 0, 0x80, 0, 0, 0,
-                         0x80, 0x21, 12, 0, 0, 0, 1, 0x7F, 0xFF, 0xFF, 0xFF, 0, 0, 0, 0};
+  std::vector<uint8_t> p{0x40, 0x21, 12, 0x00, 0x10, 0, 0, 0xFF, 0xF0, 0,    0,    0x80, 0, 0, 0,
+                         0x80, 0x21, 12, 0,    0,    0, 1, 0x7F, 0xFF, 0xFF, 0xFF, 0,    0, 0, 0};
   Fixture g({Precision::kFp1220, Precision::kFp1220, false, false, false, 0});
   g.feed(frame(0x36, p));
   ASSERT_EQ(g.out.size(), 1u);

@@ -64,8 +64,8 @@ TEST(JsonNumber, RoundsToNearestTiesAwayFromZero) {
 }
 
 TEST(JsonNumber, RejectsBadGrammarRangeAndPrecision) {
-  for (const char* bad : {"", "-", "+1", ".5", "1.", "01", "-01", "1e", "1e+", "0x10", "1.2.3", "--1", "1 ", "NaN",
-                          "Infinity", "1e5e5"})
+  for (const char* bad :
+       {"", "-", "+1", ".5", "1.", "01", "-01", "1e", "1e+", "0x10", "1.2.3", "--1", "1 ", "NaN", "Infinity", "1e5e5"})
     EXPECT_EQ(errorOf(bad), JsonError::kBadNumber) << bad;
   EXPECT_EQ(errorOf("2147483648"), JsonError::kNumberRange);
   EXPECT_EQ(errorOf("-2147483648.0000001"), JsonError::kNumberRange);

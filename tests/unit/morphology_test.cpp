@@ -17,7 +17,6 @@ struct Buffers {
   vision::PackedMask in, out;
   vision::MorphologyOutput morph;
   uint64_t ring[3 * vision::PackedMask::kMaxWordsPerRow];
-
 };
 
 class MorphologyTest : public ::testing::TestWithParam<std::tuple<int, int, double>> {};
@@ -30,8 +29,7 @@ TEST_P(MorphologyTest, StepMatchesNaiveReference) {
     test::toMask(bin, w, h, b->in);
     for (bool erode : {true, false}) {
       for (bool square3 : {true, false}) {
-        vision::morphologyStep(b->in, b->out, erode, square3 ? vision::Element::k3x3 : vision::Element::k2x2,
-                               b->ring);
+        vision::morphologyStep(b->in, b->out, erode, square3 ? vision::Element::k3x3 : vision::Element::k2x2, b->ring);
         EXPECT_EQ(test::fromMask(b->out), naiveStep(bin, w, h, erode, square3))
             << "w=" << w << " h=" << h << " erode=" << erode << " 3x3=" << square3;
         EXPECT_TRUE(test::paddingClear(b->out));
@@ -76,8 +74,8 @@ TEST(Morphology, RemovesSpecksKeepsLargeRegions) {
   std::vector<uint8_t> bin(std::size_t(w) * h, 0);
   for (int y = 10; y < 40; ++y)
     for (int x = 10; x < 50; ++x) bin[std::size_t(y) * w + x] = 1;  // white block
-  bin[std::size_t(50) * w + 80] = 1;                                   // white speck
-  bin[std::size_t(20) * w + 30] = 0;                                   // black speck in the block
+  bin[std::size_t(50) * w + 80] = 1;                                // white speck
+  bin[std::size_t(20) * w + 30] = 0;                                // black speck in the block
   test::toMask(bin, w, h, b->in);
   vision::Params p;
   p.openSize = 3;

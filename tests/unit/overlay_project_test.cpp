@@ -33,8 +33,8 @@ TEST(Display, ThirtyDegreesAcross640PixelsGivesTheTextbookFocalLength) {
   EXPECT_DOUBLE_EQ(toDouble(d.cx), 319.5);
   EXPECT_DOUBLE_EQ(toDouble(d.cy), 239.5);
   // The display's outer pixel edges are +-15 degrees off axis.
-  const Point2 edge = projectToDisplay(
-      d, Vec3{fromDouble<Q32>(std::tan(15.0 * std::numbers::pi / 180.0) * 1000.0), Q32(), Q32::fromInt(1000)});
+  const Point2 edge = projectToDisplay(d, Vec3{fromDouble<Q32>(std::tan(15.0 * std::numbers::pi / 180.0) * 1000.0),
+                                               Q32(), Q32::fromInt(1000)});
   EXPECT_NEAR(toDouble(edge.x), 639.5, 1e-5);
 }
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <memory>
 
-#include "stage_chain.hpp"
 #include "fixed_double.hpp"
+#include "stage_chain.hpp"
 
 namespace arreg {
 namespace {
@@ -52,33 +52,33 @@ TEST(Pairing, RejectsFilledDiscsArcsGlyphsAndEccentricRings) {
   EXPECT_EQ(candidatesFor({test::discShape(100, 80, 20, 0.08, 18)}, *c), 0u);
   // eccentric: white disc of the right size, offset by 0.3 r2 inside a black ring
   EXPECT_EQ(candidatesFor({[](double x, double y) {
-                             if (std::hypot(x - 106, y - 80) < 10) return 0.85;
-                             return std::hypot(x - 100, y - 80) < 20 ? 0.08 : -1.0;
-                           }},
+                            if (std::hypot(x - 106, y - 80) < 10) return 0.85;
+                            return std::hypot(x - 100, y - 80) < 20 ? 0.08 : -1.0;
+                          }},
                           *c),
             0u);
   EXPECT_GT(c->pairing.rejects.centroid, 0u);
   // arc: ring with a 60 degree gap
   EXPECT_EQ(candidatesFor({[](double x, double y) {
-                             const double d = std::hypot(x - 100, y - 80);
-                             const double a = std::atan2(y - 80, x - 100);
-                             return (d > 10 && d < 20 && std::abs(a) > 0.5) ? 0.08 : -1.0;
-                           }},
+                            const double d = std::hypot(x - 100, y - 80);
+                            const double a = std::atan2(y - 80, x - 100);
+                            return (d > 10 && d < 20 && std::abs(a) > 0.5) ? 0.08 : -1.0;
+                          }},
                           *c),
             0u);
   // circular disc in an elliptical ring (inconsistent shapes), area ratio right
   EXPECT_EQ(candidatesFor({[](double x, double y) {
-                             if (std::hypot(x - 100, y - 80) < 9) return 0.85;
-                             return std::hypot((x - 100) / 1.6, (y - 80) / 0.98) < 14 ? 0.08 : -1.0;
-                           }},
+                            if (std::hypot(x - 100, y - 80) < 9) return 0.85;
+                            return std::hypot((x - 100) / 1.6, (y - 80) / 0.98) < 14 ? 0.08 : -1.0;
+                          }},
                           *c),
             0u);
   EXPECT_GT(c->pairing.rejects.shape, 0u);
   // two holes in one ring
   EXPECT_EQ(candidatesFor({[](double x, double y) {
-                             if (std::hypot(x - 92, y - 80) < 5 || std::hypot(x - 108, y - 80) < 5) return 0.85;
-                             return std::hypot(x - 100, y - 80) < 20 ? 0.08 : -1.0;
-                           }},
+                            if (std::hypot(x - 92, y - 80) < 5 || std::hypot(x - 108, y - 80) < 5) return 0.85;
+                            return std::hypot(x - 100, y - 80) < 20 ? 0.08 : -1.0;
+                          }},
                           *c),
             0u);
   // a ring touching the frame edge
@@ -120,8 +120,7 @@ std::size_t biasedCandidates(test::StageChain& c, bool white, bool acceptWhite, 
   const vision::PackedMask& m = white ? c.threshold.whiteCccMask : c.threshold.blackCccMask;
   EXPECT_TRUE(vision::run(vision::LabellingInput{&m}, c.labelling).isOk());
   EXPECT_TRUE(
-      vision::run(vision::PairingInput{&c.labelling, &m, &c.params, acceptWhite, acceptBlack}, c.pairing)
-          .isOk());
+      vision::run(vision::PairingInput{&c.labelling, &m, &c.params, acceptWhite, acceptBlack}, c.pairing).isOk());
   return c.pairing.candidates.size();
 }
 

@@ -22,7 +22,8 @@ constexpr int kWords = kMaxWidth / 64;
 constexpr uint64_t kCanary = 0xA5A5A5A5A5A5A5A5ULL;
 
 /// The widths tried besides random ones: around every vector size (16, 32, 64 pixels) and the frame sizes.
-const int kEdgeWidths[] = {1, 2, 3, 15, 16, 17, 31, 32, 33, 47, 63, 64, 65, 95, 127, 128, 129, 639, 640, 641, 1279, 1280};
+const int kEdgeWidths[] = {1,  2,  3,  15,  16,  17,  31,  32,  33,  47,   63,
+                           64, 65, 95, 127, 128, 129, 639, 640, 641, 1279, 1280};
 
 enum class Fill { kRandom, kZero, kFull, kAlternate, kTwoLevels };
 
@@ -209,8 +210,15 @@ TEST(PixelKernels, ScalarReferenceFollowsItsDefinition) {
       const std::vector<uint8_t> thr = makeThresholds(rng, b, 0);
       MaskRows dst;
       uint8_t scratch[vision::kCompareScratchBytes];
-      ref.compareBand(vision::CompareBand{b.bytes.data(), b.stride, b.rows, step, width, 1, {thr.data()},
-                                          {dst.row(0)}, MaskRows::kStride},
+      ref.compareBand(vision::CompareBand{b.bytes.data(),
+                                          b.stride,
+                                          b.rows,
+                                          step,
+                                          width,
+                                          1,
+                                          {thr.data()},
+                                          {dst.row(0)},
+                                          MaskRows::kStride},
                       scratch);
       for (int y = 0; y < 5; ++y) {
         for (int x = 0; x < width; ++x) {

@@ -63,10 +63,10 @@ TEST_F(PoseEstimatorTest, UndistortsTheCentresFirst) {
 TEST_F(PoseEstimatorTest, WarmStartRefinesThePriorOrFallsBackToTheFullSolve) {
   const CameraIntrinsics ci = cam_.toFixed();
   TargetPose prior, warm, cold;
-  ASSERT_TRUE(est_.run(test::matchFromPixels(test::projectPattern(cam_, poseAt(30, -20, 650, 40, 70),
-                                                                  model_.patterns[1]), 1),
-                       model_, ci, prior)
-                  .isOk());
+  ASSERT_TRUE(
+      est_.run(test::matchFromPixels(test::projectPattern(cam_, poseAt(30, -20, 650, 40, 70), model_.patterns[1]), 1),
+               model_, ci, prior)
+          .isOk());
   const DPose moved = poseAt(34, -18, 656, 41, 69);
   const target::TargetMatch m = test::matchFromPixels(test::projectPattern(cam_, moved, model_.patterns[1]), 1);
   ASSERT_TRUE(est_.run(m, model_, ci, &prior, warm).isOk());

@@ -129,7 +129,8 @@ TEST(Undistort, InvertsTheOpenCvModelInBothScalars) {
       const Eigen::Vector2d px = cam.project(Eigen::Vector3d(x, y, 1));
       const Eigen::Vector2d xd((px.x() - cam.cx) / cam.fx, (px.y() - cam.cy) / cam.fy);
       const Vec2<double> ud = undistortNormalised<double>(xd, kd, 20);
-      const Vec2<Q32> uq = undistortNormalised<Q32>(Vec2<Q32>(fromDouble<Q32>(xd.x()), fromDouble<Q32>(xd.y())), kq, 20);
+      const Vec2<Q32> uq =
+          undistortNormalised<Q32>(Vec2<Q32>(fromDouble<Q32>(xd.x()), fromDouble<Q32>(xd.y())), kq, 20);
       worstD = std::max(worstD, (ud - Eigen::Vector2d(x, y)).norm());
       worstQ = std::max(worstQ, std::hypot(toDouble(uq.x()) - x, toDouble(uq.y()) - y));
     }

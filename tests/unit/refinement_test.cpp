@@ -10,10 +10,10 @@
 #include <memory>
 #include <random>
 
+#include "core/work_model.hpp"
 #include "fixed_double.hpp"
 #include "stage_chain.hpp"
 #include "vision/refinement_budget.hpp"
-#include "core/work_model.hpp"
 
 namespace arreg {
 namespace {
@@ -29,8 +29,13 @@ Found refine(test::StageChain& c, const test::TestImage& img) {
   Found f;
   if (!c.all(img) || c.cccs.size() != 1) return f;
   const auto& k = c.cccs[0];
-  f = Found{true, test::toDouble(k.x), test::toDouble(k.y), test::toDouble(k.innerRadiusPx),
-            test::toDouble(k.outerRadiusPx), k.contrast, k.kind};
+  f = Found{true,
+            test::toDouble(k.x),
+            test::toDouble(k.y),
+            test::toDouble(k.innerRadiusPx),
+            test::toDouble(k.outerRadiusPx),
+            k.contrast,
+            k.kind};
   return f;
 }
 
@@ -71,8 +76,13 @@ TEST(Refinement, GradientNoiseAndLowContrast) {
     const double r2 = 8 + 3 * (i % 6);
     const bool white = i % 2 == 0;
     const double x = 100 + frac(rng), y = 90 + frac(rng);
-    const test::PaintOptions o{.supersample = 4, .gain = (i % 3 == 0) ? 80.0 : 255.0, .offset = 10,
-                               .gradientX = 0.5, .gradientY = -0.3, .noiseSigma = 4, .seed = uint32_t(i + 1)};
+    const test::PaintOptions o{.supersample = 4,
+                               .gain = (i % 3 == 0) ? 80.0 : 255.0,
+                               .offset = 10,
+                               .gradientX = 0.5,
+                               .gradientY = -0.3,
+                               .noiseSigma = 4,
+                               .seed = uint32_t(i + 1)};
     const auto img = test::paint(200, 180, {test::cccShape(x, y, r2 / 2, r2, white)}, o);
     const Found f = refine(*c, img);
     ASSERT_TRUE(f.ok) << i;
@@ -88,8 +98,8 @@ TEST(Refinement, GradientNoiseAndLowContrast) {
 
 /// A CCC on a plane tilted by `tiltDeg` about the x axis at distance z, seen by a 600 px pinhole camera whose
 /// principal point is placed so the centre lands near (100, 100). Returns the true centre's image.
-Eigen::Vector2d perspectiveImage(double tiltDeg, double z, double r2Mm, bool white, test::TestImage& img,
-                                 double offX, double offY) {
+Eigen::Vector2d perspectiveImage(double tiltDeg, double z, double r2Mm, bool white, test::TestImage& img, double offX,
+                                 double offY) {
   const double f = 600, t = tiltDeg * M_PI / 180;
   Eigen::Matrix3d K;
   K << f, 0, 100 + offX, 0, f, 100 + offY, 0, 0, 1;
@@ -148,8 +158,8 @@ TEST(Refinement, LargeCccsWithSampledRowsStayExact) {
     const double x = 200.3, y = 199.8;
     const auto img = test::paint(400, 400, {test::cccShape(x, y, r2 / 2, r2, true)}, {.supersample = 4});
     const Found f = refine(*c, img);
-    ASSERT_TRUE(f.ok) << "r2 " << r2 << ": " << c->pairing.candidates.size() << " candidates, "
-                      << c->refineRejected << " rejected, " << c->cccs.size() << " CCCs";
+    ASSERT_TRUE(f.ok) << "r2 " << r2 << ": " << c->pairing.candidates.size() << " candidates, " << c->refineRejected
+                      << " rejected, " << c->cccs.size() << " CCCs";
     // every second-pass weight row up to r2 ~ 51 px; past it the rows sampled at y0 + k stride alias the
     // centroid by a few hundredths of a pixel (r2 = 110 px: 0.031 px)
     const double tol = r2 < 51 ? 0.02 : 0.04;
@@ -194,7 +204,8 @@ TEST(Refinement, SeedsTakeOnePassOrTwo) {
     ASSERT_TRUE(seeds.push_back(seedAt(x + k.dx, y + k.dy, r2)));
     StaticVector<vision::Ccc, 4> cccs;
     vision::RefinementOutput out{&cccs};
-    ASSERT_TRUE(vision::run(vision::RefinementInput{vision::LumaView::grey(img.cview()), &seeds, &c->params, true}, out));
+    ASSERT_TRUE(
+        vision::run(vision::RefinementInput{vision::LumaView::grey(img.cview()), &seeds, &c->params, true}, out));
     ASSERT_EQ(cccs.size(), k.refined ? 1u : 0u) << k.dx;
     EXPECT_EQ(out.recentred, k.recentred) << k.dx;
     if (!k.refined) continue;
@@ -271,8 +282,8 @@ TEST(RefinementBudget, WorkPerCandidateIsBoundedAndTheBudgetKeepsWhatFits) {
   EXPECT_EQ(all.dropped, 0u);
   EXPECT_EQ(all.precise, inFull);
   EXPECT_EQ(all.pixels, inFull * nine);
-  std::printf("work r2 9 px: %u, placing pass %u, 640x480 budget %u\n", nine, vision::placingPassPixels(roundCandidate(9), p),
-              budget);
+  std::printf("work r2 9 px: %u, placing pass %u, 640x480 budget %u\n", nine,
+              vision::placingPassPixels(roundCandidate(9), p), budget);
 }
 
 // Over the budget, the coarse tier (refinement_budget.hpp): the most leading candidates that fit with the placing

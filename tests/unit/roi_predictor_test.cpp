@@ -17,7 +17,8 @@ PatternObservation row(uint8_t index, uint64_t ns, double x0, double y, double r
   o.patternIndex = index;
   o.captureNs = ns;
   for (std::size_t i = 0; i < 5; ++i) {
-    o.pointsPx[i] = {Q32::fromRaw(int64_t((x0 + 100.0 * double(i)) * 4294967296.0)), Q32::fromRaw(int64_t(y * 4294967296.0))};
+    o.pointsPx[i] = {Q32::fromRaw(int64_t((x0 + 100.0 * double(i)) * 4294967296.0)),
+                     Q32::fromRaw(int64_t(y * 4294967296.0))};
     o.outerRadiusPx[i] = Q16::fromRaw(int32_t(r * 65536.0));
   }
   return o;

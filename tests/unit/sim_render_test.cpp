@@ -255,9 +255,9 @@ TEST(SimRender, ExposureAndIlluminationFollowTheirFormulas) {
   EXPECT_NEAR(img[0 * 8 + 0], 0.5 * (1.0 + 0.2 * (0.0 - 4.0) / 4.0), 1e-12);
   EXPECT_NEAR(img[1 * 8 + 6], 0.5 * (1.0 + 0.2 * (6.0 - 4.0) / 4.0), 1e-12);
   const Image out = expose({0.85, 0.08, 0.5}, 3, 1, Exposure{1.5, 10.0}, 0.0, 1);
-  EXPECT_EQ(out.pixels[0], 255);                                         // over-exposed white clips
+  EXPECT_EQ(out.pixels[0], 255);  // over-exposed white clips
   EXPECT_EQ(out.pixels[1], static_cast<int>(std::lround(1.5 * 255 * 0.08 + 10.0)));
-  EXPECT_EQ(out.pixels[2], 201);                                         // 1.5 * 127.5 + 10 = 201.25
+  EXPECT_EQ(out.pixels[2], 201);  // 1.5 * 127.5 + 10 = 201.25
 }
 
 TEST(SimClutter, NeverOverlapsPlates) {
@@ -276,8 +276,7 @@ TEST(SimClutter, NeverOverlapsPlates) {
     std::size_t changedOutside = 0;
     for (int y = 0; y < cam.height; ++y) {
       for (int x = 0; x < cam.width; ++x) {
-        const bool inBox = x >= box.min.x() - 1 && x <= box.max.x() + 1 && y >= box.min.y() - 1 &&
-                           y <= box.max.y() + 1;
+        const bool inBox = x >= box.min.x() - 1 && x <= box.max.x() + 1 && y >= box.min.y() - 1 && y <= box.max.y() + 1;
         if (inBox) {
           ASSERT_EQ(with.at(x, y), without.at(x, y)) << "seed " << seed << " at " << x << "," << y;
         } else {
@@ -316,9 +315,12 @@ TEST(SimTruth, FullyInFrameIsExactAtTheBorder) {
     bool inFrame;
   };
   const Case cases[] = {
-      {{-0.5 + r2 + 0.05, 200.0}, true},        {{-0.5 + r2 - 0.05, 200.0}, false},
-      {{cam.width - 0.5 - r2 - 0.05, 100.0}, true}, {{cam.width - 0.5 - r2 + 0.05, 100.0}, false},
-      {{300.0, cam.height - 0.5 - r2 - 0.05}, true}, {{300.0, cam.height - 0.5 - r2 + 0.05}, false},
+      {{-0.5 + r2 + 0.05, 200.0}, true},
+      {{-0.5 + r2 - 0.05, 200.0}, false},
+      {{cam.width - 0.5 - r2 - 0.05, 100.0}, true},
+      {{cam.width - 0.5 - r2 + 0.05, 100.0}, false},
+      {{300.0, cam.height - 0.5 - r2 - 0.05}, true},
+      {{300.0, cam.height - 0.5 - r2 + 0.05}, false},
       {{300.0, -0.5 + r2 - 0.05}, false},
   };
   for (const auto& c : cases) {

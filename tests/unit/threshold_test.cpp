@@ -4,10 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <random>
 
 #include "ccc_painter.hpp"
@@ -101,9 +101,8 @@ TEST(Threshold, LowContrastAndUnderexposure) {
 TEST(Threshold, UniformAreasTakeTheirNeighboursThreshold) {
   auto out = std::make_unique<vision::ThresholdOutput>();
   // a big black square on white, with noise: the square's interior tiles have no contrast and must stay black
-  const auto shapes = std::vector<test::AlbedoFn>{[](double x, double y) {
-    return (x > 100 && x < 400 && y > 80 && y < 380) ? 0.1 : -1.0;
-  }};
+  const auto shapes = std::vector<test::AlbedoFn>{
+      [](double x, double y) { return (x > 100 && x < 400 && y > 80 && y < 380) ? 0.1 : -1.0; }};
   const auto truth = test::paint(640, 480, shapes, {.supersample = 1});
   const auto img = test::paint(640, 480, shapes, {.supersample = 1, .noiseSigma = 6, .seed = 3});
   vision::Params p;

@@ -14,8 +14,10 @@ namespace {
 double d(Q32 q) { return double(q.raw()) / 4294967296.0; }
 Q32 q(double v) { return Q32::fromRaw(int64_t(std::llround(v * 4294967296.0))); }
 
-const std::array<Point2, 4> kCorners = {Point2{Q32::fromInt(-80), Q32::fromInt(-50)}, Point2{Q32::fromInt(80), Q32::fromInt(-50)},
-                                        Point2{Q32::fromInt(80), Q32::fromInt(50)}, Point2{Q32::fromInt(-80), Q32::fromInt(50)}};
+const std::array<Point2, 4> kCorners = {Point2{Q32::fromInt(-80), Q32::fromInt(-50)},
+                                        Point2{Q32::fromInt(80), Q32::fromInt(-50)},
+                                        Point2{Q32::fromInt(80), Q32::fromInt(50)},
+                                        Point2{Q32::fromInt(-80), Q32::fromInt(50)}};
 
 /// A pose rotated by small angles (rad) about x, y, z and translated, as Q32 (exact rotation, Rodrigues).
 PoseQ32 makePose(double ax, double ay, double az, double tx, double ty, double tz) {
@@ -59,8 +61,8 @@ TEST(PoseFilter, AveragingStillPosesCutsTheJitter) {
   double rawSq = 0, filtSq = 0;
   int n = 0;
   for (int i = 0; i < 200; ++i) {
-    const PoseQ32 m = makePose(0.1 + angle(rng), -0.2 + angle(rng), 0.05 + angle(rng), 10 + mm(rng), -5 + mm(rng),
-                               550 + 4 * mm(rng));
+    const PoseQ32 m =
+        makePose(0.1 + angle(rng), -0.2 + angle(rng), 0.05 + angle(rng), 10 + mm(rng), -5 + mm(rng), 550 + 4 * mm(rng));
     PoseFilterOutput out;
     f.update(m, out);
     EXPECT_EQ(out.restarted, i == 0) << "noise must stay inside the gate, frame " << i;

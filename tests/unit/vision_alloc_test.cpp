@@ -7,8 +7,8 @@
 #include <memory>
 #include <new>
 
-#include "frontend/front_end.hpp"
 #include "ccc_painter.hpp"
+#include "frontend/front_end.hpp"
 
 extern "C" {
 void* __real_malloc(std::size_t n);
@@ -72,8 +72,8 @@ TEST(VisionAlloc, FramePathAllocatesNothing) {
   std::vector<test::TestImage> frames;
   for (int i = 0; i < 4; ++i) {
     frames.push_back(test::paint(640, 480,
-                                 {test::cccShape(100 + 50 * i, 120, 8, 16, true), test::cccShape(400, 300 - 20 * i, 10, 20, false),
-                                  test::discShape(500, 100, 15, 0.1)},
+                                 {test::cccShape(100 + 50 * i, 120, 8, 16, true),
+                                  test::cccShape(400, 300 - 20 * i, 10, 20, false), test::discShape(500, 100, 15, 0.1)},
                                  {.supersample = 2, .gradientX = 0.3, .noiseSigma = 4, .seed = uint32_t(i + 1)}));
   }
   std::vector<uint8_t> yuyv(std::size_t(640) * 2 * 480, 128);

@@ -13,15 +13,15 @@
 #include <cstdio>
 #include <cstring>
 
+#include "app/pose_line.hpp"
 #include "cli/debug_panels.hpp"
 #include "cli/detect_pipeline.hpp"
-#include "cli/detection_json.hpp"
 #include "cli/detect_pipeline_impl.hpp"
-#include "app/pose_line.hpp"
+#include "cli/detection_json.hpp"
+#include "hal/system_clock.hpp"
 #include "io/config_files.hpp"
 #include "io/file_util.hpp"
 #include "io/image_file.hpp"
-#include "hal/system_clock.hpp"
 
 namespace arreg::cli {
 namespace {
@@ -159,8 +159,8 @@ bool panelPath(const char* dir, const char* framePath, const char* suffix) {
   const char* base = slash != nullptr ? slash + 1 : framePath;
   const char* dot = std::strrchr(base, '.');
   const int stemLength = int(dot != nullptr && dot != base ? dot - base : int(std::strlen(base)));
-  const int n = std::snprintf(state.debugPath.data(), state.debugPath.size(), "%s/%.*s_%s.png", dir, stemLength,
-                              base, suffix);
+  const int n =
+      std::snprintf(state.debugPath.data(), state.debugPath.size(), "%s/%.*s_%s.png", dir, stemLength, base, suffix);
   return n > 0 && std::size_t(n) < state.debugPath.size();
 }
 
@@ -184,8 +184,7 @@ bool writePanels(const Options& opt, const char* framePath) {
   for (int k = 0; k < 2; ++k) {
     if (state.mask.resize(original.width, original.height) && pipeline.debugMask(masks[k], state.mask.view()))
       ok = writeGreyPanel(opt, framePath, suffixes[k], asConst(state.mask.view())) && ok;
-    else
-      std::fprintf(stderr, "arreg: %s: the pipeline has no %s mask; panel skipped\n", framePath, suffixes[k]);
+    else std::fprintf(stderr, "arreg: %s: the pipeline has no %s mask; panel skipped\n", framePath, suffixes[k]);
   }
   files::ErrorText msg;
   if (!state.rgb.resize(original.width, original.height)) return false;
@@ -262,7 +261,7 @@ bool processPoses(const char* path) {
   }
   std::size_t length = 0;
   if (!app::formatPoseLine(app::lumaHash(pixels, 1), uint32_t(state.cccs.size()), state.poseTargets, state.line.data(),
-                      state.line.size(), length)) {
+                           state.line.size(), length)) {
     std::fprintf(stderr, "arreg: %s: pose line does not fit %zu bytes\n", path, state.line.size());
     return false;
   }
@@ -283,8 +282,7 @@ int detect(const Options& opt, bool poses) {
     return kExitUsage;
   }
   if (const auto s = pipeline.init(state.camera, state.target); !s) {
-    std::fprintf(stderr, "arreg: the pipeline refused the camera or target model (%s)\n",
-                 pipelineErrorName(s.error()));
+    std::fprintf(stderr, "arreg: the pipeline refused the camera or target model (%s)\n", pipelineErrorName(s.error()));
     return kExitUsage;
   }
   if (opt.debugDir != nullptr) {

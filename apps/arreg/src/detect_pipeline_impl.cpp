@@ -84,9 +84,8 @@ Status<PipelineError> DetectPipelineImpl::run(ConstGreyView frame, IVector<visio
     return frame.empty() ? PipelineError::kFailed : PipelineError::kFrameTooLarge;
   }
   if (const auto s = runFrontEnd(frame, cccs); !s) return s;
-  const auto tp =
-      app::runTargetPipeline(cccs, target_, camera_, recogniser_, estimator_, matches_, poses_, report_,
-                        work::poseAttemptsWithin(stats_.labellingWork + stats_.refinementWork));
+  const auto tp = app::runTargetPipeline(cccs, target_, camera_, recogniser_, estimator_, matches_, poses_, report_,
+                                         work::poseAttemptsWithin(stats_.labellingWork + stats_.refinementWork));
   if (!tp) {
     switch (tp.error()) {
       case app::TargetPipelineError::kNoTarget:  // nothing in view, or only impostors that failed the pose check
@@ -103,7 +102,8 @@ Status<PipelineError> DetectPipelineImpl::run(ConstGreyView frame, IVector<visio
 
 bool DetectPipelineImpl::debugMask(DebugMask which, GreyView out) {
   if (!haveMasks_ || out.width != maskWidth_ || out.height != maskHeight_) return false;
-  frontEnd_.unpackMask(which == DebugMask::kThreshold ? frontend::MaskStage::kThresholded : frontend::MaskStage::kFiltered, out);
+  frontEnd_.unpackMask(
+      which == DebugMask::kThreshold ? frontend::MaskStage::kThresholded : frontend::MaskStage::kFiltered, out);
   return true;
 }
 

@@ -66,7 +66,8 @@ bool parseArgs(int argc, char** argv, Args& a) {
       return false;
     }
   }
-  return !a.outDir.empty() && a.count > 0 && (a.pattern == "A" || a.pattern == "B" || a.pattern == "both" || a.pattern == "none");
+  return !a.outDir.empty() && a.count > 0 &&
+         (a.pattern == "A" || a.pattern == "B" || a.pattern == "both" || a.pattern == "none");
 }
 
 bool boxesOverlap(const BoxPx& a, const BoxPx& b) {
@@ -113,8 +114,8 @@ std::string truthJson(const std::string& file, const RenderResult& r) {
   o << "],\"cccs\":[";
   for (std::size_t i = 0; i < r.cccs.size(); ++i) {
     const CccTruth& c = r.cccs[i];
-    o << (i ? "," : "") << "{\"centrePx\":[" << c.centrePx.x() << "," << c.centrePx.y() << "],\"white\":"
-      << (c.white ? "true" : "false") << ",\"outerRadiusPx\":" << c.outerRadiusPx
+    o << (i ? "," : "") << "{\"centrePx\":[" << c.centrePx.x() << "," << c.centrePx.y()
+      << "],\"white\":" << (c.white ? "true" : "false") << ",\"outerRadiusPx\":" << c.outerRadiusPx
       << ",\"fullyInFrame\":" << (c.fullyInFrame ? "true" : "false") << ",\"plate\":" << c.plateIndex
       << ",\"point\":" << c.pointIndex << "}";
   }

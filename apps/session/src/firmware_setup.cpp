@@ -96,8 +96,8 @@ bool buildFirmwareSetup(const sim::Scenario& s, FirmwareSetup& out, std::string&
   dp.width = s.display.width;
   dp.height = s.display.height;
   // 30 degrees exactly: the overlay module's exact tan(15 deg); otherwise the nearest Q32.
-  dp.tanHalfFovX = s.display.fovDeg == 30.0 ? overlay::tan15Deg()
-                                            : toQ32(std::tan(s.display.fovDeg * std::numbers::pi / 360.0));
+  dp.tanHalfFovX =
+      s.display.fovDeg == 30.0 ? overlay::tan15Deg() : toQ32(std::tan(s.display.fovDeg * std::numbers::pi / 360.0));
   overlay::HeadModel head;
   head.ipdMm = toQ32(s.display.ipdMm);
   head.cameraOffsetMm = v3(s.display.cameraOffsetMm);

@@ -11,7 +11,8 @@ bool GifWriter::open(const std::string& path, int width, int height, const Palet
   GifFileType* g = EGifOpenFileName(path.c_str(), false, &err);
   if (g == nullptr) return false;
   GifColorType colours[256];
-  for (int i = 0; i < 256; ++i) colours[i] = {palette[std::size_t(i)][0], palette[std::size_t(i)][1], palette[std::size_t(i)][2]};
+  for (int i = 0; i < 256; ++i)
+    colours[i] = {palette[std::size_t(i)][0], palette[std::size_t(i)][1], palette[std::size_t(i)][2]};
   ColorMapObject* map = GifMakeMapObject(256, colours);
   EGifSetGifVersion(g, true);
   if (EGifPutScreenDesc(g, width, height, 8, 0, map) == GIF_ERROR) {
@@ -23,8 +24,9 @@ bool GifWriter::open(const std::string& path, int width, int height, const Palet
   // NETSCAPE2.0 application extension: loop forever.
   unsigned char app[11] = {'N', 'E', 'T', 'S', 'C', 'A', 'P', 'E', '2', '.', '0'};
   unsigned char loop[3] = {1, 0, 0};
-  if (EGifPutExtensionLeader(g, APPLICATION_EXT_FUNC_CODE) == GIF_ERROR || EGifPutExtensionBlock(g, 11, app) == GIF_ERROR ||
-      EGifPutExtensionBlock(g, 3, loop) == GIF_ERROR || EGifPutExtensionTrailer(g) == GIF_ERROR) {
+  if (EGifPutExtensionLeader(g, APPLICATION_EXT_FUNC_CODE) == GIF_ERROR ||
+      EGifPutExtensionBlock(g, 11, app) == GIF_ERROR || EGifPutExtensionBlock(g, 3, loop) == GIF_ERROR ||
+      EGifPutExtensionTrailer(g) == GIF_ERROR) {
     EGifCloseFile(g, &err);
     return false;
   }

@@ -33,7 +33,9 @@ std::string strList(const std::vector<std::string>& v) {
   return s + "]";
 }
 
-bool writeRgb(const std::string& path, const RgbImage& img) { return sim::writePngRgb(path, img.width, img.height, img.rgb); }
+bool writeRgb(const std::string& path, const RgbImage& img) {
+  return sim::writePngRgb(path, img.width, img.height, img.rgb);
+}
 
 GifWriter::Palette gifPalette() {
   GifWriter::Palette p{};
@@ -69,17 +71,18 @@ bool OutputWriter::open(std::string& error) {
 
 std::vector<PosedModel> OutputWriter::posedModels(const app::FrameRecord& r) const {
   std::vector<PosedModel> v;
-  for (std::size_t i = 0; i < r.targetCount; ++i) v.push_back({r.targets[i].model, toSimPose(r.targets[i].filtered.pose)});
+  for (std::size_t i = 0; i < r.targetCount; ++i)
+    v.push_back({r.targets[i].model, toSimPose(r.targets[i].filtered.pose)});
   return v;
 }
 
 void OutputWriter::logLine(const app::FrameRecord& r, const FrameOutcome& fo, const sim::FrameTruth& truth) {
   std::string s = "{\"frame\":" + std::to_string(fo.frame) + ",\"t_s\":" + num(fo.tS) +
                   ",\"display_t_s\":" + num(double(r.displayNs) * 1e-9) + ",\"status\":\"" +
-                  app::statusName(fo.status) + "\",\"led\":" + (r.ledHigh ? "1" : "0") + ",\"pattern\":" +
-                  (fo.pattern.empty() ? "null" : "\"" + fo.pattern + "\"") + ",\"in_view\":" + strList(fo.inView) +
-                  ",\"still\":" + (fo.still ? "true" : "false") + ",\"cccs\":" + std::to_string(r.cccs) +
-                  ",\"matches\":" + std::to_string(r.matches) +
+                  app::statusName(fo.status) + "\",\"led\":" + (r.ledHigh ? "1" : "0") +
+                  ",\"pattern\":" + (fo.pattern.empty() ? "null" : "\"" + fo.pattern + "\"") +
+                  ",\"in_view\":" + strList(fo.inView) + ",\"still\":" + (fo.still ? "true" : "false") +
+                  ",\"cccs\":" + std::to_string(r.cccs) + ",\"matches\":" + std::to_string(r.matches) +
                   ",\"tracked\":" + (r.tracked ? "true" : "false") + ",\"roi_windows\":" + std::to_string(r.roiWindows);
   int trueObject = -1;
   if (r.targetCount > 0) {
@@ -111,7 +114,8 @@ void OutputWriter::logLine(const app::FrameRecord& r, const FrameOutcome& fo, co
   }
   if (fo.haveError) {
     s += ",\"registration_error_px\":{\"left\":" + num(fo.errorPx[0]) + ",\"right\":" + num(fo.errorPx[1]) + "}";
-    s += ",\"registration_error_max_px\":{\"left\":" + num(fo.errorMaxPx[0]) + ",\"right\":" + num(fo.errorMaxPx[1]) + "}";
+    s += ",\"registration_error_max_px\":{\"left\":" + num(fo.errorMaxPx[0]) + ",\"right\":" + num(fo.errorMaxPx[1]) +
+         "}";
   } else {
     s += ",\"registration_error_px\":null,\"registration_error_max_px\":null";
   }

@@ -49,7 +49,8 @@ void drawClipped(GreyView layer, double x0, double y0, double x1, double y1, std
   overlay::drawSegment(layer, s, intensity);
 }
 
-RgbImage cameraViewWithOverlays(ConstGreyView frame, const sim::CameraModel& cam, const std::vector<PosedModel>& models) {
+RgbImage cameraViewWithOverlays(ConstGreyView frame, const sim::CameraModel& cam,
+                                const std::vector<PosedModel>& models) {
   std::vector<std::uint8_t> layerPx(std::size_t(frame.width) * std::size_t(frame.height), 0);
   GreyView layer{layerPx.data(), frame.width, frame.height, frame.width};
   for (const PosedModel& pm : models) {
@@ -119,7 +120,8 @@ RgbImage seeThroughView(const sim::SessionModel& world, double tS, const overlay
 RgbImage displayView(ConstGreyView d) {
   RgbImage out{d.width, d.height, std::vector<std::uint8_t>(std::size_t(d.width) * std::size_t(d.height) * 3, 0)};
   for (int y = 0; y < d.height; ++y)
-    for (int x = 0; x < d.width; ++x) out.rgb[3 * (std::size_t(y) * std::size_t(d.width) + std::size_t(x)) + 1] = d.at(x, y);
+    for (int x = 0; x < d.width; ++x)
+      out.rgb[3 * (std::size_t(y) * std::size_t(d.width) + std::size_t(x)) + 1] = d.at(x, y);
   return out;
 }
 
@@ -136,7 +138,8 @@ std::vector<std::uint8_t> gifFrame(const RgbImage& camera, ConstGreyView left, C
       double r = 0, g = 0;
       for (int j = 0; j < scale; ++j)
         for (int i = 0; i < scale; ++i) {
-          const std::size_t k = 3 * (std::size_t(y * scale + j) * std::size_t(camera.width) + std::size_t(x * scale + i));
+          const std::size_t k =
+              3 * (std::size_t(y * scale + j) * std::size_t(camera.width) + std::size_t(x * scale + i));
           r += camera.rgb[k];
           g += camera.rgb[k + 1];
         }

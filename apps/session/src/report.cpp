@@ -19,7 +19,8 @@ std::string fmt(double v, int d = 2) {
 constexpr int kW = 960, kH = 180, kL = 50, kR = 10, kT = 10, kB = 25;
 
 /// An SVG line plot of one or more series over time (x = t_s), y clamped to [0, yMax].
-std::string plot(const std::vector<FrameOutcome>& f, const std::vector<std::pair<std::string, std::vector<double>>>& series,
+std::string plot(const std::vector<FrameOutcome>& f,
+                 const std::vector<std::pair<std::string, std::vector<double>>>& series,
                  const std::vector<std::string>& colours, double yMax, const std::string& yLabel) {
   std::ostringstream s;
   const double tMax = f.empty() ? 1.0 : std::max(1e-9, f.back().tS);
@@ -66,7 +67,7 @@ std::string statusStrip(const std::vector<FrameOutcome>& f) {
   for (std::size_t i = 0; i < f.size(); ++i) {
     const double x0 = X(f[i].tS), w = std::max(0.6, X(i + 1 < f.size() ? f[i + 1].tS : f[i].tS) - x0);
     const char* c = f[i].status == app::TrackStatus::kRegistered ? (f[i].pattern == "A" ? "#2a7" : "#27a")
-                    : f[i].status == app::TrackStatus::kLost    ? "#d54"
+                    : f[i].status == app::TrackStatus::kLost     ? "#d54"
                                                                  : "#db3";
     s << "<rect x='" << fmt(x0) << "' y='8' width='" << fmt(w) << "' height='18' fill='" << c << "'/>";
     if (!f[i].inView.empty())
@@ -102,8 +103,8 @@ bool writeReport(const std::string& path, const sim::Scenario& sc, const Session
     << "<style>body{font-family:sans-serif;max-width:1000px;margin:1em auto}table{border-collapse:collapse}"
        "td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}td:first-child{text-align:left}"
        ".legend{font-size:12px;color:#555}</style></head><body>";
-  o << "<h1>arreg session: " << sc.name << "</h1><p>" << st.frames << " frames at " << fmt(sc.frameRateHz, 0)
-    << " Hz (" << fmt(sc.durationS, 1) << " s of scenario), run in " << fmt(st.wallS, 1)
+  o << "<h1>arreg session: " << sc.name << "</h1><p>" << st.frames << " frames at " << fmt(sc.frameRateHz, 0) << " Hz ("
+    << fmt(sc.durationS, 1) << " s of scenario), run in " << fmt(st.wallS, 1)
     << " s wall time. Shaded: frames where head and PC have been still for at least " << fmt(sc.stillWindowS, 1)
     << " s.</p>";
   o << "<h2>Registration error (display px, mean over drawn overlay vertices)</h2>"
@@ -113,14 +114,19 @@ bool writeReport(const std::string& path, const sim::Scenario& sc, const Session
   o << "<h2>Stage times (ms, host monotonic clock)</h2>"
     << plot(f, {{"total", tot}, {"front end", fe}, {"overlay", ov}}, {"#333", "#c63", "#393"}, 20.0, "ms");
   o << "<h2>Summary</h2><table><tr><th>figure</th><th>value</th></tr>";
-  auto row = [&](const std::string& k, const std::string& v) { o << "<tr><td>" << k << "</td><td>" << v << "</td></tr>"; };
+  auto row = [&](const std::string& k, const std::string& v) {
+    o << "<tr><td>" << k << "</td><td>" << v << "</td></tr>";
+  };
   row("frames", std::to_string(st.frames));
   row("session wall time (s)", fmt(st.wallS, 1));
   row("frames with a target fully in view", std::to_string(st.fullyInViewFrames));
-  row("registered when fully in view", std::to_string(st.registeredWhenInView) + " (" + fmt(st.registeredPct, 2) + " %)");
+  row("registered when fully in view",
+      std::to_string(st.registeredWhenInView) + " (" + fmt(st.registeredPct, 2) + " %)");
   row("correct pattern when fully in view", std::to_string(st.correctPatternWhenInView));
-  row("pattern A drawn (frames, first..last)", std::to_string(st.framesA) + ", " + std::to_string(st.firstA) + ".." + std::to_string(st.lastA));
-  row("pattern B drawn (frames, first..last)", std::to_string(st.framesB) + ", " + std::to_string(st.firstB) + ".." + std::to_string(st.lastB));
+  row("pattern A drawn (frames, first..last)",
+      std::to_string(st.framesA) + ", " + std::to_string(st.firstA) + ".." + std::to_string(st.lastA));
+  row("pattern B drawn (frames, first..last)",
+      std::to_string(st.framesB) + ", " + std::to_string(st.firstB) + ".." + std::to_string(st.lastB));
   row("still frames", std::to_string(st.stillFrames));
   row("status LED level changes", std::to_string(st.ledChanges));
   row("camera trigger level changes", std::to_string(st.triggerChanges));
@@ -150,26 +156,27 @@ bool writeSummaryJson(const std::string& path, const sim::Scenario& sc, const Se
            ",\"p95\":" + fmt(x.p95, 4) + ",\"max\":" + fmt(x.max, 4) + "}";
   };
   o << "{\"scenario\":\"" << sc.name << "\",\"frames\":" << st.frames << ",\"wall_s\":" << fmt(st.wallS, 2)
-    << ",\"fully_in_view_frames\":" << st.fullyInViewFrames << ",\"registered_when_in_view\":" << st.registeredWhenInView
-    << ",\"registered_pct\":" << fmt(st.registeredPct, 3) << ",\"correct_pattern_when_in_view\":"
-    << st.correctPatternWhenInView << ",\"frames_A\":" << st.framesA << ",\"first_A\":" << st.firstA
-    << ",\"last_A\":" << st.lastA << ",\"frames_B\":" << st.framesB << ",\"first_B\":" << st.firstB
-    << ",\"last_B\":" << st.lastB << ",\"still_frames\":" << st.stillFrames << ",\"still_error_px\":{\"left\":"
-    << d(st.stillError[0]) << ",\"right\":" << d(st.stillError[1]) << "},\"motion_error_px\":{\"left\":"
-    << d(st.motionError[0]) << ",\"right\":" << d(st.motionError[1]) << "},\"prediction_error_px\":{";
+    << ",\"fully_in_view_frames\":" << st.fullyInViewFrames
+    << ",\"registered_when_in_view\":" << st.registeredWhenInView << ",\"registered_pct\":" << fmt(st.registeredPct, 3)
+    << ",\"correct_pattern_when_in_view\":" << st.correctPatternWhenInView << ",\"frames_A\":" << st.framesA
+    << ",\"first_A\":" << st.firstA << ",\"last_A\":" << st.lastA << ",\"frames_B\":" << st.framesB
+    << ",\"first_B\":" << st.firstB << ",\"last_B\":" << st.lastB << ",\"still_frames\":" << st.stillFrames
+    << ",\"still_error_px\":{\"left\":" << d(st.stillError[0]) << ",\"right\":" << d(st.stillError[1])
+    << "},\"motion_error_px\":{\"left\":" << d(st.motionError[0]) << ",\"right\":" << d(st.motionError[1])
+    << "},\"prediction_error_px\":{";
   for (int still = 1; still >= 0; --still) {
     o << (still ? "\"still\":{" : ",\"motion\":{");
     for (std::size_t k = 0; k < kPredictionCount; ++k)
-      o << (k ? "," : "") << "\"" << predictionName(Prediction(k)) << "\":"
-        << d(still ? st.stillPrediction[k] : st.motionPrediction[k]);
+      o << (k ? "," : "") << "\"" << predictionName(Prediction(k))
+        << "\":" << d(still ? st.stillPrediction[k] : st.motionPrediction[k]);
     o << "}";
   }
   o << "},\"stage_us\":{";
-  for (std::size_t k = 0; k < app::kStageCount; ++k) o << (k ? "," : "") << "\"" << app::stageName(app::Stage(k)) << "\":" << d(st.stageUs[k]);
+  for (std::size_t k = 0; k < app::kStageCount; ++k)
+    o << (k ? "," : "") << "\"" << app::stageName(app::Stage(k)) << "\":" << d(st.stageUs[k]);
   o << ",\"total\":" << d(st.totalUs) << "},\"tracking\":{\"hits\":" << st.trackingHits
-    << ",\"seeded_hits\":" << st.seededHits
-    << ",\"fallbacks\":" << st.trackingFallbacks << ",\"tracked_detect_us\":" << d(st.trackedDetectUs)
-    << ",\"full_detect_us\":" << d(st.fullDetectUs) << "}}\n";
+    << ",\"seeded_hits\":" << st.seededHits << ",\"fallbacks\":" << st.trackingFallbacks
+    << ",\"tracked_detect_us\":" << d(st.trackedDetectUs) << ",\"full_detect_us\":" << d(st.fullDetectUs) << "}}\n";
   return bool(o);
 }
 

@@ -74,11 +74,11 @@ int main(int argc, char** argv) {
               s.motionError[0].mean, s.motionError[0].p95, s.motionError[0].max, s.motionError[1].mean,
               s.motionError[1].p95, s.motionError[1].max, s.motionError[0].n);
   std::printf("  motion p95 by prediction, both eyes: none %.2f px, vision-only %.2f px, inertial %.2f px (n = %d)\n",
-              s.motionPrediction[0].p95, s.motionPrediction[1].p95, s.motionPrediction[2].p95,
-              s.motionPrediction[0].n);
-  std::printf("  ROI tracking: %d frames tracked (%d by the seeded tier), %d fallbacks; detect (front end + target + "
-              "pose) median %.0f us tracked, %.0f us full frame (this machine, all threads busy rendering)\n",
-              s.trackingHits, s.seededHits, s.trackingFallbacks, s.trackedDetectUs.p50, s.fullDetectUs.p50);
+              s.motionPrediction[0].p95, s.motionPrediction[1].p95, s.motionPrediction[2].p95, s.motionPrediction[0].n);
+  std::printf(
+      "  ROI tracking: %d frames tracked (%d by the seeded tier), %d fallbacks; detect (front end + target + "
+      "pose) median %.0f us tracked, %.0f us full frame (this machine, all threads busy rendering)\n",
+      s.trackingHits, s.seededHits, s.trackingFallbacks, s.trackedDetectUs.p50, s.fullDetectUs.p50);
   std::printf("  frame loop total: mean %.0f us, p95 %.0f us; output in %s\n", s.totalUs.mean, s.totalUs.p95,
               opt.outDir.c_str());
   return 0;

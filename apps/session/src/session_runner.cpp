@@ -158,8 +158,7 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
     for (int e = 0; e < 2; ++e)
       if (f.haveError) (f.still ? still : motion)[std::size_t(e)].push_back(f.errorPx[std::size_t(e)]);
     for (std::size_t k = 0; k < kPredictionCount; ++k)
-      if (f.havePredictionError)
-        (f.still ? stillPrediction : motionPrediction)[k].push_back(f.predictionErrorPx[k]);
+      if (f.havePredictionError) (f.still ? stillPrediction : motionPrediction)[k].push_back(f.predictionErrorPx[k]);
     for (std::size_t k = 0; k < app::kStageCount; ++k) stage[k].push_back(f.stageUs[k]);
     total.push_back(f.totalUs);
     if (f.pattern == "A") {
@@ -188,7 +187,8 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
   return s;
 }
 
-bool runSession(const sim::Scenario& scenario, const SessionOptions& options, SessionResult& result, std::string& error) {
+bool runSession(const sim::Scenario& scenario, const SessionOptions& options, SessionResult& result,
+                std::string& error) {
   const auto wall0 = std::chrono::steady_clock::now();
   const sim::SessionModel world(scenario);
   auto setup = std::make_unique<FirmwareSetup>();
@@ -196,10 +196,11 @@ bool runSession(const sim::Scenario& scenario, const SessionOptions& options, Se
   if (!options.poseFilter) setup->loop.filter.gatePx = Q32();  // every measurement restarts the mean
   setup->loop.roiTracking = options.roiTracking;
   setup->loop.roiSeeds = options.roiSeeds;
-  if (options.fullSearchPeriodFrames >= 0) setup->loop.fullSearchPeriodFrames = uint32_t(options.fullSearchPeriodFrames);
+  if (options.fullSearchPeriodFrames >= 0)
+    setup->loop.fullSearchPeriodFrames = uint32_t(options.fullSearchPeriodFrames);
   sim::RenderPool pool(world, options.renderThreads, options.renderSlots);
   sim::ImuStreamGenerator imu(world.scenario().head, world.scenario().imu, world.scenario().seed + 17,
-                             world.scenario().durationS + 1.0);
+                              world.scenario().durationS + 1.0);
   hal::sim::SimWiring wiring;
   wiring.frames = &pool;
   wiring.scenario = &world.scenario();

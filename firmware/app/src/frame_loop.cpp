@@ -2,8 +2,8 @@
 
 #include "app/pose_line.hpp"
 #include "app/target_pipeline.hpp"
-#include "frontend/roi_seeds.hpp"
 #include "core/work_model.hpp"
+#include "frontend/roi_seeds.hpp"
 
 namespace arreg::app {
 namespace {
@@ -107,8 +107,8 @@ Status<FrameLoopError> FrameLoop::step() {
   setLine(p.cameraTrigger, true);
   Result<hal::CameraFrame, hal::CameraError> frame = p.camera.nextFrame(config_.cameraTimeoutMs);
   setLine(p.cameraTrigger, false);
-  if (!frame) return frame.error() == hal::CameraError::kEndOfStream ? FrameLoopError::kEndOfStream
-                                                                     : FrameLoopError::kCamera;
+  if (!frame)
+    return frame.error() == hal::CameraError::kEndOfStream ? FrameLoopError::kEndOfStream : FrameLoopError::kCamera;
   record_.sequence = frame.value().sequence;
   record_.captureNs = frame.value().captureNs;
   record_.displayNs = record_.captureNs + config_.displayLatencyNs;
@@ -194,7 +194,7 @@ bool FrameLoop::trackOutcome(bool hit) {
 bool FrameLoop::seededStep(const hal::CameraFrame& frame, const vision::Params& params, uint64_t& t) {
   uint32_t recentred = 0;
   const bool confirmed = frontend::refineSeeds(lumaOf(frame), prediction_, *config_.target, params, seeds_, cccs_,
-                                            recentred, &frontEndWork_);
+                                               recentred, &frontEndWork_);
   record_.cccs = uint32_t(cccs_.size());
   mark(Stage::kFrontEnd, t);
   if (!confirmed) return false;  // a seed not refined, or not the CCC predicted
@@ -321,7 +321,8 @@ void FrameLoop::drainImu() {
   imuSamples_.clear();
   for (;;) {
     uint64_t arrivalNs = 0;
-    const Result<std::size_t, hal::ImuLinkError> n = platform_->imu.read(imuBuffer_.data(), imuBuffer_.size(), arrivalNs);
+    const Result<std::size_t, hal::ImuLinkError> n =
+        platform_->imu.read(imuBuffer_.data(), imuBuffer_.size(), arrivalNs);
     if (n && n.value() > 0) {
       record_.imuBytes += uint32_t(n.value());
       // kOutputFull: samples past kMaxImuSamplesPerRead are dropped (the parser counts them in samplesDropped)
@@ -340,9 +341,7 @@ void FrameLoop::drainImu() {
   record_.gyroRejected = gyro_.rejected();
 }
 
-void FrameLoop::addGyroSample(const imu::ImuSample& s) {
-  gyro_.add(imuClock_.sampleTimeNs(s), s.rateRadPerS);
-}
+void FrameLoop::addGyroSample(const imu::ImuSample& s) { gyro_.add(imuClock_.sampleTimeNs(s), s.rateRadPerS); }
 
 namespace {
 

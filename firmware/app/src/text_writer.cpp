@@ -10,8 +10,7 @@ namespace {
 
 using U128 = UInt128;
 
-constexpr std::array<uint64_t, 10> kPow10 = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000,
-                                             1000000000};
+constexpr std::array<uint64_t, 10> kPow10 = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
 
 /// Length of the valid UTF-8 sequence at s (1..4), or 0 when the bytes there are not valid UTF-8.
 int utf8Length(const unsigned char* s) {
@@ -125,7 +124,6 @@ void TextWriter::putJsonString(const char* s) {
   }
   put('"');
 }
-
 
 void TextWriter::putQ32Array(const Q32* v, std::size_t n, int decimals, const char* separator) {
   put('[');

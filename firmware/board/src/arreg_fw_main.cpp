@@ -17,9 +17,9 @@
 #include "app/frame_loop.hpp"
 #include "app/pose_line.hpp"
 #include "hal/board.hpp"
+#include "hal/system_clock.hpp"
 #include "io/config_files.hpp"
 #include "io/fw_config.hpp"
-#include "hal/system_clock.hpp"
 #include "overlay/eye.hpp"
 #include "overlay/pc_models.hpp"
 
@@ -208,7 +208,7 @@ struct Counters {
   uint64_t registered = 0;
   uint64_t imuBytes = 0;
   int led = -1;
-  bool stalled = false;  ///< a "no frames" episode has been reported
+  bool stalled = false;          ///< a "no frames" episode has been reported
   uint32_t timeoutsAtFrame = 0;  ///< the camera's timeout count at the last frame
 };
 

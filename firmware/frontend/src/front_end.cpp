@@ -63,8 +63,8 @@ void FrontEnd::publishCounters(FrontEndStats& stats) const {
 /// Labelling, pairing and merging of one mask; the labelling failures end the frame (`fatal`), candidate and
 /// merge overflows only count. A window of a biased mask (bias_windows.hpp)
 /// passes its origin: its candidates are moved to frame coordinates before the merge (whole pixels: exact).
-Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool white, bool black,
-                                         FrontEndStats& stats, bool& fatal, int x0, int y0) {
+Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool white, bool black, FrontEndStats& stats,
+                                         bool& fatal, int x0, int y0) {
   fatal = false;
   const auto labelled = runBudget_.label(mask, labelling_);
   ended(FrontEndStage::kLabelling);
@@ -74,8 +74,9 @@ Status<FrontEndError> FrontEnd::pairMask(const vision::PackedMask& mask, bool wh
     fatal = true;
     return toFrontEnd(labelled.error());
   }
-  const auto paired = vision::run(
-      vision::PairingInput{&labelling_, &mask, &params_, white, black, shapeTestsLeft_, momentWorkLeft_}, pairing_);
+  const auto paired =
+      vision::run(vision::PairingInput{&labelling_, &mask, &params_, white, black, shapeTestsLeft_, momentWorkLeft_},
+                  pairing_);
   shapeTestsLeft_ -= std::min(shapeTestsLeft_, pairing_.shapeTests);
   momentWorkLeft_ -= std::min(momentWorkLeft_, pairing_.momentWork);
   stats.momentWork += pairing_.momentWork;

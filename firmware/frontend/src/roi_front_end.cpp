@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "vision/refinement_budget.hpp"
 #include "core/work_model.hpp"
+#include "vision/refinement_budget.hpp"
 
 namespace arreg::frontend {
 namespace {

@@ -79,8 +79,8 @@ bool seedCandidates(const RoiPredictOutput& prediction, const TargetModel& targe
     if (!shapeQ16(du, dv, mu, mv, shape)) return noSeeds(out);
     for (std::size_t i = 0; i < 5; ++i) {
       const Point2& p = prediction.predictedPx[k][i];
-      const vision::CccCandidate c = seedAt(p.x.raw() >> 16, p.y.raw() >> 16, prediction.predictedRadiusPx[k][i],
-                                            shape, areaRatio);
+      const vision::CccCandidate c =
+          seedAt(p.x.raw() >> 16, p.y.raw() >> 16, prediction.predictedRadiusPx[k][i], shape, areaRatio);
       if (!out.push_back(c)) return noSeeds(out);
     }
   }

@@ -91,8 +91,7 @@ void ImuParser::notifyGap() {
 void ImuParser::compact() {
   if (head_ == 0) return;
   std::copy(buf_.begin() + std::ptrdiff_t(head_), buf_.begin() + std::ptrdiff_t(size_), buf_.begin());
-  std::copy(arrivalNs_.begin() + std::ptrdiff_t(head_), arrivalNs_.begin() + std::ptrdiff_t(size_),
-            arrivalNs_.begin());
+  std::copy(arrivalNs_.begin() + std::ptrdiff_t(head_), arrivalNs_.begin() + std::ptrdiff_t(size_), arrivalNs_.begin());
   size_ -= head_;
   head_ = 0;
 }

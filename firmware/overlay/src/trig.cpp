@@ -47,14 +47,10 @@ SinCos sinCosOfTurnFraction(int64_t k, int64_t n) {
     c = sinSmall(b);
   }
   switch (q) {
-    case 0:
-      return {s, c};
-    case 1:
-      return {c, -s};
-    case 2:
-      return {-s, -c};
-    default:
-      return {-c, s};
+    case 0: return {s, c};
+    case 1: return {c, -s};
+    case 2: return {-s, -c};
+    default: return {-c, s};
   }
 }
 

@@ -10,8 +10,8 @@ static_assert(limits::kPoseHypotheses == 2, "estimatePlanarPose refines the clos
 
 Vec2<Q32> vec(const Point2& p) { return Vec2<Q32>(p.x, p.y); }
 
-PoseProblem<Q32> makeProblem(const target::TargetMatch& match, const PatternModel& pattern,
-                             const CameraIntrinsics& cam, const PoseParams& params) {
+PoseProblem<Q32> makeProblem(const target::TargetMatch& match, const PatternModel& pattern, const CameraIntrinsics& cam,
+                             const PoseParams& params) {
   PoseProblem<Q32> pr;
   for (int i = 0; i < 5; ++i) {
     pr.modelMm[i] = vec(pattern.pointsMm[i]);

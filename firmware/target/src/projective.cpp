@@ -98,8 +98,8 @@ UCornerTerms uCornerTerms(LocalQ16 q, LocalQ16 q1, LocalQ16 p) {
 bool sideUMayLieIn(const UCornerTerms& q2, const UCornerTerms& q3, const Q32* lo, const Q32* hi, int windows) {
   // (q2 - q3) x q3 = q2 x q3, (q2 - q3) x q1 = q2 x q1 - q3 x q1 and (q2 - q1) x q1 = q2 x q1: integer identities
   // (every product below 2^43), so the same values as sideUMayLieIn's
-  return uEstimateIn(crossL(q2.q8, q3.q8), q2.crossQ1 - q3.crossQ1, q2.crossQ1, q3.crossQ1, q3.crossP,
-                     q2.crossPFromQ1, lo, hi, windows);
+  return uEstimateIn(crossL(q2.q8, q3.q8), q2.crossQ1 - q3.crossQ1, q2.crossQ1, q3.crossQ1, q3.crossP, q2.crossPFromQ1,
+                     lo, hi, windows);
 }
 
 }  // namespace arreg::target

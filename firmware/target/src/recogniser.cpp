@@ -436,7 +436,7 @@ bool Recogniser::radiiFit(const std::array<int, 5>& idx, const std::array<Point2
     const Q32 det = (hom.a - hom.g * x) * (hom.e - hom.h * y) - (hom.b - hom.h * x) * (hom.d - hom.g * y);
     // at P0 w is exactly 1, and a division by 1 is exact: the bits without the division
     const Q32 expected2 = (i == 0 ? abs(det) : abs(det) / (w * w)) * pattern.ringAreaRatio;  // (64 px)^2
-    const Q32 measured2 = measured2_[idx[i]];  // (r / 64)^2, once per run
+    const Q32 measured2 = measured2_[idx[i]];                                                // (r / 64)^2, once per run
     if (measured2 > expected2 * tol2 || measured2 * tol2 < expected2) {
       ++stats_.scaleRejected;
       return false;

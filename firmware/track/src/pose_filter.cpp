@@ -13,7 +13,9 @@ Vec normalised(const Vec& a) {
   return {a[0] / n, a[1] / n, a[2] / n};
 }
 
-Vec column(const std::array<std::array<Q32, 3>, 3>& R, int c) { return {R[0][std::size_t(c)], R[1][std::size_t(c)], R[2][std::size_t(c)]}; }
+Vec column(const std::array<std::array<Q32, 3>, 3>& R, int c) {
+  return {R[0][std::size_t(c)], R[1][std::size_t(c)], R[2][std::size_t(c)]};
+}
 
 /// Pinhole projection of model point p (z = 0) under pose; false when not in front of the camera.
 bool project(const PoseQ32& pose, const Point2& p, Q32 fx, Q32 fy, Q32& u, Q32& v) {
@@ -42,8 +44,7 @@ std::array<std::array<Q32, 3>, 3> orthonormalise(const std::array<std::array<Q32
   return out;
 }
 
-void PoseFilter::configure(const PoseFilterParams& params, Q32 fxPx, Q32 fyPx,
-                           const std::array<Point2, 4>& cornersMm) {
+void PoseFilter::configure(const PoseFilterParams& params, Q32 fxPx, Q32 fyPx, const std::array<Point2, 4>& cornersMm) {
   params_ = params;
   if (params_.maxSamples < 1) params_.maxSamples = 1;
   fx_ = fxPx;

@@ -114,9 +114,15 @@ void RoiPredictor::mergeWindows(IVector<RoiWindow>& w) {
       for (std::size_t j = i + 1; j < w.size() && !merged; ++j) {
         if (!overlapsOrTouches(w[i], w[j])) continue;
         const RoiWindow a = w[i].searchBox(), b = w[j].searchBox();
-        w[i] = RoiWindow{std::min(w[i].x0, w[j].x0), std::min(w[i].y0, w[j].y0), std::max(w[i].x1, w[j].x1),
-                         std::max(w[i].y1, w[j].y1), uint8_t(w[i].expectedCccs + w[j].expectedCccs),
-                         std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+        w[i] = RoiWindow{std::min(w[i].x0, w[j].x0),
+                         std::min(w[i].y0, w[j].y0),
+                         std::max(w[i].x1, w[j].x1),
+                         std::max(w[i].y1, w[j].y1),
+                         uint8_t(w[i].expectedCccs + w[j].expectedCccs),
+                         std::min(a.x0, b.x0),
+                         std::min(a.y0, b.y0),
+                         std::max(a.x1, b.x1),
+                         std::max(a.y1, b.y1)};
         w[j] = w[w.size() - 1];
         w.pop_back();
         merged = true;

@@ -7,9 +7,9 @@ namespace {
 bool sameCcc(const CccCandidate& a, const CccCandidate& b, Q16 tolRel) {
   if (a.kind != b.kind) return false;
   const Int128 dx = int64_t(a.x.raw()) - b.x.raw(), dy = int64_t(a.y.raw()) - b.y.raw();
-  const Int128 d2 = dx * dx + dy * dy;                 // px^2 Q32
-  const Int128 t = tolRel.raw();                       // Q16
-  const Int128 area = b.centreArea + b.ringArea;       // px^2
+  const Int128 d2 = dx * dx + dy * dy;            // px^2 Q32
+  const Int128 t = tolRel.raw();                  // Q16
+  const Int128 area = b.centreArea + b.ringArea;  // px^2
   return d2 * 355 <= t * t * area * 113;
 }
 

@@ -50,8 +50,8 @@ struct ChangeWords {
 
 /// Fills `c` for mask row w (`words` words, the last one masked by lastMask) of `width` px, with no branch on the
 /// data: on typical frames two words in three hold no change, in no order a predictor learns.
-[[gnu::always_inline]] inline void changeWords(const uint64_t* w, std::size_t words, uint64_t lastMask,
-                                               uint32_t width, ChangeWords& c) {
+[[gnu::always_inline]] inline void changeWords(const uint64_t* w, std::size_t words, uint64_t lastMask, uint32_t width,
+                                               ChangeWords& c) {
   std::size_t n = 0;
   uint64_t before = w[0] & 1u;  // the pixel "left of x = 0" equals pixel 0: no change there
   const std::size_t last = words - 1;
@@ -208,19 +208,19 @@ class Labeller {
   Run* runs_;
   Component* comps_;
   uint32_t* parent_;
-  RunStart* cur_;          ///< this row's RunStart entries (rowRuns at offset 0 or kRowStarts)
-  RunStart* above_;        ///< the row above's (the other half)
-  uint32_t* joins_;   ///< this row's label pairs to unite, two entries a pair
+  RunStart* cur_;    ///< this row's RunStart entries (rowRuns at offset 0 or kRowStarts)
+  RunStart* above_;  ///< the row above's (the other half)
+  uint32_t* joins_;  ///< this row's label pairs to unite, two entries a pair
   uint32_t runCap_, compCap_;
   uint32_t nRuns_ = 0, nComps_ = 0;
   const PackedMask& mask_;
   uint64_t lastMask_;
   uint32_t width_, words_;
-  uint32_t busyRuns_;              ///< a row above with this many runs makes a busy row (BusyCursor)
-  uint32_t roomRuns_, roomComps_;  ///< below these counts a row cannot overflow (width more fit)
-  uint32_t runsAbove_ = 0;  ///< runs of the row above (labelled)
-  std::size_t rowZeroK_;    ///< width + 1 for row 0 (see row()), then 0
-  uint8_t prevWhite_ = 0;   ///< colour of the first run of the row above
+  uint32_t busyRuns_;                              ///< a row above with this many runs makes a busy row (BusyCursor)
+  uint32_t roomRuns_, roomComps_;                  ///< below these counts a row cannot overflow (width more fit)
+  uint32_t runsAbove_ = 0;                         ///< runs of the row above (labelled)
+  std::size_t rowZeroK_;                           ///< width + 1 for row 0 (see row()), then 0
+  uint8_t prevWhite_ = 0;                          ///< colour of the first run of the row above
   VisionError overflow_ = VisionError::kBadInput;  ///< kBadInput: no overflow yet
 };
 
@@ -388,7 +388,7 @@ const Run* runAt(const Run* begin, const Run* end, std::size_t hint, uint32_t x,
   }
   const Run* r = begin + std::min(hint, std::size_t(end - begin) - 1);
   const Run* const start = r;
-  while (r->x0 > x) --r;  // the row's first run starts at 0 <= x
+  while (r->x0 > x) --r;   // the row's first run starts at 0 <= x
   while (r->x1 <= x) ++r;  // its last one ends at width > x
   steps += uint32_t(r > start ? r - start : start - r);
   return r;

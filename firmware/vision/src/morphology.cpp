@@ -9,7 +9,7 @@ namespace {
 /// Outside the row counts as the neutral value.
 void horizontal(const uint64_t* src, uint64_t* dst, int words, uint64_t lastMask, bool erode, bool useLeft,
                 bool useRight) {
-  const uint64_t pad = erode ? ~lastMask : 0;             // bits beyond the width: neutral
+  const uint64_t pad = erode ? ~lastMask : 0;                // bits beyond the width: neutral
   const uint64_t edge = erode ? ~uint64_t(0) : uint64_t(0);  // beyond x = 0 and x = W-1: neutral
   uint64_t prev = edge;
   uint64_t cur = src[0] | (words == 1 ? pad : 0);

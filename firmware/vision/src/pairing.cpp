@@ -8,8 +8,8 @@ namespace {
 enum class Verdict : uint8_t { kNoRing, kAreaRatio, kCentroid, kShape, kColour, kCandidate };
 
 Moments sum(const Moments& p, const Moments& q) {
-  return Moments{p.area + q.area, p.sumX + q.sumX, p.sumY + q.sumY, p.sumXX + q.sumXX, p.sumXY + q.sumXY,
-                 p.sumYY + q.sumYY};
+  return Moments{p.area + q.area,   p.sumX + q.sumX,   p.sumY + q.sumY,
+                 p.sumXX + q.sumXX, p.sumXY + q.sumXY, p.sumYY + q.sumYY};
 }
 
 /// Central second moment (n*s_uv - s_u*s_v) / n^2 in px^2 Q8, rounded to nearest.
@@ -26,7 +26,7 @@ int64_t centralQ8(int64_t n, int64_t suv, int64_t su, int64_t sv) {
 }
 
 struct Shape {
-  Q16 x, y;                    ///< centroid, px
+  Q16 x, y;                           ///< centroid, px
   int64_t cxx = 0, cxy = 0, cyy = 0;  ///< covariance, px^2 Q8
 };
 
@@ -154,7 +154,8 @@ void findHoles(const IVector<Component>& comps, const Params& p, PairingOutput& 
 uint32_t acceptedBefore(const PairingInput& in, uint32_t end) {
   if (in.acceptWhite && in.acceptBlack) return end;
   uint32_t n = 0;
-  for (uint32_t i = 0; i < end; ++i) n += ((in.labelling->components)[i].white ? in.acceptWhite : in.acceptBlack) ? 1 : 0;
+  for (uint32_t i = 0; i < end; ++i)
+    n += ((in.labelling->components)[i].white ? in.acceptWhite : in.acceptBlack) ? 1 : 0;
   return n;
 }
 

@@ -65,8 +65,9 @@ namespace {
 struct KernelTable {
   PixelKernels all[5];
   int count = 0;
-  KernelTable() : all{detail::kScalarKernels, detail::kScalarKernels, detail::kScalarKernels, detail::kScalarKernels,
-                      detail::kScalarKernels} {
+  KernelTable()
+      : all{detail::kScalarKernels, detail::kScalarKernels, detail::kScalarKernels, detail::kScalarKernels,
+            detail::kScalarKernels} {
     all[count++] = detail::kScalarKernels;
 #if defined(__x86_64__)
     all[count++] = detail::kSse2Kernels;  // SSE2 is part of x86-64

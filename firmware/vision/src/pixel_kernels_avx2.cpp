@@ -52,8 +52,7 @@ ARREG_AVX2 inline void reduceTile(__m128i mn, __m128i mx, uint8_t& lo, uint8_t& 
 
 /// Two tiles from pixel x: min and max of their means over the band's row pairs. FullBand: 16 rows, unrolled.
 template <int Step, bool FullBand>
-ARREG_AVX2 inline void tilePair(const uint8_t* top, std::ptrdiff_t stride, int rows, int x, uint8_t* lo,
-                                uint8_t* hi) {
+ARREG_AVX2 inline void tilePair(const uint8_t* top, std::ptrdiff_t stride, int rows, int x, uint8_t* lo, uint8_t* hi) {
   const __m256i swap = pairSwap();
   __m256i mn = _mm256_set1_epi8(char(0xFF)), mx = _mm256_setzero_si256();
   if constexpr (FullBand) {
@@ -230,8 +229,8 @@ ARREG_AVX2 int splitWords(const uint8_t* scratch, int words, uint8_t* same, uint
       for (int half = 0; half < 64; half += 32) {
         const uint8_t* t = scratch + 64 * k + half;
         eq = _mm256_and_si256(eq, _mm256_cmpeq_epi8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(t)),
-                                                     _mm256_loadu_si256(reinterpret_cast<const __m256i*>(
-                                                         t + std::size_t(m) * kScratchRowBytes))));
+                                                    _mm256_loadu_si256(reinterpret_cast<const __m256i*>(
+                                                        t + std::size_t(m) * kScratchRowBytes))));
       }
     }
     const int agree = _mm256_movemask_epi8(eq) == -1 ? 1 : 0;

@@ -52,8 +52,8 @@ void tileStatsNeon(const uint8_t* top, std::ptrdiff_t stride, int rows, int widt
   }
   if (full * kTile >= width) return;
   for (int y = 0; y < rows; y += 2) {
-    tileStatsPairScalar(bandRow(top, stride, rows, y), bandRow(top, stride, rows, y + 1), Step, full * kTile, width,
-                        lo, hi);
+    tileStatsPairScalar(bandRow(top, stride, rows, y), bandRow(top, stride, rows, y + 1), Step, full * kTile, width, lo,
+                        hi);
   }
 }
 
@@ -71,8 +71,8 @@ void tileStatsBandNeon(const uint8_t* top, std::ptrdiff_t stride, int rows, int 
 inline uint64_t foldBits(const uint8x16_t c[4]) {
   static const uint8_t kWeights[16] = {1, 2, 4, 8, 16, 32, 64, 128, 1, 2, 4, 8, 16, 32, 64, 128};
   const uint8x16_t w = vld1q_u8(kWeights);
-  const uint8x16_t p = vpaddq_u8(vpaddq_u8(vandq_u8(c[0], w), vandq_u8(c[1], w)),
-                                 vpaddq_u8(vandq_u8(c[2], w), vandq_u8(c[3], w)));
+  const uint8x16_t p =
+      vpaddq_u8(vpaddq_u8(vandq_u8(c[0], w), vandq_u8(c[1], w)), vpaddq_u8(vandq_u8(c[2], w), vandq_u8(c[3], w)));
   return vgetq_lane_u64(vreinterpretq_u64_u8(vpaddq_u8(p, p)), 0);
 }
 

@@ -60,8 +60,7 @@ inline void tileStatsTail(const uint8_t* top, std::ptrdiff_t stride, int rows, i
                           uint8_t* lo, uint8_t* hi) {
   if (x0 >= width) return;
   for (int y = 0; y < rows; y += 2) {
-    tileStatsPairScalar(bandRow(top, stride, rows, y), bandRow(top, stride, rows, y + 1), stepBytes, x0, width, lo,
-                        hi);
+    tileStatsPairScalar(bandRow(top, stride, rows, y), bandRow(top, stride, rows, y + 1), stepBytes, x0, width, lo, hi);
   }
 }
 

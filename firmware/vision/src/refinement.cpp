@@ -55,8 +55,12 @@ Zones zonesFor(Q16 rho) {
   const Q16 one = Q16::one();
   const Q16 w = one - rho;  // ring width / r2
   auto sq = [](Q16 s) { return int64_t((s * s).raw()); };
-  return Zones{sq(rho.divInt(2)),          sq(rho + w.divInt(4)),          sq(rho + (w * Q16::fromRatio(3, 4))),
-               sq(one + w.divInt(4)),      sq(one + w * Q16::fromRatio(3, 4)), sq((one + rho).divInt(2)),
+  return Zones{sq(rho.divInt(2)),
+               sq(rho + w.divInt(4)),
+               sq(rho + (w * Q16::fromRatio(3, 4))),
+               sq(one + w.divInt(4)),
+               sq(one + w * Q16::fromRatio(3, 4)),
+               sq((one + rho).divInt(2)),
                sq(one + w.divInt(2))};
 }
 

@@ -99,7 +99,8 @@ RefinementKept keepWithinRefinementBudget(IVector<CccCandidate>& candidates, con
       candidates, budget, [&](const CccCandidate& c) { return refinementPixels(c, params, seeds); }, sum);
   std::size_t precise = n;
   if (n < candidates.size() && !seeds) {  // the coarse tier (seeds have no placing pass to fall back on)
-    n = leadingThatFit(candidates, budget, [&](const CccCandidate& c) { return placingPassPixels(c, params); }, sum);
+    n = leadingThatFit(
+        candidates, budget, [&](const CccCandidate& c) { return placingPassPixels(c, params); }, sum);
     precise = preciseThatFit(candidates, n, params, budget, sum);
   }
   RefinementKept kept;

@@ -38,8 +38,8 @@ void weightRowScalar(const uint8_t* row, int stepBytes, int /*width*/, int lo, i
   weightRangeScalar(row, stepBytes, lo, a, b, ia, ib, line, out);
 }
 
-void levelRowScalar(const uint8_t* row, int stepBytes, int /*width*/, int lo, int hi, int64_t u0,
-                    const LevelLine& line, LevelTotals& centre, LevelTotals& ring) {
+void levelRowScalar(const uint8_t* row, int stepBytes, int /*width*/, int lo, int hi, int64_t u0, const LevelLine& line,
+                    LevelTotals& centre, LevelTotals& ring) {
   centre = LevelTotals{};
   ring = LevelTotals{};
   uint64_t q = uint64_t(line.q0), dq = uint64_t(line.dq0);
@@ -77,9 +77,12 @@ void weightRowByFormScalar(const uint8_t* row, int stepBytes, int /*width*/, int
   }
 }
 
-const RefinementKernels kScalarRefinementKernels{"scalar",       weightRowScalar,
-                                                 levelRowScalar, weightRowByFormScalar,
-                                                 false,          levelRowsEach<levelRowScalar>,
+const RefinementKernels kScalarRefinementKernels{"scalar",
+                                                 weightRowScalar,
+                                                 levelRowScalar,
+                                                 weightRowByFormScalar,
+                                                 false,
+                                                 levelRowsEach<levelRowScalar>,
                                                  weightRowsEach<weightRowByFormScalar>};
 
 }  // namespace detail

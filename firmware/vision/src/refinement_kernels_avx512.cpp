@@ -96,8 +96,8 @@ constexpr int64_t kMaxLaneU = 1000;
 
 ARREG_AVX512_INLINE void storeTotals(const LevelLanes16& c, const LevelLanes16& r, LevelTotals& centre,
                                      LevelTotals& ring) {
-  const __m256i v[8] = {fold(c.n), fold(c.su), fold(c.suu), fold(c.si), fold(c.sui), fold(r.n), fold(r.su),
-                        fold(r.suu)};
+  const __m256i v[8] = {fold(c.n),   fold(c.su), fold(c.suu), fold(c.si),
+                        fold(c.sui), fold(r.n),  fold(r.su),  fold(r.suu)};
   alignas(32) int32_t t[8];
   _mm256_store_si256(reinterpret_cast<__m256i*>(t), sumEach8(v));
   centre = LevelTotals{t[0], t[1], t[2], t[3], t[4]};
@@ -109,11 +109,14 @@ struct ZoneThresholds16 {
   __m512i tCore, tRingLo, tRingHi, tSurLo, tSurHi, ringWidth, surWidth;
   bool nested;
   ARREG_AVX512_INLINE explicit ZoneThresholds16(const LevelLine& l)
-      : tCore(_mm512_set1_epi64(l.tCore)), tRingLo(_mm512_set1_epi64(l.tRingLo)),
-        tRingHi(_mm512_set1_epi64(l.tRingHi)), tSurLo(_mm512_set1_epi64(l.tSurLo)),
+      : tCore(_mm512_set1_epi64(l.tCore)),
+        tRingLo(_mm512_set1_epi64(l.tRingLo)),
+        tRingHi(_mm512_set1_epi64(l.tRingHi)),
+        tSurLo(_mm512_set1_epi64(l.tSurLo)),
         tSurHi(_mm512_set1_epi64(l.tSurHi)),
         ringWidth(_mm512_set1_epi64(int64_t(uint64_t(l.tRingHi) - uint64_t(l.tRingLo)))),
-        surWidth(_mm512_set1_epi64(int64_t(uint64_t(l.tSurHi) - uint64_t(l.tSurLo)))), nested(nestedZones(l)) {}
+        surWidth(_mm512_set1_epi64(int64_t(uint64_t(l.tSurHi) - uint64_t(l.tSurLo)))),
+        nested(nestedZones(l)) {}
   /// The valid pixels of the centre zone (cm) and of the ring zone (rm) of the form's sixteen. Nested zones take
   /// six compares where the general test takes ten: the compares into mask registers bound the loop (a step
   /// without them takes under half the time).
@@ -257,8 +260,8 @@ ARREG_AVX512_INLINE void levelBatchLanes(int stepBytes, int64_t ddq, const ZoneT
 
 /// The level rows of a batch with their sums in lanes throughout: no reduction a row, and per row only the two
 /// v-weighted lane sums of each zone and three scalar sums. No branch depends on a pixel.
-ARREG_AVX512 void levelRowsAvx512(int stepBytes, int width, const LevelLine& zones, const LevelRowSpan* rows,
-                                  int count, refine::PlaneSums& centre, refine::PlaneSums& ring) {
+ARREG_AVX512 void levelRowsAvx512(int stepBytes, int width, const LevelLine& zones, const LevelRowSpan* rows, int count,
+                                  refine::PlaneSums& centre, refine::PlaneSums& ring) {
   if (!batchInLanes(rows, count)) {
     levelRowsEach<levelRowAvx512>(stepBytes, width, zones, rows, count, centre, ring);
     return;
@@ -328,8 +331,8 @@ ARREG_AVX512_INLINE void weightRowLanes(const uint8_t* row, int stepBytes, int l
   WeightLanes16 wl(line);
   const __m512i tOut = _mm512_set1_epi64(zones.tOut), tIn = _mm512_set1_epi64(std::min(zones.tIn, zones.tOut));
   const __m512i sixteen = _mm512_set1_epi32(16);
-  __m512i u = _mm512_add_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
-                               _mm512_set1_epi32(u0));
+  __m512i u =
+      _mm512_add_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15), _mm512_set1_epi32(u0));
   const int n = hi - lo + 1;
   for (int k = 0; k < n; k += 16) {
     const __mmask16 valid = validLanes(k, n);
@@ -414,8 +417,8 @@ ARREG_AVX512 void weightRowsAvx512(int stepBytes, int width, const WeightForm& z
 
 }  // namespace
 
-const RefinementKernels kAvx512RefinementKernels{"avx512", weightRowAvx2, levelRowAvx512, weightRowByFormAvx512,
-                                                 true,     levelRowsAvx512,        weightRowsAvx512};
+const RefinementKernels kAvx512RefinementKernels{"avx512", weightRowAvx2,   levelRowAvx512,  weightRowByFormAvx512,
+                                                 true,     levelRowsAvx512, weightRowsAvx512};
 
 }  // namespace arreg::vision::detail
 #endif

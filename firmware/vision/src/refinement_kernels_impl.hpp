@@ -47,8 +47,8 @@ void weightRangeScalar(const uint8_t* row, int stepBytes, int lo, int from, int 
 void weightRowScalar(const uint8_t* row, int stepBytes, int width, int lo, int a, int b, int ia, int ib,
                      const WeightLine& line, WeightTotals& out);
 
-void levelRowScalar(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0,
-                    const LevelLine& line, LevelTotals& centre, LevelTotals& ring);
+void levelRowScalar(const uint8_t* row, int stepBytes, int width, int lo, int hi, int64_t u0, const LevelLine& line,
+                    LevelTotals& centre, LevelTotals& ring);
 
 void weightRowByFormScalar(const uint8_t* row, int stepBytes, int width, int lo, int hi, const WeightLine& line,
                            const WeightForm& form, WeightTotals& out);

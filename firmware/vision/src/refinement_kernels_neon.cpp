@@ -55,8 +55,8 @@ int weightVectors(const uint8_t* row, int stepBytes, int width, int lo, int a, i
   const int32x4_t lane = vld1q_s32(laneInit);
   const int32_t cStep = int32_t(uint32_t(uint64_t(l.cStep)));  // lanes wrap as the true values do mod 2^32
   int32x4_t k = vaddq_s32(vdupq_n_s32(int32_t(ka)), lane);
-  int32x4_t cAt = vaddq_s32(vdupq_n_s32(int32_t(uint32_t(uint64_t(l.cLo + ka * l.cStep)))),
-                            vmulq_s32(lane, vdupq_n_s32(cStep)));
+  int32x4_t cAt =
+      vaddq_s32(vdupq_n_s32(int32_t(uint32_t(uint64_t(l.cLo + ka * l.cStep)))), vmulq_s32(lane, vdupq_n_s32(cStep)));
   const int32x4_t cStep4 = vdupq_n_s32(int32_t(uint32_t(cStep) * 4u));
   // (k invStep) >> 16 = k A + ((k B) >> 16) with invStep = 65536 A + B, 0 <= B < 65536 (k B < 2^27)
   const int32x4_t vA = vdupq_n_s32(int32_t(uint32_t(uint64_t(l.invStepQ16 >> 16))));
@@ -98,9 +98,12 @@ void weightRowNeon(const uint8_t* row, int stepBytes, int width, int lo, int a, 
 }  // namespace
 
 // no NEON rows by the form yet (rowsByForm false): on aarch64 the refinement finds the zones' interval ends
-const RefinementKernels kNeonRefinementKernels{"neon",         weightRowNeon,
-                                               levelRowScalar, weightRowByFormScalar,
-                                               false,          levelRowsEach<levelRowScalar>,
+const RefinementKernels kNeonRefinementKernels{"neon",
+                                               weightRowNeon,
+                                               levelRowScalar,
+                                               weightRowByFormScalar,
+                                               false,
+                                               levelRowsEach<levelRowScalar>,
                                                weightRowsEach<weightRowByFormScalar>};
 
 }  // namespace arreg::vision::detail

@@ -155,9 +155,7 @@ struct FormLanes {
     dd64 = _mm256_set1_epi64x(int64_t(64 * dd));
   }
   /// Eight 32-bit masks, pixel order: q > t.
-  ARREG_AVX2 __m256i above(__m256i t) const {
-    return packLow(_mm256_cmpgt_epi64(qa, t), _mm256_cmpgt_epi64(qb, t));
-  }
+  ARREG_AVX2 __m256i above(__m256i t) const { return packLow(_mm256_cmpgt_epi64(qa, t), _mm256_cmpgt_epi64(qb, t)); }
   ARREG_AVX2 void step() {
     qa = _mm256_add_epi64(qa, da);
     qb = _mm256_add_epi64(qb, db);
@@ -241,8 +239,8 @@ ARREG_AVX2 void levelRowAvx2(const uint8_t* row, int stepBytes, int width, int l
 
 /// weightRowByForm eight pixels a step from lo: the ranges by the form (FormLanes), the weights as weightVectors'
 /// (the pixels past hi in the last step masked out). No branch depends on a pixel.
-ARREG_AVX2 void weightByFormVectors(const uint8_t* row, int stepBytes, int width, int lo, int hi,
-                                    const WeightLine& l, const WeightForm& form, WeightTotals& out) {
+ARREG_AVX2 void weightByFormVectors(const uint8_t* row, int stepBytes, int width, int lo, int hi, const WeightLine& l,
+                                    const WeightForm& form, WeightTotals& out) {
   FormLanes f(form.q0, form.dq0, form.ddq);
   const __m256i tOut = _mm256_set1_epi64x(form.tOut), tIn = _mm256_set1_epi64x(std::min(form.tIn, form.tOut));
   WeightLanes wl(l, 0);  // fitsLanes holds for the row
@@ -282,8 +280,13 @@ ARREG_AVX2 void weightRowByFormAvx2(const uint8_t* row, int stepBytes, int width
 
 }  // namespace
 
-const RefinementKernels kAvx2RefinementKernels{"avx2", weightRowAvx2, levelRowAvx2, weightRowByFormAvx2, true,
-                                               levelRowsEach<levelRowAvx2>, weightRowsEach<weightRowByFormAvx2>};
+const RefinementKernels kAvx2RefinementKernels{"avx2",
+                                               weightRowAvx2,
+                                               levelRowAvx2,
+                                               weightRowByFormAvx2,
+                                               true,
+                                               levelRowsEach<levelRowAvx2>,
+                                               weightRowsEach<weightRowByFormAvx2>};
 
 }  // namespace arreg::vision::detail
 #endif

@@ -222,8 +222,13 @@ void forEachSpanBatch(const Ellipse& e, int64_t s2, const LumaView& img, int y0,
 void levelSumsByRows(const LumaView& img, const Window& w, const RefinementKernels& kernels, PlaneSums& centre,
                      PlaneSums& ring) {
   const Ellipse& e = w.e;
-  const LevelLine zones{0, 0, int64_t(uint64_t(e.cyy) << 17), formThreshold(e, w.z.core),
-                        formThreshold(e, w.z.ringLo), formThreshold(e, w.z.ringHi), formThreshold(e, w.z.surroundLo),
+  const LevelLine zones{0,
+                        0,
+                        int64_t(uint64_t(e.cyy) << 17),
+                        formThreshold(e, w.z.core),
+                        formThreshold(e, w.z.ringLo),
+                        formThreshold(e, w.z.ringHi),
+                        formThreshold(e, w.z.surroundLo),
                         formThreshold(e, w.z.surroundHi)};
   forEachSpanBatch<LevelRowSpan>(
       e, w.z.surroundHi, img, w.y0, w.levelStride,
@@ -288,8 +293,8 @@ void weightSumsByRows(const LumaView& img, const Window& w, const Plane& c, cons
       [&](int y, int lo, int hi, WeightRowSpan& row) {
         const int64_t v = y - w.y0, u0 = lo - w.x0;
         const InverseLine inv = inverseLine(c, r, u0, hi - w.x0, v, minDiffQ16);
-        row = WeightRowSpan{img.row(y), WeightLine{c.at(u0, v), c.b, inv.invLo, inv.invStepQ16}, 0, 0, lo, hi,
-                            int32_t(u0), int32_t(v)};
+        row = WeightRowSpan{
+            img.row(y), WeightLine{c.at(u0, v), c.b, inv.invLo, inv.invStepQ16}, 0, 0, lo, hi, int32_t(u0), int32_t(v)};
         rowFormAt(e, y, lo, row.q0, row.dq0);
       },
       [&](const WeightRowSpan* rows, int count) {

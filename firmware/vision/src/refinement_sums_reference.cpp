@@ -58,7 +58,7 @@ void weightRow(const uint8_t* row, int stepBytes, int lo, int hi, int64_t u0, We
 int64_t formThreshold(const Ellipse& e, int64_t s2Q16) { return int64_t((Int128(4 * s2Q16) * e.det) >> 8); }
 
 bool rowRange(const Ellipse& e, int64_t s2Q16, int height, int& y0, int& y1) {
-  const int64_t k = (4 * s2Q16 * e.cyy) >> 8;  // half-height^2, px^2 Q16
+  const int64_t k = (4 * s2Q16 * e.cyy) >> 8;                            // half-height^2, px^2 Q16
   const int64_t h = int64_t(detail::isqrtRound<uint64_t>(uint64_t(k)));  // px Q8
   y0 = int(std::max<int64_t>(0, floorDiv(e.myQ8 - h, 256)));
   y1 = int(std::min<int64_t>(height - 1, floorDiv(e.myQ8 + h, 256) + 1));

@@ -105,8 +105,8 @@ Status<VisionError> run(const ThresholdInput& in, ThresholdOutput& out) {
   const bool local = in.params->thresholdMode == ThresholdMode::kLocalTiles;
   out.kindBiased = local && in.params->kindBiasedMasks;
   out.biasedMasksWritten = out.kindBiased && in.writeBiasedMasks;
-  if (out.biasedMasksWritten && (!out.whiteCccMask.reshape(img.width, img.height) ||
-                                 !out.blackCccMask.reshape(img.width, img.height))) {
+  if (out.biasedMasksWritten &&
+      (!out.whiteCccMask.reshape(img.width, img.height) || !out.blackCccMask.reshape(img.width, img.height))) {
     return VisionError::kBadInput;
   }
   if (local) {

@@ -17,8 +17,8 @@ inline constexpr uint16_t kFarTile = 0xFFFF;
 
 /// The edge criterion and the biases of one frame, grey levels.
 struct TileRule {
-  int minRange;    ///< max(minTileContrast, noiseFloorFactor x noise floor): 0 .. 65025
-  int minPercent;  ///< minTileContrastPercent, 0 .. 255
+  int minRange;                    ///< max(minTileContrast, noiseFloorFactor x noise floor): 0 .. 65025
+  int minPercent;                  ///< minTileContrastPercent, 0 .. 255
   int whitePercent, blackPercent;  ///< the biased masks' thresholds, 0 .. 255 % of the neighbourhood range
 };
 

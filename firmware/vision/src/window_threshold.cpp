@@ -42,8 +42,8 @@ void WindowThreshold::prepare(const vision::LumaView& frame, int x0, int y0, int
   prepare(frame, x0, y0, x1, y1, x0, y0, x1, y1, params);
 }
 
-void WindowThreshold::prepare(const vision::LumaView& frame, int x0, int y0, int x1, int y1, int bx0, int by0,
-                              int bx1, int by1, const vision::Params& params) {
+void WindowThreshold::prepare(const vision::LumaView& frame, int x0, int y0, int x1, int y1, int bx0, int by0, int bx1,
+                              int by1, const vision::Params& params) {
   frame_ = frame;
   x0_ = x0;
   y0_ = y0;
@@ -80,8 +80,8 @@ void WindowThreshold::tileStats(int sx0, int sy0, int sx1, int sy1) {
     uint8_t lo[kMaxStatTiles], hi[kMaxStatTiles];
     std::fill(lo, lo + statTilesX_, uint8_t(255));
     std::fill(hi, hi + statTilesX_, uint8_t(0));
-    vision::pixelKernels().tileStatsBand(frame_.row(ya) + off, frame_.strideBytes, yb - ya,
-                                         frame_.stepBytes, sx1 - sx0, lo, hi);
+    vision::pixelKernels().tileStatsBand(frame_.row(ya) + off, frame_.strideBytes, yb - ya, frame_.stepBytes, sx1 - sx0,
+                                         lo, hi);
     for (int tx = 0; tx < statTilesX_; ++tx) {
       min4_[std::size_t(ty) * kMaxStatTiles + tx] = uint16_t(4 * lo[tx]);
       max4_[std::size_t(ty) * kMaxStatTiles + tx] = uint16_t(4 * hi[tx]);

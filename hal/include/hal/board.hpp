@@ -23,45 +23,45 @@ inline constexpr std::size_t kGpioNameBytes = 64;
 inline constexpr int kMaxCameraBuffers = 8;
 
 /// The serial rates the IMU link accepts: the termios standard rates a UART driver maps (9600 .. 4000000 baud).
-inline constexpr std::array<uint32_t, 15> kSerialBauds = {9600,   19200,  38400,   57600,   115200,
-                                                          230400, 460800, 500000,  576000,  921600,
+inline constexpr std::array<uint32_t, 15> kSerialBauds = {9600,    19200,   38400,   57600,   115200,
+                                                          230400,  460800,  500000,  576000,  921600,
                                                           1000000, 1500000, 2000000, 3000000, 4000000};
 
 enum class CameraFormatChoice : uint8_t { kAuto, kGrey, kYuyv };
 
 struct CameraSpec {
-  std::array<char, kDevicePathBytes> device{};   ///< e.g. "/dev/video0"
-  int input = -1;                                ///< VIDIOC_S_INPUT index; -1 leaves the input as it is
+  std::array<char, kDevicePathBytes> device{};            ///< e.g. "/dev/video0"
+  int input = -1;                                         ///< VIDIOC_S_INPUT index; -1 leaves the input as it is
   CameraFormatChoice format = CameraFormatChoice::kAuto;  ///< kAuto: GREY preferred, YUYV accepted
-  int width = 640;                               ///< px; must equal the intrinsics' size
+  int width = 640;                                        ///< px; must equal the intrinsics' size
   int height = 480;
-  int fps = 60;                                  ///< requested with VIDIOC_S_PARM
-  int buffers = 4;                               ///< mmap buffers, 2..kMaxCameraBuffers
-  uint32_t openTimeoutMs = 10000;                ///< start-up retry window (arreg-fw exits 3 after it)
+  int fps = 60;                    ///< requested with VIDIOC_S_PARM
+  int buffers = 4;                 ///< mmap buffers, 2..kMaxCameraBuffers
+  uint32_t openTimeoutMs = 10000;  ///< start-up retry window (arreg-fw exits 3 after it)
 };
 
 struct ImuSpec {
   bool used = false;
-  std::array<char, kDevicePathBytes> port{};     ///< e.g. "/dev/ttyS1"
-  uint32_t baud = 115200;                        ///< one of kSerialBauds
+  std::array<char, kDevicePathBytes> port{};  ///< e.g. "/dev/ttyS1"
+  uint32_t baud = 115200;                     ///< one of kSerialBauds
 };
 
 /// A GPIO line by chip and offset, or by line name (looked up over all chips).
 struct GpioLineSpec {
   bool used = false;
-  std::array<char, kGpioNameBytes> chip{};       ///< "gpiochip0", "/dev/gpiochip0" or "0"; empty when by name
-  int line = -1;                                 ///< offset on the chip
-  std::array<char, kGpioNameBytes> name{};       ///< line name; empty when by chip and offset
+  std::array<char, kGpioNameBytes> chip{};  ///< "gpiochip0", "/dev/gpiochip0" or "0"; empty when by name
+  int line = -1;                            ///< offset on the chip
+  std::array<char, kGpioNameBytes> name{};  ///< line name; empty when by chip and offset
 };
 
 enum class DisplayLayout : uint8_t { kSideBySide, kTwoDevices };
 
 struct DisplaySpec {
   bool used = false;
-  int deviceCount = 0;                           ///< 1 (side by side) or 2 (one eye each)
+  int deviceCount = 0;  ///< 1 (side by side) or 2 (one eye each)
   std::array<std::array<char, kDevicePathBytes>, 2> devices{};
   DisplayLayout layout = DisplayLayout::kSideBySide;
-  int eyeWidth = 640;                            ///< px: the eye buffers the overlays are drawn into
+  int eyeWidth = 640;  ///< px: the eye buffers the overlays are drawn into
   int eyeHeight = 480;
 };
 
@@ -70,9 +70,9 @@ struct BoardSpec {
   ImuSpec imu;
   GpioLineSpec statusLed;
   GpioLineSpec cameraTrigger;
-  GpioLineSpec input;                            ///< edge events counted (IMU data-ready or a button)
+  GpioLineSpec input;  ///< edge events counted (IMU data-ready or a button)
   DisplaySpec display;
-  uint32_t retryPeriodMs = 1000;                 ///< optional devices: time between open attempts
+  uint32_t retryPeriodMs = 1000;  ///< optional devices: time between open attempts
 };
 
 enum class LogLevel : uint8_t { kInfo, kWarn, kError };

@@ -14,16 +14,16 @@ enum class PixelFormat : uint8_t { kGrey8, kYuyv };
 struct CameraFrame {
   ImageView<const uint8_t> pixels;  ///< kGrey8: one byte a pixel; kYuyv: width counts pixels, stride bytes (2/px)
   PixelFormat format = PixelFormat::kGrey8;
-  uint64_t captureNs = 0;           ///< capture time on the hal::Clock time base (driver timestamp on the board)
-  uint32_t sequence = 0;            ///< the driver's frame counter; a gap means dropped frames
-  int bufferIndex = -1;             ///< the backend's handle for release()
+  uint64_t captureNs = 0;  ///< capture time on the hal::Clock time base (driver timestamp on the board)
+  uint32_t sequence = 0;   ///< the driver's frame counter; a gap means dropped frames
+  int bufferIndex = -1;    ///< the backend's handle for release()
 };
 
 struct CameraStats {
   uint32_t framesDelivered = 0;
   uint32_t framesDropped = 0;  ///< counted from gaps in the sequence numbers
   uint32_t timeouts = 0;
-  uint32_t reopens = 0;        ///< times the device vanished and was opened again
+  uint32_t reopens = 0;  ///< times the device vanished and was opened again
 };
 
 enum class CameraError : uint8_t { kNotStarted, kTimeout, kDeviceLost, kFormatUnsupported, kIo, kEndOfStream };

@@ -47,7 +47,8 @@ Status<DisplayError> FbDisplay::openDevice(int i) {
   d.fd = fd;
   fb_var_screeninfo var{};
   fb_fix_screeninfo fix{};
-  if (const int r = sysIoctl(fd, FBIOGET_VSCREENINFO, &var); r < 0) return fail(DisplayError::kIo, i, "FBIOGET_VSCREENINFO", -r);
+  if (const int r = sysIoctl(fd, FBIOGET_VSCREENINFO, &var); r < 0)
+    return fail(DisplayError::kIo, i, "FBIOGET_VSCREENINFO", -r);
   if (var.yres_virtual < 2 * var.yres) {  // ask for a second page to pan to; many drivers refuse, which is fine
     fb_var_screeninfo want = var;
     want.yres_virtual = 2 * var.yres;
@@ -55,7 +56,8 @@ Status<DisplayError> FbDisplay::openDevice(int i) {
     if (sysIoctl(fd, FBIOPUT_VSCREENINFO, &want) < 0 || sysIoctl(fd, FBIOGET_VSCREENINFO, &var) < 0)
       (void)sysIoctl(fd, FBIOGET_VSCREENINFO, &var);
   }
-  if (const int r = sysIoctl(fd, FBIOGET_FSCREENINFO, &fix); r < 0) return fail(DisplayError::kIo, i, "FBIOGET_FSCREENINFO", -r);
+  if (const int r = sysIoctl(fd, FBIOGET_FSCREENINFO, &fix); r < 0)
+    return fail(DisplayError::kIo, i, "FBIOGET_FSCREENINFO", -r);
   const bool truecolour = fix.visual == FB_VISUAL_TRUECOLOR || fix.visual == FB_VISUAL_DIRECTCOLOR;
   if (fix.type != FB_TYPE_PACKED_PIXELS || !truecolour ||
       (var.bits_per_pixel != 16 && var.bits_per_pixel != 24 && var.bits_per_pixel != 32))
@@ -72,7 +74,8 @@ Status<DisplayError> FbDisplay::openDevice(int i) {
   d.map = static_cast<uint8_t*>(sysMapShared(fd, d.mapBytes, 0, true, err));
   if (d.map == nullptr) return fail(DisplayError::kIo, i, "mmap", err);
   for (int v = 0; v < 256; ++v)
-    d.lut[std::size_t(v)] = channel(uint8_t(v), var.red) | channel(uint8_t(v), var.green) | channel(uint8_t(v), var.blue);
+    d.lut[std::size_t(v)] =
+        channel(uint8_t(v), var.red) | channel(uint8_t(v), var.green) | channel(uint8_t(v), var.blue);
   return Status<DisplayError>::ok();
 }
 
@@ -128,10 +131,12 @@ Status<DisplayError> FbDisplay::present() {
     }
     if (!d.pan) continue;
     fb_var_screeninfo var{};
-    if (const int r = sysIoctl(d.fd, FBIOGET_VSCREENINFO, &var); r < 0) return fail(DisplayError::kIo, i, "FBIOGET_VSCREENINFO", -r);
+    if (const int r = sysIoctl(d.fd, FBIOGET_VSCREENINFO, &var); r < 0)
+      return fail(DisplayError::kIo, i, "FBIOGET_VSCREENINFO", -r);
     var.xoffset = 0;
     var.yoffset = uint32_t(page * d.yres);
-    if (const int r = sysIoctl(d.fd, FBIOPAN_DISPLAY, &var); r < 0) return fail(DisplayError::kIo, i, "FBIOPAN_DISPLAY", -r);
+    if (const int r = sysIoctl(d.fd, FBIOPAN_DISPLAY, &var); r < 0)
+      return fail(DisplayError::kIo, i, "FBIOPAN_DISPLAY", -r);
     d.page = page;
   }
   return Status<DisplayError>::ok();

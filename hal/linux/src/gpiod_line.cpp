@@ -25,10 +25,8 @@ GpioError fromErrno(int err) {
 const char* gpiodVersion() { return gpiod_version_string(); }
 
 const char* GpiodLine::describe(char* buf, std::size_t capacity) const {
-  if (spec_.name[0] != '\0')
-    (void)snprintf(buf, capacity, "line \"%s\"", spec_.name.data());
-  else
-    (void)snprintf(buf, capacity, "%s line %d", spec_.chip.data(), spec_.line);
+  if (spec_.name[0] != '\0') (void)snprintf(buf, capacity, "line \"%s\"", spec_.name.data());
+  else (void)snprintf(buf, capacity, "%s line %d", spec_.chip.data(), spec_.line);
   return buf;
 }
 

@@ -75,8 +75,8 @@ class OptionalOutput final : public GpioOutput {
     retry_.arm();
     if (reported_) return;  // once per episode
     reported_ = true;
-    logf(LogLevel::kWarn, "gpio %s %s: %s (%s), retrying every %u ms", role_, line_.describe(desc_, sizeof desc_),
-         what, errnoText(line_.lastErrno()), unsigned(gRetryMs));
+    logf(LogLevel::kWarn, "gpio %s %s: %s (%s), retrying every %u ms", role_, line_.describe(desc_, sizeof desc_), what,
+         errnoText(line_.lastErrno()), unsigned(gRetryMs));
   }
   const char* role_;
   GpiodOutput line_;
@@ -237,8 +237,8 @@ void LinuxBoard::serviceInput() {
     if (!input_.open()) {
       inputRetry_.arm();
       if (!inputReported_)
-        logf(LogLevel::kWarn, "gpio input %s: cannot open (%s), retrying every %u ms", input_.describe(desc, sizeof desc),
-             errnoText(input_.lastErrno()), unsigned(gRetryMs));
+        logf(LogLevel::kWarn, "gpio input %s: cannot open (%s), retrying every %u ms",
+             input_.describe(desc, sizeof desc), errnoText(input_.lastErrno()), unsigned(gRetryMs));
       inputReported_ = true;
       return;
     }

@@ -48,7 +48,8 @@ Status<CameraError> V4l2Camera::fail(CameraError e, const char* step, int err) {
 
 Status<CameraError> V4l2Camera::openDevice() {
   const int fd = sysOpen(spec_.device.data(), O_RDWR | O_NONBLOCK);
-  if (fd < 0) return fail(isDeviceLost(-fd) || -fd == ENOENT ? CameraError::kDeviceLost : CameraError::kIo, "open", -fd);
+  if (fd < 0)
+    return fail(isDeviceLost(-fd) || -fd == ENOENT ? CameraError::kDeviceLost : CameraError::kIo, "open", -fd);
   fd_ = fd;
   v4l2_capability cap{};
   if (const int r = sysIoctl(fd_, VIDIOC_QUERYCAP, &cap); r < 0) return fail(CameraError::kIo, "VIDIOC_QUERYCAP", -r);
@@ -226,8 +227,8 @@ Result<CameraFrame, CameraError> V4l2Camera::dequeue() {
   f.sequence = b.sequence;
   f.bufferIndex = int(b.index);
   const bool monotonic = (b.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
-  f.captureNs = monotonic ? uint64_t(b.timestamp.tv_sec) * 1000000000u + uint64_t(b.timestamp.tv_usec) * 1000u
-                          : monotonicNs();
+  f.captureNs =
+      monotonic ? uint64_t(b.timestamp.tv_sec) * 1000000000u + uint64_t(b.timestamp.tv_usec) * 1000u : monotonicNs();
   return f;
 }
 

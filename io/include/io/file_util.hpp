@@ -44,13 +44,12 @@ class FileHandle {
 /// Opens `path` for binary reading if it is a regular file, and reports its size in bytes.
 /// The open is non-blocking and the type is checked on the open descriptor (no race with a path swap).
 /// Errors: kOpenFailed, kNotRegularFile; `msg` is "<path>: <problem>". Init-time and per-frame use (host tool).
-[[nodiscard]] Status<FileError> openRegularFile(const char* path, FileHandle& out, uint64_t& sizeBytes,
-                                                ErrorText& msg);
+[[nodiscard]] Status<FileError> openRegularFile(const char* path, FileHandle& out, uint64_t& sizeBytes, ErrorText& msg);
 
 /// Reads the whole regular file `path` into buf[0..capacity), sets `length`. Errors: those of openRegularFile,
 /// kTooLarge (file longer than `capacity`), kReadFailed.
-[[nodiscard]] Status<FileError> readWholeFile(const char* path, char* buf, std::size_t capacity,
-                                              std::size_t& length, ErrorText& msg);
+[[nodiscard]] Status<FileError> readWholeFile(const char* path, char* buf, std::size_t capacity, std::size_t& length,
+                                              ErrorText& msg);
 
 /// Creates `path` for binary writing (truncating). Errors: kWriteFailed.
 [[nodiscard]] Status<FileError> createOutputFile(const char* path, FileHandle& out, ErrorText& msg);

@@ -33,9 +33,8 @@ namespace arreg::io {
 struct StereoSpec {
   Q32 ipdMm = Q32::fromInt(64);
   std::array<Q32, 3> cameraOffsetMm = {Q32::fromInt(0), Q32::fromInt(-60), Q32::fromInt(20)};
-  std::array<std::array<Q32, 3>, 3> eyeFromCameraR = {{{Q32::fromInt(1), Q32{}, Q32{}},
-                                                      {Q32{}, Q32::fromInt(1), Q32{}},
-                                                      {Q32{}, Q32{}, Q32::fromInt(1)}}};
+  std::array<std::array<Q32, 3>, 3> eyeFromCameraR = {
+      {{Q32::fromInt(1), Q32{}, Q32{}}, {Q32{}, Q32::fromInt(1), Q32{}}, {Q32{}, Q32{}, Q32::fromInt(1)}}};
   bool haveTanHalfFovX = false;  ///< false: the overlay module's exact tan(15 deg)
   Q32 tanHalfFovX;
   Q32 nearMm = Q32::fromInt(50);

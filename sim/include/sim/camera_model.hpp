@@ -9,17 +9,17 @@ namespace arreg::sim {
 /// Pixel centres sit at integer coordinates (OpenCV convention): pixel (u, v) covers
 /// [u - 0.5, u + 0.5] x [v - 0.5, v + 0.5]. Camera frame: x right, y down, z forward, millimetres.
 struct CameraModel {
-  int width = 640;   ///< image width, pixels
-  int height = 480;  ///< image height, pixels
-  double fx = 600.0; ///< focal length, pixels
-  double fy = 600.0; ///< focal length, pixels
-  double cx = 319.5; ///< principal point, pixels
-  double cy = 239.5; ///< principal point, pixels
-  double k1 = 0.0;   ///< radial distortion, r^2 term
-  double k2 = 0.0;   ///< radial distortion, r^4 term
-  double p1 = 0.0;   ///< tangential distortion
-  double p2 = 0.0;   ///< tangential distortion
-  double k3 = 0.0;   ///< radial distortion, r^6 term
+  int width = 640;    ///< image width, pixels
+  int height = 480;   ///< image height, pixels
+  double fx = 600.0;  ///< focal length, pixels
+  double fy = 600.0;  ///< focal length, pixels
+  double cx = 319.5;  ///< principal point, pixels
+  double cy = 239.5;  ///< principal point, pixels
+  double k1 = 0.0;    ///< radial distortion, r^2 term
+  double k2 = 0.0;    ///< radial distortion, r^4 term
+  double p1 = 0.0;    ///< tangential distortion
+  double p2 = 0.0;    ///< tangential distortion
+  double k3 = 0.0;    ///< radial distortion, r^6 term
 
   /// True if any distortion coefficient is non-zero.
   bool hasDistortion() const;

@@ -16,17 +16,17 @@ enum class ClutterKind { Disc, Ellipse, Arc, EccentricRing, Text, Checker };
 struct ClutterShape {
   ClutterKind kind = ClutterKind::Disc;
   Eigen::Vector2d centrePx{0.0, 0.0};
-  double radiusPx = 10.0;  ///< Disc: radius; Ellipse: semi-major; Arc/EccentricRing: outer radius; else bound
-  double angleRad = 0.0;   ///< orientation (Ellipse major axis, Arc start, Checker rotation)
-  double inkAlbedo = 0.1;  ///< albedo of the inked area
-  double altAlbedo = 0.85; ///< Checker: albedo of the other cells
-  double ratio = 0.5;      ///< Ellipse: minor/major; Arc/EccentricRing: inner/outer radius
-  double spanRad = 4.0;    ///< Arc: angular extent, radians (200..300 deg)
-  Eigen::Vector2d discOffsetPx{0.0, 0.0}; ///< EccentricRing: disc centre - ring centre, in the rotated frame
-  double discRadiusPx = 0.0;              ///< EccentricRing: disc radius
-  int cells = 4;                          ///< Checker: cells per side
-  std::vector<std::array<Eigen::Vector2d, 2>> strokesPx; ///< Text: stroke segments, absolute pixels
-  double strokeHalfWidthPx = 1.0;                        ///< Text: half the stroke width
+  double radiusPx = 10.0;   ///< Disc: radius; Ellipse: semi-major; Arc/EccentricRing: outer radius; else bound
+  double angleRad = 0.0;    ///< orientation (Ellipse major axis, Arc start, Checker rotation)
+  double inkAlbedo = 0.1;   ///< albedo of the inked area
+  double altAlbedo = 0.85;  ///< Checker: albedo of the other cells
+  double ratio = 0.5;       ///< Ellipse: minor/major; Arc/EccentricRing: inner/outer radius
+  double spanRad = 4.0;     ///< Arc: angular extent, radians (200..300 deg)
+  Eigen::Vector2d discOffsetPx{0.0, 0.0};  ///< EccentricRing: disc centre - ring centre, in the rotated frame
+  double discRadiusPx = 0.0;               ///< EccentricRing: disc radius
+  int cells = 4;                           ///< Checker: cells per side
+  std::vector<std::array<Eigen::Vector2d, 2>> strokesPx;  ///< Text: stroke segments, absolute pixels
+  double strokeHalfWidthPx = 1.0;                         ///< Text: half the stroke width
 };
 
 /// Albedo of shape at image point p (pixels), or nullopt where the shape leaves the background visible.
@@ -46,7 +46,7 @@ struct ClutterOptions {
   int count = 0;
   double minSizePx = 8.0;
   double maxSizePx = 40.0;
-  double marginPx = 6.0;      ///< clearance to plate footprints, to other shapes and to the frame edge
+  double marginPx = 6.0;  ///< clearance to plate footprints, to other shapes and to the frame edge
   std::uint64_t seed = 1;
   int maxAttemptsPerShape = 200;
 };

@@ -30,8 +30,8 @@ class ImuStreamGenerator {
 
  private:
   std::vector<std::uint8_t> bytes_;     ///< every message, back to back
-  std::vector<std::size_t> offsets_;   ///< start of message k in bytes_; one more entry: the end
-  std::vector<std::uint64_t> timesNs_; ///< sample time of message k
+  std::vector<std::size_t> offsets_;    ///< start of message k in bytes_; one more entry: the end
+  std::vector<std::uint64_t> timesNs_;  ///< sample time of message k
   std::uint32_t emitted_ = 0;
 };
 

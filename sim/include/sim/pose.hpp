@@ -23,11 +23,11 @@ struct Pose {
 /// R = Rot(tilt about the in-plane axis at tiltAxisDeg from camera x) * Rot(roll about the plate normal).
 /// Tilt is measured from the optical axis, so tilt 0 is fronto-parallel (circles stay circles without distortion).
 struct ViewSpec {
-  double distanceMm = 600.0;                       ///< camera centre to model origin, mm
-  Eigen::Vector2d centrePx{319.5, 239.5};          ///< pixel the model origin projects to
-  double tiltDeg = 0.0;                            ///< angle between plate normal and optical axis, degrees
-  double tiltAxisDeg = 0.0;                        ///< direction of the tilt axis in the image plane, degrees
-  double rollDeg = 0.0;                            ///< rotation about the plate normal, degrees
+  double distanceMm = 600.0;               ///< camera centre to model origin, mm
+  Eigen::Vector2d centrePx{319.5, 239.5};  ///< pixel the model origin projects to
+  double tiltDeg = 0.0;                    ///< angle between plate normal and optical axis, degrees
+  double tiltAxisDeg = 0.0;                ///< direction of the tilt axis in the image plane, degrees
+  double rollDeg = 0.0;                    ///< rotation about the plate normal, degrees
 };
 
 /// Builds the pose described by view for camera cam.
@@ -38,8 +38,8 @@ struct PoseRanges {
   double minDistanceMm = 300.0;
   double maxDistanceMm = 1500.0;
   double maxTiltDeg = 65.0;
-  double marginPx = 8.0;       ///< every keep-in-frame point at least this far inside the image area
-  double maxViewAngleDeg = 75; ///< plate normal vs line of sight, so the plate is seen from the front
+  double marginPx = 8.0;        ///< every keep-in-frame point at least this far inside the image area
+  double maxViewAngleDeg = 75;  ///< plate normal vs line of sight, so the plate is seen from the front
   int maxAttempts = 2000;
 };
 

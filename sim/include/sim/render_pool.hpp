@@ -29,7 +29,7 @@ class RenderPool {
 
  private:
   struct Slot {
-    int frame = -1;      ///< frame held or being rendered; -1 = free
+    int frame = -1;  ///< frame held or being rendered; -1 = free
     bool ready = false;
     Image image;
   };

@@ -25,8 +25,8 @@ struct Albedos {
 struct Plate {
   Pose pose;
   CccSpec ccc;
-  std::vector<Eigen::Vector2d> whiteCccsMm; ///< white CCC centres (pattern points P0..P4), mm
-  std::vector<Eigen::Vector2d> blackCccsMm; ///< black CCC centres, mm
+  std::vector<Eigen::Vector2d> whiteCccsMm;  ///< white CCC centres (pattern points P0..P4), mm
+  std::vector<Eigen::Vector2d> blackCccsMm;  ///< black CCC centres, mm
 };
 
 /// Plate for target.patterns[patternIndex] plus all of target.fiducialsMm as black CCCs.
@@ -50,7 +50,7 @@ BoxPx plateFootprintPx(const CameraModel& cam, const Plate& plate);
 
 /// Smooth background texture: three sinusoids of periods 60..200 px, relative amplitude amplitude.
 struct BackgroundTexture {
-  double amplitude = 0.0; ///< 0 = flat background
+  double amplitude = 0.0;  ///< 0 = flat background
   std::uint64_t seed = 7;
 };
 

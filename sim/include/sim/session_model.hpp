@@ -13,9 +13,9 @@ namespace arreg::sim {
 
 /// Ground truth of one scenario object at one time.
 struct ObjectTruth {
-  bool visible = false;       ///< the plate is in the scene (cover not yet removed, interior exposed, ...)
-  Pose cameraFromObject;      ///< camera_T_object
-  bool fullyInView = false;   ///< all five pattern CCCs inside the frame, in front, and not hidden by another plate
+  bool visible = false;      ///< the plate is in the scene (cover not yet removed, interior exposed, ...)
+  Pose cameraFromObject;     ///< camera_T_object
+  bool fullyInView = false;  ///< all five pattern CCCs inside the frame, in front, and not hidden by another plate
 };
 
 struct FrameTruth {
@@ -28,9 +28,9 @@ struct FrameTruth {
 /// parts hold still, consecutive frames differ only in their noise, so the expensive part is reused.
 struct LinearCache {
   bool valid = false;
-  std::vector<int> objects;      ///< object index of each plate
-  std::vector<Pose> poses;       ///< each plate's pose
-  std::vector<double> linear;    ///< albedo x illumination, blurred (before exposure and noise)
+  std::vector<int> objects;    ///< object index of each plate
+  std::vector<Pose> poses;     ///< each plate's pose
+  std::vector<double> linear;  ///< albedo x illumination, blurred (before exposure and noise)
 };
 
 class SessionModel {

@@ -19,15 +19,15 @@ double blackSurroundRadiusMm(const CccSpec& ccc);
 
 /// One five-point pattern: P0..P3 rectangle corners in order, P4 the fifth point on side P0->P1. Model plane z = 0.
 struct TargetPattern {
-  std::string id;                          ///< "A" or "B"
-  std::array<Eigen::Vector2d, 5> pointsMm; ///< white CCC centres, mm
+  std::string id;                           ///< "A" or "B"
+  std::array<Eigen::Vector2d, 5> pointsMm;  ///< white CCC centres, mm
 };
 
 /// A planar target: the CCC geometry, the recognisable patterns and extra black-CCC fiducials.
 struct Target {
   CccSpec ccc;
   std::vector<TargetPattern> patterns;
-  std::vector<Eigen::Vector2d> fiducialsMm; ///< black CCC centres, mm
+  std::vector<Eigen::Vector2d> fiducialsMm;  ///< black CCC centres, mm
 };
 
 /// Patterns A ([-80,-50],[80,-50],[80,50],[-80,50],[20,-50]) and B (fifth point [-20,-50]); no black fiducials.

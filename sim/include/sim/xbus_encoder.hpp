@@ -38,10 +38,10 @@ struct MtData2Content {
   bool hasPacketCounter = true;
   std::uint16_t packetCounter = 0;
   bool hasSampleTimeFine = true;
-  std::uint32_t sampleTimeFine = 0;   ///< 10 kHz ticks
+  std::uint32_t sampleTimeFine = 0;          ///< 10 kHz ticks
   std::array<double, 3> accelerationMps2{};  ///< specific force, sensor frame
   RealFormat accelerationFormat = RealFormat::kFp1632;
-  std::array<double, 3> rateRadPerS{};       ///< sensor frame
+  std::array<double, 3> rateRadPerS{};  ///< sensor frame
   RealFormat rateFormat = RealFormat::kFp1632;
   bool hasStatusWord = false;
   std::uint32_t statusWord = 0;

@@ -86,8 +86,8 @@ void writeModels(const arreg::sim::Scenario& sc, const std::filesystem::path& ou
       << ", \"p1\": " << c.p1 << ", \"p2\": " << c.p2 << ", \"k3\": " << c.k3 << "}\n";
   std::ofstream t(out / "target.json");
   t.precision(17);
-  t << "{\n  \"ccc\": {\"inner_radius_mm\": " << sc.ccc.innerRadiusMm << ", \"outer_radius_mm\": "
-    << sc.ccc.outerRadiusMm << "},\n  \"patterns\": [";
+  t << "{\n  \"ccc\": {\"inner_radius_mm\": " << sc.ccc.innerRadiusMm
+    << ", \"outer_radius_mm\": " << sc.ccc.outerRadiusMm << "},\n  \"patterns\": [";
   for (std::size_t i = 0; i < sc.patterns.size(); ++i) {
     t << (i ? ",\n" : "\n") << "    {\"id\": \"" << sc.patterns[i].id << "\", \"points_mm\": [";
     for (int k = 0; k < 5; ++k) {
@@ -110,7 +110,10 @@ int main(int argc, char** argv) {
     else if (k == "--out") outDir = v;
     else if (k == "--stride") stride = std::max(1, std::stoi(v));
     else if (k == "--max-frames") maxFrames = std::stoi(v);
-    else { std::cerr << "hil_session_export: unknown option " << k << "\n"; return 2; }
+    else {
+      std::cerr << "hil_session_export: unknown option " << k << "\n";
+      return 2;
+    }
   }
   if (scenarioPath.empty() || outDir.empty()) {
     std::cerr << "usage: hil_session_export --scenario FILE --out DIR [--stride K] [--max-frames N]\n";
@@ -136,7 +139,10 @@ int main(int argc, char** argv) {
     char name[32], hash[17];
     std::snprintf(name, sizeof name, "%04d.pgm", n);
     std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a64(img.pixels)));
-    if (!arreg::sim::writePgm((out / "frames" / name).string(), img)) { std::cerr << "cannot write " << name << "\n"; return 1; }
+    if (!arreg::sim::writePgm((out / "frames" / name).string(), img)) {
+      std::cerr << "cannot write " << name << "\n";
+      return 1;
+    }
     list << n << ' ' << k << ' ' << hash << ' ' << double(k) / sc.frameRateHz << '\n';
   }
   writeModels(sc, out);
@@ -146,10 +152,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::ofstream(out / "summary.json") << "{\"frames\":" << n << ",\"width\":" << width << ",\"height\":" << height
-      << ",\"imu_packets\":" << imu.packets << ",\"imu_bytes\":" << imu.clean.size()
-      << ",\"imu_rate_hz\":" << sc.imu.rateHz << ",\"faulty_bytes\":" << imu.faulty.size()
-      << ",\"faulty_intact_packets\":" << imu.intactInFaulty << ",\"faulty_corrupted_packets\":" << imu.corrupted
-      << ",\"faulty_garbage_bursts\":" << imu.garbageBursts << "}\n";
+                                      << ",\"imu_packets\":" << imu.packets << ",\"imu_bytes\":" << imu.clean.size()
+                                      << ",\"imu_rate_hz\":" << sc.imu.rateHz
+                                      << ",\"faulty_bytes\":" << imu.faulty.size()
+                                      << ",\"faulty_intact_packets\":" << imu.intactInFaulty
+                                      << ",\"faulty_corrupted_packets\":" << imu.corrupted
+                                      << ",\"faulty_garbage_bursts\":" << imu.garbageBursts << "}\n";
   std::cout << "hil_session_export: " << n << " frames " << width << "x" << height << ", " << imu.packets
             << " IMU packets (" << imu.clean.size() << " bytes) into " << outDir << "\n";
   return 0;

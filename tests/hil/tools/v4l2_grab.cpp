@@ -14,8 +14,8 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cerrno>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -29,7 +29,9 @@ void onSignal(int) { gStop = 1; }
 
 int xioctl(int fd, unsigned long req, void* arg) {
   int r;
-  do { r = ioctl(fd, req, arg); } while (r < 0 && errno == EINTR && !gStop);
+  do {
+    r = ioctl(fd, req, arg);
+  } while (r < 0 && errno == EINTR && !gStop);
   return r;
 }
 
@@ -59,12 +61,16 @@ int main(int argc, char** argv) {
     else if (k == "--format") format = v;
     else if (k == "--fps") fps = std::stoul(v);
     else if (k == "--frames") frames = std::stol(v);
-    else { std::fprintf(stderr, "v4l2_grab: unknown option %s\n", k.c_str()); return 2; }
+    else {
+      std::fprintf(stderr, "v4l2_grab: unknown option %s\n", k.c_str());
+      return 2;
+    }
   }
   std::signal(SIGTERM, onSignal);
   std::signal(SIGINT, onSignal);
   int fd = open(dev.c_str(), O_RDWR | O_NONBLOCK);
-  if (fd < 0) return errno == ENOENT ? (std::fprintf(stderr, "v4l2_grab: %s absent\n", dev.c_str()), 77) : fail(dev, "open");
+  if (fd < 0)
+    return errno == ENOENT ? (std::fprintf(stderr, "v4l2_grab: %s absent\n", dev.c_str()), 77) : fail(dev, "open");
   const bool yuyv = format == "yuyv";
   v4l2_format f{};
   f.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -103,8 +109,15 @@ int main(int argc, char** argv) {
   while (!gStop && (frames == 0 || got < frames)) {
     pollfd p{fd, POLLIN, 0};
     int r = poll(&p, 1, 1000);
-    if (r == 0) { ++timeouts; continue; }
-    if (r < 0) { if (errno == EINTR) continue; rc = fail(dev, "poll"); break; }
+    if (r == 0) {
+      ++timeouts;
+      continue;
+    }
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      rc = fail(dev, "poll");
+      break;
+    }
     v4l2_buffer b{};
     b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
     b.memory = V4L2_MEMORY_MMAP;
@@ -118,7 +131,10 @@ int main(int argc, char** argv) {
     std::printf("{\"frame_hash\":\"%016llx\",\"seq\":%u}\n",
                 static_cast<unsigned long long>(lumaHash(mem[b.index], width, height, bpl, yuyv)), b.sequence);
     ++got;
-    if (xioctl(fd, VIDIOC_QBUF, &b) < 0) { rc = fail(dev, "QBUF"); break; }
+    if (xioctl(fd, VIDIOC_QBUF, &b) < 0) {
+      rc = fail(dev, "QBUF");
+      break;
+    }
   }
   std::fflush(stdout);
   xioctl(fd, VIDIOC_STREAMOFF, &type);

@@ -41,7 +41,7 @@
 
 namespace {
 
-constexpr std::uint32_t kCidLoopVideo = 0x00f0f025;   // vivid "Loop Video"
+constexpr std::uint32_t kCidLoopVideo = 0x00f0f025;    // vivid "Loop Video"
 constexpr std::uint32_t kCidOsdTextMode = 0x00f0f001;  // vivid "OSD Text Mode"; 2 = none
 constexpr unsigned kBuffers = 4;
 
@@ -58,7 +58,9 @@ struct Args {
 
 int xioctl(int fd, unsigned long req, void* arg) {
   int r;
-  do { r = ioctl(fd, req, arg); } while (r < 0 && errno == EINTR);
+  do {
+    r = ioctl(fd, req, arg);
+  } while (r < 0 && errno == EINTR);
   return r;
 }
 
@@ -70,8 +72,14 @@ bool fail(const char* what, const std::string& dev) {
 bool parseArgs(int argc, char** argv, Args& a) {
   for (int i = 1; i < argc; ++i) {
     std::string k = argv[i];
-    if (k == "--setup-only") { a.setupOnly = true; continue; }
-    if (i + 1 >= argc) { std::fprintf(stderr, "vivid_feed: %s needs a value\n", k.c_str()); return false; }
+    if (k == "--setup-only") {
+      a.setupOnly = true;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "vivid_feed: %s needs a value\n", k.c_str());
+      return false;
+    }
     std::string v = argv[++i];
     if (k == "--frames") a.frames = v;
     else if (k == "--out") a.out = v;
@@ -89,10 +97,17 @@ bool parseArgs(int argc, char** argv, Args& a) {
     else if (k == "--wait-ms") a.waitMs = std::stol(v);
     else if (k == "--count") a.count = std::stol(v);
     else if (k == "--set-ctrl" && v.find('=') != std::string::npos)
-      a.ctrls.emplace_back(std::uint32_t(std::stoul(v.substr(0, v.find('=')), nullptr, 0)), std::stoi(v.substr(v.find('=') + 1)));
-    else { std::fprintf(stderr, "vivid_feed: unknown option %s\n", k.c_str()); return false; }
+      a.ctrls.emplace_back(std::uint32_t(std::stoul(v.substr(0, v.find('=')), nullptr, 0)),
+                           std::stoi(v.substr(v.find('=') + 1)));
+    else {
+      std::fprintf(stderr, "vivid_feed: unknown option %s\n", k.c_str());
+      return false;
+    }
   }
-  if (a.format != "grey" && a.format != "yuyv") { std::fprintf(stderr, "vivid_feed: format grey|yuyv\n"); return false; }
+  if (a.format != "grey" && a.format != "yuyv") {
+    std::fprintf(stderr, "vivid_feed: format grey|yuyv\n");
+    return false;
+  }
   if (a.repeat == 0) a.repeat = 1;
   return a.setupOnly || !a.frames.empty() || !a.ctrls.empty();
 }
@@ -179,7 +194,10 @@ bool openOutput(const Args& a, Out& o) {
 }
 
 void fill(const Args& a, const std::uint8_t* luma, std::uint8_t* dst) {
-  if (a.format == "grey") { std::memcpy(dst, luma, std::size_t(a.width) * a.height); return; }
+  if (a.format == "grey") {
+    std::memcpy(dst, luma, std::size_t(a.width) * a.height);
+    return;
+  }
   for (std::size_t i = 0, n = std::size_t(a.width) * a.height; i < n; ++i) {
     dst[2 * i] = luma[i];
     dst[2 * i + 1] = 128;
@@ -188,9 +206,15 @@ void fill(const Args& a, const std::uint8_t* luma, std::uint8_t* dst) {
 
 /// Gets a free buffer index: one never queued yet, or the next one the driver has consumed.
 bool freeBuffer(const Args& a, Out& o, unsigned& queued, unsigned& index) {
-  if (queued < o.mem.size()) { index = queued++; return true; }
+  if (queued < o.mem.size()) {
+    index = queued++;
+    return true;
+  }
   pollfd p{o.fd, POLLOUT, 0};
-  if (poll(&p, 1, 5000) <= 0) { errno = ETIMEDOUT; return fail("poll for a consumed buffer", a.out); }
+  if (poll(&p, 1, 5000) <= 0) {
+    errno = ETIMEDOUT;
+    return fail("poll for a consumed buffer", a.out);
+  }
   v4l2_buffer b{};
   b.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
   b.memory = V4L2_MEMORY_MMAP;
@@ -247,7 +271,10 @@ struct CapturedLog {
 std::vector<std::uint8_t> readFrames(const Args& a, std::size_t& count) {
   std::vector<std::uint8_t> data;
   FILE* f = std::fopen(a.frames.c_str(), "rb");
-  if (!f) { std::fprintf(stderr, "vivid_feed: %s: %s\n", a.frames.c_str(), std::strerror(errno)); return data; }
+  if (!f) {
+    std::fprintf(stderr, "vivid_feed: %s: %s\n", a.frames.c_str(), std::strerror(errno));
+    return data;
+  }
   std::uint8_t chunk[65536];
   for (std::size_t n; (n = std::fread(chunk, 1, sizeof chunk, f)) > 0;) data.insert(data.end(), chunk, chunk + n);
   std::fclose(f);
@@ -273,7 +300,10 @@ int play(const Args& a) {
   captured.path = a.waitFile;
   unsigned waited = 0, notSeen = 0;
   for (std::size_t k = 0; k < count; ++k) {
-    if (a.skip.count(long(k))) { ++skipped; continue; }
+    if (a.skip.count(long(k))) {
+      ++skipped;
+      continue;
+    }
     if (long(k) == a.pauseAt) std::this_thread::sleep_for(std::chrono::milliseconds(a.pauseMs));
     const std::uint8_t* luma = data.data() + k * frame;
     const std::uint64_t hash = fnv1a64(luma, frame);
@@ -285,7 +315,10 @@ int play(const Args& a) {
         if (a.waitFile.empty()) break;
         captured.poll();
         if (captured.seen.count(hash)) break;
-        if (std::chrono::steady_clock::now() > deadline) { ++notSeen; break; }
+        if (std::chrono::steady_clock::now() > deadline) {
+          ++notSeen;
+          break;
+        }
         if (r == a.repeat) ++waited;
       }
       unsigned index = 0;
@@ -323,8 +356,9 @@ int play(const Args& a) {
 int main(int argc, char** argv) {
   Args a;
   if (!parseArgs(argc, argv, a)) {
-    std::fprintf(stderr, "usage: vivid_feed --frames FILE --width W --height H [--format grey|yuyv] [--out DEV] "
-                         "[--cap DEV] [--repeat K] [--fps F] [--pause-at N --pause-ms MS] [--skip N] [--setup-only]\n");
+    std::fprintf(stderr,
+                 "usage: vivid_feed --frames FILE --width W --height H [--format grey|yuyv] [--out DEV] "
+                 "[--cap DEV] [--repeat K] [--fps F] [--pause-at N --pause-ms MS] [--skip N] [--setup-only]\n");
     return 2;
   }
   if (access(a.out.c_str(), F_OK) != 0 || access(a.cap.c_str(), F_OK) != 0) {

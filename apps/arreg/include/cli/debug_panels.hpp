@@ -37,8 +37,7 @@ struct RgbView {
 class RgbFrame {
  public:
   [[nodiscard]] bool resize(int width, int height) {
-    if (width <= 0 || height <= 0 || width > limits::kMaxFrameWidth || height > limits::kMaxFrameHeight)
-      return false;
+    if (width <= 0 || height <= 0 || width > limits::kMaxFrameWidth || height > limits::kMaxFrameHeight) return false;
     width_ = width;
     height_ = height;
     return true;

@@ -19,10 +19,10 @@
 namespace arreg::cli {
 
 enum class PipelineError : uint8_t {
-  kInit,          ///< init() refused the camera or target model
-  kFrameTooLarge, ///< the frame exceeds what the pipeline's buffers hold
-  kOverflow,      ///< more CCCs or targets than the output vectors hold (reported, not truncated silently)
-  kFailed,        ///< any other stage failure
+  kInit,           ///< init() refused the camera or target model
+  kFrameTooLarge,  ///< the frame exceeds what the pipeline's buffers hold
+  kOverflow,       ///< more CCCs or targets than the output vectors hold (reported, not truncated silently)
+  kFailed,         ///< any other stage failure
 };
 
 /// A short stable name for the report's status: "error: pipeline-<name>".

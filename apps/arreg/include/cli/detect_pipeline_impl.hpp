@@ -16,10 +16,10 @@
 ///    consumer of the JSON. The warning keeps the truncation visible (never silent).
 #include <cstdint>
 
-#include "cli/detect_pipeline.hpp"
-#include "frontend/front_end.hpp"
 #include "app/target_pipeline.hpp"
+#include "cli/detect_pipeline.hpp"
 #include "core/static_vector.hpp"
+#include "frontend/front_end.hpp"
 #include "frontend/stage_observer.hpp"
 #include "pose/pose_estimator.hpp"
 #include "target/recogniser.hpp"

@@ -22,19 +22,18 @@
 namespace arreg::cli {
 
 using app::FormatError;
-using app::TextWriter;
 using app::formatFixed;
 using app::kMillimetreDecimals;
 using app::kPixelDecimals;
 using app::kRatioDecimals;
 using app::kRotationDecimals;
-
+using app::TextWriter;
 
 /// Bytes of one report line: kMaxReportedCccs x 96 (one CCC prints at most ~80) + kMaxReportedTargets x 1024 (a
 /// target prints at most ~700) + the path escaped, 6 bytes per byte at worst + the error message (1 KiB, escaped)
 /// + 256 for the fixed members.
-inline constexpr std::size_t kFrameLineBytes = limits::kMaxReportedCccs * 96 + limits::kMaxReportedTargets * 1024 +
-                                               limits::kMaxPathBytes * 6 + 1024 * 6 + 256;
+inline constexpr std::size_t kFrameLineBytes =
+    limits::kMaxReportedCccs * 96 + limits::kMaxReportedTargets * 1024 + limits::kMaxPathBytes * 6 + 1024 * 6 + 256;
 
 /// One identified target with its pose, as the report prints it. The pose stage's result is adapted to this.
 struct TargetJson {
@@ -48,14 +47,14 @@ struct TargetJson {
 
 /// Everything one report line says. Pointers are borrowed for the call only.
 struct FrameReport {
-  const char* framePath = "";             ///< as given on the command line (escaped on output)
-  int width = 0;                          ///< frame size, px (0 when the frame could not be read)
+  const char* framePath = "";  ///< as given on the command line (escaped on output)
+  int width = 0;               ///< frame size, px (0 when the frame could not be read)
   int height = 0;
-  const char* status = "ok";              ///< "ok" or "error: <reason>"
-  const char* error = nullptr;            ///< message of a failed frame, else nullptr
-  const IVector<vision::Ccc>* cccs = nullptr;       ///< printed in order: call sortCccsForOutput first
+  const char* status = "ok";                   ///< "ok" or "error: <reason>"
+  const char* error = nullptr;                 ///< message of a failed frame, else nullptr
+  const IVector<vision::Ccc>* cccs = nullptr;  ///< printed in order: call sortCccsForOutput first
   const IVector<TargetJson>* targets = nullptr;
-  uint64_t timeUs = 0;                    ///< the frame's processing time, microseconds
+  uint64_t timeUs = 0;  ///< the frame's processing time, microseconds
 };
 
 /// Sorts CCCs for the report: by y, then x, then kind, then outer radius (a total order on what is printed).

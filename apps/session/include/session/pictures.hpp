@@ -27,7 +27,8 @@ struct PosedModel {
 };
 
 /// Grey camera frame with the models' edges drawn in green through the camera model (with its distortion).
-RgbImage cameraViewWithOverlays(ConstGreyView frame, const sim::CameraModel& cam, const std::vector<PosedModel>& models);
+RgbImage cameraViewWithOverlays(ConstGreyView frame, const sim::CameraModel& cam,
+                                const std::vector<PosedModel>& models);
 
 /// What one eye sees through the HMD at time tS: the scene (true poses) rendered through the eye's display pinhole
 /// at 60% brightness, plus the display buffer in green.

@@ -14,7 +14,7 @@
 namespace arreg::session {
 
 struct EyeError {
-  int vertices = 0;     ///< vertices compared
+  int vertices = 0;  ///< vertices compared
   double sumPx = 0.0;
   double maxPx = 0.0;
   double meanPx() const { return vertices > 0 ? sumPx / vertices : 0.0; }

@@ -15,15 +15,15 @@
 namespace arreg::session {
 
 struct SessionOptions {
-  std::string outDir;            ///< empty: write nothing (tests)
-  bool writeImages = true;       ///< PNG snapshots
+  std::string outDir;       ///< empty: write nothing (tests)
+  bool writeImages = true;  ///< PNG snapshots
   bool writeGif = true;
   bool writeReport = true;
   int renderThreads = 2;
   int renderSlots = 8;
-  bool poseFilter = true;        ///< false: the still-frame averaging is off (gate 0), for comparison
-  bool roiTracking = true;       ///< false: FrameLoopConfig::roiTracking off, every frame searched in full
-  bool roiSeeds = true;          ///< false: FrameLoopConfig::roiSeeds off, tracked frames searched in windows
+  bool poseFilter = true;           ///< false: the still-frame averaging is off (gate 0), for comparison
+  bool roiTracking = true;          ///< false: FrameLoopConfig::roiTracking off, every frame searched in full
+  bool roiSeeds = true;             ///< false: FrameLoopConfig::roiSeeds off, tracked frames searched in windows
   int fullSearchPeriodFrames = -1;  ///< FrameLoopConfig::fullSearchPeriodFrames; -1 keeps the firmware default
   /// Called on the loop's thread right before and after each FrameLoop::step() (allocation counting in tests).
   std::function<void()> beforeStep;
@@ -35,11 +35,11 @@ struct FrameOutcome {
   int frame = 0;
   double tS = 0.0;
   app::TrackStatus status = app::TrackStatus::kSearching;
-  std::string pattern;                  ///< first drawn target's pattern id, "" when none
-  std::vector<std::string> inView;      ///< patterns of the objects fully in view (capture time)
+  std::string pattern;              ///< first drawn target's pattern id, "" when none
+  std::vector<std::string> inView;  ///< patterns of the objects fully in view (capture time)
   bool still = false;
-  bool haveError = false;               ///< registration error computed (something drawn on a display)
-  std::array<double, 2> errorPx{};      ///< mean over drawn vertices, [left, right]
+  bool haveError = false;           ///< registration error computed (something drawn on a display)
+  std::array<double, 2> errorPx{};  ///< mean over drawn vertices, [left, right]
   std::array<double, 2> errorMaxPx{};
   /// The three predictions' errors (registration.hpp, Prediction order), mean over both eyes' drawn vertices.
   bool havePredictionError = false;
@@ -69,7 +69,7 @@ struct SessionStats {
   int fullyInViewFrames = 0;
   int registeredWhenInView = 0;
   int correctPatternWhenInView = 0;
-  double registeredPct = 0.0;           ///< of the fully-in-view frames
+  double registeredPct = 0.0;  ///< of the fully-in-view frames
   int stillFrames = 0;
   std::array<Distribution, 2> stillError;   ///< per eye, frames with still && haveError
   std::array<Distribution, 2> motionError;  ///< per eye, frames with !still && haveError
@@ -93,7 +93,8 @@ struct SessionResult {
 };
 
 /// Runs the whole scenario. False with a message on a configuration or I/O failure.
-bool runSession(const sim::Scenario& scenario, const SessionOptions& options, SessionResult& result, std::string& error);
+bool runSession(const sim::Scenario& scenario, const SessionOptions& options, SessionResult& result,
+                std::string& error);
 
 /// Summary statistics of the outcomes (runSession fills result.stats with it).
 SessionStats summarise(const std::vector<FrameOutcome>& frames);

@@ -60,11 +60,11 @@ const char* statusName(TrackStatus s);
 
 enum class FrameLoopError : uint8_t {
   kNotInitialised,
-  kBadConfig,     ///< missing model/overlays, or a camera/display size the buffers do not hold
-  kDeviceOpen,    ///< a device failed to open or start at init
-  kCamera,        ///< nextFrame failed (other than end of stream); the frame is skipped
-  kEndOfStream,   ///< the camera has no more frames (simulation, replay)
-  kDisplay,       ///< present failed
+  kBadConfig,    ///< missing model/overlays, or a camera/display size the buffers do not hold
+  kDeviceOpen,   ///< a device failed to open or start at init
+  kCamera,       ///< nextFrame failed (other than end of stream); the frame is skipped
+  kEndOfStream,  ///< the camera has no more frames (simulation, replay)
+  kDisplay,      ///< present failed
 };
 
 /// Stages timed per frame, in order.
@@ -84,13 +84,13 @@ struct FrameFaults {
 
 /// One target shown this frame.
 struct DrawnTarget {
-  pose::TargetPose measured;               ///< the pose stage's output
-  track::PoseFilterOutput filtered;        ///< the pose at capture time (still-frame averaged)
+  pose::TargetPose measured;         ///< the pose stage's output
+  track::PoseFilterOutput filtered;  ///< the pose at capture time (still-frame averaged)
   /// What is drawn: `filtered.pose` carried to display time by the gyro (FrameLoopConfig::inertialPrediction),
   /// or `filtered.pose` itself when the gyro cannot say (then `inertial` is false).
   track::PoseQ32 drawn;
   bool inertial = false;
-  const overlay::OverlayModel* model = nullptr;  ///< nullptr: no overlay for this pattern (nothing drawn)
+  const overlay::OverlayModel* model = nullptr;   ///< nullptr: no overlay for this pattern (nothing drawn)
   std::array<overlay::ProjectedOverlay, 2> eyes;  ///< [hal::Eye] projected segments and vertex positions
 };
 
@@ -104,8 +104,8 @@ struct FrameRecord {
   uint32_t cccs = 0;
   uint32_t matches = 0;
   uint32_t poseFailures = 0;
-  uint32_t targetsDropped = 0;  ///< recognised beyond limits::kMaxDrawnTargets: not posed nor drawn this frame
-  uint32_t alternatesUsed = 0;  ///< recogniser runners-up posed in place of a match whose pose failed
+  uint32_t targetsDropped = 0;         ///< recognised beyond limits::kMaxDrawnTargets: not posed nor drawn this frame
+  uint32_t alternatesUsed = 0;         ///< recogniser runners-up posed in place of a match whose pose failed
   uint32_t overlayCappedSegments = 0;  ///< segments not drawn: limits::kMaxRasterColumnsPerEye spent (both eyes)
   uint32_t imuBytes = 0;
   uint32_t imuSamples = 0;  ///< Xbus MTData2 samples decoded this frame (FrameLoop::imuSamples())
@@ -114,7 +114,7 @@ struct FrameRecord {
   uint32_t predictionGaps = 0;
   fusion::GyroGap lastGap = fusion::GyroGap::kNone;
   uint32_t gyroRejected = 0;
-  uint64_t frameHash = 0;   ///< FNV-1a 64 of the frame's luma (app/pose_line.hpp), when FrameLoopConfig::hashFrames
+  uint64_t frameHash = 0;  ///< FNV-1a 64 of the frame's luma (app/pose_line.hpp), when FrameLoopConfig::hashFrames
   /// targets[0 .. targetCount): DrawnTarget holds fixed-capacity vectors and is not copied, so a plain array.
   std::array<DrawnTarget, limits::kMaxDrawnTargets> targets;
   std::size_t targetCount = 0;
@@ -128,7 +128,7 @@ struct FrameRecord {
   uint32_t roiPixels = 0;   ///< pixels thresholded in them
   bool seeded = false;      ///< a hit of the seeded tier (FrameLoopConfig::roiSeeds): no windows searched
   uint32_t trackingHits = 0, trackingFallbacks = 0;  ///< since init
-  uint32_t seededHits = 0;  ///< of trackingHits, those of the seeded tier, since init
+  uint32_t seededHits = 0;                           ///< of trackingHits, those of the seeded tier, since init
   uint32_t totalUs = 0;
   frontend::FrontEndStats frontEnd;
   /// Recognition and pose as `arreg detect` counts them (target_pipeline.hpp).
@@ -144,7 +144,7 @@ struct FrameRecord {
 
 struct FrameLoopConfig {
   CameraIntrinsics camera;
-  const TargetModel* target = nullptr;           ///< not owned; alive while the loop runs
+  const TargetModel* target = nullptr;                ///< not owned; alive while the loop runs
   const overlay::OverlayLibrary* overlays = nullptr;  ///< not owned; models looked up by pattern id
   overlay::StereoCalibration stereo;
   uint64_t displayLatencyNs = 16666667;

@@ -6,9 +6,9 @@
 
 #include "core/geometry.hpp"
 #include "core/limits.hpp"
-#include "core/work_model.hpp"
 #include "core/result.hpp"
 #include "core/static_vector.hpp"
+#include "core/work_model.hpp"
 #include "pose/pose_estimator.hpp"
 #include "target/recogniser.hpp"
 #include "vision/ccc.hpp"
@@ -24,11 +24,11 @@ enum class TargetPipelineError : uint8_t {
 
 /// What one run did besides its output.
 struct TargetPipelineReport {
-  uint32_t matches = 0;       ///< targets recognised
-  uint32_t poseFailures = 0;  ///< of those, poses rejected (degenerate, behind, reprojection)
-  uint32_t alternatesUsed = 0;  ///< recogniser runners-up whose pose verified in place of a failed match
+  uint32_t matches = 0;            ///< targets recognised
+  uint32_t poseFailures = 0;       ///< of those, poses rejected (degenerate, behind, reprojection)
+  uint32_t alternatesUsed = 0;     ///< recogniser runners-up whose pose verified in place of a failed match
   bool recognitionCapHit = false;  ///< the recogniser's CCC or triple cap was hit this frame
-  uint32_t notPosed = 0;  ///< matches not posed because the pose output was full (kOutputFull)
+  uint32_t notPosed = 0;           ///< matches not posed because the pose output was full (kOutputFull)
 };
 
 /// The first half: recognition into `matches` (cleared); `report` is reset. kOutputFull: the recogniser's output
@@ -48,8 +48,7 @@ Status<TargetPipelineError> poseTargets(const IVector<target::TargetMatch>& matc
                                         const IVector<target::TargetMatch>& alternates, const TargetModel& model,
                                         const CameraIntrinsics& camera, pose::PoseEstimator& estimator,
                                         IVector<pose::TargetPose>& poses, IVector<target::TargetMatch>* posed,
-                                        TargetPipelineReport& report,
-                                        const IVector<pose::TargetPose>* priors = nullptr,
+                                        TargetPipelineReport& report, const IVector<pose::TargetPose>* priors = nullptr,
                                         uint32_t maxAttempts = uint32_t(limits::kMaxTargetPoses));
 
 /// Both halves: recognises the targets among `cccs`, then estimates each one's pose; `matches` is scratch (cleared), `poses`

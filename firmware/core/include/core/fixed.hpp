@@ -143,10 +143,10 @@ constexpr U roundRoot(U v, U r) {
 template <typename U>
 constexpr U isqrtFloor128(U v) {
   const int bits = 128 - __builtin_clzll(uint64_t(v >> 64));  // 65..128
-  const int k = (bits - 61) / 2;                               // v >> 2k has 61 or 62 bits
-  const U maxRoot = U(~uint64_t(0));                            // floor(sqrt(2^128 - 1)): its square fits
-  U r = U(isqrtFloor64(uint64_t(v >> (2 * k))) + 1) << k;      // > sqrt(v), at most 2^64
-  r = (r + v / r) >> 1;                                         // still >= floor(sqrt(v)), at most 2^64
+  const int k = (bits - 61) / 2;                              // v >> 2k has 61 or 62 bits
+  const U maxRoot = U(~uint64_t(0));                          // floor(sqrt(2^128 - 1)): its square fits
+  U r = U(isqrtFloor64(uint64_t(v >> (2 * k))) + 1) << k;     // > sqrt(v), at most 2^64
+  r = (r + v / r) >> 1;                                       // still >= floor(sqrt(v)), at most 2^64
   r = r < maxRoot ? r : maxRoot;
   while (r * r > v) --r;
   while (r < maxRoot && (r + U(1)) * (r + U(1)) <= v) ++r;  // not reached (Newton stays at or above the root)

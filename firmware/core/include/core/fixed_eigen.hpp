@@ -27,8 +27,8 @@ namespace arreg::detail {
 }  // namespace arreg::detail
 
 #ifndef eigen_assert
-#define eigen_assert(x)                                 \
-  do {                                                  \
+#define eigen_assert(x)                                              \
+  do {                                                               \
     if (!static_cast<bool>(x)) ::arreg::detail::eigenAssertFailed(); \
   } while (false)
 #endif

@@ -20,10 +20,10 @@ struct Point2 {
 /// Pinhole camera with aspect ratio (separate fx, fy) and principal point, plus optional OpenCV
 /// radial-tangential distortion. Pixel centres are at integer coordinates (top-left pixel centre = (0,0)).
 struct CameraIntrinsics {
-  int width = 0;   ///< frame width the calibration is for, px
-  int height = 0;  ///< frame height, px
-  Q32 fx, fy;      ///< focal lengths, px
-  Q32 cx, cy;      ///< principal point, px
+  int width = 0;           ///< frame width the calibration is for, px
+  int height = 0;          ///< frame height, px
+  Q32 fx, fy;              ///< focal lengths, px
+  Q32 cx, cy;              ///< principal point, px
   Q32 k1, k2, p1, p2, k3;  ///< distortion (dimensionless, on normalised coordinates); all zero = none
   bool hasDistortion() const {
     return k1.raw() != 0 || k2.raw() != 0 || p1.raw() != 0 || p2.raw() != 0 || k3.raw() != 0;

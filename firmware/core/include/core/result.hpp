@@ -30,7 +30,7 @@ class [[nodiscard]] Result {
   static_assert(std::is_default_constructible_v<T>, "Result<T, E> keeps a default T in the error case");
 
  public:
-  constexpr Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit from a value is the point
+  constexpr Result(T value) : value_(std::move(value)) {}   // NOLINT: implicit from a value is the point
   constexpr Result(E error) : ok_(false), error_(error) {}  // NOLINT
   constexpr bool isOk() const { return ok_; }
   constexpr explicit operator bool() const { return ok_; }

@@ -43,21 +43,21 @@ enum class FrontEndError : uint8_t {
 
 /// What one `run` did; the counts of labelling and pairing add up over the masks and bias windows labelled.
 struct FrontEndStats {
-  uint32_t runs = 0;             ///< runs in the labelled masks and windows, both colours
-  uint32_t components = 0;       ///< connected components of the labelled masks, both colours
-  uint32_t momentWork = 0;       ///< rows and runs pairing's moment walks read (limits::kMaxPairingMomentWork)
-  uint32_t shapeTests = 0;       ///< centre/ring pairs through pairing's moment tests (limits::kMaxPairingShapeTests)
-  uint32_t candidates = 0;       ///< centre/ring pairs that passed the mask tests, duplicates merged
+  uint32_t runs = 0;        ///< runs in the labelled masks and windows, both colours
+  uint32_t components = 0;  ///< connected components of the labelled masks, both colours
+  uint32_t momentWork = 0;  ///< rows and runs pairing's moment walks read (limits::kMaxPairingMomentWork)
+  uint32_t shapeTests = 0;  ///< centre/ring pairs through pairing's moment tests (limits::kMaxPairingShapeTests)
+  uint32_t candidates = 0;  ///< centre/ring pairs that passed the mask tests, duplicates merged
   uint32_t duplicateCandidates = 0;  ///< candidates a kind-biased mask found again (merged away)
-  uint32_t cccs = 0;             ///< CCCs reported
+  uint32_t cccs = 0;                 ///< CCCs reported
   uint32_t refinementRejects = 0;
   uint32_t refinementDropped = 0;  ///< candidates beyond the refinement's budget (refinement_budget.hpp)
   uint32_t refinementCoarse = 0;   ///< candidates refined by the placing pass only (the budget's coarse tier)
   /// The frame budget's bounds (core/limits.hpp): the labelling's, by its runs, rows, masks and window pixels, and
   /// the refinement's, of the candidates kept; x86-64 instructions.
   uint32_t labellingWork = 0, refinementWork = 0;
-  uint32_t noEdgeTiles = 0;      ///< threshold tiles without contrast (took a neighbour's threshold)
-  uint32_t biasWindows = 0;      ///< windows the kind-biased masks were labelled in (Params::biasWindows)
+  uint32_t noEdgeTiles = 0;  ///< threshold tiles without contrast (took a neighbour's threshold)
+  uint32_t biasWindows = 0;  ///< windows the kind-biased masks were labelled in (Params::biasWindows)
   uint32_t biasWindowPixels = 0;
   uint32_t biasSuspects = 0;         ///< components that qualified as suspects (limits::kMaxBiasSuspects)
   uint32_t biasSuspectsDropped = 0;  ///< suspects left out: the window capacities were full
@@ -88,8 +88,8 @@ class FrontEnd {
   Status<FrontEndError> run(ConstGreyView frame, const CccGeometry& geometry, IVector<vision::Ccc>& out,
                             FrontEndStats& stats);
   /// The same for a YUYV 4:2:2 frame (luma = even bytes), converted on the fly.
-  Status<FrontEndError> run(const vision::ConstYuyvView& frame, const CccGeometry& geometry,
-                            IVector<vision::Ccc>& out, FrontEndStats& stats);
+  Status<FrontEndError> run(const vision::ConstYuyvView& frame, const CccGeometry& geometry, IVector<vision::Ccc>& out,
+                            FrontEndStats& stats);
 
   /// Writes the last frame's mask as 0 (black) / 255 (white) into `out` (up to its size). Debug images; allowed in
   /// the frame loop but costs a pass over the pixels.
@@ -114,8 +114,8 @@ class FrontEnd {
   struct Counters {
     uint32_t runOverflows = 0, componentOverflows = 0, candidateOverflows = 0, outputOverflows = 0;
   };
-  Status<FrontEndError> runLuma(const vision::LumaView& frame, const CccGeometry& geometry,
-                                IVector<vision::Ccc>& out, FrontEndStats& stats);
+  Status<FrontEndError> runLuma(const vision::LumaView& frame, const CccGeometry& geometry, IVector<vision::Ccc>& out,
+                                FrontEndStats& stats);
   Status<FrontEndError> pairMask(const vision::PackedMask& mask, bool white, bool black, FrontEndStats& stats,
                                  bool& fatal, int x0 = 0, int y0 = 0);
   Status<FrontEndError> pairBiased(const vision::LumaView& frame, FrontEndStats& stats, bool& fatal);
@@ -135,10 +135,10 @@ class FrontEnd {
   vision::PairingOutput pairing_;
   vision::CandidateMergeOutput merge_;
   vision::BiasWindowOutput biasWindows_;
-  vision::PackedMask windowMask_;  ///< one bias window of a kind-biased mask
-  vision::PackedMask alignedMask_;  ///< workspace: that window widened left to the tile grid
-  uint32_t shapeTestsLeft_ = 0;    ///< this frame's pairing budget (limits::kMaxPairingShapeTests) still unused
-  uint32_t momentWorkLeft_ = 0;    ///< and its moment-walk budget (limits::kMaxPairingMomentWork)
+  vision::PackedMask windowMask_;     ///< one bias window of a kind-biased mask
+  vision::PackedMask alignedMask_;    ///< workspace: that window widened left to the tile grid
+  uint32_t shapeTestsLeft_ = 0;       ///< this frame's pairing budget (limits::kMaxPairingShapeTests) still unused
+  uint32_t momentWorkLeft_ = 0;       ///< and its moment-walk budget (limits::kMaxPairingMomentWork)
   vision::FrameRunBudget runBudget_;  ///< this frame's run budget, over the mid-level mask and the bias windows
 };
 

@@ -35,9 +35,8 @@
 #include "core/geometry.hpp"
 #include "core/result.hpp"
 #include "core/static_vector.hpp"
-#include "frontend/stage_observer.hpp"
 #include "frontend/roi_windows.hpp"
-#include "vision/window_threshold.hpp"
+#include "frontend/stage_observer.hpp"
 #include "vision/candidate_merge.hpp"
 #include "vision/ccc.hpp"
 #include "vision/labelling.hpp"
@@ -45,6 +44,7 @@
 #include "vision/pairing.hpp"
 #include "vision/params.hpp"
 #include "vision/refinement.hpp"
+#include "vision/window_threshold.hpp"
 
 namespace arreg::frontend {
 
@@ -63,7 +63,7 @@ struct RoiFrontEndStats {
   uint32_t inexactDropped = 0;  ///< candidates dropped by the exactness filter
   uint32_t refinementRejects = 0;
   uint32_t cccs = 0;
-  uint32_t overflows = 0;       ///< a stage capacity was hit in some window (that window's results dropped)
+  uint32_t overflows = 0;  ///< a stage capacity was hit in some window (that window's results dropped)
   /// The frame budget's bounds of the windows' labelling and of the refinement (core/limits.hpp), instructions.
   uint32_t labellingWork = 0, refinementWork = 0;
 };
@@ -93,8 +93,8 @@ class RoiFrontEnd {
   vision::WindowThreshold threshold_;
   vision::LabellingOutput labelling_;
   vision::PairingOutput pairing_;
-  vision::CandidateMergeOutput windowMerge_;  ///< one window's candidates (search box coordinates)
-  int boxX_ = 0, boxY_ = 0;                   ///< the window's search box, in window coordinates
+  vision::CandidateMergeOutput windowMerge_;             ///< one window's candidates (search box coordinates)
+  int boxX_ = 0, boxY_ = 0;                              ///< the window's search box, in window coordinates
   StaticVector<bool, limits::kMaxCccCandidates> exact_;  ///< per windowMerge_.merged entry: passed the filter
   StaticVector<vision::CccCandidate, limits::kMaxCccCandidates> all_;  ///< every window's, frame coordinates
 };

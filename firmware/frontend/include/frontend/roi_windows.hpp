@@ -13,13 +13,13 @@
 namespace arreg::frontend {
 
 enum class RoiError : uint8_t {
-  kNothingTracked,    ///< no pattern registered in the last frame: search the full frame
-  kTooManyPatterns,   ///< more registered patterns than kMaxTrackedPatterns (counted)
-  kOutOfFrame,        ///< a predicted CCC window lies outside the frame: the target is leaving the view
-  kWindowTooLarge,    ///< a (merged) window exceeds kMaxRoiWindowPx
-  kTooManyWindows,    ///< more than kMaxRoiWindows windows (cannot happen with the limits as derived)
-  kBadInput,          ///< frame size outside the limits, a window not on the tile grid
-  kUnsupported,       ///< the front end's parameters are not supported in windows (morphology on)
+  kNothingTracked,   ///< no pattern registered in the last frame: search the full frame
+  kTooManyPatterns,  ///< more registered patterns than kMaxTrackedPatterns (counted)
+  kOutOfFrame,       ///< a predicted CCC window lies outside the frame: the target is leaving the view
+  kWindowTooLarge,   ///< a (merged) window exceeds kMaxRoiWindowPx
+  kTooManyWindows,   ///< more than kMaxRoiWindows windows (cannot happen with the limits as derived)
+  kBadInput,         ///< frame size outside the limits, a window not on the tile grid
+  kUnsupported,      ///< the front end's parameters are not supported in windows (morphology on)
 };
 
 /// A frame rectangle [x0, x1) x [y0, y1), px; its edges on the threshold tile grid or on the frame edge. The CCCs

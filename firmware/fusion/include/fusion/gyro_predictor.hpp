@@ -38,15 +38,15 @@ constexpr Mat3<S> identity3() {
 template <typename S>
 struct GyroParams {
   Mat3<S> cameraFromImu = identity3<S>();  ///< rotation taking IMU-frame vectors to the camera frame
-  S stillRateRadPerS = S(1) / S(32);            ///< 1.8 deg/s: below it on every axis a sample counts as still
+  S stillRateRadPerS = S(1) / S(32);       ///< 1.8 deg/s: below it on every axis a sample counts as still
   /// 0.6 deg/s: when every bias-corrected rate of a span is below it on every axis, the span is a still head and
   /// its rotation the identity (ten times the simulated MTi's per-sample noise; a slower turn is missed by at most
   /// 0.6 deg/s x the latency, 0.01 deg at 17 ms).
   S deadbandRadPerS = S(1) / S(96);
-  uint32_t stillSamples = 20;                   ///< still samples in a row before the bias learns (0.2 s at 100 Hz)
-  int biasShift = 6;                            ///< the bias moves 1/64 of the way to each still sample
-  uint64_t maxGapNs = 50000000;                 ///< a longer gap between samples restarts the history
-  uint64_t maxExtrapolationNs = 100000000;      ///< no prediction further than this past the newest sample
+  uint32_t stillSamples = 20;               ///< still samples in a row before the bias learns (0.2 s at 100 Hz)
+  int biasShift = 6;                        ///< the bias moves 1/64 of the way to each still sample
+  uint64_t maxGapNs = 50000000;             ///< a longer gap between samples restarts the history
+  uint64_t maxExtrapolationNs = 100000000;  ///< no prediction further than this past the newest sample
 };
 
 /// Why motion() gave no rotation (counted by the caller).

@@ -95,8 +95,7 @@ void GyroPredictor<S>::add(uint64_t timeNs, const Vec3<S>& rateImu) {
 template <typename S>
 void GyroPredictor<S>::learnBias(const Vec3<S>& rate) {
   const S limit = params_.stillRateRadPerS;
-  const bool still =
-      detail::absOf(rate[0]) < limit && detail::absOf(rate[1]) < limit && detail::absOf(rate[2]) < limit;
+  const bool still = detail::absOf(rate[0]) < limit && detail::absOf(rate[1]) < limit && detail::absOf(rate[2]) < limit;
   stillRun_ = still ? stillRun_ + 1 : 0;
   if (stillRun_ < params_.stillSamples) return;
   const S step = S(1) / S(1 << params_.biasShift);

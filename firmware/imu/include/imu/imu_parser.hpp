@@ -106,15 +106,15 @@ enum class ImuError : uint8_t {
 };
 
 struct ImuParserStats {
-  uint64_t bytesFed = 0;        ///< every byte given to feed()
-  uint64_t bytesAccepted = 0;   ///< bytes of accepted messages (any known MID)
-  uint64_t bytesSkipped = 0;    ///< non-preamble bytes passed over while searching for a preamble
-  uint64_t bytesRejected = 0;   ///< rejected preambles (one per rejection) and bytes flushed by notifyGap()
+  uint64_t bytesFed = 0;       ///< every byte given to feed()
+  uint64_t bytesAccepted = 0;  ///< bytes of accepted messages (any known MID)
+  uint64_t bytesSkipped = 0;   ///< non-preamble bytes passed over while searching for a preamble
+  uint64_t bytesRejected = 0;  ///< rejected preambles (one per rejection) and bytes flushed by notifyGap()
   uint32_t messagesAccepted = 0;
-  uint32_t samples = 0;         ///< MTData2 messages decoded into a sample
-  uint32_t samplesDropped = 0;  ///< of those, not stored because `out` was full
-  uint32_t controlMessages = 0; ///< accepted WakeUp / acknowledgement / Error messages
-  uint32_t deviceErrors = 0;    ///< accepted Error messages; the last code is in lastDeviceError
+  uint32_t samples = 0;          ///< MTData2 messages decoded into a sample
+  uint32_t samplesDropped = 0;   ///< of those, not stored because `out` was full
+  uint32_t controlMessages = 0;  ///< accepted WakeUp / acknowledgement / Error messages
+  uint32_t deviceErrors = 0;     ///< accepted Error messages; the last code is in lastDeviceError
   uint8_t lastDeviceError = 0;
   std::array<uint32_t, kImuRejectCount> rejected{};
 
@@ -129,8 +129,7 @@ class ImuParser {
   /// Consumes `n` bytes that arrived at `arrivalNs`; appends one sample per accepted MTData2 message to `out`.
   /// Every byte is consumed (buffered or accounted); returns kOutputFull if any sample could not be stored.
   /// Allowed in the frame loop: bounded time (O(n * kXbusMaxFrameBytes) worst case), no allocation.
-  [[nodiscard]] Status<ImuError> feed(const uint8_t* bytes, std::size_t n, uint64_t arrivalNs,
-                                      IVector<ImuSample>& out);
+  [[nodiscard]] Status<ImuError> feed(const uint8_t* bytes, std::size_t n, uint64_t arrivalNs, IVector<ImuSample>& out);
 
   /// The link lost bytes after the last feed(): a message in progress cannot be completed; the buffered bytes are
   /// dropped and, if they held a candidate, counted once as kTruncated.

@@ -57,13 +57,13 @@ inline constexpr std::size_t kItemHeaderBytes = 3;
 static_assert(kItemHeaderBytes == sizeof(uint16_t) + sizeof(uint8_t), "item header is DID(2) + Size(1)");
 
 /// Data identifiers ([UM] §4.1.1). The low nibble of a real-valued identifier holds its format bits.
-inline constexpr uint16_t kDidPacketCounter = 0x1020;    ///< uint16, +1 per message ([UM] §4.12.1)
-inline constexpr uint16_t kDidSampleTimeFine = 0x1060;   ///< uint32, 10 kHz ticks ([UM] §4.12.3)
-inline constexpr uint16_t kDidAcceleration = 0x4020;     ///< 3 reals, m/s^2, sensor frame, includes gravity
-inline constexpr uint16_t kDidRateOfTurn = 0x8020;       ///< 3 reals, rad/s, sensor frame
-inline constexpr uint16_t kDidStatusWord = 0xE020;       ///< uint32 status flags
-inline constexpr uint16_t kDidPrecisionMask = 0x0003;    ///< [LLCP] format bits 0-1
-inline constexpr uint16_t kDidCoordinateMask = 0x000C;   ///< [LLCP] format bits 2-3 (ENU 0, NED 4, NWU 8)
+inline constexpr uint16_t kDidPacketCounter = 0x1020;   ///< uint16, +1 per message ([UM] §4.12.1)
+inline constexpr uint16_t kDidSampleTimeFine = 0x1060;  ///< uint32, 10 kHz ticks ([UM] §4.12.3)
+inline constexpr uint16_t kDidAcceleration = 0x4020;    ///< 3 reals, m/s^2, sensor frame, includes gravity
+inline constexpr uint16_t kDidRateOfTurn = 0x8020;      ///< 3 reals, rad/s, sensor frame
+inline constexpr uint16_t kDidStatusWord = 0xE020;      ///< uint32 status flags
+inline constexpr uint16_t kDidPrecisionMask = 0x0003;   ///< [LLCP] format bits 0-1
+inline constexpr uint16_t kDidCoordinateMask = 0x000C;  ///< [LLCP] format bits 2-3 (ENU 0, NED 4, NWU 8)
 inline constexpr std::size_t kPacketCounterBytes = 2;
 inline constexpr std::size_t kSampleTimeFineBytes = 4;
 inline constexpr std::size_t kStatusWordBytes = 4;

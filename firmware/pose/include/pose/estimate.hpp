@@ -22,11 +22,11 @@ namespace arreg::pose {
 
 template <typename S>
 struct PoseProblem {
-  std::array<Vec2<S>, 5> modelMm;   ///< P0..P4 on the plane z = 0, mm
-  std::array<Vec2<S>, 5> pixels;    ///< measured centres of P0..P4, px (distorted, as in the image)
+  std::array<Vec2<S>, 5> modelMm;  ///< P0..P4 on the plane z = 0, mm
+  std::array<Vec2<S>, 5> pixels;   ///< measured centres of P0..P4, px (distorted, as in the image)
   Pinhole<S> camera;
   Distortion<S> distortion;
-  bool distorted = false;           ///< false: skip undistortion
+  bool distorted = false;  ///< false: skip undistortion
   int undistortIterations = 10;
   RefineLimits refine;
 };
@@ -36,14 +36,14 @@ enum class EstimateStatus { kOk, kDegenerate, kBehindCamera };
 template <typename S>
 struct PoseSolution {
   Pose<S> best;
-  Pose<S> second;                   ///< the other hypothesis after refinement (valid when hasSecond)
+  Pose<S> second;  ///< the other hypothesis after refinement (valid when hasSecond)
   bool hasSecond = false;
-  bool flipWins = false;            ///< the flipped start gave the better fit
+  bool flipWins = false;  ///< the flipped start gave the better fit
   S rmsBestPx = S(0);
   S rmsSecondPx = S(0);
   S ambiguity = S(0);
-  int iterations = 0;               ///< refinement iterations, both hypotheses together
-  std::array<Vec2<S>, 5> idealPx;   ///< the undistorted centres the refinement fitted
+  int iterations = 0;              ///< refinement iterations, both hypotheses together
+  std::array<Vec2<S>, 5> idealPx;  ///< the undistorted centres the refinement fitted
 };
 
 /// Undistorted ("ideal") pixel positions of the measured centres.

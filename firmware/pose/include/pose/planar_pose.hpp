@@ -57,8 +57,8 @@ bool hungYehHarwood(const std::array<Vec2<S>, 4>& modelMm, const std::array<Vec2
   const S det3 = c0.dot(c12);
   if (absOf<S>(det3) < ratio<S>(1, 1 << 28)) return false;  // image points (nearly) colinear
   const S invDet3 = S(1) / det3;
-  std::array<S, 4> depth = {m[3].dot(c12) * invDet3, c0.dot(m[3].cross(c2)) * invDet3,
-                            c0.dot(c1.cross(m[3])) * invDet3, S(1)};
+  std::array<S, 4> depth = {m[3].dot(c12) * invDet3, c0.dot(m[3].cross(c2)) * invDet3, c0.dot(c1.cross(m[3])) * invDet3,
+                            S(1)};
   for (const S& d : depth)
     if (!(d > S(0))) return false;
 

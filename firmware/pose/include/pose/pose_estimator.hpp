@@ -31,14 +31,14 @@ enum class PoseError : uint8_t {
 
 /// A target's pose: X_cam = R X_model + t, camera x right, y down, z forward; model plane z = 0.
 struct TargetPose {
-  uint8_t patternIndex = 0;                      ///< index into TargetModel::patterns
+  uint8_t patternIndex = 0;                        ///< index into TargetModel::patterns
   std::array<char, limits::kPatternIdChars> id{};  ///< a copy of the pattern's id
-  std::array<Point2, 5> pointsPx{};              ///< P0..P4 as measured (distorted), px
-  std::array<std::array<Q32, 3>, 3> R{};         ///< rotation, row-major R[row][col]
-  std::array<Q32, 3> tMm{};                      ///< translation, mm
-  Q32 reprojRmsPx;   ///< sqrt(mean over the 5 points of the squared 2-D error), ideal (undistorted) px
-  Q32 ambiguity;     ///< (rmsBest + 2^-10) / (rmsSecond + 2^-10) in (0, 1]; near 1 = flip ambiguous; 0 = no second
-  Q32 secondRmsPx;   ///< the other hypothesis' RMS, px (0 when none)
+  std::array<Point2, 5> pointsPx{};                ///< P0..P4 as measured (distorted), px
+  std::array<std::array<Q32, 3>, 3> R{};           ///< rotation, row-major R[row][col]
+  std::array<Q32, 3> tMm{};                        ///< translation, mm
+  Q32 reprojRmsPx;  ///< sqrt(mean over the 5 points of the squared 2-D error), ideal (undistorted) px
+  Q32 ambiguity;    ///< (rmsBest + 2^-10) / (rmsSecond + 2^-10) in (0, 1]; near 1 = flip ambiguous; 0 = no second
+  Q32 secondRmsPx;  ///< the other hypothesis' RMS, px (0 when none)
   uint8_t iterations = 0;  ///< refinement iterations, both hypotheses
 };
 
@@ -62,7 +62,7 @@ struct PoseStats {
   uint32_t runs = 0;
   uint32_t failures = 0;  ///< any error returned
   uint32_t reprojectionRejected = 0;
-  uint32_t flipChosen = 0;  ///< the flipped hypothesis fitted better than the closed-form one
+  uint32_t flipChosen = 0;     ///< the flipped hypothesis fitted better than the closed-form one
   uint32_t warmStarts = 0;     ///< poses refined from a prior and kept
   uint32_t warmFallbacks = 0;  ///< priors whose refinement did not verify (the full solve ran)
 };

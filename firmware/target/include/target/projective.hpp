@@ -55,10 +55,10 @@ bool sideUMayLieIn(const std::array<LocalQ16, 3>& q123, LocalQ16 p, const Q32* l
 /// The terms of sideUMayLieIn that depend on one of q2, q3 only, for a side (q0, q1, p fixed) searched against
 /// many corner pairs: once per corner instead of once per pair. Integers in 1/256 px (as sideUMayLieIn truncates).
 struct UCornerTerms {
-  LocalQ16 q8;                  ///< the corner, 1/256 px
-  int64_t crossQ1 = 0;          ///< q x q1
-  int64_t crossP = 0;           ///< q x p
-  int64_t crossPFromQ1 = 0;     ///< (q - q1) x (p - q1)
+  LocalQ16 q8;               ///< the corner, 1/256 px
+  int64_t crossQ1 = 0;       ///< q x q1
+  int64_t crossP = 0;        ///< q x p
+  int64_t crossPFromQ1 = 0;  ///< (q - q1) x (p - q1)
 };
 /// `q`, `q1`, `p` as sideUMayLieIn takes them (relative to q0, Q16 raw).
 UCornerTerms uCornerTerms(LocalQ16 q, LocalQ16 q1, LocalQ16 p);

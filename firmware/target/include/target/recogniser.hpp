@@ -96,26 +96,26 @@ struct RecogniserParams {
 
 /// Counters of the last run() (reset at its start), one per rejection reason (PX4 style).
 struct RecogniserStats {
-  uint32_t whiteCccs = 0;         ///< white CCCs in the input
-  uint32_t outOfRange = 0;        ///< white CCCs beyond +-4096 px or with negative radii (front-end error)
-  uint32_t ringRejected = 0;      ///< white CCCs whose radius ratio does not fit the ring
-  uint32_t cccsDropped = 0;       ///< beyond kMaxTargetCccs (the cap was hit when > 0)
+  uint32_t whiteCccs = 0;     ///< white CCCs in the input
+  uint32_t outOfRange = 0;    ///< white CCCs beyond +-4096 px or with negative radii (front-end error)
+  uint32_t ringRejected = 0;  ///< white CCCs whose radius ratio does not fit the ring
+  uint32_t cccsDropped = 0;   ///< beyond kMaxTargetCccs (the cap was hit when > 0)
   uint32_t triplesTested = 0;
   uint32_t tripleRadiiRejected = 0;  ///< ring sizes unequal (tested first), or not to a colinear side's scale
-  uint32_t colinearTriples = 0;   ///< triples that passed colinearity and radii (including those beyond the cap)
-  bool tripleCapHit = false;      ///< more than kMaxColinearTriples colinear triples: search stopped there
-  uint32_t pairsTested = 0;       ///< pairs of plausible corners (ring size and offset fit the side)
-  uint32_t quadsTested = 0;       ///< convex quadrilaterals whose homography was taken (including the one past the cap)
-  bool quadCapHit = false;        ///< more than kMaxQuadTests quadrilaterals: search stopped there
-  bool candidateCapHit = false;   ///< kMaxTargetCandidates full and one more found: search stopped there
-  uint32_t sideRejected = 0;      ///< corner too close to the line or too far, or a pair not on one side of it
-  uint32_t pairRadiiRejected = 0; ///< a corner's ring size unlike the side's
-  uint32_t convexRejected = 0;    ///< no convex quadrilateral with the model's turning sense
-  uint32_t patternRejected = 0;   ///< P4 matches no pattern's place on the side (u, v)
-  uint32_t radiusRejected = 0;    ///< radii inconsistent with each other under perspective (r_i w_i)
-  uint32_t scaleRejected = 0;     ///< a ring's size does not fit the quadrilateral's (clutter at the wrong scale)
-  uint32_t candidatesDropped = 0; ///< beyond kMaxTargetCandidates
-  uint32_t overlapsRejected = 0;  ///< candidates sharing a CCC with a better one
+  uint32_t colinearTriples = 0;      ///< triples that passed colinearity and radii (including those beyond the cap)
+  bool tripleCapHit = false;         ///< more than kMaxColinearTriples colinear triples: search stopped there
+  uint32_t pairsTested = 0;          ///< pairs of plausible corners (ring size and offset fit the side)
+  uint32_t quadsTested = 0;      ///< convex quadrilaterals whose homography was taken (including the one past the cap)
+  bool quadCapHit = false;       ///< more than kMaxQuadTests quadrilaterals: search stopped there
+  bool candidateCapHit = false;  ///< kMaxTargetCandidates full and one more found: search stopped there
+  uint32_t sideRejected = 0;     ///< corner too close to the line or too far, or a pair not on one side of it
+  uint32_t pairRadiiRejected = 0;  ///< a corner's ring size unlike the side's
+  uint32_t convexRejected = 0;     ///< no convex quadrilateral with the model's turning sense
+  uint32_t patternRejected = 0;    ///< P4 matches no pattern's place on the side (u, v)
+  uint32_t radiusRejected = 0;     ///< radii inconsistent with each other under perspective (r_i w_i)
+  uint32_t scaleRejected = 0;      ///< a ring's size does not fit the quadrilateral's (clutter at the wrong scale)
+  uint32_t candidatesDropped = 0;  ///< beyond kMaxTargetCandidates
+  uint32_t overlapsRejected = 0;   ///< candidates sharing a CCC with a better one
 };
 
 class Recogniser {
@@ -137,7 +137,7 @@ class Recogniser {
   /// Projective coordinates of a pattern's P4 in the unit-square frame of its corners, and the turning sense.
   struct PatternFrame {
     Q32 u, v;
-    int sense = 0;  ///< sign of (P1 - P0) x (P2 - P1): +1 clockwise on screen (y down), -1 the other way
+    int sense = 0;      ///< sign of (P1 - P0) x (P2 - P1): +1 clockwise on screen (y down), -1 the other way
     Q32 ringAreaRatio;  ///< outer ring radius^2 / area of the corners' parallelogram (both mm^2)
   };
 
@@ -155,14 +155,14 @@ class Recogniser {
   void preparePairTables();
   bool searchTriple(int i, int j, int k);
   struct Corner {
-    int index;  ///< into cccs_
-    int64_t s;  ///< signed offset from the side's line: cross(P0, P1, corner), Q16 raw squared
+    int index;     ///< into cccs_
+    int64_t s;     ///< signed offset from the side's line: cross(P0, P1, corner), Q16 raw squared
     int64_t absS;  ///< |s| (< 2^60)
     int sign;      ///< of s
     /// absS x cornerOffsetRatioMax, saturated at INT64_MAX (which is above every absS, so the pair test's compares
     /// with it are the exact product's)
     int64_t absSTimesRatio;
-    int64_t x, y;  ///< the corner's centre, Q16 raw
+    int64_t x, y;    ///< the corner's centre, Q16 raw
     UCornerTerms u;  ///< its terms of P4's u estimate, in the frame its offset's sign gives (P0 = e0 or e1)
   };
   std::size_t sideCorners(int e0, int mid, int e1, std::array<Corner, limits::kMaxTargetCccs>& out);
@@ -185,7 +185,7 @@ class Recogniser {
   StaticVector<TargetMatch, limits::kMaxTargetCandidates> alternates_;
   std::array<std::array<int64_t, limits::kMaxTargetCccs>, limits::kMaxTargetCccs> dist2_{};  ///< Q16 raw squared
   std::array<uint32_t, limits::kMaxTargetCccs> alike_{};  ///< bit j of alike_[i]: radii i, j alike
-  std::array<Q32, limits::kMaxTargetCccs> measured2_{};  ///< (outer radius / 64 px)^2 per CCC, for radiiFit
+  std::array<Q32, limits::kMaxTargetCccs> measured2_{};   ///< (outer radius / 64 px)^2 per CCC, for radiiFit
   int sense_ = 0;
   /// Each pattern's u window widened by kUPrefilterMargin: the division-free rejection before the homography.
   std::array<Q32, limits::kMaxPatterns> uLo_{}, uHi_{};

@@ -37,10 +37,10 @@ struct PoseFilterParams {
 };
 
 struct PoseFilterOutput {
-  PoseQ32 pose;               ///< the filtered pose
-  uint32_t samples = 0;       ///< measurements in the mean (1 = raw measurement)
-  bool restarted = false;     ///< this update restarted the mean
-  Q32 deviationPx;            ///< the measurement's corner displacement from the previous mean (0 on restart)
+  PoseQ32 pose;            ///< the filtered pose
+  uint32_t samples = 0;    ///< measurements in the mean (1 = raw measurement)
+  bool restarted = false;  ///< this update restarted the mean
+  Q32 deviationPx;         ///< the measurement's corner displacement from the previous mean (0 on restart)
 };
 
 class PoseFilter {

@@ -37,18 +37,18 @@ using frontend::RoiWindow;
 
 /// One observation of a registered pattern: its five CCC centres (P0..P4) and outer ring radii at capture time.
 struct PatternObservation {
-  uint8_t patternIndex = 0;  ///< index into TargetModel::patterns
-  uint64_t captureNs = 0;    ///< frame clock
-  std::array<Point2, 5> pointsPx{};   ///< px, Q32 (the recogniser's match)
+  uint8_t patternIndex = 0;            ///< index into TargetModel::patterns
+  uint64_t captureNs = 0;              ///< frame clock
+  std::array<Point2, 5> pointsPx{};    ///< px, Q32 (the recogniser's match)
   std::array<Q16, 5> outerRadiusPx{};  ///< px
 };
 
 struct RoiPredictorParams {
-  Q16 radiusFactor = Q16::fromRatio(5, 4);   ///< ring extent over the reported mean outer radius (tilt, blur)
-  Q16 marginPx = Q16::fromInt(4);            ///< prediction error of a steady motion (acceleration ~2 px/frame^2)
+  Q16 radiusFactor = Q16::fromRatio(5, 4);     ///< ring extent over the reported mean outer radius (tilt, blur)
+  Q16 marginPx = Q16::fromInt(4);              ///< prediction error of a steady motion (acceleration ~2 px/frame^2)
   Q16 motionMarginRel = Q16::fromRatio(1, 4);  ///< extra margin per px of predicted displacement
-  Q16 firstMarginPx = Q16::fromInt(16);      ///< extra margin with one observation (velocity unknown)
-  uint64_t maxAgeNs = 100000000;             ///< an observation older than this (6 frames at 60 Hz) is not used
+  Q16 firstMarginPx = Q16::fromInt(16);        ///< extra margin with one observation (velocity unknown)
+  uint64_t maxAgeNs = 100000000;               ///< an observation older than this (6 frames at 60 Hz) is not used
 };
 
 struct RoiPredictInput {
@@ -83,8 +83,8 @@ class RoiPredictor {
 
  private:
   struct History {
-    uint8_t count = 0;  ///< 0, 1 or 2 observations
-    bool seen = false;  ///< observed in the current frame
+    uint8_t count = 0;     ///< 0, 1 or 2 observations
+    bool seen = false;     ///< observed in the current frame
     bool restart = false;  ///< the next observation replaces the history (forgetMotion)
     PatternObservation last, prev;
   };

@@ -13,11 +13,11 @@ namespace arreg::vision {
 enum class CccKind : uint8_t { kWhite, kBlack };
 
 struct Ccc {
-  Q16 x, y;             ///< image of the circles' common centre, px, Q15.16 (pixel centres at integer coordinates)
-  Q16 outerRadiusPx;    ///< the ring's mean outer radius, px
-  Q16 innerRadiusPx;    ///< the centre disc's mean radius, px
+  Q16 x, y;           ///< image of the circles' common centre, px, Q15.16 (pixel centres at integer coordinates)
+  Q16 outerRadiusPx;  ///< the ring's mean outer radius, px
+  Q16 innerRadiusPx;  ///< the centre disc's mean radius, px
   CccKind kind = CccKind::kWhite;
-  uint8_t contrast = 0; ///< grey levels between the ring and the centre (a quality figure)
+  uint8_t contrast = 0;  ///< grey levels between the ring and the centre (a quality figure)
 };
 
 }  // namespace arreg::vision

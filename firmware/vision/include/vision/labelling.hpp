@@ -54,7 +54,7 @@ struct RunStart {
 /// One connected region: its area and bounding box. Its moments are not summed while labelling (pairing needs
 /// them for a few components a frame): componentMoments() sums them from the runs on demand. 20 bytes.
 struct Component {
-  int32_t area = 0;  ///< px (at most kMaxFramePixels = 1.3 M < 2^31)
+  int32_t area = 0;                                ///< px (at most kMaxFramePixels = 1.3 M < 2^31)
   int16_t minX = 0, minY = 0, maxX = 0, maxY = 0;  ///< inclusive bounding box
   uint32_t enclosing = kNoComponent;  ///< the region around it (see file comment); kNoComponent at the frame edge
   uint8_t white = 0;
@@ -77,7 +77,7 @@ struct LabellingInput {
 
 /// Caller-owned output and workspace (~1.4 MB: keep it static).
 struct LabellingOutput {
-  StaticVector<Run, limits::kMaxRuns> runs;                ///< raster order
+  StaticVector<Run, limits::kMaxRuns> runs;                      ///< raster order
   StaticVector<uint32_t, limits::kMaxFrameHeight + 1> rowStart;  ///< runs of row y: [rowStart[y], rowStart[y+1])
   StaticVector<Component, limits::kMaxComponents> components;
   /// Per provisional label: the union-find parent while the stage runs, afterwards the label's component index.

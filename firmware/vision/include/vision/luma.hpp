@@ -12,7 +12,7 @@ namespace arreg::vision {
 /// A YUYV 4:2:2 frame: `width` pixels per row (2 bytes each: Y0 U Y1 V ...), rows `strideBytes` apart.
 struct ConstYuyvView {
   const uint8_t* data = nullptr;
-  int width = 0;   ///< pixels (even)
+  int width = 0;  ///< pixels (even)
   int height = 0;
   std::ptrdiff_t strideBytes = 0;
   bool empty() const { return data == nullptr || width <= 0 || height <= 0; }

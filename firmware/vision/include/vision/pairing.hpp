@@ -37,7 +37,7 @@ struct CccCandidate {
   uint32_t centre = 0;  ///< component index of the centre disc
   uint32_t ring = 0;    ///< component index of the ring
   CccKind kind = CccKind::kWhite;
-  Q16 x, y;             ///< centroid of the filled region (centre + ring), px
+  Q16 x, y;  ///< centroid of the filled region (centre + ring), px
   /// Covariance of the filled region, px^2 in Q24.8 (int64): the outer ellipse has x^T Cov^-1 x = 4 on its edge.
   int64_t covXXQ8 = 0, covXYQ8 = 0, covYYQ8 = 0;
   int64_t centreArea = 0, ringArea = 0;  ///< px
@@ -45,7 +45,7 @@ struct CccCandidate {
 
 /// Rejection counters of one frame, one per test (PX4 style: a counter per rejection reason).
 struct PairingRejects {
-  uint32_t noRing = 0;       ///< no enclosing component, border, too small, has holes, ring with several holes
+  uint32_t noRing = 0;  ///< no enclosing component, border, too small, has holes, ring with several holes
   uint32_t areaRatio = 0;
   uint32_t centroid = 0;
   uint32_t shape = 0;
@@ -54,7 +54,7 @@ struct PairingRejects {
 
 struct PairingInput {
   const LabellingOutput* labelling = nullptr;  ///< the components, and the runs their moments are summed from
-  const PackedMask* mask = nullptr;  ///< the mask the components came from (for the centroid colour)
+  const PackedMask* mask = nullptr;            ///< the mask the components came from (for the centroid colour)
   const Params* params = nullptr;
   /// Which kinds of candidate to report: a kind-biased mask (threshold.hpp) is trusted for its own kind only.
   bool acceptWhite = true;
@@ -71,9 +71,9 @@ struct PairingInput {
 struct PairingOutput {
   StaticVector<CccCandidate, limits::kMaxCccCandidates> candidates;
   PairingRejects rejects;
-  uint32_t shapeTests = 0;        ///< pairs that reached the moment tests
-  uint32_t momentWork = 0;        ///< rows walked plus runs read by their moment walks (componentMoments)
-  bool shapeTestCapHit = false;   ///< maxShapeTests or maxMomentWork ended the search before the last component
+  uint32_t shapeTests = 0;       ///< pairs that reached the moment tests
+  uint32_t momentWork = 0;       ///< rows walked plus runs read by their moment walks (componentMoments)
+  bool shapeTestCapHit = false;  ///< maxShapeTests or maxMomentWork ended the search before the last component
   // Workspace (~128 KB). holeOf: per component 0 (no significant hole), i + 1 (its one hole is component i) or
   // 0xFFFFFFFF (several); all zero between runs (a run resets the entries it set, so no pass clears it).
   std::array<uint32_t, limits::kMaxComponents> holeOf{};

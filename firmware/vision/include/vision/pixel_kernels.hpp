@@ -22,14 +22,14 @@ using TileStatsBandFn = void (*)(const uint8_t* top, std::ptrdiff_t strideBytes,
 
 /// One band of rows (at most one 16-pixel tile row) to compare against per-tile thresholds, up to three masks.
 struct CompareBand {
-  const uint8_t* top = nullptr;  ///< the band's first row of luma
-  std::ptrdiff_t strideBytes = 0;  ///< between rows
-  int rows = 0;                  ///< 1 .. 16
-  int stepBytes = 1;             ///< 1 grey, 2 YUYV
-  int width = 0;                 ///< pixels, 1 .. limits::kMaxFrameWidth
-  int masks = 0;                 ///< 1 .. 3
+  const uint8_t* top = nullptr;          ///< the band's first row of luma
+  std::ptrdiff_t strideBytes = 0;        ///< between rows
+  int rows = 0;                          ///< 1 .. 16
+  int stepBytes = 1;                     ///< 1 grey, 2 YUYV
+  int width = 0;                         ///< pixels, 1 .. limits::kMaxFrameWidth
+  int masks = 0;                         ///< 1 .. 3
   const uint8_t* tileThreshold[3] = {};  ///< per mask: the thresholds of the band's tiles, pixel x has [x / 16]
-  uint64_t* dst[3] = {};         ///< per mask: the first row's mask words, rows dstStrideWords apart
+  uint64_t* dst[3] = {};                 ///< per mask: the first row's mask words, rows dstStrideWords apart
   std::ptrdiff_t dstStrideWords = 0;
 };
 

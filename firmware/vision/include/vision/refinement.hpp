@@ -23,8 +23,8 @@
 /// sign, degenerate weights, or a refined centre more than maxRefineShiftRel * r2 from the mask centroid are
 /// dropped and counted. Cost: proportional to the candidates' window areas only; the zone sums are taken over
 /// exact per-row intervals (refinement_sums.hpp, the same bits as a per-pixel test). No allocation.
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 
 #include "core/result.hpp"
 #include "core/static_vector.hpp"

@@ -44,9 +44,7 @@ inline constexpr int64_t kCoarseCandidateWorkPx = 2800;
 inline constexpr int64_t kRowWorkPx = 120;
 
 /// The stride that leaves at least `rows` rows across a zone `heightPx` rows high: max(1, heightPx / rows).
-inline int rowStride(int64_t heightPx, int64_t rows) {
-  return int(heightPx / rows > 1 ? heightPx / rows : 1);
-}
+inline int rowStride(int64_t heightPx, int64_t rows) { return int(heightPx / rows > 1 ? heightPx / rows : 1); }
 
 /// Work (pixel equivalents, see the file comment) of refining candidate `c`; 0 for a degenerate covariance. A
 /// `seed` (RefinementInput::seeds) takes at most two precise passes (the second in a window rescaled to the first's

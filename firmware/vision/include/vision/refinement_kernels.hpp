@@ -71,8 +71,8 @@ struct WeightForm {
 /// Sets `out` to the weight sums (WeightRowFn's, with inN and inK) of the pixels of lo..hi of a row of `width`
 /// pixels (0 <= lo <= hi < width, hi - lo < kMaxFrameWidth) in the outer and inner ranges of `form`. Reads no
 /// pixel past the row.
-using WeightRowByFormFn = void (*)(const uint8_t* row, int stepBytes, int width, int lo, int hi,
-                                   const WeightLine& line, const WeightForm& form, WeightTotals& out);
+using WeightRowByFormFn = void (*)(const uint8_t* row, int stepBytes, int width, int lo, int hi, const WeightLine& line,
+                                   const WeightForm& form, WeightTotals& out);
 
 /// One row of a window's weight pass: its pixels [lo, hi] (0 <= lo <= hi < width, hi - lo < kMaxFrameWidth), u0 =
 /// lo - x0, v = y - y0, its WeightLine and the form at lo (WeightForm's q0 and dq0).
@@ -85,8 +85,8 @@ struct WeightRowSpan {
 /// Adds into `s` the weight sums (refine::WeightSums' ring* and in*; u = x - x0, v = y - y0) of `count` rows (at
 /// most kRowBatch), each as weightRowByForm with `zones` (its ddq, tIn, tOut; q0, dq0 from the row).
 /// |u0|, |v| < 2^31.
-using WeightRowsFn = void (*)(int stepBytes, int width, const WeightForm& zones, const WeightRowSpan* rows,
-                              int count, refine::WeightSums& s);
+using WeightRowsFn = void (*)(int stepBytes, int width, const WeightForm& zones, const WeightRowSpan* rows, int count,
+                              refine::WeightSums& s);
 
 struct RefinementKernels {
   const char* name;  ///< "scalar", "avx2", "avx512", "neon"

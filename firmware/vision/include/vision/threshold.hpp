@@ -49,7 +49,7 @@ struct ThresholdInput {
 
 /// Caller-owned output and workspace (~530 KB: keep it static). The tile arrays past tilesX x tilesY hold no result.
 struct ThresholdOutput {
-  PackedMask mask;  ///< the thresholded frame (mid-level)
+  PackedMask mask;          ///< the thresholded frame (mid-level)
   PackedMask whiteCccMask;  ///< white-CCC biased mask; valid when biasedMasksWritten
   PackedMask blackCccMask;  ///< black-CCC biased mask; valid when biasedMasksWritten
   bool kindBiased = false;  ///< the biased tile thresholds were set this frame
@@ -74,9 +74,9 @@ struct ThresholdOutput {
   std::array<uint8_t, kTiles + 2 * limits::kMaxTilesX + kGridSlack> rowMin{}, rowMax{};
   /// City-block distance to the nearest edge tile (0: an edge tile), and that tile's index.
   std::array<uint16_t, std::size_t(limits::kMaxTilesX) * limits::kMaxTilesY> tileDistance{}, tileSource{};
-  std::array<uint16_t, 256> rangeHistogram{};  ///< single-tile max - min, grey levels
+  std::array<uint16_t, 256> rangeHistogram{};                  ///< single-tile max - min, grey levels
   std::array<uint8_t, kCompareScratchBytes> compareScratch{};  ///< the mask kernel's workspace (pixel_kernels.hpp)
-  uint16_t noiseFloor = 0;                     ///< lower quartile of the single-tile ranges, grey levels
+  uint16_t noiseFloor = 0;  ///< lower quartile of the single-tile ranges, grey levels
 };
 
 /// Thresholds `in.image` into `out.mask`. Errors: kBadInput (empty image, too large, null params).

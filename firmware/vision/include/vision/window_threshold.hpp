@@ -63,13 +63,13 @@ class WindowThreshold {
 
   vision::LumaView frame_{};
   int x0_ = 0, y0_ = 0, w_ = 0, h_ = 0, tilesX_ = 0, tilesY_ = 0;
-  int bx0_ = 0, by0_ = 0, bw_ = 0, bh_ = 0;  ///< the masks' box, frame coordinates
+  int bx0_ = 0, by0_ = 0, bw_ = 0, bh_ = 0;                      ///< the masks' box, frame coordinates
   int statX_ = 0, statY_ = 0, statTilesX_ = 0, statTilesY_ = 0;  ///< window tile (0, 0) in the statistics grid
   bool kindBiased_ = false;
   bool maskDone_ = false, whiteDone_ = false;
-  std::array<uint16_t, kMaxStatTiles * kMaxStatTiles> min4_{}, max4_{};  ///< 4x grey, statistics grid
+  std::array<uint16_t, kMaxStatTiles * kMaxStatTiles> min4_{}, max4_{};    ///< 4x grey, statistics grid
   std::array<uint16_t, kMaxStatTiles * kMaxStatTiles> rowLo_{}, rowHi_{};  ///< min4_, max4_ over 3 along a row
-  std::array<uint8_t, kMaxTiles * kMaxTiles> mid_{}, white_{}, edge_{};  ///< window grid, row stride kMaxTiles
+  std::array<uint8_t, kMaxTiles * kMaxTiles> mid_{}, white_{}, edge_{};    ///< window grid, row stride kMaxTiles
   vision::PackedMask mask_, whiteMask_;
   std::array<uint8_t, vision::kCompareScratchBytes> scratch_{};  ///< the mask kernel's workspace
 };

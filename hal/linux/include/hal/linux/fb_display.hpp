@@ -63,7 +63,7 @@ class FbDisplay final : public Display {
     int xres = 0, yres = 0, bytesPerPixel = 0;
     std::size_t lineLength = 0;
     bool pan = false;
-    int page = 0;  ///< the page being shown (0 or 1)
+    int page = 0;                     ///< the page being shown (0 or 1)
     std::array<uint32_t, 256> lut{};  ///< intensity -> pixel value
   };
   Status<DisplayError> openDevice(int i);

@@ -62,8 +62,8 @@ class SerialLink final : public ImuLink {
   bool wanted_ = false;  ///< open() was called and close() was not: a lost port is reopened
   uint64_t retryAtNs_ = 0;
   RingBuffer<uint8_t, kSerialRingBytes> ring_;
-  std::size_t gapAt_ = 0;         ///< ring bytes before the pending gap (valid when gapBytes_ > 0)
-  uint32_t gapBytes_ = 0;         ///< bytes discarded at the pending gap, not yet in stats_.overruns
+  std::size_t gapAt_ = 0;  ///< ring bytes before the pending gap (valid when gapBytes_ > 0)
+  uint32_t gapBytes_ = 0;  ///< bytes discarded at the pending gap, not yet in stats_.overruns
   ImuLinkStats stats_{};
   uint32_t reopens_ = 0;
   bool haveIcount_ = false;

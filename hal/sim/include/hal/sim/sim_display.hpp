@@ -32,7 +32,9 @@ class SimDisplay final : public Display {
 
  private:
   static constexpr std::size_t kEyePixels = std::size_t(limits::kMaxDisplayWidth) * limits::kMaxDisplayHeight;
-  uint8_t* buffer(int eye, int index) { return pixels_.data() + (std::size_t(eye) * 2 + std::size_t(index)) * kEyePixels; }
+  uint8_t* buffer(int eye, int index) {
+    return pixels_.data() + (std::size_t(eye) * 2 + std::size_t(index)) * kEyePixels;
+  }
   const uint8_t* buffer(int eye, int index) const {
     return pixels_.data() + (std::size_t(eye) * 2 + std::size_t(index)) * kEyePixels;
   }
