@@ -25,7 +25,8 @@ if(TARGET arreg_session)
   target_link_libraries(session_golden_test PRIVATE arreg_test_support arreg_session)
   target_compile_options(session_golden_test PRIVATE -fno-sanitize=vptr)  # hal/sim, firmware/: no RTTI
   target_compile_definitions(session_golden_test PRIVATE
-                             ARREG_SHORT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json")
+                             ARREG_SHORT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json"
+                             ARREG_FAST_TURNS_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/fast_turns.json")
   # One ctest entry for the whole binary: its suite runs the session once in SetUpTestSuite, which per-test
   # discovery (one process per test) would repeat for every test.
   add_test(NAME session.golden COMMAND session_golden_test)

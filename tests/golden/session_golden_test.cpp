@@ -159,5 +159,37 @@ TEST_F(ShortSession, StatusLedFollowsTheDocumentedRule) {
   EXPECT_GT(result_->stats.imuBytes, 0u);
 }
 
+/// The head-motion scenario: fast yaw turns, nods, a shake, the cover out of view for a second.
+class FastTurns : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sim::Scenario scenario;
+    std::string error;
+    ASSERT_TRUE(sim::loadScenario(ARREG_FAST_TURNS_SCENARIO, scenario, error)) << error;
+    result_ = new SessionResult;
+    ASSERT_TRUE(runSession(scenario, SessionOptions{}, *result_, error)) << error;
+  }
+  static void TearDownTestSuite() { delete result_; }
+  static inline SessionResult* result_ = nullptr;
+};
+
+TEST_F(FastTurns, InertialPredictionKeepsTheOverlayOnDuringFastTurns) {
+  const SessionStats& s = result_->stats;
+  const Distribution& none = s.motionPrediction[std::size_t(Prediction::kNone)];
+  const Distribution& vision = s.motionPrediction[std::size_t(Prediction::kVision)];
+  const Distribution& inertial = s.motionPrediction[std::size_t(Prediction::kInertial)];
+  std::printf("motion p95: none %.2f, vision-only %.2f, inertial %.2f px; inertial up to 110 deg/s %.2f px (n %d), "
+              "faster %.2f px (n %d)\n",
+              none.p95, vision.p95, inertial.p95, s.inertialBySpeed[0].p95, s.inertialBySpeed[0].n,
+              s.inertialBySpeed[1].p95, s.inertialBySpeed[1].n);
+  ASSERT_GT(s.inertialBySpeed[0].n, 50);
+  ASSERT_GT(s.inertialBySpeed[1].n, 15) << "the scenario turns faster than 110 deg/s";
+  EXPECT_LE(s.inertialBySpeed[1].p95, 5.0) << "turns up to 200 deg/s";
+  EXPECT_LE(s.inertialBySpeed[0].p95, 2.5) << "turns up to 100 deg/s (the goal is 2 px)";
+  EXPECT_LE(inertial.p95, none.p95 / 10);
+  EXPECT_LE(inertial.p95, vision.p95 / 3);
+  EXPECT_LE(s.stillPrediction[std::size_t(Prediction::kInertial)].p95, 0.15);
+}
+
 }  // namespace
 }  // namespace arreg::session

@@ -127,6 +127,7 @@ void OutputWriter::logLine(const app::FrameRecord& r, const FrameOutcome& fo, co
   } else {
     s += ",\"prediction_error_px\":null";
   }
+  s += ",\"head_dps\":" + num(fo.headSpeedDps, 1);
   s += ",\"inertial\":" + std::string(r.targetCount > 0 && r.targets[0].inertial ? "true" : "false");
   s += ",\"imu_bytes\":" + std::to_string(r.imuBytes);
   // Real host timings last, so a determinism check can strip them: everything before is reproducible.

@@ -1,3 +1,4 @@
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -90,13 +91,17 @@ std::string distRow(const std::string& name, const Distribution& d, int decimals
 bool writeReport(const std::string& path, const sim::Scenario& sc, const SessionResult& r) {
   const auto& f = r.frames;
   const SessionStats& st = r.stats;
-  std::vector<double> el, er, tot, fe, ov;
+  std::vector<double> el, er, tot, fe, ov, headSpeed;
+  std::array<std::vector<double>, kPredictionCount> predicted;
   for (const FrameOutcome& o : f) {
     el.push_back(o.haveError ? o.errorPx[0] : std::nan(""));
     er.push_back(o.haveError ? o.errorPx[1] : std::nan(""));
     tot.push_back(o.totalUs / 1000.0);
     fe.push_back(o.stageUs[std::size_t(app::Stage::kFrontEnd)] / 1000.0);
     ov.push_back(o.stageUs[std::size_t(app::Stage::kOverlay)] / 1000.0);
+    for (std::size_t k = 0; k < kPredictionCount; ++k)
+      predicted[k].push_back(o.havePredictionError ? o.predictionErrorPx[k] : std::nan(""));
+    headSpeed.push_back(o.headSpeedDps);
   }
   std::ofstream o(path);
   o << "<!doctype html><html><head><meta charset='utf-8'><title>arreg session: " << sc.name << "</title>"
@@ -110,6 +115,10 @@ bool writeReport(const std::string& path, const sim::Scenario& sc, const Session
   o << "<h2>Registration error (display px, mean over drawn overlay vertices)</h2>"
     << plot(f, {{"left", el}, {"right", er}}, {"#c33", "#36c"}, 10.0, "px (clamped at 10)");
   o << plot(f, {{"left", el}, {"right", er}}, {"#c33", "#36c"}, 2.0, "px (zoom, clamped at 2)");
+  o << "<h2>Prediction to display time (display px, both eyes; the inertial one is drawn)</h2>"
+    << plot(f, {{"none", predicted[0]}, {"vision-only", predicted[1]}, {"inertial", predicted[2]}},
+            {"#999", "#c63", "#36c"}, 20.0, "px (clamped at 20)")
+    << plot(f, {{"head", headSpeed}}, {"#333"}, 200.0, "head deg/s");
   o << "<h2>Status</h2>" << statusStrip(f);
   o << "<h2>Stage times (ms, host monotonic clock)</h2>"
     << plot(f, {{"total", tot}, {"front end", fe}, {"overlay", ov}}, {"#333", "#c63", "#393"}, 20.0, "ms");
@@ -135,6 +144,9 @@ bool writeReport(const std::string& path, const sim::Scenario& sc, const Session
        "<th>p50</th><th>p95</th><th>max</th></tr>";
   o << distRow("still, left eye", st.stillError[0]) << distRow("still, right eye", st.stillError[1])
     << distRow("motion, left eye", st.motionError[0]) << distRow("motion, right eye", st.motionError[1]);
+  for (std::size_t k = 0; k < kPredictionCount; ++k)
+    o << distRow(std::string("motion, ") + predictionName(Prediction(k)) + " prediction", st.motionPrediction[k])
+      << distRow(std::string("still, ") + predictionName(Prediction(k)) + " prediction", st.stillPrediction[k]);
   o << "</table><h3>Stage times (us)</h3><table><tr><th>stage</th><th>frames</th><th>mean</th><th>p50</th><th>p95</th>"
        "<th>max</th></tr>";
   for (std::size_t k = 0; k < app::kStageCount; ++k) o << distRow(app::stageName(app::Stage(k)), st.stageUs[k], 0);
@@ -171,6 +183,8 @@ bool writeSummaryJson(const std::string& path, const sim::Scenario& sc, const Se
         << "\":" << d(still ? st.stillPrediction[k] : st.motionPrediction[k]);
     o << "}";
   }
+  o << ",\"inertial_by_head_speed\":{\"up_to_110_dps\":" << d(st.inertialBySpeed[0])
+    << ",\"over_110_dps\":" << d(st.inertialBySpeed[1]) << "}";
   o << "},\"stage_us\":{";
   for (std::size_t k = 0; k < app::kStageCount; ++k)
     o << (k ? "," : "") << "\"" << app::stageName(app::Stage(k)) << "\":" << d(st.stageUs[k]);

@@ -75,6 +75,8 @@ int main(int argc, char** argv) {
               s.motionError[1].p95, s.motionError[1].max, s.motionError[0].n);
   std::printf("  motion p95 by prediction, both eyes: none %.2f px, vision-only %.2f px, inertial %.2f px (n = %d)\n",
               s.motionPrediction[0].p95, s.motionPrediction[1].p95, s.motionPrediction[2].p95, s.motionPrediction[0].n);
+  std::printf("  inertial p95 while turning: up to 110 deg/s %.2f px (n = %d), faster %.2f px (n = %d)\n",
+              s.inertialBySpeed[0].p95, s.inertialBySpeed[0].n, s.inertialBySpeed[1].p95, s.inertialBySpeed[1].n);
   std::printf(
       "  ROI tracking: %d frames tracked (%d by the seeded tier), %d fallbacks; detect (front end + target + "
       "pose) median %.0f us tracked, %.0f us full frame (this machine, all threads busy rendering)\n",

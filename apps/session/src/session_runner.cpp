@@ -29,6 +29,9 @@ int objectFor(const sim::SessionModel& world, const std::string& id, double tS) 
 
 std::string patternId(const TargetModel& t, uint8_t index) { return std::string(t.patterns[index].id.data()); }
 
+/// Head speed, deg/s, that splits SessionStats::inertialBySpeed.
+constexpr double kSpeedSplitDps = 110.0;
+
 /// The last two capture-time poses of each pattern, for the vision-only prediction.
 struct VisionTrack {
   struct Entry {
@@ -70,6 +73,7 @@ FrameOutcome score(const app::FrameRecord& r, const sim::SessionModel& world, co
   fo.tS = double(r.captureNs) * 1e-9;
   fo.status = r.status;
   fo.still = truth.still;
+  fo.headSpeedDps = world.scenario().head.angularVelocityBody(fo.tS).norm() * 180.0 / M_PI;
   fo.ledHigh = r.ledHigh;
   fo.stageUs = r.stageUs;
   fo.totalUs = r.totalUs;
@@ -142,6 +146,7 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
   s.frames = int(frames.size());
   std::array<std::vector<double>, 2> still, motion;
   std::array<std::vector<double>, kPredictionCount> stillPrediction, motionPrediction;
+  std::array<std::vector<double>, 2> inertialBySpeed;
   std::array<std::vector<double>, app::kStageCount> stage;
   std::vector<double> total, trackedDetect, fullDetect;
   for (const FrameOutcome& f : frames) {
@@ -159,6 +164,9 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
       if (f.haveError) (f.still ? still : motion)[std::size_t(e)].push_back(f.errorPx[std::size_t(e)]);
     for (std::size_t k = 0; k < kPredictionCount; ++k)
       if (f.havePredictionError) (f.still ? stillPrediction : motionPrediction)[k].push_back(f.predictionErrorPx[k]);
+    if (f.havePredictionError && !f.still && f.headSpeedDps >= 1.0)
+      inertialBySpeed[f.headSpeedDps <= kSpeedSplitDps ? 0 : 1].push_back(
+          f.predictionErrorPx[std::size_t(Prediction::kInertial)]);
     for (std::size_t k = 0; k < app::kStageCount; ++k) stage[k].push_back(f.stageUs[k]);
     total.push_back(f.totalUs);
     if (f.pattern == "A") {
@@ -180,6 +188,7 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
     s.stillPrediction[k] = distribution(stillPrediction[k]);
     s.motionPrediction[k] = distribution(motionPrediction[k]);
   }
+  for (std::size_t k = 0; k < 2; ++k) s.inertialBySpeed[k] = distribution(inertialBySpeed[k]);
   for (std::size_t k = 0; k < app::kStageCount; ++k) s.stageUs[k] = distribution(stage[k]);
   s.totalUs = distribution(total);
   s.trackedDetectUs = distribution(trackedDetect);

@@ -44,6 +44,7 @@ struct FrameOutcome {
   /// The three predictions' errors (registration.hpp, Prediction order), mean over both eyes' drawn vertices.
   bool havePredictionError = false;
   bool inertialDrawn = false;  ///< every drawn target was drawn with the gyro's prediction
+  double headSpeedDps = 0.0;   ///< the head's true angular speed at capture, deg/s
   std::array<double, 3> predictionErrorPx{};
   std::array<uint32_t, app::kStageCount> stageUs{};
   uint32_t totalUs = 0;
@@ -75,6 +76,9 @@ struct SessionStats {
   std::array<Distribution, 2> motionError;  ///< per eye, frames with !still && haveError
   /// Per prediction (registration.hpp), both eyes: still and moving frames.
   std::array<Distribution, 3> stillPrediction, motionPrediction;
+  /// The inertial prediction's error on moving frames by the head's speed at capture: up to and over 110 deg/s
+  /// (turns peaking at 100 and at 200 deg/s).
+  std::array<Distribution, 2> inertialBySpeed;
   std::array<Distribution, app::kStageCount> stageUs;
   Distribution totalUs;
   int firstA = -1, lastA = -1, firstB = -1, lastB = -1;  ///< frames where pattern A / B was drawn

@@ -5,7 +5,7 @@
 /// forward to the moment the overlay's light reaches the eye (docs/architecture.md, "Inertial prediction").
 ///
 /// The rate is piecewise linear through the samples (its integral over each stretch is the trapezoid, exact for
-/// that rate) and extrapolated past the newest sample along its slope over the last three sample periods. A span
+/// that rate) and extrapolated past the newest sample along the line through the newest two. A span
 /// whose rates all stay inside a dead band is a still head: no rotation. The rotation is
 /// composed as a quaternion, one third-order step per stretch, normalised once. A world-fixed point seen from the
 /// camera moves by the inverse of the camera's rotation, so motion() returns that inverse.
@@ -89,7 +89,10 @@ class GyroPredictor {
   const Sample& at(std::size_t i) const { return ring_[(head_ + kCapacity - count_ + i) % kCapacity]; }
   Vec3<S> rateAt(uint64_t tNs) const;
   bool still(uint64_t t0Ns) const;
-  static constexpr std::size_t kSlopeSpan = 3;  ///< sample periods the extrapolation's slope is taken over
+  /// Sample periods the extrapolation's slope is taken over: one. A longer baseline is quieter but lags the rate's
+  /// change, which costs more in the reversals of a shake (fast_turns: 100 deg/s p95 2.3 px at one period, 3.3 at
+  /// three) than its noise does while the head turns (pc_maintenance: 0.45 against 0.44 px).
+  static constexpr std::size_t kSlopeSpan = 1;
   void learnBias(const Vec3<S>& rate);
 
   GyroParams<S> params_{};
