@@ -178,10 +178,11 @@ TEST_F(FastTurns, InertialPredictionKeepsTheOverlayOnDuringFastTurns) {
   const Distribution& none = s.motionPrediction[std::size_t(Prediction::kNone)];
   const Distribution& vision = s.motionPrediction[std::size_t(Prediction::kVision)];
   const Distribution& inertial = s.motionPrediction[std::size_t(Prediction::kInertial)];
-  std::printf("motion p95: none %.2f, vision-only %.2f, inertial %.2f px; inertial up to 110 deg/s %.2f px (n %d), "
-              "faster %.2f px (n %d)\n",
-              none.p95, vision.p95, inertial.p95, s.inertialBySpeed[0].p95, s.inertialBySpeed[0].n,
-              s.inertialBySpeed[1].p95, s.inertialBySpeed[1].n);
+  std::printf(
+      "motion p95: none %.2f, vision-only %.2f, inertial %.2f px; inertial up to 110 deg/s %.2f px (n %d), "
+      "faster %.2f px (n %d)\n",
+      none.p95, vision.p95, inertial.p95, s.inertialBySpeed[0].p95, s.inertialBySpeed[0].n, s.inertialBySpeed[1].p95,
+      s.inertialBySpeed[1].n);
   ASSERT_GT(s.inertialBySpeed[0].n, 50);
   ASSERT_GT(s.inertialBySpeed[1].n, 15) << "the scenario turns faster than 110 deg/s";
   EXPECT_LE(s.inertialBySpeed[1].p95, 5.0) << "turns up to 200 deg/s";
