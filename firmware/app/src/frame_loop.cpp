@@ -343,21 +343,16 @@ void FrameLoop::drainImu() {
 
 void FrameLoop::addGyroSample(const imu::ImuSample& s) { gyro_.add(imuClock_.sampleTimeNs(s), s.rateRadPerS); }
 
-namespace {
-
-fusion::Vec3<Q32> times(const fusion::Mat3<Q32>& m, const std::array<Q32, 3>& v) {
-  fusion::Vec3<Q32> r;
-  for (std::size_t i = 0; i < 3; ++i) r[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
-  return r;
-}
-
-}  // namespace
-
 /// Each drawn pose carried from capture to display time. The object is still in the world and the camera turns as
 /// the gyro says; the camera's own travel comes from the vision track: the last two poses, the older one turned
 /// by the gyro's rotation between their captures, differ by the travel of one frame interval, continued to the
 /// display time. Without gyro data for a span the pose measured at capture is drawn, and counted.
 void FrameLoop::predict() {
+  // one rotation to display time for the frame: every target is seen by the same camera
+  fusion::Mat3<Q32> ahead;
+  const fusion::GyroGap gap = config_.inertialPrediction && record_.targetCount > 0
+                                  ? gyro_.motion(record_.captureNs, record_.displayNs, ahead)
+                                  : fusion::GyroGap::kNone;
   for (std::size_t i = 0; i < record_.targetCount; ++i) {
     DrawnTarget& d = record_.targets[i];
     PoseHistory& h = history_[d.measured.patternIndex];
@@ -366,8 +361,6 @@ void FrameLoop::predict() {
     d.drawn = d.filtered.pose;
     d.inertial = false;
     if (!config_.inertialPrediction) continue;
-    fusion::Mat3<Q32> ahead;
-    const fusion::GyroGap gap = gyro_.motion(record_.captureNs, record_.displayNs, ahead);
     if (gap != fusion::GyroGap::kNone) {
       ++record_.predictionGaps;
       record_.lastGap = gap;
@@ -378,18 +371,12 @@ void FrameLoop::predict() {
     const uint64_t intervalNs = record_.captureNs - before.captureNs;
     if (before.valid && intervalNs > 0 && intervalNs <= kMaxTravelIntervalNs &&
         gyro_.motion(before.captureNs, record_.captureNs, since) == fusion::GyroGap::kNone) {
-      const fusion::Vec3<Q32> carried = times(since, before.pose.tMm);  // where the old position would be now
+      const fusion::Vec3<Q32> carried = fusion::times(since, before.pose.tMm);  // the old position, seen now
       const Q32 k = Q32(int(record_.displayNs - record_.captureNs)) / Q32(int(intervalNs));
       for (std::size_t j = 0; j < 3; ++j) t[j] = t[j] + (t[j] - carried[j]) * k;
     }
-    for (std::size_t r = 0; r < 3; ++r) {
-      for (std::size_t c = 0; c < 3; ++c) {
-        const std::array<Q32, 3> column = {d.filtered.pose.R[0][c], d.filtered.pose.R[1][c], d.filtered.pose.R[2][c]};
-        d.drawn.R[r][c] = times(ahead, column)[r];
-      }
-    }
-    const fusion::Vec3<Q32> moved = times(ahead, t);
-    d.drawn.tMm = {moved[0], moved[1], moved[2]};
+    d.drawn.R = fusion::times(ahead, d.filtered.pose.R);
+    d.drawn.tMm = fusion::times(ahead, t);
     d.inertial = true;
   }
 }

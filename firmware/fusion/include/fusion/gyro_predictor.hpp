@@ -12,7 +12,7 @@
 /// Bias: while the rate stays below stillRateRadPerS on every axis for stillSamples samples in a row, the bias moves
 /// a 2^-biasShift step towards the rate (a still head is the only moment the gyro shows its bias alone).
 ///
-/// Scalar-generic: the frame loop instantiates it on Q32, the tests on double, and the two are compared.
+/// Scalar-generic: the frame loop instantiates it on Q32, the tests on the reference scalar, and the two are compared.
 /// Lifecycle: configure() at init (it resets), add() per IMU sample in time order, motion() per drawn target.
 /// All calls are frame-loop calls: no allocation, bounded work (kGyroHistory samples).
 #include <array>
@@ -48,6 +48,23 @@ struct GyroParams {
   uint64_t maxGapNs = 50000000;             ///< a longer gap between samples restarts the history
   uint64_t maxExtrapolationNs = 100000000;  ///< no prediction further than this past the newest sample
 };
+
+/// m v.
+template <typename S>
+Vec3<S> times(const Mat3<S>& m, const Vec3<S>& v) {
+  Vec3<S> r;
+  for (std::size_t i = 0; i < 3; ++i) r[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
+  return r;
+}
+
+/// a b.
+template <typename S>
+Mat3<S> times(const Mat3<S>& a, const Mat3<S>& b) {
+  Mat3<S> r;
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j) r[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+  return r;
+}
 
 /// Why motion() gave no rotation (counted by the caller).
 enum class GyroGap : uint8_t { kNone, kTooFewSamples, kBeforeHistory, kTooFarAhead };

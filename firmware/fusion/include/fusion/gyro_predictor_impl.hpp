@@ -1,9 +1,10 @@
 #pragma once
 /// @file gyro_predictor_impl.hpp
-/// GyroPredictor's member definitions, for its instantiations (src/gyro_predictor.cpp: Q32; tests: double).
+/// GyroPredictor's member definitions, for its instantiations (src/gyro_predictor.cpp: Q32; tests: the reference
+/// scalar).
 #include <algorithm>
-#include <cmath>  // std::sqrt for the reference scalar; Fixed<> brings its own by ADL
 
+#include "core/scalar.hpp"
 #include "fusion/gyro_predictor.hpp"
 
 namespace arreg::fusion {
@@ -22,25 +23,6 @@ Vec3<S> sub(const Vec3<S>& a, const Vec3<S>& b) {
 template <typename S>
 Vec3<S> scaled(const Vec3<S>& a, S k) {
   return {a[0] * k, a[1] * k, a[2] * k};
-}
-
-template <typename S>
-Vec3<S> times(const Mat3<S>& m, const Vec3<S>& v) {
-  Vec3<S> r;
-  for (std::size_t i = 0; i < 3; ++i) r[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
-  return r;
-}
-
-template <typename S>
-S absOf(S v) {
-  using std::abs;
-  return abs(v);
-}
-
-template <typename S>
-S sqrtOf(S v) {
-  using std::sqrt;
-  return sqrt(v);
 }
 
 /// Nanoseconds as seconds in S (n < 2^31).
@@ -85,7 +67,7 @@ void GyroPredictor<S>::add(uint64_t timeNs, const Vec3<S>& rateImu) {
     return;
   }
   if (count_ > 0 && timeNs - at(count_ - 1).tNs > params_.maxGapNs) count_ = 0;  // a gap: the old rates say nothing
-  const Vec3<S> rate = detail::times(params_.cameraFromImu, rateImu);
+  const Vec3<S> rate = times(params_.cameraFromImu, rateImu);
   learnBias(rate);
   ring_[head_] = Sample{timeNs, rate};
   head_ = (head_ + 1) % kCapacity;
@@ -95,7 +77,7 @@ void GyroPredictor<S>::add(uint64_t timeNs, const Vec3<S>& rateImu) {
 template <typename S>
 void GyroPredictor<S>::learnBias(const Vec3<S>& rate) {
   const S limit = params_.stillRateRadPerS;
-  const bool still = detail::absOf(rate[0]) < limit && detail::absOf(rate[1]) < limit && detail::absOf(rate[2]) < limit;
+  const bool still = absOf(rate[0]) < limit && absOf(rate[1]) < limit && absOf(rate[2]) < limit;
   stillRun_ = still ? stillRun_ + 1 : 0;
   if (stillRun_ < params_.stillSamples) return;
   const S step = S(1) / S(1 << params_.biasShift);
@@ -108,7 +90,7 @@ bool GyroPredictor<S>::still(uint64_t t0Ns) const {
   const S band = params_.deadbandRadPerS;
   for (std::size_t i = count_; i-- > 0;) {
     const Vec3<S> r = detail::sub(at(i).rate, bias_);
-    if (!(detail::absOf(r[0]) < band && detail::absOf(r[1]) < band && detail::absOf(r[2]) < band)) return false;
+    if (!(absOf(r[0]) < band && absOf(r[1]) < band && absOf(r[2]) < band)) return false;
     if (at(i).tNs <= t0Ns) break;
   }
   return true;

@@ -18,6 +18,7 @@
 #include <cmath>  // std::sqrt/std::abs for the reference scalar; Fixed<> brings its own by ADL
 
 #include "core/fixed_eigen.hpp"  // first: defines eigen_assert before Eigen is seen
+#include "core/scalar.hpp"
 
 #include <Eigen/Geometry>  // MatrixBase::cross
 
@@ -57,18 +58,6 @@ struct Distortion {
 template <typename S>
 S ratio(int num, int den) {
   return S(num) / S(den);
-}
-
-template <typename S>
-S sqrtOf(S v) {
-  using std::sqrt;
-  return sqrt(v);
-}
-
-template <typename S>
-S absOf(S v) {
-  using std::abs;
-  return abs(v);
 }
 
 /// A sum of products rounded once: for Fixed<> the products are summed exactly in the wide intermediate
