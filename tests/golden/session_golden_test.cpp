@@ -139,7 +139,8 @@ TEST_F(ShortSession, StatusLedFollowsTheDocumentedRule) {
   int searching = 0, lost = 0;
   for (const FrameOutcome& f : result_->frames) {
     switch (f.status) {
-      case app::TrackStatus::kRegistered: EXPECT_TRUE(f.ledHigh) << f.frame; break;
+      case app::TrackStatus::kRegistered:
+      case app::TrackStatus::kDeadReckoning: EXPECT_TRUE(f.ledHigh) << f.frame; break;
       case app::TrackStatus::kLost:
         EXPECT_FALSE(f.ledHigh) << f.frame;
         ++lost;
@@ -190,6 +191,29 @@ TEST_F(FastTurns, InertialPredictionKeepsTheOverlayOnDuringFastTurns) {
   EXPECT_LE(inertial.p95, none.p95 / 10);
   EXPECT_LE(inertial.p95, vision.p95 / 3);
   EXPECT_LE(s.stillPrediction[std::size_t(Prediction::kInertial)].p95, 0.15);
+}
+
+TEST_F(FastTurns, DeadReckoningHoldsTheOverlayAndTheWindowsBringTheTargetBack) {
+  const SessionStats& s = result_->stats;
+  std::printf(
+      "dead reckoning: %d frames, first second p95 %.2f px max %.2f (n %d); returns %d, within %d frames, %d by the "
+      "gyro's windows, %d fallbacks\n",
+      s.deadReckoningFrames, s.deadReckoningFirstSecond.p95, s.deadReckoningFirstSecond.max,
+      s.deadReckoningFirstSecond.n, s.returns, s.reacquireMaxFrames, s.reacquiredByWindows, s.reacquireFallbacks);
+  ASSERT_GT(s.deadReckoningFirstSecond.n, 20) << "overlays drawn by the gyro alone while the cover is out of view";
+  EXPECT_LE(s.deadReckoningFirstSecond.p95, 10.0);
+  ASSERT_GE(s.returns, 5) << "the cover leaves the view and comes back";
+  EXPECT_LE(s.reacquireMaxFrames, 2);
+  EXPECT_EQ(s.reacquiredByWindows, s.returns) << "every return found in the gyro-placed windows";
+  EXPECT_EQ(s.reacquireFallbacks, 0);
+  int drawnWhileOut = 0;
+  for (const FrameOutcome& f : result_->frames) {
+    if (!f.deadReckoned) continue;
+    EXPECT_EQ(f.status, app::TrackStatus::kDeadReckoning) << f.frame;
+    EXPECT_LE(f.deadReckoningBoundPx, 20.0) << f.frame << ": drawn past the bound";
+    drawnWhileOut += f.inView.empty() ? 1 : 0;
+  }
+  EXPECT_GT(drawnWhileOut, 20);
 }
 
 }  // namespace

@@ -71,7 +71,7 @@ bool OutputWriter::open(std::string& error) {
 
 std::vector<PosedModel> OutputWriter::posedModels(const app::FrameRecord& r) const {
   std::vector<PosedModel> v;
-  for (std::size_t i = 0; i < r.targetCount; ++i)
+  for (std::size_t i = 0; i < r.drawnCount(); ++i)
     v.push_back({r.targets[i].model, toSimPose(r.targets[i].filtered.pose)});
   return v;
 }
@@ -128,7 +128,12 @@ void OutputWriter::logLine(const app::FrameRecord& r, const FrameOutcome& fo, co
     s += ",\"prediction_error_px\":null";
   }
   s += ",\"head_dps\":" + num(fo.headSpeedDps, 1);
-  s += ",\"inertial\":" + std::string(r.targetCount > 0 && r.targets[0].inertial ? "true" : "false");
+  s += ",\"inertial\":" + std::string(r.drawnCount() > 0 && r.targets[0].inertial ? "true" : "false");
+  s += ",\"source\":" + (r.drawnCount() > 0 ? "\"" + std::string(app::sourceName(r.targets[0].source)) + "\"" : "null");
+  if (fo.deadReckoned)
+    s += ",\"dead_reckoning\":{\"error_px\":" + num(fo.deadReckoningErrorPx) +
+         ",\"bound_px\":" + num(fo.deadReckoningBoundPx) + ",\"since_s\":" + num(fo.deadReckoningS) + "}";
+  s += ",\"reacquired\":" + std::string(fo.reacquired ? "true" : "false");
   s += ",\"imu_bytes\":" + std::to_string(r.imuBytes);
   // Real host timings last, so a determinism check can strip them: everything before is reproducible.
   s += ",\"stage_us\":{";

@@ -190,7 +190,12 @@ bool writeSummaryJson(const std::string& path, const sim::Scenario& sc, const Se
     o << (k ? "," : "") << "\"" << app::stageName(app::Stage(k)) << "\":" << d(st.stageUs[k]);
   o << ",\"total\":" << d(st.totalUs) << "},\"tracking\":{\"hits\":" << st.trackingHits
     << ",\"seeded_hits\":" << st.seededHits << ",\"fallbacks\":" << st.trackingFallbacks
-    << ",\"tracked_detect_us\":" << d(st.trackedDetectUs) << ",\"full_detect_us\":" << d(st.fullDetectUs) << "}}\n";
+    << ",\"inertial_window_frames\":" << st.inertialWindowFrames << ",\"tracked_detect_us\":" << d(st.trackedDetectUs)
+    << ",\"full_detect_us\":" << d(st.fullDetectUs) << "}";
+  o << ",\"dead_reckoning\":{\"frames\":" << st.deadReckoningFrames
+    << ",\"first_second_error_px\":" << d(st.deadReckoningFirstSecond)
+    << "},\"reacquisition\":{\"returns\":" << st.returns << ",\"max_frames\":" << st.reacquireMaxFrames
+    << ",\"by_windows\":" << st.reacquiredByWindows << ",\"fallbacks\":" << st.reacquireFallbacks << "}}\n";
   return bool(o);
 }
 

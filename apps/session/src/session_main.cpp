@@ -81,6 +81,11 @@ int main(int argc, char** argv) {
       "  ROI tracking: %d frames tracked (%d by the seeded tier), %d fallbacks; detect (front end + target + "
       "pose) median %.0f us tracked, %.0f us full frame (this machine, all threads busy rendering)\n",
       s.trackingHits, s.seededHits, s.trackingFallbacks, s.trackedDetectUs.p50, s.fullDetectUs.p50);
+  std::printf(
+      "  dead reckoning: %d frames, first second p95 %.2f px (n = %d); returns %d, re-acquired within %d "
+      "frames, %d from the gyro's windows, %d full-frame fallbacks; %d tracked frames in the gyro's windows\n",
+      s.deadReckoningFrames, s.deadReckoningFirstSecond.p95, s.deadReckoningFirstSecond.n, s.returns,
+      s.reacquireMaxFrames, s.reacquiredByWindows, s.reacquireFallbacks, s.inertialWindowFrames);
   std::printf("  frame loop total: mean %.0f us, p95 %.0f us; output in %s\n", s.totalUs.mean, s.totalUs.p95,
               opt.outDir.c_str());
   return 0;

@@ -66,6 +66,25 @@ void scorePredictions(const app::DrawnTarget& d, const FirmwareSetup& setup, con
   }
 }
 
+/// The dead-reckoned targets' error against the truth at display time (FrameOutcome::deadReckoning*).
+void scoreDeadReckoning(const app::FrameRecord& r, const sim::SessionModel& world, const FirmwareSetup& setup,
+                        double displayS, FrameOutcome& fo) {
+  EyeError acc;
+  for (std::size_t i = r.targetCount; i < r.drawnCount(); ++i) {
+    const app::DrawnTarget& d = r.targets[i];
+    fo.deadReckoned = true;
+    fo.deadReckoningBoundPx = std::max(fo.deadReckoningBoundPx, toDouble(d.boundPx));
+    fo.deadReckoningS = std::max(fo.deadReckoningS, double(r.captureNs - d.visionNs) * 1e-9);
+    if (i == r.targetCount && fo.pattern.empty()) fo.pattern = patternId(setup.target, d.measured.patternIndex);
+    const int obj = objectFor(world, patternId(setup.target, d.measured.patternIndex), displayS);
+    if (d.model == nullptr || obj < 0) continue;
+    const sim::Pose truePose = world.cameraFromObject(std::size_t(obj), displayS);
+    accumulateEyeError(*d.model, d.eyes[0], setup.loop.stereo.left, truePose, acc);
+    accumulateEyeError(*d.model, d.eyes[1], setup.loop.stereo.right, truePose, acc);
+  }
+  fo.deadReckoningErrorPx = acc.vertices > 0 ? acc.meanPx() : std::nan("");
+}
+
 FrameOutcome score(const app::FrameRecord& r, const sim::SessionModel& world, const FirmwareSetup& setup,
                    const sim::FrameTruth& truth, VisionTrack& visionTrack) {
   FrameOutcome fo;
@@ -106,9 +125,12 @@ FrameOutcome score(const app::FrameRecord& r, const sim::SessionModel& world, co
     const sim::Pose vision = visionTrack.predict(d.measured.patternIndex, fo.tS, toSimPose(d.filtered.pose), displayS);
     scorePredictions(d, setup, truePose, vision, predicted);
   }
+  scoreDeadReckoning(r, world, setup, displayS, fo);
+  fo.reacquired = r.tracked && r.reacquiring;
+  fo.inertialWindows = r.tracked && r.inertialWindowPatterns > 0;
   fo.havePredictionError = predicted[0].vertices > 0;
-  fo.inertialDrawn = r.targetCount > 0;
-  for (std::size_t i = 0; i < r.targetCount; ++i) fo.inertialDrawn = fo.inertialDrawn && r.targets[i].inertial;
+  fo.inertialDrawn = r.drawnCount() > 0;
+  for (std::size_t i = 0; i < r.drawnCount(); ++i) fo.inertialDrawn = fo.inertialDrawn && r.targets[i].inertial;
   for (std::size_t k = 0; k < kPredictionCount; ++k)
     fo.predictionErrorPx[k] = predicted[k].vertices > 0 ? predicted[k].meanPx() : std::nan("");
   fo.haveError = acc[0].vertices > 0 || acc[1].vertices > 0;
@@ -140,6 +162,48 @@ Distribution distribution(std::vector<double> v) {
   d.max = v.back();
   return d;
 }
+
+namespace {
+
+/// From frame k, where pattern `id` came back into view, to its registration.
+void countReacquisition(const std::vector<FrameOutcome>& frames, std::size_t k, const std::string& id,
+                        SessionStats& s) {
+  for (std::size_t j = k; j < frames.size(); ++j) {
+    if (frames[j].trackingAttempted && !frames[j].tracked) ++s.reacquireFallbacks;
+    if (frames[j].status != app::TrackStatus::kRegistered || frames[j].pattern != id) continue;
+    s.reacquireMaxFrames = std::max(s.reacquireMaxFrames, int(j - k + 1));
+    if (frames[j].reacquired) ++s.reacquiredByWindows;
+    return;
+  }
+}
+
+/// SessionStats' dead-reckoning and re-acquisition figures.
+void summariseDeadReckoning(const std::vector<FrameOutcome>& frames, SessionStats& s) {
+  std::vector<double> firstSecond;
+  for (const FrameOutcome& f : frames) {
+    if (f.inertialWindows) ++s.inertialWindowFrames;
+    if (!f.deadReckoned) continue;
+    ++s.deadReckoningFrames;
+    if (f.deadReckoningS <= 1.0) firstSecond.push_back(f.deadReckoningErrorPx);
+  }
+  s.deadReckoningFirstSecond = distribution(firstSecond);
+  std::vector<std::string> registered;  // patterns registered so far
+  auto has = [](const std::vector<std::string>& v, const std::string& id) {
+    return std::find(v.begin(), v.end(), id) != v.end();
+  };
+  for (std::size_t k = 1; k < frames.size(); ++k) {
+    const FrameOutcome& before = frames[k - 1];
+    if (before.status == app::TrackStatus::kRegistered && !has(registered, before.pattern))
+      registered.push_back(before.pattern);
+    for (const std::string& id : frames[k].inView) {
+      if (has(before.inView, id) || !has(registered, id)) continue;
+      ++s.returns;
+      countReacquisition(frames, k, id, s);
+    }
+  }
+}
+
+}  // namespace
 
 SessionStats summarise(const std::vector<FrameOutcome>& frames) {
   SessionStats s;
@@ -179,6 +243,7 @@ SessionStats summarise(const std::vector<FrameOutcome>& frames) {
       ++s.framesB;
     }
   }
+  summariseDeadReckoning(frames, s);
   s.registeredPct = s.fullyInViewFrames > 0 ? 100.0 * s.registeredWhenInView / s.fullyInViewFrames : 0.0;
   for (int e = 0; e < 2; ++e) {
     s.stillError[std::size_t(e)] = distribution(still[std::size_t(e)]);

@@ -4,6 +4,7 @@
 #include "app/target_pipeline.hpp"
 #include "core/work_model.hpp"
 #include "frontend/roi_seeds.hpp"
+#include "track/pattern_projection.hpp"
 
 namespace arreg::app {
 namespace {
@@ -38,9 +39,19 @@ const char* statusName(TrackStatus s) {
   switch (s) {
     case TrackStatus::kRegistered: return "registered";
     case TrackStatus::kLost: return "lost";
+    case TrackStatus::kDeadReckoning: return "dead_reckoning";
     case TrackStatus::kSearching: break;
   }
   return "searching";
+}
+
+const char* sourceName(PoseSource s) {
+  switch (s) {
+    case PoseSource::kPredicted: return "predicted";
+    case PoseSource::kDeadReckoning: return "dead_reckoning";
+    case PoseSource::kMeasured: break;
+  }
+  return "measured";
 }
 
 const char* stageName(Stage s) {
@@ -72,6 +83,9 @@ Status<FrameLoopError> FrameLoop::init(hal::Platform& platform, const FrameLoopC
   imuClock_.configure(config.imuLinkDelayNs);
   gyro_.configure(config.gyro);
   history_ = {};
+  for (fusion::InertialTrack& t : inertial_) t.stop();
+  record_.trackStops = {};
+  record_.reacquisitions = 0;
   record_.predictionGaps = 0;
   record_.lastGap = fusion::GyroGap::kNone;
   imuOverruns_ = 0;
@@ -100,7 +114,9 @@ Status<FrameLoopError> FrameLoop::step() {
   hal::Platform& p = *platform_;
   const uint64_t start = profNow();
   uint64_t t = start;
-  record_.targetCount = 0;
+  record_.targetCount = record_.deadReckonedCount = 0;
+  record_.inertialWindowPatterns = 0;
+  record_.reacquiring = false;
   record_.stageUs = {};
   record_.trackingAttempted = record_.tracked = record_.seeded = false;
   record_.roiWindows = record_.roiPixels = 0;
@@ -112,7 +128,8 @@ Status<FrameLoopError> FrameLoop::step() {
   record_.sequence = frame.value().sequence;
   record_.captureNs = frame.value().captureNs;
   record_.displayNs = record_.captureNs + config_.displayLatencyNs;
-  drainImu();  // the gyro up to this capture, for the prediction to display time
+  drainImu();     // the gyro up to this capture, for the prediction to display time
+  carryTracks();  // each pattern's pose at this capture, for the windows and dead reckoning
   mark(Stage::kCapture, t);
   const bool hit = config_.roiTracking && trackStep(frame.value(), t);
   if (!hit) fullStep(frame.value(), t);
@@ -121,6 +138,7 @@ Status<FrameLoopError> FrameLoop::step() {
   p.camera.release(frame.value());  // the pixels are not needed past the front end
   observeTargets();
   track();
+  followTracks();
   predict();
   updateStatus();
   mark(Stage::kTrack, t);
@@ -155,8 +173,11 @@ bool FrameLoop::trackStep(const hal::CameraFrame& frame, uint64_t& t) {
   const track::RoiPredictInput pin{record_.captureNs, frame.pixels.width, frame.pixels.height};
   if (!predictor_.run(pin, prediction_)) return false;  // nothing to track, or the windows would not be bounded
   record_.trackingAttempted = true;
+  record_.inertialWindowPatterns = prediction_.hinted;
+  record_.reacquiring = prediction_.reacquiring;
   const vision::Params params = vision::Params::forGeometry(config_.target->ccc, frontEnd_.params());
-  if (config_.roiSeeds) {
+  // a pattern coming back from dead reckoning is searched in its windows: its seeds are not a measured position
+  if (config_.roiSeeds && !prediction_.reacquiring) {
     record_.tracked = record_.seeded = seededStep(frame, params, t);
     return trackOutcome(record_.seeded);
   }
@@ -183,6 +204,7 @@ bool FrameLoop::trackOutcome(bool hit) {
   if (hit) {
     ++record_.trackingHits;
     if (record_.seeded) ++record_.seededHits;
+    if (record_.reacquiring) ++record_.reacquisitions;
     return true;
   }
   ++record_.trackingFallbacks;
@@ -275,6 +297,9 @@ void FrameLoop::track() {
   for (std::size_t i = 0; i < record_.targetCount; ++i) {
     DrawnTarget& d = record_.targets[i];
     filters_[d.measured.patternIndex].update(toTrack(d.measured), d.filtered);
+    d.source = PoseSource::kMeasured;
+    d.boundPx = Q32();
+    d.visionNs = record_.captureNs;
     d.model = config_.overlays->find(config_.target->patterns[d.measured.patternIndex].id.data());
   }
 }
@@ -284,13 +309,16 @@ void FrameLoop::updateStatus() {
     record_.status = TrackStatus::kRegistered;
     everRegistered_ = true;
     lastRegisteredNs_ = record_.captureNs;
+  } else if (record_.deadReckonedCount > 0) {
+    record_.status = TrackStatus::kDeadReckoning;
   } else if (everRegistered_ && record_.captureNs - lastRegisteredNs_ < config_.lostTimeoutNs) {
     record_.status = TrackStatus::kLost;
   } else {
     record_.status = TrackStatus::kSearching;
   }
   switch (record_.status) {
-    case TrackStatus::kRegistered: record_.ledHigh = true; break;
+    case TrackStatus::kRegistered:
+    case TrackStatus::kDeadReckoning: record_.ledHigh = true; break;
     case TrackStatus::kLost: record_.ledHigh = false; break;
     case TrackStatus::kSearching: record_.ledHigh = (record_.captureNs / config_.blinkHalfPeriodNs) % 2 == 0; break;
   }
@@ -304,7 +332,7 @@ void FrameLoop::draw() {
     const GreyView back = platform_->display.backBuffer(eye);
     overlay::clearEye(back);
     raster_.beginEye(limits::kMaxRasterColumnsPerEye);  // bounds the rasteriser's time; overflow counted
-    for (std::size_t i = 0; i < record_.targetCount; ++i) {
+    for (std::size_t i = 0; i < record_.drawnCount(); ++i) {
       DrawnTarget& d = record_.targets[i];
       overlay::ProjectedOverlay& out = d.eyes[std::size_t(e)];
       out.clear();
@@ -346,39 +374,103 @@ void FrameLoop::addGyroSample(const imu::ImuSample& s) { gyro_.add(imuClock_.sam
 /// Each drawn pose carried from capture to display time. The object is still in the world and the camera turns as
 /// the gyro says; the camera's own travel comes from the vision track: the last two poses, the older one turned
 /// by the gyro's rotation between their captures, differ by the travel of one frame interval, continued to the
-/// display time. Without gyro data for a span the pose measured at capture is drawn, and counted.
+/// display time. Without gyro data for a span the pose measured at capture is drawn, and counted. A dead-reckoned
+/// pose is turned the same way, without travel.
 void FrameLoop::predict() {
   // one rotation to display time for the frame: every target is seen by the same camera
   fusion::Mat3<Q32> ahead;
-  const fusion::GyroGap gap = config_.inertialPrediction && record_.targetCount > 0
+  const fusion::GyroGap gap = config_.inertialPrediction && record_.drawnCount() > 0
                                   ? gyro_.motion(record_.captureNs, record_.displayNs, ahead)
                                   : fusion::GyroGap::kNone;
-  for (std::size_t i = 0; i < record_.targetCount; ++i) {
+  for (std::size_t i = 0; i < record_.drawnCount(); ++i) {
     DrawnTarget& d = record_.targets[i];
-    PoseHistory& h = history_[d.measured.patternIndex];
-    const PoseHistory before = h;
-    h = PoseHistory{true, record_.captureNs, d.filtered.pose};
     d.drawn = d.filtered.pose;
     d.inertial = false;
     if (!config_.inertialPrediction) continue;
     if (gap != fusion::GyroGap::kNone) {
       ++record_.predictionGaps;
       record_.lastGap = gap;
+      if (i < record_.targetCount) history_[d.measured.patternIndex] = {true, record_.captureNs, d.filtered.pose};
       continue;
     }
-    std::array<Q32, 3> t = d.filtered.pose.tMm;
-    fusion::Mat3<Q32> since;
-    const uint64_t intervalNs = record_.captureNs - before.captureNs;
-    if (before.valid && intervalNs > 0 && intervalNs <= kMaxTravelIntervalNs &&
-        gyro_.motion(before.captureNs, record_.captureNs, since) == fusion::GyroGap::kNone) {
-      const fusion::Vec3<Q32> carried = fusion::times(since, before.pose.tMm);  // the old position, seen now
-      const Q32 k = Q32(int(record_.displayNs - record_.captureNs)) / Q32(int(intervalNs));
-      for (std::size_t j = 0; j < 3; ++j) t[j] = t[j] + (t[j] - carried[j]) * k;
-    }
-    d.drawn.R = fusion::times(ahead, d.filtered.pose.R);
-    d.drawn.tMm = fusion::times(ahead, t);
+    if (i < record_.targetCount) predictTravel(d);
+    d.drawn.R = fusion::times(ahead, d.drawn.R);
+    d.drawn.tMm = fusion::times(ahead, d.drawn.tMm);
     d.inertial = true;
   }
+}
+
+/// A vision pose's travel to display time (see predict()); records it as the pattern's last pose.
+void FrameLoop::predictTravel(DrawnTarget& d) {
+  d.source = PoseSource::kPredicted;
+  PoseHistory& h = history_[d.measured.patternIndex];
+  const PoseHistory before = h;
+  h = PoseHistory{true, record_.captureNs, d.filtered.pose};
+  fusion::Mat3<Q32> since;
+  const uint64_t intervalNs = record_.captureNs - before.captureNs;
+  if (!before.valid || intervalNs == 0 || intervalNs > kMaxTravelIntervalNs ||
+      gyro_.motion(before.captureNs, record_.captureNs, since) != fusion::GyroGap::kNone)
+    return;
+  const fusion::Vec3<Q32> carried = fusion::times(since, before.pose.tMm);  // the old position, seen now
+  const Q32 k = Q32(int(record_.displayNs - record_.captureNs)) / Q32(int(intervalNs));
+  for (std::size_t j = 0; j < 3; ++j) d.drawn.tMm[j] = d.drawn.tMm[j] + (d.drawn.tMm[j] - carried[j]) * k;
+}
+
+void FrameLoop::carryTracks() {
+  if (!config_.inertialPrediction) return;
+  for (std::size_t p = 0; p < config_.target->patterns.size(); ++p) {
+    fusion::InertialTrack& tr = inertial_[p];
+    if (!tr.active()) continue;
+    const fusion::TrackStop stop = tr.carry(record_.captureNs, gyro_, config_.deadReckoning, config_.camera.fx);
+    if (stop != fusion::TrackStop::kNone) {
+      ++record_.trackStops[std::size_t(stop)];
+      continue;
+    }
+    if (config_.inertialWindows && config_.roiTracking) hintWindows(p, tr);
+  }
+}
+
+void FrameLoop::hintWindows(std::size_t pattern, const fusion::InertialTrack& tr) {
+  track::PoseQ32 pose;
+  pose.R = tr.R();
+  pose.tMm = tr.tMm();
+  track::PatternHint h;
+  h.patternIndex = uint8_t(pattern);
+  if (!track::projectPattern(pose, config_.target->patterns[pattern].pointsMm, config_.target->ccc.outerRadiusMm,
+                             config_.camera, h))
+    return;  // behind the camera: nothing to search for
+  h.uncertaintyPx = (tr.boundRad(config_.deadReckoning) * config_.camera.fx).convert<16, int32_t>();
+  predictor_.hint(h);
+}
+
+void FrameLoop::followTracks() {
+  if (!config_.inertialPrediction) return;
+  std::array<bool, limits::kMaxPatterns> posed{};
+  for (std::size_t i = 0; i < record_.targetCount; ++i) {
+    const DrawnTarget& d = record_.targets[i];
+    posed[d.measured.patternIndex] = true;
+    inertial_[d.measured.patternIndex].restart(record_.captureNs, d.filtered.pose.R, d.filtered.pose.tMm);
+  }
+  for (std::size_t p = 0; p < config_.target->patterns.size(); ++p)
+    if (!posed[p] && inertial_[p].carried()) addDeadReckoned(p);
+}
+
+void FrameLoop::addDeadReckoned(std::size_t pattern) {
+  const fusion::InertialTrack& tr = inertial_[pattern];
+  const Q32 boundPx =
+      tr.boundRad(config_.deadReckoning, config_.displayLatencyNs) * config_.stereo.left.display.focalPx;
+  if (boundPx > config_.deadReckoning.drawBoundPx || record_.drawnCount() >= record_.targets.size()) return;
+  DrawnTarget& d = record_.targets[record_.drawnCount()];
+  d.source = PoseSource::kDeadReckoning;
+  d.measured = pose::TargetPose{};
+  d.measured.patternIndex = uint8_t(pattern);
+  d.filtered = track::PoseFilterOutput{};
+  d.filtered.pose.R = tr.R();
+  d.filtered.pose.tMm = tr.tMm();
+  d.boundPx = boundPx;
+  d.visionNs = tr.visionNs();
+  d.model = config_.overlays->find(config_.target->patterns[pattern].id.data());
+  ++record_.deadReckonedCount;
 }
 
 void FrameLoop::shutdown() {

@@ -56,6 +56,14 @@ struct FrameOutcome {
   uint32_t roiPixels = 0;
   /// Detection time: front end + target + pose stages, us (of the tracking attempt and any fallback).
   uint32_t detectUs = 0;
+  /// Dead reckoning: a target drawn from the gyro alone, its registration error (mean over both eyes' vertices on
+  /// the displays, NaN when none is), its error bound (display px) and the time since its vision pose.
+  bool deadReckoned = false;
+  double deadReckoningErrorPx = 0.0;
+  double deadReckoningBoundPx = 0.0;
+  double deadReckoningS = 0.0;
+  bool reacquired = false;       ///< a tracking hit on a pattern tracked from its gyro-carried pose alone
+  bool inertialWindows = false;  ///< some pattern's windows were placed by its gyro-carried pose
 };
 
 struct Distribution {
@@ -88,6 +96,15 @@ struct SessionStats {
   int trackingHits = 0, trackingFallbacks = 0;  ///< frames tracked (seeded or windows) / attempts that fell back
   int seededHits = 0;                           ///< of trackingHits, by the seeded tier
   Distribution trackedDetectUs, fullDetectUs;   ///< detectUs of tracked frames / of fully searched frames
+  /// Dead reckoning: frames drawn from the gyro alone, and their error within the first second after the vision
+  /// pose (both eyes, vertices on the displays).
+  int deadReckoningFrames = 0;
+  Distribution deadReckoningFirstSecond;
+  /// Returns of a target to the view (fully in view after at least one frame out): how many, the most frames from
+  /// the return to its registration (1: the first frame back), how many of them registered from the gyro-carried
+  /// windows, and the full-frame fallbacks between return and registration.
+  int returns = 0, reacquireMaxFrames = 0, reacquiredByWindows = 0, reacquireFallbacks = 0;
+  int inertialWindowFrames = 0;  ///< tracked frames whose windows the gyro placed
 };
 
 struct SessionResult {

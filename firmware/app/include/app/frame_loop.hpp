@@ -17,6 +17,8 @@
 /// - kRegistered: at least one target's pose this frame; overlays drawn. LED on.
 /// - kLost: no pose this frame, but one within the last lostTimeoutNs (1 s): the target just left the view or was
 ///   missed; nothing drawn (the paper draws no overlay without a pose). LED off.
+/// - kDeadReckoning: no vision pose this frame, but a target's last one carried by the gyro (fusion/inertial_track.hpp)
+///   is drawn while its error bound stays within FrameLoopConfig::deadReckoning.drawBoundPx. LED on.
 /// - kSearching: no pose for longer (or never). LED blinks: high while (captureNs / blinkHalfPeriodNs) is even
 ///   (2 Hz with the default 250 ms), so the blink is tied to frame time and deterministic.
 /// Camera trigger line: high from the request of a frame until it arrives (a scope shows capture wait per frame).
@@ -41,6 +43,7 @@
 #include "frontend/roi_front_end.hpp"
 #include "fusion/gyro_predictor.hpp"
 #include "fusion/imu_clock.hpp"
+#include "fusion/inertial_track.hpp"
 #include "hal/platform.hpp"
 #include "imu/imu_parser.hpp"
 #include "overlay/eye.hpp"
@@ -54,9 +57,15 @@
 
 namespace arreg::app {
 
-enum class TrackStatus : uint8_t { kSearching, kRegistered, kLost };
-/// "searching", "registered", "lost".
+enum class TrackStatus : uint8_t { kSearching, kRegistered, kLost, kDeadReckoning };
+/// "searching", "registered", "lost", "dead_reckoning".
 const char* statusName(TrackStatus s);
+
+/// Where a drawn pose comes from: this frame's vision pose as measured (no gyro for the span, or inertial
+/// prediction off), that pose predicted to display time by the gyro, or the gyro alone since the last vision pose.
+enum class PoseSource : uint8_t { kMeasured, kPredicted, kDeadReckoning };
+/// "measured", "predicted", "dead_reckoning".
+const char* sourceName(PoseSource s);
 
 enum class FrameLoopError : uint8_t {
   kNotInitialised,
@@ -84,12 +93,17 @@ struct FrameFaults {
 
 /// One target shown this frame.
 struct DrawnTarget {
-  pose::TargetPose measured;         ///< the pose stage's output
+  PoseSource source = PoseSource::kMeasured;
+  /// The pose stage's output; a dead-reckoned target carries only its patternIndex (and its last reprojection).
+  pose::TargetPose measured;
   track::PoseFilterOutput filtered;  ///< the pose at capture time (still-frame averaged)
   /// What is drawn: `filtered.pose` carried to display time by the gyro (FrameLoopConfig::inertialPrediction),
-  /// or `filtered.pose` itself when the gyro cannot say (then `inertial` is false).
+  /// or `filtered.pose` itself when the gyro cannot say (then `inertial` is false). Dead-reckoned: `filtered.pose`
+  /// is the gyro-carried pose at capture.
   track::PoseQ32 drawn;
   bool inertial = false;
+  Q32 boundPx;                                    ///< dead reckoning's error bound, display px (0 for a vision pose)
+  uint64_t visionNs = 0;                          ///< capture time of the vision pose it comes from
   const overlay::OverlayModel* model = nullptr;   ///< nullptr: no overlay for this pattern (nothing drawn)
   std::array<overlay::ProjectedOverlay, 2> eyes;  ///< [hal::Eye] projected segments and vertex positions
 };
@@ -115,9 +129,19 @@ struct FrameRecord {
   fusion::GyroGap lastGap = fusion::GyroGap::kNone;
   uint32_t gyroRejected = 0;
   uint64_t frameHash = 0;  ///< FNV-1a 64 of the frame's luma (app/pose_line.hpp), when FrameLoopConfig::hashFrames
-  /// targets[0 .. targetCount): DrawnTarget holds fixed-capacity vectors and is not copied, so a plain array.
+  /// targets[0 .. targetCount): this frame's vision poses; then targets[targetCount .. drawnCount()) the
+  /// dead-reckoned ones. DrawnTarget holds fixed-capacity vectors and is not copied, so a plain array.
   std::array<DrawnTarget, limits::kMaxDrawnTargets> targets;
   std::size_t targetCount = 0;
+  std::size_t deadReckonedCount = 0;
+  std::size_t drawnCount() const { return targetCount + deadReckonedCount; }
+  /// Dead reckoning: tracks the gyro stopped carrying since init, by reason (fusion::TrackStop); patterns whose
+  /// windows this frame came from their gyro-carried pose, and whether one of them was tracked from it alone (a
+  /// re-acquisition); hits that were re-acquisitions, since init.
+  std::array<uint32_t, 4> trackStops{};
+  uint32_t inertialWindowPatterns = 0;
+  bool reacquiring = false;
+  uint32_t reacquisitions = 0;
   std::array<uint32_t, kStageCount> stageUs{};  ///< profiling clock, microseconds per stage (a fallback frame
                                                 ///< adds the tracking attempt's and the full search's times)
   /// ROI tracking: the frame was first processed in windows (trackingAttempted); its targets came from them
@@ -170,8 +194,13 @@ struct FrameLoopConfig {
   /// What the IMU sends (Xsens MTData2 items); the parser's length table is built from it at init.
   imu::XbusOutputConfig imu;
   /// Draw each pose predicted to display time by the gyro (fusion/gyro_predictor.hpp); off: the pose measured at
-  /// capture is drawn.
+  /// capture is drawn, and nothing is dead-reckoned.
   bool inertialPrediction = true;
+  /// Dead reckoning's error model and bounds (fusion/inertial_track.hpp).
+  fusion::DeadReckoningParams deadReckoning;
+  /// Place the tracking windows on each pattern's gyro-carried pose (track/roi_predictor.hpp, PatternHint) rather
+  /// than the image-space motion of its last two observations; needs inertialPrediction.
+  bool inertialWindows = true;
   /// The gyro's mounting and bias learning (camera-IMU rotation, still threshold).
   fusion::GyroParams<Q32> gyro;
   /// Transfer delay of one IMU message from the sensor to the driver, ns (fusion/imu_clock.hpp).
@@ -232,6 +261,15 @@ class FrameLoop {
   void drainImu();
   void predict();
   void addGyroSample(const imu::ImuSample& s);
+  /// Every pattern's gyro-carried pose brought to this capture; the windows hinted from it.
+  void carryTracks();
+  void hintWindows(std::size_t pattern, const fusion::InertialTrack& track);
+  /// After the vision poses: their tracks restart from them; the others, still carried, become dead-reckoned
+  /// targets while their bound allows drawing.
+  void followTracks();
+  void addDeadReckoned(std::size_t pattern);
+  /// A vision pose's own travel to display time, from the last two poses (predict()).
+  void predictTravel(DrawnTarget& d);
 
   hal::Platform* platform_ = nullptr;
   FrameLoopConfig config_;
@@ -261,6 +299,7 @@ class FrameLoop {
   imu::ImuParser imuParser_;
   fusion::ImuClock imuClock_;
   fusion::GyroPredictor<Q32> gyro_;
+  std::array<fusion::InertialTrack, limits::kMaxPatterns> inertial_{};
   /// The last drawn capture-time pose of each pattern: the vision track the camera's travel is taken from.
   struct PoseHistory {
     bool valid = false;

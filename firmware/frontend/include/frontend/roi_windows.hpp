@@ -45,6 +45,10 @@ struct RoiPredictOutput {
   std::array<std::array<Point2, 5>, limits::kMaxTrackedPatterns> predictedPx{};
   /// Predicted ring radii (px), the same order (the seeds of roi_seeds.hpp).
   std::array<std::array<Q16, 5>, limits::kMaxTrackedPatterns> predictedRadiusPx{};
+  /// Some pattern is tracked from its inertial hint alone (track/roi_predictor.hpp): a re-acquisition.
+  bool reacquiring = false;
+  /// Patterns whose windows the inertial hints placed.
+  uint8_t hinted = 0;
 };
 
 }  // namespace arreg::frontend
