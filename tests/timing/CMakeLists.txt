@@ -13,7 +13,7 @@ if(TARGET arreg_sim AND NOT CMAKE_CROSSCOMPILING AND ARREG_SANITIZED EQUAL -1)
   target_include_directories(timing_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/support)
   target_link_libraries(timing_probe PRIVATE arreg_cli arreg_sim arreg_warnings)
   if(ARREG_VALGRIND)
-    arreg_add_gtest(timing_budget_test LABEL timing SOURCES budget_test.cpp LIBS arreg_core arreg_sim)
+    arreg_add_gtest(timing_budget_test LABEL timing SOURCES budget_test.cpp LIBS arreg_core arreg_fusion arreg_sim)
     target_compile_definitions(timing_budget_test PRIVATE ARREG_VALGRIND="${ARREG_VALGRIND}"
                                ARREG_TIMING_PROBE="$<TARGET_FILE:timing_probe>"
                                ARREG_TIMING_BUDGET_FILE="${ARREG_TIMING_BUDGET_FILE}")

@@ -23,6 +23,7 @@ struct StageBudget {
 
 struct Budgets {
   double cpi = 0, clockHz = 0, frameHz = 0, visionShare = 0;
+  double fusionShare = 0;                     ///< the inertial path's share of the frame period (imu_burst must fit it)
   std::map<std::string, StageBudget> stages;  ///< stage and group names ("front_end", "vision")
   std::map<std::string, std::vector<std::string>> groups;
   /// The frame budget (budgets.json "frame_budget", core/limits.hpp): the stages with fixed shares, and the pose
@@ -79,6 +80,7 @@ inline bool loadBudgets(Budgets& out, std::string& error) {
   out.clockHz = numberAt(*ref, "clock_hz");
   out.frameHz = numberAt(*ref, "frame_hz");
   out.visionShare = numberAt(*ref, "vision_share_of_frame");
+  out.fusionShare = numberAt(*ref, "fusion_share_of_frame");
   for (const auto& [name, v] : stages->members()) out.stages[name] = stageFrom(v, out.scale);
   for (const auto& [name, v] : groups->members()) {
     StageBudget b = stageFrom(v, out.scale);

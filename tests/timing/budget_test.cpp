@@ -5,7 +5,9 @@
 // capacity bounds. A stage over its design budget fails, unless the file gives it a today_ceiling (its measured
 // worst + 10 %: still a failure above that; budgets.json sets none); ARREG_TIMING_STRICT=1 ignores the ceilings,
 // ARREG_TIMING_BUDGET_SCALE scales every budget (both show the tests failing). The frame budget's
-// bounds of the labelling and the refinement are checked against their counts on every frame.
+// bounds of the labelling and the refinement are checked against their counts on every frame. The inertial path
+// (one IMU sample, a frame's prediction, a burst filling one drain) has its own budgets, derived to fit its share
+// of the frame period.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -14,6 +16,7 @@
 #include "callgrind_run.hpp"
 #include "core/limits.hpp"
 #include "core/work_model.hpp"
+#include "fusion/gyro_predictor.hpp"
 
 namespace arreg::timing {
 namespace {
@@ -255,6 +258,56 @@ TEST_F(TimingBudget, OverlayAtEveryCapacity) {
   EXPECT_EQ(run.fact("overlay_full", "overlay_targets"), long(limits::kMaxDrawnTargets));
   EXPECT_GT(run.fact("overlay_full", "overlay_segments"), long(limits::kMaxOverlayEdges)) << "edges in view";
   EXPECT_GT(run.fact("overlay_full", "overlay_capped_segments"), 0) << "the raster column cap was hit";
+}
+
+/// The inertial path's budgets (docs/timing_budget.md, "Inertial prediction"): a burst is what one drain can hand
+/// the gyro, kMaxImuSamplesPerRead samples, plus the frame's prediction, and it fits the fusion share of the frame
+/// period at the file's CPI. Compared unscaled, as the vision share.
+TEST_F(TimingBudget, FusionBudgetsFitTheirShareOfTheFramePeriod) {
+  const double sample = budgets_.stages["imu_sample"].instructions / budgets_.scale;
+  const double frame = budgets_.stages["fusion_frame"].instructions / budgets_.scale;
+  const double burst = budgets_.stages["imu_burst"].instructions / budgets_.scale;
+  EXPECT_GT(sample, 0);
+  EXPECT_GT(frame, 0);
+  EXPECT_NEAR(burst, double(limits::kMaxImuSamplesPerRead) * sample + frame, 1.0);
+  const double shareCycles = budgets_.clockHz / budgets_.frameHz * budgets_.fusionShare;
+  EXPECT_GT(budgets_.fusionShare, 0);
+  EXPECT_LE(burst * budgets_.cpi, shareCycles) << "the worst inertial frame outgrows its share of the frame period";
+  // the share lies in the half of the frame period outside the vision and display quarters
+  EXPECT_LE(budgets_.fusionShare + 2 * budgets_.visionShare, 1.0);
+}
+
+/// One IMU sample (parser, clock, GyroPredictor::add) moving and still (bias learning), on a full history; a
+/// frame's prediction (1 + kMaxDrawnTargets motion() calls) over the frame loop's spans and over the longest span
+/// the predictor accepts; a burst of kMaxImuSamplesPerRead samples in one drain followed by that prediction.
+TEST_F(TimingBudget, FusionPerSampleFrameAndBurst) {
+  const ProbeRun run = measure("fusion");
+  const long history = long(limits::kGyroHistory), calls = 1 + long(limits::kMaxDrawnTargets);
+  for (const char* f : {"imu.moving", "imu.still"}) EXPECT_EQ(run.fact(f, "samples"), 1) << f;
+  EXPECT_EQ(run.fact("imu.moving", "gyro_samples"), history) << "onto a full history";
+  EXPECT_GT(run.fact("imu.still", "bias_raw"), 0) << "the still sample moved the bias";
+  for (const char* f : {"fusion.frame", "fusion.worst", "fusion.burst"}) {
+    EXPECT_EQ(run.fact(f, "motions_ok"), calls) << f << ": every call gave a rotation";
+    EXPECT_GT(run.fact(f, "turn_raw"), 1 << 20) << f << ": a turning head, not the still head's identity";
+  }
+  EXPECT_EQ(run.fact("fusion.worst", "gyro_samples"), history);
+  // from the oldest sample to the furthest extrapolation: every stretch of the ring
+  const long period = 5000000;
+  EXPECT_EQ(run.fact("fusion.worst", "span_ns"),
+            (history - 1) * period + long(fusion::GyroParams<Q32>{}.maxExtrapolationNs));
+  EXPECT_EQ(run.fact("fusion.burst", "samples"), long(limits::kMaxImuSamplesPerRead)) << "one drain's capacity";
+  EXPECT_EQ(run.fact("fusion.burst", "output_full"), 0);
+  EXPECT_EQ(run.fact("fusion.burst", "samples_dropped"), 0);
+  EXPECT_EQ(run.fact("fusion.burst", "rejected"), 0);
+  EXPECT_EQ(run.fact("fusion.burst", "gyro_samples"), history);
+  // the burst's count is the sum of its parts: at least the samples' and the worst prediction's
+  const auto count = [&](const char* f, const char* stage) {
+    const auto i = run.counts.find(f);
+    return i == run.counts.end() || !i->second.count(stage) ? uint64_t(0) : i->second.at(stage);
+  };
+  EXPECT_GT(count("fusion.burst", "imu_burst"),
+            count("fusion.worst", "fusion_frame") +
+                limits::kMaxImuSamplesPerRead * count("imu.moving", "imu_sample") / 2);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "core/work_model.hpp"
+#include "fusion_probe.hpp"
 #include "pose_reference.hpp"
 #include "probe_rig.hpp"
 #include "probe_scenes.hpp"
@@ -368,10 +369,14 @@ int run(const std::string& scenario, int repeats) {
   } else if (scenario == "windows") {
     frames.emplace_back("windows", biasWindowsFrame(4));
     frames.emplace_back("windows_over", biasWindowsFrame(2));
+  } else if (scenario == "fusion") {  // the inertial path alone (fusion_probe.hpp), no frames
+    fusionScenario(marks, repeats);
+    if (!marks.underValgrind()) marks.printTimes();
+    return 0;
   } else if (scenario != "recogniser" && scenario != "pose" && scenario != "overlay" && scenario != "tracking") {
     std::fprintf(stderr,
                  "timing_probe: unknown scenario '%s' (typical, noise, stripes, dots, rings, windows, "
-                 "recogniser, pose, overlay, tracking, golden, busiest, busiest_coarse)\n",
+                 "recogniser, pose, overlay, tracking, fusion, golden, busiest, busiest_coarse)\n",
                  scenario.c_str());
     return 2;
   }

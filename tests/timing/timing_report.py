@@ -19,7 +19,7 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-SCENARIOS = ["typical", "noise", "stripes", "dots", "rings", "windows", "recogniser", "pose", "overlay", "tracking"]
+SCENARIOS = ["typical", "noise", "stripes", "dots", "rings", "windows", "recogniser", "pose", "overlay", "tracking", "fusion"]
 
 
 def stage_of(section):
