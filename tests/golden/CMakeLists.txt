@@ -19,6 +19,20 @@ if(TARGET arreg AND CMAKE_CROSSCOMPILING)
                    ${CMAKE_CURRENT_BINARY_DIR}/identity ${data} ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:arreg>)
   set_tests_properties(golden.aarch64_identity PROPERTIES LABELS golden)
 endif()
+# The frame loop's drawn poses, carried to display time by the gyro, over recorded frames and IMU bytes: built in
+# every preset (firmware and io/ only); the board build compares its output with the host build's.
+if(TARGET arreg_cli)
+  add_executable(fused_replay fused_replay.cpp)
+  target_include_directories(fused_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_link_libraries(fused_replay PRIVATE arreg_cli arreg_io arreg_warnings)
+endif()
+if(TARGET fused_replay AND CMAKE_CROSSCOMPILING)
+  add_test(NAME golden.aarch64_fused_identity
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fused_identity.sh ${ARREG_HOST_BIN_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/fused ${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json 120
+                   ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:fused_replay>)
+  set_tests_properties(golden.aarch64_fused_identity PROPERTIES LABELS golden TIMEOUT 300)
+endif()
 # Whole-session tests on the 6 s CI cut of the PC-maintenance scenario (sim/scenarios/pc_short.json).
 if(TARGET arreg_session)
   add_executable(session_golden_test session_golden_test.cpp)

@@ -9,17 +9,21 @@
 ///   frames.txt        one line per frame: index, scenario frame number, FNV-1a 64 hash of the luma (16 hex digits,
 ///                     row by row, as the pose line's frame_hash), time s
 ///   imu.xbus          the Xsens Xbus MTData2 bytes the MTi model (sim/imu_session.hpp) emits over the scenario
+///   imu_arrivals.txt  one line per packet of imu.xbus: its sample time on the frame clock, ns, and its byte count
+///                     (the time it is in the driver's hands, for replaying the link at frame times)
 ///   imu_faults.xbus   the same packets with faults: 37 bytes of garbage (with false preambles) after every 50th
 ///                     packet from 10 on, one flipped byte inside every 50th packet from 25 on
 ///   camera.json, target.json  the scenario's intrinsics and patterns in io/ formats (tests/data/*.json)
 ///   summary.json      frame count and size; IMU packet and byte counts of both streams, intact packets in the
 ///                     faulty one
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/image_io.hpp"
@@ -39,6 +43,7 @@ std::uint64_t fnv1a64(const std::vector<std::uint8_t>& bytes) {
 
 struct ImuStreams {
   std::vector<std::uint8_t> clean, faulty;
+  std::vector<std::pair<std::uint64_t, std::size_t>> arrivals;  ///< per clean packet: sample time ns, bytes
   int packets = 0, intactInFaulty = 0, garbageBursts = 0, corrupted = 0;
 };
 
@@ -48,7 +53,9 @@ ImuStreams makeImu(const arreg::sim::Scenario& sc) {
   Rng garbage(sc.seed + 23);
   ImuStreams s;
   while (model.config().startTimeS + double(s.packets) / model.config().outputRateHz < sc.durationS) {
-    std::vector<std::uint8_t> p = model.nextPacket().bytes;
+    const arreg::sim::ImuPacket packet = model.nextPacket();
+    std::vector<std::uint8_t> p = packet.bytes;
+    s.arrivals.emplace_back(std::uint64_t(std::llround(packet.measurement.timeS * 1e9)), p.size());
     s.clean.insert(s.clean.end(), p.begin(), p.end());
     if (s.packets % 50 == 25) {
       p[p.size() / 2] ^= 0x5A;  // a payload byte: the checksum fails, the packet is lost, the next one is intact
@@ -147,7 +154,10 @@ int main(int argc, char** argv) {
   }
   writeModels(sc, out);
   const ImuStreams imu = makeImu(sc);
-  if (!raw || !list || !writeFile(out / "imu.xbus", imu.clean) || !writeFile(out / "imu_faults.xbus", imu.faulty)) {
+  std::ofstream arrivals(out / "imu_arrivals.txt");
+  for (const auto& [ns, bytes] : imu.arrivals) arrivals << ns << ' ' << bytes << '\n';
+  if (!raw || !list || !arrivals || !writeFile(out / "imu.xbus", imu.clean) ||
+      !writeFile(out / "imu_faults.xbus", imu.faulty)) {
     std::cerr << "hil_session_export: cannot write into " << outDir << "\n";
     return 1;
   }
