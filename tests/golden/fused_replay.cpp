@@ -5,7 +5,7 @@
 //   IMU_XBUS      the IMU's Xbus bytes; IMU_ARRIVALS one line per message: time ns it reaches the driver, bytes
 // The replayed link hands the loop, at each capture, every byte that arrived up to that capture, in reads of the
 // size the loop asks for. Output, one line per frame and one per drawn target:
-//   frame <sequence> capture <ns> status <name> targets <n> imu <samples> gaps <prediction gaps>
+//   frame <sequence> capture <ns> status <name> targets <n> imu <samples> gaps <prediction gaps since init>
 //   target <i> pattern <index> inertial <0|1> R <9 raw Q32, hex, row-major> t <3 raw Q32, hex>
 // Firmware and io/ only (no sim/): it builds in every preset. Exit 0 after the last frame, 1 on a bad input.
 #include <cinttypes>

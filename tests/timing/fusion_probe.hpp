@@ -131,12 +131,12 @@ inline void fusionScenario(Marks& marks, int repeats) {
   fact("imu.still", "samples", (long long)added);
   fact("imu.still", "bias_raw", std::abs((long long)still->gyro().bias()[0].raw()));
 
-  // the frame loop's spans: captured 4 ms before the newest sample, displayed a frame later, the previous capture
-  // a frame before
+  // the frame loop's spans: the drain after a capture brings the samples up to it, so the newest sample is at most
+  // a sample period older (here 3 ms); displayed a frame later, the previous capture a frame before
   constexpr uint64_t kFrameNs = 16666667;
   long long turn = 0;
   int ok = 0;
-  const uint64_t capture = moving->newestNs() - 4000000;
+  const uint64_t capture = moving->newestNs() + 3000000;
   marks.section("fusion.frame:fusion_frame",
                 [&] { ok = moving->predict(capture, capture + kFrameNs, capture - kFrameNs, turn); });
   fact("fusion.frame", "motions_ok", ok);
