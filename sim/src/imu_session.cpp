@@ -30,14 +30,41 @@ ImuTriadErrors drawErrors(Rng& rng, double biasSigma, double scaleSigma, double 
 
 }  // namespace
 
-ImuTrajectory headImuTrajectory(const Trajectory& head) {
-  return [&head](double tS) {
+ImuMount imuMount(const ImuSpec& spec) {
+  ImuMount m;
+  if (!spec.cameraFromImuYprDeg.isZero(0.0)) m.cameraFromImu = rotationFromYpr(spec.cameraFromImuYprDeg);
+  m.leverArmMm = spec.leverArmMm;
+  return m;
+}
+
+namespace {
+
+/// Body-frame angular acceleration of the head, rad/s^2 (central difference of the body rate).
+Eigen::Vector3d angularAccelerationBody(const Trajectory& head, double tS) {
+  constexpr double kStepS = 1e-3;
+  return (head.angularVelocityBody(tS + kStepS) - head.angularVelocityBody(tS - kStepS)) / (2.0 * kStepS);
+}
+
+/// Acceleration of a point fixed at r (mm, body frame) relative to the body origin, in the body frame, mm/s^2.
+Eigen::Vector3d leverArmAcceleration(const Trajectory& head, double tS, const Eigen::Vector3d& rMm) {
+  const Eigen::Vector3d w = head.angularVelocityBody(tS);
+  return angularAccelerationBody(head, tS).cross(rMm) + w.cross(w.cross(rMm));
+}
+
+}  // namespace
+
+ImuTrajectory headImuTrajectory(const Trajectory& head, const ImuMount& mount) {
+  return [&head, mount](double tS) {
     const Eigen::Matrix3d c = zUpFromScenario();
     const Eigen::Matrix3d worldFromHead = head.at(tS).R;
     ImuTruth truth;
     truth.orientationWorldFromSensor = Eigen::Quaterniond(c * worldFromHead).normalized();
     truth.angularVelocityWorldRadPerS = c * worldFromHead * head.angularVelocityBody(tS);
     truth.linearAccelerationWorldMps2 = c * head.accelerationParent(tS) * 1e-3;  // mm/s^2 -> m/s^2
+    if (mount.aligned()) return truth;
+    truth.orientationWorldFromSensor = Eigen::Quaterniond(c * worldFromHead * mount.cameraFromImu).normalized();
+    const Eigen::Vector3d armMmps2 = leverArmAcceleration(head, tS, mount.leverArmMm);
+    truth.linearAccelerationWorldMps2 = c * (head.accelerationParent(tS) + worldFromHead * armMmps2) * 1e-3;
     return truth;
   };
 }

@@ -191,6 +191,22 @@ void readDisplay(Reader r, DisplaySpec& d) {
   d.cameraTiltDownDeg = r.num("camera_tilt_down_deg", d.cameraTiltDownDeg);
 }
 
+void readImu(Reader r, ImuSpec& imu) {
+  imu.rateHz = r.num("rate_hz", imu.rateHz);
+  imu.gyroNoiseDps = r.num("gyro_noise_dps", imu.gyroNoiseDps);
+  imu.accelNoiseMps2 = r.num("accel_noise_mps2", imu.accelNoiseMps2);
+  imu.cameraFromImuYprDeg = r.vec<3>("camera_from_imu_ypr_deg", imu.cameraFromImuYprDeg);
+  imu.leverArmMm = r.vec<3>("lever_arm_mm", imu.leverArmMm);
+  imu.timingJitterUs = r.num("timing_jitter_us", imu.timingJitterUs);
+  imu.linkDelayUs = r.num("link_delay_us", imu.linkDelayUs);
+  if (imu.timingJitterUs < 0.0 || imu.linkDelayUs < 0.0)
+    r.fail(r.path("link_delay_us"), "link_delay_us and timing_jitter_us must be >= 0");
+  Reader fw = r.child("firmware");
+  imu.firmware.cameraFromImuYprDeg = fw.vec<3>("camera_from_imu_ypr_deg", imu.cameraFromImuYprDeg);
+  imu.firmware.linkDelayUs = fw.num("link_delay_us", imu.linkDelayUs);
+  if (imu.firmware.linkDelayUs < 0.0) fw.fail(fw.path("link_delay_us"), "must be >= 0");
+}
+
 void readPatterns(Reader r, Scenario& s) {
   r.each("patterns", [&](Reader p) {
     TargetPattern tp;
@@ -220,10 +236,7 @@ bool scenarioFromJson(const JsonValue& root, Scenario& s, std::string& error) {
   readCamera(r.child("camera"), s.camera);
   readRender(r.child("render"), s.render);
   readDisplay(r.child("display"), s.display);
-  Reader imu = r.child("imu");
-  s.imu.rateHz = imu.num("rate_hz", s.imu.rateHz);
-  s.imu.gyroNoiseDps = imu.num("gyro_noise_dps", s.imu.gyroNoiseDps);
-  s.imu.accelNoiseMps2 = imu.num("accel_noise_mps2", s.imu.accelNoiseMps2);
+  readImu(r.child("imu"), s.imu);
   Reader ccc = r.child("ccc");
   s.ccc.innerRadiusMm = ccc.num("inner_radius_mm", s.ccc.innerRadiusMm);
   s.ccc.outerRadiusMm = ccc.num("outer_radius_mm", s.ccc.outerRadiusMm);

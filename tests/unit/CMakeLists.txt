@@ -47,6 +47,12 @@ arreg_add_gtest(fusion_test LABEL unit SOURCES fusion_test.cpp LIBS arreg_fusion
 if(TARGET arreg_session)
   arreg_add_gtest(registration_test LABEL unit SOURCES registration_test.cpp LIBS arreg_session)
   target_compile_options(registration_test PRIVATE -fno-sanitize=vptr)
+  # The simulated IMU's mounting and link, and the firmware configuration made from them.
+  arreg_add_gtest(imu_mount_test LABEL unit SOURCES imu_mount_test.cpp LIBS arreg_session)
+  target_compile_options(imu_mount_test PRIVATE -fno-sanitize=vptr)
+endif()
+if(TARGET arreg_calibrate)
+  arreg_add_gtest(calibrate_imu_test LABEL unit SOURCES calibrate_imu_test.cpp LIBS arreg_calibrate)
 endif()
 
 # Zero allocations on the frame path: malloc/calloc/realloc wrapped by the linker, operator new replaced.

@@ -72,6 +72,17 @@ void buildTarget(const sim::Scenario& s, TargetModel& t) {
     for (const auto& f : o.fiducialsMm) (void)t.fiducialsMm.push_back({toQ32(f.x()), toQ32(f.y())});
 }
 
+/// The IMU mounting and link delay the firmware is configured with (the scenario's `imu.firmware`).
+void configureImu(const sim::ImuFirmwareSpec& fw, app::FrameLoopConfig& c) {
+  c.gyro.cameraFromImu = fusion::identity3<Q32>();
+  if (!fw.cameraFromImuYprDeg.isZero(0.0)) {
+    const Eigen::Matrix3d r = sim::rotationFromYpr(fw.cameraFromImuYprDeg);
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t j = 0; j < 3; ++j) c.gyro.cameraFromImu[i][j] = toQ32(r(int(i), int(j)));
+  }
+  c.imuLinkDelayNs = uint64_t(std::llround(fw.linkDelayUs * 1e3));
+}
+
 }  // namespace
 
 bool buildFirmwareSetup(const sim::Scenario& s, FirmwareSetup& out, std::string& error) {
@@ -112,6 +123,7 @@ bool buildFirmwareSetup(const sim::Scenario& s, FirmwareSetup& out, std::string&
   }
   c.stereo = st.value();
   c.displayLatencyNs = uint64_t(std::llround(s.display.latencyFrames * 1e9 / s.frameRateHz));
+  configureImu(s.imu.firmware, c);
   return true;
 }
 

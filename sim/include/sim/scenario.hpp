@@ -53,10 +53,25 @@ struct DisplaySpec {
   double latencyFrames = 1.0;  ///< display time = capture time + latencyFrames frame periods
 };
 
+/// What the firmware is told about the IMU's mounting and link (its configuration), which may differ from the truth.
+struct ImuFirmwareSpec {
+  Eigen::Vector3d cameraFromImuYprDeg = Eigen::Vector3d::Zero();  ///< FrameLoopConfig::gyro.cameraFromImu
+  double linkDelayUs = 0.0;                                       ///< FrameLoopConfig::imuLinkDelayNs / 1000
+};
+
 struct ImuSpec {
   double rateHz = 200.0;
   double gyroNoiseDps = 0.05;    ///< white noise per sample, deg/s
   double accelNoiseMps2 = 0.02;  ///< white noise per sample, m/s^2
+  /// The IMU's mounting: its sensor frame S in the camera frame, camera_R_imu = rotationFromYpr(this); the
+  /// simulated rate and specific force are expressed in S.
+  Eigen::Vector3d cameraFromImuYprDeg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d leverArmMm = Eigen::Vector3d::Zero();  ///< the IMU's origin in the camera frame, mm
+  /// Extra transfer time of each message beyond linkDelayUs, us: |N(0, sigma)| per message (a message never
+  /// arrives faster than the link allows), deterministic from the seed; the line stays first in, first out.
+  double timingJitterUs = 0.0;
+  double linkDelayUs = 0.0;  ///< fastest transfer from the sample instant to the driver, us
+  ImuFirmwareSpec firmware;  ///< defaults to the true mounting and link delay
 };
 
 struct RenderSpec {

@@ -44,7 +44,7 @@ struct ImuStreams {
 
 ImuStreams makeImu(const arreg::sim::Scenario& sc) {
   using namespace arreg::sim;
-  ImuModel model(mtiConfig(sc.imu, sc.seed + 17), headImuTrajectory(sc.head));
+  ImuModel model(mtiConfig(sc.imu, sc.seed + 17), headImuTrajectory(sc.head, imuMount(sc.imu)));
   Rng garbage(sc.seed + 23);
   ImuStreams s;
   while (model.config().startTimeS + double(s.packets) / model.config().outputRateHz < sc.durationS) {
