@@ -7,6 +7,7 @@ add_library(arreg_session STATIC
   src/gif_writer.cpp
   src/outputs.cpp
   src/report.cpp
+  src/recording.cpp
   src/session_runner.cpp)
 target_include_directories(arreg_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # hal/sim and firmware/ are built without RTTI; UBSan's vptr check (sanitizer builds) would need their typeinfo.

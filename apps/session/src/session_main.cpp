@@ -18,8 +18,10 @@ namespace {
 void usage() {
   std::fprintf(stderr,
                "usage: arreg-session [--scenario FILE.json] [--out DIR] [--duration S] [--threads N] [--no-gif]\n"
-               "                     [--no-images] [--no-filter] [--no-tracking] [--no-seeds]\n"
-               "  defaults: --scenario " ARREG_DEFAULT_SCENARIO " --out out/session --threads 2\n");
+               "                     [--no-images] [--no-filter] [--no-tracking] [--no-seeds] [--record FILE.jsonl]\n"
+               "  defaults: --scenario " ARREG_DEFAULT_SCENARIO
+               " --out out/session --threads 2\n"
+               "  --record: the camera-IMU calibration recording for arreg calibrate-imu (docs/imu_calibration.md)\n");
 }
 
 }  // namespace
@@ -45,6 +47,7 @@ int main(int argc, char** argv) {
     else if (a == "--no-filter") opt.poseFilter = false;
     else if (a == "--no-tracking") opt.roiTracking = false;
     else if (a == "--no-seeds") opt.roiSeeds = false;
+    else if (a == "--record" && more) opt.recordPath = argv[++i];
     else {
       usage();
       return 2;

@@ -9,6 +9,7 @@
 #include "hal/sim/sim_platform.hpp"
 #include "session/firmware_setup.hpp"
 #include "session/outputs.hpp"
+#include "session/recording.hpp"
 #include "session/registration.hpp"
 #include "sim/imu_stream.hpp"
 #include "sim/render_pool.hpp"
@@ -223,6 +224,8 @@ bool runSession(const sim::Scenario& scenario, const SessionOptions& options, Se
   }
   OutputWriter out(options, world, *setup);
   if (!out.open(error)) return false;
+  RecordingWriter recording;
+  if (!options.recordPath.empty() && !recording.open(options.recordPath, setup->loop, error)) return false;
   result.frames.clear();
   VisionTrack visionTrack;
   for (;;) {
@@ -234,12 +237,14 @@ bool runSession(const sim::Scenario& scenario, const SessionOptions& options, Se
       error = "frame loop step failed";
       return false;
     }
+    recording.step(loop);
     const app::FrameRecord& r = loop.last();
     const sim::FrameTruth truth = world.truthAt(double(r.captureNs) * 1e-9, double(r.displayNs) * 1e-9);
     result.frames.push_back(score(r, world, *setup, truth, visionTrack));
     if (!out.frame(r, result.frames.back(), truth, error)) return false;
   }
   loop.shutdown();
+  if (!recording.close(error)) return false;
   result.stats = summarise(result.frames);
   const hal::sim::SimDevices dev = hal::sim::simDevices();
   result.stats.ledChanges = uint32_t(dev.statusLed.historySize());

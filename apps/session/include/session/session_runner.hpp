@@ -25,6 +25,7 @@ struct SessionOptions {
   bool roiTracking = true;          ///< false: FrameLoopConfig::roiTracking off, every frame searched in full
   bool roiSeeds = true;             ///< false: FrameLoopConfig::roiSeeds off, tracked frames searched in windows
   int fullSearchPeriodFrames = -1;  ///< FrameLoopConfig::fullSearchPeriodFrames; -1 keeps the firmware default
+  std::string recordPath;           ///< non-empty: write the calibration recording here (session/recording.hpp)
   /// Called on the loop's thread right before and after each FrameLoop::step() (allocation counting in tests).
   std::function<void()> beforeStep;
   std::function<void()> afterStep;
