@@ -45,6 +45,13 @@ if(TARGET arreg_session)
                              ARREG_SHORT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json")
   add_test(NAME session.roi_tracking COMMAND roi_tracking_test)
   set_tests_properties(session.roi_tracking PROPERTIES LABELS golden TIMEOUT 600)
+  # arreg calibrate-imu on a recorded simulated session with a known mounting and link delay (about 10 s).
+  if(TARGET arreg_calibrate)
+    arreg_add_gtest(imu_calibration_test LABEL golden SOURCES imu_calibration_test.cpp LIBS arreg_session arreg_calibrate)
+    target_compile_options(imu_calibration_test PRIVATE -fno-sanitize=vptr)  # hal/sim, firmware/: no RTTI
+    target_compile_definitions(imu_calibration_test PRIVATE
+                               ARREG_IMU_CALIBRATION_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/imu_calibration.json")
+  endif()
 endif()
 # Golden tests on rendered frames: need sim/ (ARREG_BUILD_SIM).
 if(TARGET arreg_sim)

@@ -3,6 +3,7 @@
 //
 //   arreg detect --camera CAMERA.json --target TARGET.json [--debug DIR] FRAME...
 //   arreg poses --camera CAMERA.json --target TARGET.json FRAME...
+//   arreg calibrate-imu [options] RECORDING.jsonl   (host builds with sim/: cli/calibrate_imu_command.hpp)
 //
 // `poses` prints the board program's pose line (app/pose_line.hpp) per frame, the host reference for arreg-fw.
 // One JSON line per frame on stdout (cli/detection_json.hpp); messages on stderr, each naming the file. A bad frame
@@ -14,6 +15,9 @@
 #include <cstring>
 
 #include "app/pose_line.hpp"
+#ifdef ARREG_CALIBRATE_IMU
+#include "cli/calibrate_imu_command.hpp"
+#endif
 #include "cli/debug_panels.hpp"
 #include "cli/detect_pipeline.hpp"
 #include "cli/detect_pipeline_impl.hpp"
@@ -35,6 +39,7 @@ constexpr int kExitUsage = 2;
 constexpr const char kUsage[] =
     "usage: arreg detect --camera CAMERA.json --target TARGET.json [--debug DIR] FRAME...\n"
     "       arreg poses --camera CAMERA.json --target TARGET.json FRAME...\n"
+    "       arreg calibrate-imu [options] RECORDING.jsonl   (arreg calibrate-imu --help)\n"
     "       arreg --help | --version\n"
     "\n"
     "Detects Concentric Contrasting Circle fiducials in each FRAME (8-bit PGM P5 or PNG) and prints one JSON line\n"
@@ -320,6 +325,9 @@ int runMain(int argc, char** argv) {
     std::printf("arreg %s\n", ARREG_VERSION);
     return kExitOk;
   }
+#ifdef ARREG_CALIBRATE_IMU
+  if (std::strcmp(command, "calibrate-imu") == 0) return calibrateImuCommand(argc - 2, argv + 2);
+#endif
   const bool poses = std::strcmp(command, "poses") == 0;
   if (std::strcmp(command, "detect") != 0 && !poses) {
     std::fprintf(stderr, "arreg: unknown command '%s' (try arreg --help)\n", command);
