@@ -39,7 +39,9 @@ constexpr int kExitUsage = 2;
 constexpr const char kUsage[] =
     "usage: arreg detect --camera CAMERA.json --target TARGET.json [--debug DIR] FRAME...\n"
     "       arreg poses --camera CAMERA.json --target TARGET.json FRAME...\n"
+#ifdef ARREG_CALIBRATE_IMU
     "       arreg calibrate-imu [options] RECORDING.jsonl   (arreg calibrate-imu --help)\n"
+#endif
     "       arreg --help | --version\n"
     "\n"
     "Detects Concentric Contrasting Circle fiducials in each FRAME (8-bit PGM P5 or PNG) and prints one JSON line\n"
