@@ -278,11 +278,13 @@ TEST_F(TimingBudget, FusionBudgetsFitTheirShareOfTheFramePeriod) {
 }
 
 /// One IMU sample (parser, clock, GyroPredictor::add) moving and still (bias learning), on a full history; a
-/// frame's prediction (1 + kMaxDrawnTargets motion() calls) over the frame loop's spans and over the longest span
+/// frame's prediction (1 + kMaxDrawnTargets motion() calls, kMaxPatterns tracks carried by one more) over the
+/// frame loop's spans and over the longest span
 /// the predictor accepts; a burst of kMaxImuSamplesPerRead samples in one drain followed by that prediction.
 TEST_F(TimingBudget, FusionPerSampleFrameAndBurst) {
   const ProbeRun run = measure("fusion");
-  const long history = long(limits::kGyroHistory), calls = 1 + long(limits::kMaxDrawnTargets);
+  const long history = long(limits::kGyroHistory);
+  const long calls = 2 + long(limits::kMaxDrawnTargets) + long(limits::kMaxPatterns);
   for (const char* f : {"imu.moving", "imu.still"}) EXPECT_EQ(run.fact(f, "samples"), 1) << f;
   EXPECT_EQ(run.fact("imu.moving", "gyro_samples"), history) << "onto a full history";
   EXPECT_GT(run.fact("imu.still", "bias_raw"), 0) << "the still sample moved the bias";

@@ -2,12 +2,14 @@
 /// The timing probe's inertial path (scenario "fusion"): the firmware's Xbus parser, ImuClock and
 /// GyroPredictor<Q32> called as the frame loop calls them (firmware/app/src/frame_loop.cpp: drainImu feeds each
 /// read to the parser and every decoded sample through the clock to GyroPredictor::add; predict asks one motion()
-/// to display time a frame and one motion() per drawn target for its travel). Sections:
+/// to display time a frame and one motion() per drawn target for its travel, and carryTracks carries every
+/// pattern's fusion::InertialTrack from the previous capture). Sections:
 /// - "imu.moving:imu_sample", "imu.still:imu_sample": one MTData2 message fed, decoded, timed and added, onto a full
 ///   history of a turning head, and onto a still head whose bias is being learned (the costlier add);
 /// - "fusion.frame:fusion_frame": the frame loop's spans (capture -> display one frame ahead, and the previous
-///   capture -> capture for each of kMaxDrawnTargets targets) on a full, turning history;
-/// - "fusion.worst:fusion_frame": the same 1 + kMaxDrawnTargets calls, each over the longest span the predictor
+///   capture -> capture for each of kMaxDrawnTargets targets, kMaxPatterns tracks carried) on a full, turning
+///   history;
+/// - "fusion.worst:fusion_frame": the same calls, every one over the longest span the predictor
 ///   accepts (from its oldest sample to maxExtrapolationNs past the newest: every stretch of the ring);
 /// - "fusion.burst:imu_burst": one drain of kMaxImuSamplesPerRead messages (the most one drain hands the gyro), in
 ///   kImuReadChunkBytes reads, onto a full history, then the worst frame's prediction.
@@ -24,6 +26,7 @@
 #include "core/static_vector.hpp"
 #include "fusion/gyro_predictor.hpp"
 #include "fusion/imu_clock.hpp"
+#include "fusion/inertial_track.hpp"
 #include "imu/imu_parser.hpp"
 #include "probe_rig.hpp"
 #include "sim/xbus_encoder.hpp"
@@ -77,16 +80,32 @@ class FusionRig {
     return samples_.size();
   }
 
-  /// A frame's prediction: one motion() capture -> display, one previous capture -> capture per drawn target.
-  /// Returns the calls that gave a rotation; the rotations' largest off-diagonal raw value goes to `turn`.
-  int predict(uint64_t captureNs, uint64_t displayNs, uint64_t previousNs, long long& turn) const {
+  /// The spans of a frame's motion() calls: capture -> display, previous capture -> capture (each drawn target's
+  /// travel), and the tracks' carry.
+  struct Spans {
+    uint64_t displayFrom, displayTo, travelFrom, travelTo, carryFrom, carryTo;
+  };
+  /// A frame's prediction: one motion() to display, one per drawn target for its travel, and every pattern's
+  /// inertial track carried by one more. Returns the calls that gave a rotation (and the carries that held); the
+  /// rotations' largest off-diagonal raw value goes to `turn`.
+  int predict(const Spans& sp, long long& turn) {
     int ok = 0;
     fusion::Mat3<Q32> m;
-    ok += gyro_.motion(captureNs, displayNs, m) == fusion::GyroGap::kNone ? 1 : 0;
+    ok += gyro_.motion(sp.displayFrom, sp.displayTo, m) == fusion::GyroGap::kNone ? 1 : 0;
     turn = std::max<long long>(turn, std::abs((long long)m[0][1].raw()));
     for (std::size_t i = 0; i < limits::kMaxDrawnTargets; ++i) {
-      ok += gyro_.motion(previousNs, captureNs, m) == fusion::GyroGap::kNone ? 1 : 0;
+      ok += gyro_.motion(sp.travelFrom, sp.travelTo, m) == fusion::GyroGap::kNone ? 1 : 0;
       turn = std::max<long long>(turn, std::abs((long long)m[0][1].raw()));
+    }
+    // every pattern's track carried from the previous capture (dead reckoning and the windows' hints)
+    // (as carryTracks: one motion() for all, every track standing at the same time)
+    const fusion::DeadReckoningParams params;
+    const fusion::GyroGap gap = gyro_.motion(sp.carryFrom, sp.carryTo, m);
+    ok += gap == fusion::GyroGap::kNone ? 1 : 0;
+    for (fusion::InertialTrack& track : tracks_) {
+      track.restart(sp.carryFrom, fusion::identity3<Q32>(), {Q32(), Q32(), Q32::fromInt(550)});
+      ok += track.carry(sp.carryTo, m, gap, params, Q32::fromInt(800)) == fusion::TrackStop::kNone ? 1 : 0;
+      turn = std::max<long long>(turn, std::abs((long long)track.R()[0][1].raw()));
     }
     return ok;
   }
@@ -106,6 +125,7 @@ class FusionRig {
   imu::ImuParser parser_;
   fusion::ImuClock clock_;
   fusion::GyroPredictor<Q32> gyro_;
+  std::array<fusion::InertialTrack, limits::kMaxPatterns> tracks_{};
   StaticVector<imu::ImuSample, limits::kMaxImuSamplesPerRead> samples_;
   uint64_t newestNs_ = 0;
   uint32_t outputFull_ = 0;
@@ -137,13 +157,16 @@ inline void fusionScenario(Marks& marks, int repeats) {
   long long turn = 0;
   int ok = 0;
   const uint64_t capture = moving->newestNs() + 3000000;
-  marks.section("fusion.frame:fusion_frame",
-                [&] { ok = moving->predict(capture, capture + kFrameNs, capture - kFrameNs, turn); });
+  marks.section("fusion.frame:fusion_frame", [&] {
+    ok = moving->predict({capture, capture + kFrameNs, capture - kFrameNs, capture, capture - kFrameNs, capture}, turn);
+  });
   fact("fusion.frame", "motions_ok", ok);
   fact("fusion.frame", "turn_raw", turn);
   const uint64_t oldest = moving->oldestNs(), ahead = moving->newestNs() + fusion::GyroParams<Q32>{}.maxExtrapolationNs;
   turn = 0;
-  marks.section("fusion.worst:fusion_frame", [&] { ok = moving->predict(oldest, ahead, oldest, turn); });
+  marks.section("fusion.worst:fusion_frame", [&] {
+    ok = moving->predict({oldest, ahead, oldest, ahead, oldest, ahead}, turn);
+  });
   fact("fusion.worst", "motions_ok", ok);
   fact("fusion.worst", "turn_raw", turn);
   fact("fusion.worst", "gyro_samples", (long long)moving->gyro().samples());
@@ -152,8 +175,8 @@ inline void fusionScenario(Marks& marks, int repeats) {
   turn = 0;
   marks.section("fusion.burst:imu_burst", [&] {
     added = moving->drain(limits::kMaxImuSamplesPerRead);
-    ok = moving->predict(moving->oldestNs(), moving->newestNs() + fusion::GyroParams<Q32>{}.maxExtrapolationNs,
-                         moving->oldestNs(), turn);
+    const uint64_t from = moving->oldestNs(), to = moving->newestNs() + fusion::GyroParams<Q32>{}.maxExtrapolationNs;
+    ok = moving->predict({from, to, from, to, from, to}, turn);
   });
   fact("fusion.burst", "samples", (long long)added);
   fact("fusion.burst", "output_full", moving->outputFull());

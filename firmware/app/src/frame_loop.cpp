@@ -418,10 +418,20 @@ void FrameLoop::predictTravel(DrawnTarget& d) {
 
 void FrameLoop::carryTracks() {
   if (!config_.inertialPrediction) return;
+  // every active track stands at the last capture (carried to it or restarted there): one motion serves them all
+  fusion::Mat3<Q32> M;
+  fusion::GyroGap gap = fusion::GyroGap::kNone;
+  uint64_t fromNs = 0;
+  bool asked = false;
   for (std::size_t p = 0; p < config_.target->patterns.size(); ++p) {
     fusion::InertialTrack& tr = inertial_[p];
     if (!tr.active()) continue;
-    const fusion::TrackStop stop = tr.carry(record_.captureNs, gyro_, config_.deadReckoning, config_.camera.fx);
+    if (!asked || tr.poseNs() != fromNs) {
+      fromNs = tr.poseNs();
+      gap = gyro_.motion(fromNs, record_.captureNs, M);
+      asked = true;
+    }
+    const fusion::TrackStop stop = tr.carry(record_.captureNs, M, gap, config_.deadReckoning, config_.camera.fx);
     if (stop != fusion::TrackStop::kNone) {
       ++record_.trackStops[std::size_t(stop)];
       continue;

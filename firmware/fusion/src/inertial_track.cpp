@@ -64,7 +64,14 @@ TrackStop InertialTrack::carry(uint64_t ns, const GyroPredictor<Q32>& gyro, cons
                                Q32 cameraFocalPx) {
   if (!active_ || ns <= poseNs_) return TrackStop::kNone;
   Mat3<Q32> M;
-  if (gyro.motion(poseNs_, ns, M) != GyroGap::kNone) {
+  const GyroGap gap = gyro.motion(poseNs_, ns, M);
+  return carry(ns, M, gap, params, cameraFocalPx);
+}
+
+TrackStop InertialTrack::carry(uint64_t ns, const Mat3<Q32>& M, GyroGap gap, const DeadReckoningParams& params,
+                               Q32 cameraFocalPx) {
+  if (!active_ || ns <= poseNs_) return TrackStop::kNone;
+  if (gap != GyroGap::kNone) {
     active_ = false;
     return TrackStop::kGyroGap;
   }

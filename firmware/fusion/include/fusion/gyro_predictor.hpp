@@ -105,6 +105,8 @@ class GyroPredictor {
   /// i-th sample, 0 the oldest.
   const Sample& at(std::size_t i) const { return ring_[(head_ + kCapacity - count_ + i) % kCapacity]; }
   Vec3<S> rateAt(uint64_t tNs) const;
+  /// The index of the first sample at or after tNs (count_ when none is).
+  std::size_t firstAtOrAfter(uint64_t tNs) const;
   bool still(uint64_t t0Ns) const;
   /// Sample periods the extrapolation's slope is taken over: one. A longer baseline is quieter but lags the rate's
   /// change, which costs more in the reversals of a shake (fast_turns: 100 deg/s p95 2.3 px at one period, 3.3 at

@@ -99,9 +99,19 @@ bool GyroPredictor<S>::still(uint64_t t0Ns) const {
 /// The bias-corrected rate at tNs (>= the oldest sample): interpolated between the samples around it, or
 /// extrapolated along the newest two.
 template <typename S>
+std::size_t GyroPredictor<S>::firstAtOrAfter(uint64_t tNs) const {
+  std::size_t lo = 0, hi = count_;  // the samples are in time order: bisect
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (at(mid).tNs < tNs) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
+template <typename S>
 Vec3<S> GyroPredictor<S>::rateAt(uint64_t tNs) const {
-  std::size_t i = 1;
-  while (i + 1 < count_ && at(i).tNs < tNs) ++i;
+  const std::size_t i = std::min(std::max<std::size_t>(firstAtOrAfter(tNs), 1), count_ - 1);
   // past the newest sample: the slope over the last kSlopeSamples stretches, a noise the single last difference
   // would amplify by the horizon over one sample period
   const bool ahead = tNs > at(count_ - 1).tNs;
@@ -123,11 +133,12 @@ GyroGap GyroPredictor<S>::motion(uint64_t t0Ns, uint64_t t1Ns, Mat3<S>& M) const
   detail::Quat<S> q;
   uint64_t a = t0Ns;
   Vec3<S> rateA = rateAt(a);
-  // stretches end at every sample time inside (t0, t1) and at t1: the rate is linear inside each
-  for (std::size_t i = 0; i <= count_ && a < t1Ns; ++i) {
-    const uint64_t b = i < count_ && at(i).tNs < t1Ns ? at(i).tNs : t1Ns;
-    if (b <= a) continue;
-    const Vec3<S> rateB = rateAt(b);
+  // stretches end at every sample time inside (t0, t1), where the rate is the sample's, and at t1: the rate is
+  // linear inside each
+  for (std::size_t i = firstAtOrAfter(t0Ns + 1); i <= count_ && a < t1Ns; ++i) {
+    const bool atSample = i < count_ && at(i).tNs < t1Ns;
+    const uint64_t b = atSample ? at(i).tNs : t1Ns;
+    const Vec3<S> rateB = atSample ? detail::sub(at(i).rate, bias_) : rateAt(b);
     const Vec3<S> theta = detail::scaled(detail::add(rateA, rateB), detail::seconds<S>(int64_t(b - a)) / S(2));
     q = detail::turned(q, theta);
     a = b;

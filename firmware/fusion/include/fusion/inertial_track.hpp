@@ -17,7 +17,7 @@
 /// for the tracking windows (re-acquisition) while the bound in camera pixels is within holdBoundPx and the time
 /// since the vision pose within maxNs.
 ///
-/// Q32 throughout; no allocation; carry() is one motion() and two matrix products, a frame-loop call.
+/// Q32 throughout; no allocation; carry() is one motion() and four matrix products, a frame-loop call.
 #include <cstdint>
 
 #include "core/fixed.hpp"
@@ -46,6 +46,11 @@ class InertialTrack {
   /// Carries the pose to `ns` by the gyro. A gyro that cannot say, a span past maxNs or a bound past holdBoundPx
   /// (at `cameraFocalPx`) stops the track and says why; kNone when it holds.
   TrackStop carry(uint64_t ns, const GyroPredictor<Q32>& gyro, const DeadReckoningParams& params, Q32 cameraFocalPx);
+  /// The same with the gyro's motion from poseNs() to `ns` already known (the frame loop asks it once for every
+  /// track: they all stand at the last capture); `gap` is what motion() returned.
+  TrackStop carry(uint64_t ns, const Mat3<Q32>& M, GyroGap gap, const DeadReckoningParams& params, Q32 cameraFocalPx);
+  /// The time the pose stands at.
+  uint64_t poseNs() const { return poseNs_; }
 
   bool active() const { return active_; }
   /// Carried since the vision pose: the pose is dead-reckoned.
