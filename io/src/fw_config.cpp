@@ -88,6 +88,35 @@ class FwReader {
     return Status<ConfigError>::ok();
   }
 
+  /// An optional boolean.
+  Status<ConfigError> boolean(Index obj, const KeyPath& p, const char* key, bool& out) {
+    Index i = kNone;
+    if (auto s = r_.member(obj, p, key, JsonType::kBool, false, i); !s) return s;
+    if (i != kNone) out = r_.doc().at(i).boolean;
+    return Status<ConfigError>::ok();
+  }
+
+  /// An optional number that must not be negative.
+  Status<ConfigError> nonNegative(Index obj, const KeyPath& p, const char* key, Q32& out) {
+    if (auto s = r_.number(obj, p, key, false, out); !s) return s;
+    if (out.raw() < 0)
+      return r_.failWithValue(ConfigError::kInvalidValue, r_.doc().find(obj, key), KeyPath(p, key),
+                              "must not be negative");
+    return Status<ConfigError>::ok();
+  }
+
+  /// An optional 3 x 3 matrix, rows of numbers.
+  Status<ConfigError> mat3(Index obj, const KeyPath& p, const char* key, std::array<std::array<Q32, 3>, 3>& out) {
+    const Index i = r_.doc().find(obj, key);
+    if (i == kNone) return Status<ConfigError>::ok();
+    const KeyPath mp(p, key);
+    if (auto s = r_.expectType(i, JsonType::kArray, mp); !s) return s;
+    if (r_.doc().at(i).count != 3) return r_.failWithValue(ConfigError::kInvalidValue, i, mp, "expected 3 rows");
+    for (uint32_t k = 0; k < 3; ++k)
+      if (auto s = vec3(r_.doc().element(i, k), KeyPath(mp, k), out[k]); !s) return s;
+    return Status<ConfigError>::ok();
+  }
+
   Reader& r() { return r_; }
 
  private:
@@ -183,6 +212,59 @@ Status<ConfigError> readDisplay(FwReader& f, DisplaySpec& d) {
   return f.integerAs(obj, p, "eye_height", 1, limits::kMaxDisplayHeight, d.eyeHeight);
 }
 
+/// A rotation's rows must be unit vectors at right angles (within 1e-3: six printed decimals).
+Status<ConfigError> checkRotation(FwReader& f, const std::array<std::array<Q32, 3>, 3>& m) {
+  const Q32 tolerance = Q32::fromRatio(1, 1000);
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j) {
+      const Q32 dot = m[i][0] * m[j][0] + m[i][1] * m[j][1] + m[i][2] * m[j][2];
+      const Q32 off = dot - (i == j ? Q32::fromInt(1) : Q32());
+      if (off > tolerance || off < -tolerance)
+        return f.r().failWithValue(ConfigError::kInvalidValue, f.r().doc().find(0, "camera_from_imu"),
+                                   KeyPath(KeyPath(), "camera_from_imu"), "not a rotation (rows must be orthonormal)");
+    }
+  return Status<ConfigError>::ok();
+}
+
+Status<ConfigError> readDeadReckoning(FwReader& f, Index fusion, const KeyPath& fp, FusionSpec& fs) {
+  Index obj = kNone;
+  if (auto s = f.object(fusion, fp, "dead_reckoning", obj); !s || obj == kNone) return s;
+  const KeyPath p(fp, "dead_reckoning");
+  if (auto s = f.nonNegative(obj, p, "draw_bound_px", fs.drawBoundPx); !s) return s;
+  if (auto s = f.nonNegative(obj, p, "hold_bound_px", fs.holdBoundPx); !s) return s;
+  Q32 maxS = Q32(int(fs.maxDeadReckoningMs)) / Q32::fromInt(1000);
+  if (auto s = f.nonNegative(obj, p, "max_s", maxS); !s) return s;
+  if (maxS > Q32::fromInt(60))
+    return f.r().failWithValue(ConfigError::kInvalidValue, f.r().doc().find(obj, "max_s"), KeyPath(p, "max_s"),
+                               "must be between 0 and 60");
+  fs.maxDeadReckoningMs = uint32_t((maxS * Q32::fromInt(1000)).floorToInt());
+  if (const Index i = f.r().doc().find(obj, "pivot_mm"); i != kNone)
+    if (auto s = f.vec3(i, KeyPath(p, "pivot_mm"), fs.pivotMm); !s) return s;
+  if (auto s = f.nonNegative(obj, p, "pivot_error_mm", fs.pivotErrorMm); !s) return s;
+  if (auto s = f.nonNegative(obj, p, "bias_dps", fs.biasDps); !s) return s;
+  return f.nonNegative(obj, p, "scale", fs.scale);
+}
+
+Status<ConfigError> readFusion(FwReader& f, FusionSpec& fs) {
+  const KeyPath root, p(root, "fusion");
+  if (auto s = f.mat3(0, root, "camera_from_imu", fs.cameraFromImu); !s) return s;
+  if (f.r().doc().find(0, "camera_from_imu") != kNone)
+    if (auto s = checkRotation(f, fs.cameraFromImu); !s) return s;
+  if (auto s = f.integerAs(0, root, "imu_link_delay_us", 0, 1000000, fs.imuLinkDelayUs); !s) return s;
+  Index obj = kNone;
+  if (auto s = f.object(0, root, "fusion", obj); !s || obj == kNone) return s;
+  if (auto s = f.boolean(obj, p, "inertial_prediction", fs.inertialPrediction); !s) return s;
+  if (auto s = f.boolean(obj, p, "inertial_windows", fs.inertialWindows); !s) return s;
+  if (f.r().doc().find(obj, "display_latency_ms") != kNone) {
+    if (auto s = f.nonNegative(obj, p, "display_latency_ms", fs.displayLatencyMs); !s) return s;
+    if (fs.displayLatencyMs > Q32::fromInt(100))
+      return f.r().failWithValue(ConfigError::kInvalidValue, f.r().doc().find(obj, "display_latency_ms"),
+                                 KeyPath(p, "display_latency_ms"), "must be between 0 and 100");
+    fs.haveDisplayLatency = true;
+  }
+  return readDeadReckoning(f, obj, p, fs);
+}
+
 Status<ConfigError> readStereo(FwReader& f, StereoSpec& st) {
   Index obj = kNone;
   const KeyPath root, p(root, "stereo");
@@ -247,6 +329,7 @@ Status<ConfigError> readAll(Reader& r, const char* name, FwConfig& c) {
   if (auto s = f.choice(0, root, "tracking", kTracking, tracking, "expected \"off\", \"seeds\" or \"windows\""); !s)
     return s;
   c.tracking = TrackingChoice(tracking);
+  if (auto s = readFusion(f, c.fusion); !s) return s;
   return f.integerAs(0, root, "retry_period_ms", 0, 600000, c.board.retryPeriodMs);
 }
 

@@ -156,6 +156,61 @@ TEST_F(FwConfigTest, ErrorsNameTheFileOffsetKeyAndProblem) {
       0u);
 }
 
+TEST_F(FwConfigTest, FusionKeysAreReadWithTheirDefaults) {
+  ASSERT_TRUE(parse(std::string(kMinimal) + "}").isOk()) << msg.c_str();
+  EXPECT_EQ(cfg.fusion.cameraFromImu[0][0], Q32::fromInt(1));
+  EXPECT_EQ(cfg.fusion.cameraFromImu[0][1], Q32());
+  EXPECT_EQ(cfg.fusion.imuLinkDelayUs, 0u);
+  EXPECT_TRUE(cfg.fusion.inertialPrediction);
+  EXPECT_TRUE(cfg.fusion.inertialWindows);
+  EXPECT_FALSE(cfg.fusion.haveDisplayLatency);
+  EXPECT_EQ(cfg.fusion.drawBoundPx, Q32::fromInt(20));
+  EXPECT_EQ(cfg.fusion.maxDeadReckoningMs, 2000u);
+  // what `arreg calibrate-imu` writes, at the top level, and the "fusion" object
+  const std::string text = with(R"("camera_from_imu": [[0, -1, 0], [1, 0, 0], [0, 0, 1]], "imu_link_delay_us": 3399,
+      "fusion": {"inertial_prediction": false, "inertial_windows": false, "display_latency_ms": 12.5,
+                 "dead_reckoning": {"draw_bound_px": 8, "hold_bound_px": 30, "max_s": 1.5, "pivot_mm": [0, 90, -80],
+                                    "pivot_error_mm": 5, "bias_dps": 0.25, "scale": 0.01}})");
+  ASSERT_TRUE(parse(text).isOk()) << msg.c_str();
+  const FusionSpec& f = cfg.fusion;
+  EXPECT_EQ(f.cameraFromImu[0][1], Q32::fromInt(-1));
+  EXPECT_EQ(f.cameraFromImu[1][0], Q32::fromInt(1));
+  EXPECT_EQ(f.imuLinkDelayUs, 3399u);
+  EXPECT_FALSE(f.inertialPrediction);
+  EXPECT_FALSE(f.inertialWindows);
+  EXPECT_TRUE(f.haveDisplayLatency);
+  EXPECT_EQ(f.displayLatencyMs, Q32::fromRatio(25, 2));
+  EXPECT_EQ(f.drawBoundPx, Q32::fromInt(8));
+  EXPECT_EQ(f.holdBoundPx, Q32::fromInt(30));
+  EXPECT_EQ(f.maxDeadReckoningMs, 1500u);
+  EXPECT_EQ(f.pivotMm[1], Q32::fromInt(90));
+  EXPECT_EQ(f.pivotMm[2], Q32::fromInt(-80));
+  EXPECT_EQ(f.pivotErrorMm, Q32::fromInt(5));
+  EXPECT_EQ(f.biasDps, Q32::fromRatio(1, 4));
+  EXPECT_EQ(f.scale, Q32::fromRatio(1, 100));
+}
+
+TEST_F(FwConfigTest, FusionErrorsNameTheKey) {
+  EXPECT_NE(error(with(R"("camera_from_imu": [[1, 0, 0], [0, 2, 0], [0, 0, 1]])"), ConfigError::kInvalidValue)
+                .find("camera_from_imu: not a rotation"),
+            std::string::npos);
+  EXPECT_NE(error(with(R"("camera_from_imu": [[1, 0, 0], [0, 1, 0]])"), ConfigError::kInvalidValue)
+                .find("camera_from_imu: expected 3 rows"),
+            std::string::npos);
+  EXPECT_NE(error(with(R"("fusion": {"inertial_prediction": "yes"})"), ConfigError::kWrongType)
+                .find("fusion.inertial_prediction: expected a boolean"),
+            std::string::npos);
+  EXPECT_NE(error(with(R"("fusion": {"display_latency_ms": 250})"), ConfigError::kInvalidValue)
+                .find("fusion.display_latency_ms: must be between 0 and 100"),
+            std::string::npos);
+  EXPECT_NE(error(with(R"("fusion": {"dead_reckoning": {"draw_bound_px": -1}})"), ConfigError::kInvalidValue)
+                .find("fusion.dead_reckoning.draw_bound_px: must not be negative"),
+            std::string::npos);
+  EXPECT_NE(error(with(R"("imu_link_delay_us": 2.5)"), ConfigError::kWrongType)
+                .find("imu_link_delay_us: expected an integer"),
+            std::string::npos);
+}
+
 TEST_F(FwConfigTest, MissingFileIsNamed) {
   test::TempDir dir;
   const std::string path = dir.file("none.json");

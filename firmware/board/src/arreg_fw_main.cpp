@@ -117,6 +117,24 @@ int parseArgs(int argc, char** argv, Options& opt) {
   return kExitUsage;
 }
 
+/// The inertial prediction and dead reckoning from the config (io/fw_config.hpp, "fusion").
+void applyFusion(const files::FusionSpec& f, app::FrameLoopConfig& loop) {
+  loop.gyro.cameraFromImu = f.cameraFromImu;
+  loop.imuLinkDelayNs = uint64_t(f.imuLinkDelayUs) * 1000;
+  loop.inertialPrediction = f.inertialPrediction;
+  loop.inertialWindows = f.inertialWindows;
+  if (f.haveDisplayLatency)
+    loop.displayLatencyNs = uint64_t((f.displayLatencyMs * Q32::fromInt(1000)).floorToInt()) * 1000;
+  fusion::DeadReckoningParams& dr = loop.deadReckoning;
+  dr.drawBoundPx = f.drawBoundPx;
+  dr.holdBoundPx = f.holdBoundPx;
+  dr.maxNs = uint64_t(f.maxDeadReckoningMs) * 1000000;
+  dr.pivotMm = f.pivotMm;
+  dr.pivotErrorMm = f.pivotErrorMm;
+  dr.biasRadPerS = f.biasDps * Q32::fromRatio(314159265, 18000000000);
+  dr.scale = f.scale;
+}
+
 /// The stereo calibration from the config; false (logged) when it does not make a valid display.
 bool buildStereo(const files::FwConfig& c, const char* path, overlay::StereoCalibration& out) {
   overlay::DisplayParams dp;
@@ -170,6 +188,7 @@ int loadConfig(const char* path) {
   loop.roiTracking = c.tracking != io::TrackingChoice::kOff;
   loop.roiSeeds = c.tracking == io::TrackingChoice::kSeeds;
   loop.displayLatencyNs = 1000000000ull / uint64_t(c.board.camera.fps);
+  applyFusion(c.fusion, loop);
   return buildStereo(c, path, loop.stereo) ? kExitOk : kExitUsage;
 }
 
