@@ -29,7 +29,7 @@ endif()
 if(TARGET fused_replay AND CMAKE_CROSSCOMPILING)
   add_test(NAME golden.aarch64_fused_identity
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fused_identity.sh ${ARREG_HOST_BIN_DIR}
-                   ${CMAKE_CURRENT_BINARY_DIR}/fused ${PROJECT_SOURCE_DIR}/sim/scenarios/pc_short.json 120
+                   ${CMAKE_CURRENT_BINARY_DIR}/fused ${PROJECT_SOURCE_DIR}/sim/scenarios/fast_turns.json 130
                    ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:fused_replay>)
   set_tests_properties(golden.aarch64_fused_identity PROPERTIES LABELS golden TIMEOUT 300)
 endif()

@@ -5,8 +5,10 @@
 //   IMU_XBUS      the IMU's Xbus bytes; IMU_ARRIVALS one line per message: time ns it reaches the driver, bytes
 // The replayed link hands the loop, at each capture, every byte that arrived up to that capture, in reads of the
 // size the loop asks for. Output, one line per frame and one per drawn target:
-//   frame <sequence> capture <ns> status <name> targets <n> imu <samples> gaps <prediction gaps since init>
-//   target <i> pattern <index> inertial <0|1> R <9 raw Q32, hex, row-major> t <3 raw Q32, hex>
+//   frame <sequence> capture <ns> status <name> targets <vision poses> drawn <with the dead-reckoned> imu <samples>
+//         gaps <prediction gaps since init>
+//   target <i> pattern <index> source <measured|predicted|dead_reckoning> inertial <0|1> bound <raw Q32, hex>
+//         R <9 raw Q32, hex, row-major> t <3 raw Q32, hex>
 // Firmware and io/ only (no sim/): it builds in every preset. Exit 0 after the last frame, 1 on a bad input.
 #include <cinttypes>
 #include <cstdio>
@@ -118,11 +120,13 @@ bool readInputs(char** argv, ReplayCamera& camera, ReplayImu& imu) {
 }
 
 void printFrame(const app::FrameRecord& r, uint32_t sequence) {
-  std::printf("frame %u capture %" PRIu64 " status %s targets %zu imu %u gaps %u\n", sequence, r.captureNs,
-              app::statusName(r.status), r.targetCount, r.imuSamples, r.predictionGaps);
-  for (std::size_t i = 0; i < r.targetCount; ++i) {
+  std::printf("frame %u capture %" PRIu64 " status %s targets %zu drawn %zu imu %u gaps %u\n", sequence, r.captureNs,
+              app::statusName(r.status), r.targetCount, r.drawnCount(), r.imuSamples, r.predictionGaps);
+  for (std::size_t i = 0; i < r.drawnCount(); ++i) {
     const app::DrawnTarget& d = r.targets[i];
-    std::printf("target %zu pattern %u inertial %d R", i, unsigned(d.measured.patternIndex), d.inertial ? 1 : 0);
+    std::printf("target %zu pattern %u source %s inertial %d bound %016" PRIx64 " R", i,
+                unsigned(d.measured.patternIndex), app::sourceName(d.source), d.inertial ? 1 : 0,
+                uint64_t(d.boundPx.raw()));
     for (const auto& row : d.drawn.R)
       for (const Q32& v : row) std::printf(" %016" PRIx64, uint64_t(v.raw()));
     std::printf(" t");

@@ -42,8 +42,9 @@ if(TARGET arreg_hal_sim)
   # hal/sim is built without RTTI; UBSan's vptr check (sanitizer builds) needs its typeinfo.
   target_compile_options(hal_sim_test PRIVATE -fno-sanitize=vptr)
 endif()
-arreg_add_gtest(track_test LABEL unit SOURCES track_test.cpp roi_predictor_test.cpp roi_seeds_test.cpp LIBS arreg_track arreg_frontend)
-arreg_add_gtest(fusion_test LABEL unit SOURCES fusion_test.cpp LIBS arreg_fusion)
+arreg_add_gtest(track_test LABEL unit SOURCES track_test.cpp roi_predictor_test.cpp roi_seeds_test.cpp pattern_projection_test.cpp LIBS
+                arreg_track arreg_frontend)
+arreg_add_gtest(fusion_test LABEL unit SOURCES fusion_test.cpp inertial_track_test.cpp LIBS arreg_fusion)
 if(TARGET arreg_sim)
   # the scenarios' IMU streams through the parser and both GyroPredictor instantiations, and the inertial path's
   # allocations (malloc/calloc/realloc wrapped by the linker, operator new replaced)

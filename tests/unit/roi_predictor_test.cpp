@@ -1,6 +1,7 @@
 // Unit tests of firmware/track's ROI window prediction: constant-velocity extrapolation (values against the
 // closed form), tile alignment and clipping, merging of overlapping windows, the capacities (patterns, window
-// size) with their counters, and the loss of a track when a pattern is not observed.
+// size) with their counters, the loss of a track when a pattern is not observed, and the inertial hints (windows
+// on a gyro-carried pose, re-acquisition from a hint alone, the uncertainty's cap).
 #include <gtest/gtest.h>
 
 #include "core/limits.hpp"
@@ -207,6 +208,86 @@ TEST(RoiPredictor, StaleObservationIsNotUsed) {
   const auto s = p.run({10 * kFrameNs, 640, 480}, out);  // 167 ms later > maxAgeNs
   ASSERT_FALSE(s);
   EXPECT_EQ(s.error(), RoiError::kNothingTracked);
+}
+
+}  // namespace
+}  // namespace arreg::track
+
+namespace arreg::track {
+namespace {
+
+/// A hint for pattern `index`: five CCCs on a row at (x0 + 100 i, y), radius r, uncertainty u.
+PatternHint hintRow(uint8_t index, double x0, double y, double r, double u) {
+  PatternHint h;
+  h.patternIndex = index;
+  for (std::size_t i = 0; i < 5; ++i) {
+    h.pointsPx[i] = {Q32::fromRaw(int64_t((x0 + 100.0 * double(i)) * 4294967296.0)),
+                     Q32::fromRaw(int64_t(y * 4294967296.0))};
+    h.outerRadiusPx[i] = Q16::fromRaw(int32_t(r * 65536.0));
+  }
+  h.uncertaintyPx = Q16::fromRaw(int32_t(u * 65536.0));
+  return h;
+}
+
+TEST(RoiPredictorHints, AHintPlacesTheWindowsInsteadOfTheImageMotion) {
+  RoiPredictor p;
+  observeMovingRow(p);  // constant velocity would put the row at 120, 190
+  p.hint(hintRow(0, 60, 300, 10, 2));
+  RoiPredictOutput out;
+  ASSERT_TRUE(p.run({2 * kFrameNs, 640, 480}, out));
+  EXPECT_EQ(out.hinted, 1);
+  EXPECT_FALSE(out.reacquiring) << "the pattern is also tracked in the image";
+  EXPECT_NEAR(px(out.predictedPx[0][0].x), 60.0, 1e-6);
+  EXPECT_NEAR(px(out.predictedPx[0][0].y), 300.0, 1e-6);
+  // half side 1.25 r + margin 4 + uncertainty 2 = 18.5 px around each hinted centre
+  for (std::size_t i = 0; i < 5; ++i) {
+    bool inside = false;
+    for (const RoiWindow& w : out.windows) inside = inside || contains(w.searchBox(), 60 + 100.0 * double(i), 300, 18);
+    EXPECT_TRUE(inside) << i;
+  }
+  // the hint holds for one run: the next frame predicts from the image again
+  ASSERT_TRUE(p.run({2 * kFrameNs, 640, 480}, out));
+  EXPECT_EQ(out.hinted, 0);
+  EXPECT_NEAR(px(out.predictedPx[0][0].x), 120.0, 1e-3);
+}
+
+TEST(RoiPredictorHints, AHintAloneReacquiresAndIsLeftOutWhileOutOfTheFrame) {
+  RoiPredictor p;
+  EXPECT_FALSE(p.tracking());
+  p.hint(hintRow(3, 100, 200, 10, 0));
+  EXPECT_TRUE(p.tracking());
+  RoiPredictOutput out;
+  ASSERT_TRUE(p.run({kFrameNs, 640, 480}, out));
+  EXPECT_TRUE(out.reacquiring);
+  ASSERT_EQ(out.patterns.size(), 1u);
+  EXPECT_EQ(out.patterns[0], 3);
+  // a held pattern whose last ring would be cut by the frame edge is not tracked, and fails nothing
+  p.hint(hintRow(3, 200, 200, 10, 0));  // the last centre at x = 600, its ring's extent to 612.5 of 640: inside
+  ASSERT_TRUE(p.run({kFrameNs, 640, 480}, out));
+  p.hint(hintRow(3, 230, 200, 10, 0));  // the last ring reaches 642.5
+  const auto s = p.run({kFrameNs, 640, 480}, out);
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.error(), RoiError::kNothingTracked);
+  EXPECT_TRUE(out.windows.empty());
+}
+
+TEST(RoiPredictorHints, TheUncertaintyIsCappedAndTouchingWindowsStayApartWhenTheirUnionIsTooLarge) {
+  RoiPredictor p;
+  // a huge uncertainty: capped at maxHintMarginPx (8), so each window's box is 2 x (12.5 + 4 + 8) = 49 px
+  p.hint(hintRow(0, 100, 200, 10, 40));
+  RoiPredictOutput out;
+  ASSERT_TRUE(p.run({kFrameNs, 640, 480}, out));
+  for (const RoiWindow& w : out.windows) {
+    EXPECT_LE(w.searchBox().width(), 50);
+    EXPECT_LE(w.width(), limits::kMaxRoiWindowPx);
+  }
+  // windows never share a pixel
+  for (std::size_t i = 0; i < out.windows.size(); ++i)
+    for (std::size_t j = i + 1; j < out.windows.size(); ++j) {
+      const RoiWindow& a = out.windows[i];
+      const RoiWindow& b = out.windows[j];
+      EXPECT_FALSE(a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1) << i << " " << j;
+    }
 }
 
 }  // namespace
