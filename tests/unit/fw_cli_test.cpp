@@ -160,7 +160,8 @@ TEST_F(FwCliTest, SigtermIsACleanStopWithAFinalStatsLine) {
   ASSERT_EQ(kill(p.pid, SIGTERM), 0);
   EXPECT_EQ(waitExit(p.pid), 0);
   const std::string err = test::readFile(p.errPath);
-  EXPECT_NE(err.find("arreg-fw: info final frames=0 dropped=0 timeouts=0 reopens=0 registered=0 tracked=0 seeded=0 "
+  EXPECT_NE(err.find("arreg-fw: info final frames=0 dropped=0 timeouts=0 reopens=0 registered=0 dead_reckoned=0 "
+                     "reacquired=0 prediction_gaps=0 tracked=0 seeded=0 "
                      "fallbacks=0 imu_bytes=0 imu_packets=0 imu_rejected=0 imu_overruns=0 gpio_edges=0 presents=0 "
                      "present_errors=0 led=0\n"),
             std::string::npos)

@@ -67,16 +67,18 @@ std::string statusStrip(const std::vector<FrameOutcome>& f) {
   s << "<text x='4' y='20'>status</text><text x='4' y='48'>in view</text>";
   for (std::size_t i = 0; i < f.size(); ++i) {
     const double x0 = X(f[i].tS), w = std::max(0.6, X(i + 1 < f.size() ? f[i + 1].tS : f[i].tS) - x0);
-    const char* c = f[i].status == app::TrackStatus::kRegistered ? (f[i].pattern == "A" ? "#2a7" : "#27a")
-                    : f[i].status == app::TrackStatus::kLost     ? "#d54"
-                                                                 : "#db3";
+    const char* c = f[i].status == app::TrackStatus::kRegistered      ? (f[i].pattern == "A" ? "#2a7" : "#27a")
+                    : f[i].status == app::TrackStatus::kDeadReckoning ? "#a5c"
+                    : f[i].status == app::TrackStatus::kLost          ? "#d54"
+                                                                      : "#db3";
     s << "<rect x='" << fmt(x0) << "' y='8' width='" << fmt(w) << "' height='18' fill='" << c << "'/>";
     if (!f[i].inView.empty())
       s << "<rect x='" << fmt(x0) << "' y='36' width='" << fmt(w) << "' height='18' fill='"
         << (f[i].inView[0] == "A" ? "#2a7" : "#27a") << "'/>";
   }
   s << "</svg><div class='legend'>status: <span style='color:#2a7'>registered A</span>, <span style='color:#27a'>"
-       "registered B</span>, <span style='color:#d54'>lost</span>, <span style='color:#db3'>searching</span>; "
+       "registered B</span>, <span style='color:#a5c'>dead reckoning</span>, <span style='color:#d54'>lost</span>, "
+       "<span style='color:#db3'>searching</span>; "
        "in view: a pattern fully in the camera's view (truth)</div>";
   return s.str();
 }
@@ -91,7 +93,7 @@ std::string distRow(const std::string& name, const Distribution& d, int decimals
 bool writeReport(const std::string& path, const sim::Scenario& sc, const SessionResult& r) {
   const auto& f = r.frames;
   const SessionStats& st = r.stats;
-  std::vector<double> el, er, tot, fe, ov, headSpeed;
+  std::vector<double> el, er, tot, fe, ov, headSpeed, drError, drBound;
   std::array<std::vector<double>, kPredictionCount> predicted;
   for (const FrameOutcome& o : f) {
     el.push_back(o.haveError ? o.errorPx[0] : std::nan(""));
@@ -102,6 +104,8 @@ bool writeReport(const std::string& path, const sim::Scenario& sc, const Session
     for (std::size_t k = 0; k < kPredictionCount; ++k)
       predicted[k].push_back(o.havePredictionError ? o.predictionErrorPx[k] : std::nan(""));
     headSpeed.push_back(o.headSpeedDps);
+    drError.push_back(o.deadReckoned ? o.deadReckoningErrorPx : std::nan(""));
+    drBound.push_back(o.deadReckoned ? o.deadReckoningBoundPx : std::nan(""));
   }
   std::ofstream o(path);
   o << "<!doctype html><html><head><meta charset='utf-8'><title>arreg session: " << sc.name << "</title>"
@@ -119,6 +123,8 @@ bool writeReport(const std::string& path, const sim::Scenario& sc, const Session
     << plot(f, {{"none", predicted[0]}, {"vision-only", predicted[1]}, {"inertial", predicted[2]}},
             {"#999", "#c63", "#36c"}, 20.0, "px (clamped at 20)")
     << plot(f, {{"head", headSpeed}}, {"#333"}, 200.0, "head deg/s");
+  o << "<h2>Dead reckoning (display px: the error of overlays drawn by the gyro alone, and their bound)</h2>"
+    << plot(f, {{"error", drError}, {"bound", drBound}}, {"#a5c", "#999"}, 20.0, "px (clamped at 20)");
   o << "<h2>Status</h2>" << statusStrip(f);
   o << "<h2>Stage times (ms, host monotonic clock)</h2>"
     << plot(f, {{"total", tot}, {"front end", fe}, {"overlay", ov}}, {"#333", "#c63", "#393"}, 20.0, "ms");
@@ -147,6 +153,14 @@ bool writeReport(const std::string& path, const sim::Scenario& sc, const Session
   for (std::size_t k = 0; k < kPredictionCount; ++k)
     o << distRow(std::string("motion, ") + predictionName(Prediction(k)) + " prediction", st.motionPrediction[k])
       << distRow(std::string("still, ") + predictionName(Prediction(k)) + " prediction", st.stillPrediction[k]);
+  o << distRow("dead reckoning, first second", st.deadReckoningFirstSecond);
+  o << "</table><h3>Dead reckoning and re-acquisition</h3><table><tr><th>figure</th><th>value</th></tr>";
+  row("frames drawn by dead reckoning", std::to_string(st.deadReckoningFrames));
+  row("returns to the view", std::to_string(st.returns));
+  row("most frames from a return to its registration", std::to_string(st.reacquireMaxFrames));
+  row("returns registered from the gyro's windows", std::to_string(st.reacquiredByWindows));
+  row("full-frame fallbacks during returns", std::to_string(st.reacquireFallbacks));
+  row("tracked frames in the gyro's windows", std::to_string(st.inertialWindowFrames));
   o << "</table><h3>Stage times (us)</h3><table><tr><th>stage</th><th>frames</th><th>mean</th><th>p50</th><th>p95</th>"
        "<th>max</th></tr>";
   for (std::size_t k = 0; k < app::kStageCount; ++k) o << distRow(app::stageName(app::Stage(k)), st.stageUs[k], 0);

@@ -225,6 +225,7 @@ bool startCamera(hal::Board& board) {
 struct Counters {
   uint64_t captured = 0;
   uint64_t registered = 0;
+  uint64_t deadReckoned = 0;  ///< frames drawn from the gyro alone
   uint64_t imuBytes = 0;
   int led = -1;
   bool stalled = false;          ///< a "no frames" episode has been reported
@@ -251,11 +252,13 @@ void logStats(hal::Board& board, const Counters& n, const char* kind) {
   for (uint32_t r : imu.rejected) rejected += r;
   const FrameRecord& loop = frameLoop.last();  // its tracking counters run since init
   logf(hal::LogLevel::kInfo,
-       "%s frames=%u dropped=%u timeouts=%u reopens=%u registered=%llu tracked=%u seeded=%u fallbacks=%u "
+       "%s frames=%u dropped=%u timeouts=%u reopens=%u registered=%llu dead_reckoned=%llu reacquired=%u "
+       "prediction_gaps=%u tracked=%u seeded=%u fallbacks=%u "
        "imu_bytes=%llu imu_packets=%u imu_rejected=%u imu_overruns=%u gpio_edges=%u presents=%u present_errors=%u "
        "led=%d",
        kind, unsigned(cam.framesDelivered), unsigned(cam.framesDropped), unsigned(cam.timeouts), unsigned(cam.reopens),
-       (unsigned long long)n.registered, unsigned(loop.trackingHits), unsigned(loop.seededHits),
+       (unsigned long long)n.registered, (unsigned long long)n.deadReckoned, unsigned(loop.reacquisitions),
+       unsigned(loop.predictionGaps), unsigned(loop.trackingHits), unsigned(loop.seededHits),
        unsigned(loop.trackingFallbacks), (unsigned long long)n.imuBytes, unsigned(imu.messagesAccepted),
        unsigned(rejected), unsigned(p.imu.stats().overruns), unsigned(b.gpioEdges), unsigned(b.presents),
        unsigned(b.presentErrors), n.led < 0 ? 0 : n.led);
@@ -286,6 +289,7 @@ void afterFrame(hal::Board& board, const FrameRecord& r, Counters& n) {
   ++n.captured;
   n.imuBytes += r.imuBytes;
   if (r.targetCount > 0) ++n.registered;
+  if (r.status == TrackStatus::kDeadReckoning) ++n.deadReckoned;
   printPoseLine(r);
   if (int(r.ledHigh) != n.led) {
     n.led = int(r.ledHigh);
