@@ -45,12 +45,16 @@ endif()
 arreg_add_gtest(track_test LABEL unit SOURCES track_test.cpp roi_predictor_test.cpp roi_seeds_test.cpp pattern_projection_test.cpp LIBS
                 arreg_track arreg_frontend)
 arreg_add_gtest(fusion_test LABEL unit SOURCES fusion_test.cpp inertial_track_test.cpp LIBS arreg_fusion)
+# The Xbus MTData2 parser: the documentation's example byte for byte, exact Q32 scales, one counter per rejection.
+arreg_add_gtest(imu_parser_test LABEL unit SOURCES imu_parser_test.cpp LIBS arreg_imu)
 if(TARGET arreg_sim)
   # the scenarios' IMU streams through the parser and both GyroPredictor instantiations, and the inertial path's
   # allocations (malloc/calloc/realloc wrapped by the linker, operator new replaced)
   arreg_add_gtest(fusion_session_test LABEL unit SOURCES fusion_session_test.cpp LIBS arreg_fusion arreg_sim)
   target_compile_definitions(fusion_session_test PRIVATE ARREG_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/sim/scenarios")
   arreg_add_gtest(fusion_alloc_test LABEL unit SOURCES fusion_alloc_test.cpp LIBS arreg_fusion arreg_sim)
+  # The simulated MTi: its error model and the Xbus stream it sends, decoded by the firmware's parser.
+  arreg_add_gtest(imu_model_test LABEL unit SOURCES imu_model_test.cpp LIBS arreg_sim arreg_imu)
   target_link_options(fusion_alloc_test PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
   target_compile_options(fusion_alloc_test PRIVATE -Wno-mismatched-new-delete)
 endif()

@@ -1,3 +1,5 @@
+// The simulated MTi (sim/imu_model.hpp): its error model against closed forms, and the Xbus stream it sends
+// decoded by the firmware's parser.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>

@@ -1,3 +1,5 @@
+// The Xbus MTData2 parser (firmware/imu): the documentation's example byte for byte, exact Q32 scales, one counter
+// per rejection reason, resynchronisation after a bad message, and the arrival timestamps.
 #include <gtest/gtest.h>
 
 #include <bit>
