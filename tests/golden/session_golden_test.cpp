@@ -187,7 +187,7 @@ TEST_F(FastTurns, InertialPredictionKeepsTheOverlayOnDuringFastTurns) {
   ASSERT_GT(s.inertialBySpeed[0].n, 50);
   ASSERT_GT(s.inertialBySpeed[1].n, 15) << "the scenario turns faster than 110 deg/s";
   EXPECT_LE(s.inertialBySpeed[1].p95, 5.0) << "turns up to 200 deg/s";
-  EXPECT_LE(s.inertialBySpeed[0].p95, 2.5) << "turns up to 100 deg/s (the goal is 2 px)";
+  EXPECT_LE(s.inertialBySpeed[0].p95, 2.0) << "turns up to 100 deg/s";
   EXPECT_LE(inertial.p95, none.p95 / 10);
   EXPECT_LE(inertial.p95, vision.p95 / 3);
   EXPECT_LE(s.stillPrediction[std::size_t(Prediction::kInertial)].p95, 0.15);

@@ -1,5 +1,5 @@
-// fusion: GyroPredictor's rotation against closed forms (constant and linearly changing rates, interpolated and
-// extrapolated), its bias learning, dead band and gaps; the Q32 instantiation against the double one over a long
+// fusion: GyroPredictor's rotation against closed forms (constant, linearly and quadratically changing rates,
+// interpolated and extrapolated), its bias learning, dead band and gaps; the Q32 instantiation against the double one over a long
 // run of turns; ImuClock's sample-counter unwrap and offset.
 #include <gtest/gtest.h>
 
@@ -83,6 +83,42 @@ TYPED_TEST(GyroPredictorTyped, LinearlyChangingRateIsIntegratedExactlyAheadToo) 
   ASSERT_EQ(g.motion(kPeriodNs + uint64_t(t0 * 1e9), kPeriodNs + uint64_t(t1 * 1e9), m), GyroGap::kNone);
   const double expected = accel * (t1 * t1 - t0 * t0) / 2;
   EXPECT_NEAR(std::atan2(toD(m[1][2]), toD(m[2][2])), expected, 2e-6);  // M = Rx(-angle): m12 = sin(angle)
+}
+
+/// The angle (rad) about x from t0 to t1 (> 0) of the rate a GyroPredictor makes of samples of w(t) = a + b t +
+/// c t^2 / 2 every h from t = 0 to tn: linear between the samples and, past tn, the parabola through the newest three
+/// with its curvature c shrunk to cEff, w(t) - (c - cEff) / 2 (t - tn + h) (t - tn).
+double bentAngle(double a, double b, double c, double cEff, double h, double tn, double t0, double t1) {
+  const auto w = [&](double t) { return a + b * t + c * t * t / 2; };
+  const auto rate = [&](double t) {
+    if (t > tn) return w(t) - (c - cEff) / 2 * (t - tn + h) * (t - tn);
+    const double lo = std::floor(t / h) * h;
+    return w(lo) + (w(lo + h) - w(lo)) * (t - lo) / h;
+  };
+  double angle = 0;
+  constexpr int kSteps = 20000;  // the midpoint rule, far finer than the tolerance
+  for (int i = 0; i < kSteps; ++i) angle += rate(t0 + (t1 - t0) * (i + 0.5) / kSteps) * (t1 - t0) / kSteps;
+  return angle;
+}
+
+TYPED_TEST(GyroPredictorTyped, AheadTheRateBendsByTheCurvatureBeyondTheBand) {
+  using S = TypeParam;
+  // an eased turn's rate (rate'' -4000 rad/s^3, the shake of sim/scenarios/fast_turns.json) and a gentle one
+  // (300 rad/s^3, inside the 400 rad/s^3 band: the line through the newest two)
+  for (const double c : {-4000.0, 300.0}) {
+    GyroPredictor<S> g;
+    g.configure({});
+    const double a = 0.2, b = 30.0;
+    for (int i = 0; i <= 10; ++i) {
+      const double t = double(i) * 5e-3;
+      g.add(uint64_t(i + 1) * kPeriodNs, rate<S>(a + b * t + c * t * t / 2, 0, 0));
+    }
+    const double cEff = std::abs(c) <= 400.0 ? 0.0 : c - std::copysign(400.0, c);
+    Mat3<S> m;
+    const double t0 = 30e-3, t1 = 50e-3 + 16.7e-3;
+    ASSERT_EQ(g.motion(kPeriodNs + uint64_t(t0 * 1e9), kPeriodNs + uint64_t(t1 * 1e9), m), GyroGap::kNone);
+    EXPECT_NEAR(std::atan2(toD(m[1][2]), toD(m[2][2])), bentAngle(a, b, c, cEff, 5e-3, 50e-3, t0, t1), 2e-6) << c;
+  }
 }
 
 TYPED_TEST(GyroPredictorTyped, BiasIsLearnedWhileStillAndAStillHeadPredictsNoTurn) {

@@ -5,7 +5,8 @@
 /// forward to the moment the overlay's light reaches the eye (docs/architecture.md, "Inertial prediction").
 ///
 /// The rate is piecewise linear through the samples (its integral over each stretch is the trapezoid, exact for
-/// that rate) and extrapolated past the newest sample along the line through the newest two. A span
+/// that rate) and extrapolated past the newest sample along the line through the newest two, bent by the curvature
+/// of the newest three where it stands out of the gyro's noise (a parabola, integrated by Simpson's rule). A span
 /// whose rates all stay inside a dead band is a still head: no rotation. The rotation is
 /// composed as a quaternion, one third-order step per stretch, normalised once. A world-fixed point seen from the
 /// camera moves by the inverse of the camera's rotation, so motion() returns that inverse.
@@ -47,6 +48,12 @@ struct GyroParams {
   int biasShift = 6;                        ///< the bias moves 1/64 of the way to each still sample
   uint64_t maxGapNs = 50000000;             ///< a longer gap between samples restarts the history
   uint64_t maxExtrapolationNs = 100000000;  ///< no prediction further than this past the newest sample
+  /// 400 rad/s^3: the extrapolation bends only by the part of the newest three samples' curvature (rate'') beyond
+  /// it. The simulated MTi's noise (0.1 deg/s per sample at 200 Hz) makes a curvature of 170 rad/s^3 rms, so a
+  /// smooth turn's noise is not amplified by the horizon squared (pc_maintenance: motion p95 0.45 px, 0.80 with
+  /// no band), while an eased turn's curvature (the 0.12 s segments of a shake: 1900 rad/s^3) mostly passes
+  /// (fast_turns up to 110 deg/s: p95 1.31 px, 2.36 along the line alone).
+  S curvatureBandRadPerS3 = S(400);
 };
 
 /// m v.
@@ -108,10 +115,11 @@ class GyroPredictor {
   /// The index of the first sample at or after tNs (count_ when none is).
   std::size_t firstAtOrAfter(uint64_t tNs) const;
   bool still(uint64_t t0Ns) const;
-  /// Sample periods the extrapolation's slope is taken over: one. A longer baseline is quieter but lags the rate's
-  /// change, which costs more in the reversals of a shake (fast_turns: 100 deg/s p95 2.3 px at one period, 3.3 at
-  /// three) than its noise does while the head turns (pc_maintenance: 0.45 against 0.44 px).
-  static constexpr std::size_t kSlopeSpan = 1;
+  /// The rate past the newest sample (see the file comment).
+  Vec3<S> aheadRate(uint64_t tNs) const;
+  /// Shorter sample periods (a faster IMU than 1 kHz, or a sample time's jitter) bend no extrapolation: the
+  /// second difference would be noise over a tiny baseline, and its ratio h1 / h2 unbounded.
+  static constexpr uint64_t kMinCurvaturePeriodNs = 1000000;
   void learnBias(const Vec3<S>& rate);
 
   GyroParams<S> params_{};

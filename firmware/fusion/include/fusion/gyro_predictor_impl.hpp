@@ -96,8 +96,6 @@ bool GyroPredictor<S>::still(uint64_t t0Ns) const {
   return true;
 }
 
-/// The bias-corrected rate at tNs (>= the oldest sample): interpolated between the samples around it, or
-/// extrapolated along the newest two.
 template <typename S>
 std::size_t GyroPredictor<S>::firstAtOrAfter(uint64_t tNs) const {
   std::size_t lo = 0, hi = count_;  // the samples are in time order: bisect
@@ -109,16 +107,42 @@ std::size_t GyroPredictor<S>::firstAtOrAfter(uint64_t tNs) const {
   return lo;
 }
 
+/// The bias-corrected rate at tNs (>= the oldest sample): interpolated between the samples around it, or
+/// aheadRate() past the newest.
 template <typename S>
 Vec3<S> GyroPredictor<S>::rateAt(uint64_t tNs) const {
+  if (tNs > at(count_ - 1).tNs) return aheadRate(tNs);
   const std::size_t i = std::min(std::max<std::size_t>(firstAtOrAfter(tNs), 1), count_ - 1);
-  // past the newest sample: the slope over the last kSlopeSamples stretches, a noise the single last difference
-  // would amplify by the horizon over one sample period
-  const bool ahead = tNs > at(count_ - 1).tNs;
-  const Sample& a = at(ahead ? count_ - 1 - std::min<std::size_t>(kSlopeSpan, count_ - 1) : i - 1);
+  const Sample& a = at(i - 1);
   const Sample& b = at(i);
   const S u = S(int(int64_t(tNs) - int64_t(a.tNs))) / S(int(b.tNs - a.tNs));
   return detail::sub(detail::add(a.rate, detail::scaled(detail::sub(b.rate, a.rate), u)), bias_);
+}
+
+/// Past the newest sample n (p and q before it, h1 = n - p, h2 = p - q): the line through p and n, plus, per axis,
+/// the parabola's part from the second difference d = (n - p) - (p - q) h1 / h2 once shrunk by the curvature band
+/// (rate'' = 2 d / (h1 (h1 + h2)), so the band is |d| <= band h1 (h1 + h2) / 2). With u = (t - n) / h1 the
+/// parabola through the three samples adds d u (1 + u) h1 / (h1 + h2).
+template <typename S>
+Vec3<S> GyroPredictor<S>::aheadRate(uint64_t tNs) const {
+  const Sample& n = at(count_ - 1);
+  const Sample& p = at(count_ - 2);
+  const uint64_t h1Ns = n.tNs - p.tNs;
+  const S u = S(int(tNs - n.tNs)) / S(int(h1Ns));
+  Vec3<S> r = detail::add(n.rate, detail::scaled(detail::sub(n.rate, p.rate), u));
+  const uint64_t h2Ns = count_ >= 3 ? p.tNs - at(count_ - 3).tNs : 0;
+  if (h2Ns >= kMinCurvaturePeriodNs && h1Ns >= kMinCurvaturePeriodNs) {
+    const Sample& q = at(count_ - 3);
+    const S h1 = detail::seconds<S>(int64_t(h1Ns)), h2 = detail::seconds<S>(int64_t(h2Ns));
+    const S band = params_.curvatureBandRadPerS3 * h1 * (h1 + h2) / S(2);
+    const S k = u * (S(1) + u) * h1 / (h1 + h2), ratio = h1 / h2;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const S d = (n.rate[j] - p.rate[j]) - (p.rate[j] - q.rate[j]) * ratio;
+      const S m = absOf(d);
+      if (m > band) r[j] = r[j] + (d < S(0) ? band - m : m - band) * k;
+    }
+  }
+  return detail::sub(r, bias_);
 }
 
 template <typename S>
@@ -139,7 +163,14 @@ GyroGap GyroPredictor<S>::motion(uint64_t t0Ns, uint64_t t1Ns, Mat3<S>& M) const
     const bool atSample = i < count_ && at(i).tNs < t1Ns;
     const uint64_t b = atSample ? at(i).tNs : t1Ns;
     const Vec3<S> rateB = atSample ? detail::sub(at(i).rate, bias_) : rateAt(b);
-    const Vec3<S> theta = detail::scaled(detail::add(rateA, rateB), detail::seconds<S>(int64_t(b - a)) / S(2));
+    // inside the samples the rate is linear: the trapezoid; past the newest it may be a parabola: Simpson's rule,
+    // exact for both
+    const S span = detail::seconds<S>(int64_t(b - a));
+    const Vec3<S> theta =
+        atSample || b <= newest
+            ? detail::scaled(detail::add(rateA, rateB), span / S(2))
+            : detail::scaled(detail::add(detail::add(rateA, rateB), detail::scaled(rateAt(a + (b - a) / 2), S(4))),
+                             span / S(6));
     q = detail::turned(q, theta);
     a = b;
     rateA = rateB;
