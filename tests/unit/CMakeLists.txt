@@ -67,6 +67,7 @@ if(TARGET arreg_session)
 endif()
 if(TARGET arreg_calibrate)
   arreg_add_gtest(calibrate_imu_test LABEL unit SOURCES calibrate_imu_test.cpp LIBS arreg_calibrate)
+  arreg_add_gtest(recording_line_test LABEL unit SOURCES recording_line_test.cpp LIBS arreg_calibrate arreg_app)
 endif()
 
 # Zero allocations on the frame path: malloc/calloc/realloc wrapped by the linker, operator new replaced.

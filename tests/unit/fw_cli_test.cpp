@@ -151,6 +151,22 @@ TEST_F(FwCliTest, MissingCameraExitsThreeAfterItsStartupWindow) {
       << r.err;
 }
 
+TEST_F(FwCliTest, RecordWritesTheCalibrationHeaderAndNamesAFileItCannotCreate) {
+  const std::string path = dir.path() + "/imu.jsonl";
+  const FwRun r = runFw(dir, {"--config", config("/dev/arreg-no-such-video", 100), "--record", path});
+  EXPECT_EQ(r.exitCode, 3) << r.err;
+  EXPECT_EQ(test::readFile(path).rfind("{\"recording\":{\"imu_link_delay_us\":0.000,\"camera_from_imu\":[[1.000000000,",
+                                       0),
+            0u);
+  const FwRun bad =
+      runFw(dir, {"--config", config("/dev/arreg-no-such-video", 100), "--record", "/nonexistent-dir/imu.jsonl"});
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.err.find(
+                "arreg-fw: error --record /nonexistent-dir/imu.jsonl: cannot create (No such file or directory)"),
+            std::string::npos)
+      << bad.err;
+}
+
 TEST_F(FwCliTest, SigtermIsACleanStopWithAFinalStatsLine) {
   const Proc p = spawnFw(dir, {"--config", config("/dev/arreg-no-such-video", 600000)});
   ASSERT_GT(p.pid, 0);

@@ -1,12 +1,14 @@
 // `arreg-fw`: the board program, and its wiring file. The frame loop runs on the backend linked with it
 // (arreg_hal_linux: V4L2, termios, libgpiod, fbdev), configured from one JSON file (io/fw_config.hpp).
 //
-//   arreg-fw --config FILE [--max-frames N] [--check-config]
+//   arreg-fw --config FILE [--max-frames N] [--record FILE] [--check-config]
 //
-// stdout: one pose line per captured frame (app/pose_line.hpp). stderr: "arreg-fw: <info|warn|error> ..." lines for
+// stdout: one pose line per captured frame (app/pose_line.hpp); --record FILE: the camera-IMU calibration
+// recording (app/recording_line.hpp). stderr: "arreg-fw: <info|warn|error> ..." lines for
 // the journal, a stats line every log.stats_every_frames frames and a final one at exit.
 // Exit: 0 clean stop (SIGTERM/SIGINT, or --max-frames reached); 2 usage or config error; 3 the camera could not be
 // started within camera.open_timeout_ms; 1 any other fatal error.
+#include <cerrno>
 #include <csignal>
 #include <cstdarg>
 #include <cstdint>
@@ -16,6 +18,7 @@
 
 #include "app/frame_loop.hpp"
 #include "app/pose_line.hpp"
+#include "app/recording_line.hpp"
 #include "hal/board.hpp"
 #include "hal/system_clock.hpp"
 #include "io/config_files.hpp"
@@ -35,11 +38,12 @@ constexpr int kExitNoCamera = 3;
 constexpr uint32_t kStartRetryMs = 200;
 
 constexpr const char kUsage[] =
-    "usage: arreg-fw --config FILE [--max-frames N] [--check-config]\n"
+    "usage: arreg-fw --config FILE [--max-frames N] [--record FILE] [--check-config]\n"
     "       arreg-fw --help | --version\n"
     "Runs the registration frame loop on the board's camera, IMU, GPIO lines and display.\n"
     "  --config FILE   the board config (JSON; default install: /etc/arreg/arreg-fw.json)\n"
     "  --max-frames N  stop after N captured frames (0: run until SIGTERM or SIGINT)\n"
+    "  --record FILE   also write the camera-IMU calibration recording (arreg calibrate-imu) to FILE\n"
     "  --check-config  read and validate the config and the files it names, then exit\n"
     "Exit status: 0 clean stop, 1 fatal error, 2 usage or config error, 3 camera not available.\n";
 
@@ -50,6 +54,7 @@ struct Options {
   const char* config = nullptr;
   uint64_t maxFrames = 0;
   bool checkOnly = false;
+  const char* record = nullptr;
 };
 
 /// Everything, allocated once and statically (the frame loop holds ~10 MB of buffers).
@@ -61,6 +66,9 @@ struct State {
   overlay::OverlayLibrary overlays;
   FrameLoopConfig loop;
   std::array<char, kPoseLineBytes> line{};
+  std::array<char, kRecordingLineBytes> recordLine{};
+  std::FILE* record = nullptr;  ///< --record: opened at start, written every frame
+  bool recordFailed = false;
   StaticVector<PoseLineTarget, limits::kMaxReportedTargets> poses;
 };
 State state;
@@ -98,6 +106,10 @@ int parseArgs(int argc, char** argv, Options& opt) {
       opt.config = a + 9;
     } else if (std::strcmp(a, "--config") == 0 && hasNext) {
       opt.config = argv[++i];
+    } else if (std::strncmp(a, "--record=", 9) == 0) {
+      opt.record = a + 9;
+    } else if (std::strcmp(a, "--record") == 0 && hasNext) {
+      opt.record = argv[++i];
     } else if ((std::strcmp(a, "--max-frames") == 0 && hasNext) || std::strncmp(a, "--max-frames=", 13) == 0) {
       const char* v = a[12] == '=' ? a + 13 : argv[++i];
       char* end = nullptr;
@@ -264,6 +276,42 @@ void logStats(hal::Board& board, const Counters& n, const char* kind) {
        unsigned(b.presentErrors), n.led < 0 ? 0 : n.led);
 }
 
+/// One recording line out (a write error is reported once; the run goes on).
+void recordLine(Status<FormatError> formatted, std::size_t length) {
+  if (state.recordFailed) return;
+  if (formatted && std::fwrite(state.recordLine.data(), 1, length, state.record) == length) return;
+  state.recordFailed = true;
+  logf(hal::LogLevel::kError, "--record: write failed (%s); the recording stops here", std::strerror(errno));
+}
+
+/// The IMU samples and the pose of the frame just processed, as calibration recording lines.
+void recordFrame(const FrameRecord& r) {
+  if (state.record == nullptr) return;
+  std::size_t n = 0;
+  for (const imu::ImuSample& s : frameLoop.imuSamples()) {
+    const auto formatted = formatRecordingSample(s, state.recordLine.data(), state.recordLine.size(), n);
+    recordLine(formatted, n);
+  }
+  if (r.targetCount == 0) return;
+  const auto formatted =
+      formatRecordingPose(r.captureNs, r.targets[0].measured, state.recordLine.data(), state.recordLine.size(), n);
+  recordLine(formatted, n);
+}
+
+/// Opens --record's file and writes its header; false (logged) when it cannot be created.
+bool openRecording(const char* path) {
+  state.record = std::fopen(path, "w");
+  if (state.record == nullptr) {
+    logf(hal::LogLevel::kError, "--record %s: cannot create (%s)", path, std::strerror(errno));
+    return false;
+  }
+  std::size_t n = 0;
+  const auto formatted = formatRecordingHeader(state.loop.imuLinkDelayNs, state.loop.gyro.cameraFromImu,
+                                               state.recordLine.data(), state.recordLine.size(), n);
+  recordLine(formatted, n);
+  return true;
+}
+
 /// Prints the pose line of the frame just processed.
 void printPoseLine(const FrameRecord& r) {
   state.poses.clear();
@@ -291,6 +339,7 @@ void afterFrame(hal::Board& board, const FrameRecord& r, Counters& n) {
   if (r.targetCount > 0) ++n.registered;
   if (r.status == TrackStatus::kDeadReckoning) ++n.deadReckoned;
   printPoseLine(r);
+  recordFrame(r);
   if (int(r.ledHigh) != n.led) {
     n.led = int(r.ledHigh);
     logf(hal::LogLevel::kInfo, "led %d frame=%llu", n.led, (unsigned long long)n.captured);
@@ -300,6 +349,7 @@ void afterFrame(hal::Board& board, const FrameRecord& r, Counters& n) {
 }
 
 int run(const Options& opt) {
+  if (opt.record != nullptr && !openRecording(opt.record)) return kExitUsage;
   installSignals();
   hal::Board& board = hal::configureBoard(state.config.board, logLine);
   if (!startCamera(board)) {
@@ -329,6 +379,8 @@ int run(const Options& opt) {
   }
   logStats(board, n, "final");
   frameLoop.shutdown();
+  if (state.record != nullptr && std::fclose(state.record) != 0 && !state.recordFailed)
+    logf(hal::LogLevel::kError, "--record: close failed (%s)", std::strerror(errno));
   return kExitOk;
 }
 
