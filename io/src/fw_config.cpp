@@ -255,6 +255,7 @@ Status<ConfigError> readFusion(FwReader& f, FusionSpec& fs) {
   if (auto s = f.object(0, root, "fusion", obj); !s || obj == kNone) return s;
   if (auto s = f.boolean(obj, p, "inertial_prediction", fs.inertialPrediction); !s) return s;
   if (auto s = f.boolean(obj, p, "inertial_windows", fs.inertialWindows); !s) return s;
+  if (auto s = f.integerAs(obj, p, "exposure_mid_offset_us", -100000, 100000, fs.exposureMidOffsetUs); !s) return s;
   if (f.r().doc().find(obj, "display_latency_ms") != kNone) {
     if (auto s = f.nonNegative(obj, p, "display_latency_ms", fs.displayLatencyMs); !s) return s;
     if (fs.displayLatencyMs > Q32::fromInt(100))

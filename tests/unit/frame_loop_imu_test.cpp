@@ -1,6 +1,6 @@
 // The frame loop drains the IMU link into the Xbus parser every frame: samples decoded and counted, garbage
 // rejected, and a link overrun (lost bytes) reported to the parser so the message it broke is counted truncated
-// instead of being glued to the next one.
+// instead of being glued to the next one; the frame time taken at the exposure's middle.
 #include "core/fixed_eigen.hpp"  // before any Eigen header (it defines eigen_assert)
 
 #include <gtest/gtest.h>
@@ -101,6 +101,32 @@ TEST(FrameLoopImu, BytesAreParsedAndAnOverrunTruncatesTheBrokenMessage) {
   EXPECT_EQ(gLoop.last().imuSamples, 1u);
   EXPECT_EQ(gLoop.imuStats().samples, 3u);
   EXPECT_EQ(gLoop.imuStats().rejectedFor(imu::ImuReject::kTruncated), 1u);
+  gLoop.shutdown();
+}
+
+TEST(FrameLoopImu, TheFrameTimeIsTheExposureMiddle) {
+  BlankCamera camera;
+  ScriptedImu imu;
+  NullOutput led, trigger;
+  BufferDisplay display;
+  StepClock clock, prof;
+  hal::Platform platform{camera, imu, led, trigger, display, clock, prof};
+  TargetModel model;
+  test::fillDefaultModel(model);
+  static overlay::OverlayLibrary overlays;
+  ASSERT_TRUE(overlay::buildPcMaintenanceLibrary(overlays).isOk());
+  app::FrameLoopConfig cfg;
+  cfg.camera = test::DCamera{}.toFixed();
+  cfg.target = &model;
+  cfg.overlays = &overlays;
+  cfg.stereo = overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
+  cfg.exposureMidOffsetNs = 4000000;  // a driver stamping the frame's end, 8 ms of exposure
+  ASSERT_TRUE(gLoop.init(platform, cfg).isOk());
+  ASSERT_TRUE(gLoop.step().isOk());  // stamped 0: clamped, not wrapped
+  EXPECT_EQ(gLoop.last().captureNs, 0u);
+  ASSERT_TRUE(gLoop.step().isOk());  // stamped 16666667
+  EXPECT_EQ(gLoop.last().captureNs, 16666667u - 4000000u);
+  EXPECT_EQ(gLoop.last().displayNs, 16666667u - 4000000u + cfg.displayLatencyNs);
   gLoop.shutdown();
 }
 

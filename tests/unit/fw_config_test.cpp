@@ -164,11 +164,13 @@ TEST_F(FwConfigTest, FusionKeysAreReadWithTheirDefaults) {
   EXPECT_TRUE(cfg.fusion.inertialPrediction);
   EXPECT_TRUE(cfg.fusion.inertialWindows);
   EXPECT_FALSE(cfg.fusion.haveDisplayLatency);
+  EXPECT_EQ(cfg.fusion.exposureMidOffsetUs, 0);
   EXPECT_EQ(cfg.fusion.drawBoundPx, Q32::fromInt(20));
   EXPECT_EQ(cfg.fusion.maxDeadReckoningMs, 2000u);
   // what `arreg calibrate-imu` writes, at the top level, and the "fusion" object
   const std::string text = with(R"("camera_from_imu": [[0, -1, 0], [1, 0, 0], [0, 0, 1]], "imu_link_delay_us": 3399,
       "fusion": {"inertial_prediction": false, "inertial_windows": false, "display_latency_ms": 12.5,
+                 "exposure_mid_offset_us": -4000,
                  "dead_reckoning": {"draw_bound_px": 8, "hold_bound_px": 30, "max_s": 1.5, "pivot_mm": [0, 90, -80],
                                     "pivot_error_mm": 5, "bias_dps": 0.25, "scale": 0.01}})");
   ASSERT_TRUE(parse(text).isOk()) << msg.c_str();
@@ -180,6 +182,7 @@ TEST_F(FwConfigTest, FusionKeysAreReadWithTheirDefaults) {
   EXPECT_FALSE(f.inertialWindows);
   EXPECT_TRUE(f.haveDisplayLatency);
   EXPECT_EQ(f.displayLatencyMs, Q32::fromRatio(25, 2));
+  EXPECT_EQ(f.exposureMidOffsetUs, -4000);
   EXPECT_EQ(f.drawBoundPx, Q32::fromInt(8));
   EXPECT_EQ(f.holdBoundPx, Q32::fromInt(30));
   EXPECT_EQ(f.maxDeadReckoningMs, 1500u);

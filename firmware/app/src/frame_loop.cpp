@@ -126,7 +126,8 @@ Status<FrameLoopError> FrameLoop::step() {
   if (!frame)
     return frame.error() == hal::CameraError::kEndOfStream ? FrameLoopError::kEndOfStream : FrameLoopError::kCamera;
   record_.sequence = frame.value().sequence;
-  record_.captureNs = frame.value().captureNs;
+  const int64_t exposed = int64_t(frame.value().captureNs) - config_.exposureMidOffsetNs;
+  record_.captureNs = exposed > 0 ? uint64_t(exposed) : 0;
   record_.displayNs = record_.captureNs + config_.displayLatencyNs;
   drainImu();     // the gyro up to this capture, for the prediction to display time
   carryTracks();  // each pattern's pose at this capture, for the windows and dead reckoning

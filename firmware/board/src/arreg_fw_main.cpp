@@ -133,6 +133,7 @@ int parseArgs(int argc, char** argv, Options& opt) {
 void applyFusion(const files::FusionSpec& f, app::FrameLoopConfig& loop) {
   loop.gyro.cameraFromImu = f.cameraFromImu;
   loop.imuLinkDelayNs = uint64_t(f.imuLinkDelayUs) * 1000;
+  loop.exposureMidOffsetNs = int64_t(f.exposureMidOffsetUs) * 1000;
   loop.inertialPrediction = f.inertialPrediction;
   loop.inertialWindows = f.inertialWindows;
   if (f.haveDisplayLatency)

@@ -12,7 +12,7 @@
 ///               "tan_half_fov_x": 0.2679491924, "near_mm": 50},
 ///    "log": {"stats_every_frames": 60}, "retry_period_ms": 1000, "tracking": "off",
 ///    "camera_from_imu": [[1,0,0],[0,1,0],[0,0,1]], "imu_link_delay_us": 0,
-///    "fusion": {"inertial_prediction": true, "display_latency_ms": <one camera frame period>,
+///    "fusion": {"inertial_prediction": true, "display_latency_ms": <one camera frame period>, "exposure_mid_offset_us": 0,
 ///               "inertial_windows": true, "dead_reckoning": {"draw_bound_px": 20, "hold_bound_px": 48, "max_s": 2,
 ///               "pivot_mm": [0, 0, 0], "pivot_error_mm": 10, "bias_dps": 0.1, "scale": 0.005}}}
 ///
@@ -54,6 +54,7 @@ struct FusionSpec {
   bool inertialPrediction = true;
   bool inertialWindows = true;
   bool haveDisplayLatency = false;  ///< false: one camera frame period
+  int32_t exposureMidOffsetUs = 0;  ///< the camera's timestamp less this is the exposure's middle
   Q32 displayLatencyMs;
   Q32 drawBoundPx = Q32::fromInt(20);
   Q32 holdBoundPx = Q32::fromInt(48);

@@ -205,6 +205,9 @@ struct FrameLoopConfig {
   fusion::GyroParams<Q32> gyro;
   /// Transfer delay of one IMU message from the sensor to the driver, ns (fusion/imu_clock.hpp).
   uint64_t imuLinkDelayNs = 0;
+  /// The frame's time is its exposure's middle: the camera's timestamp less this (a driver that stamps the end of
+  /// the frame: half the exposure plus the readout; one that stamps its start: minus half the exposure), ns.
+  int64_t exposureMidOffsetNs = 0;
   /// Hash each frame's luma into FrameRecord::frameHash (the board program's pose line; ~1 ns per pixel).
   bool hashFrames = false;
 };
