@@ -1,3 +1,6 @@
+// The session's report.html (plots of registration, prediction, dead reckoning, status and stage times, and the
+// summary tables) and summary.json, from the scored frames (session/outputs.hpp).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -83,6 +86,23 @@ std::string statusStrip(const std::vector<FrameOutcome>& f) {
   return s.str();
 }
 
+/// The p-th quantile (nearest rank) of the finite values of v; 0 when none is.
+double percentile(std::vector<double> v, double p) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, std::size_t(p * double(v.size())))];
+}
+
+/// The smallest 1, 2 or 5 x 10^k at or above x: a plot's y range.
+double niceScale(double x) {
+  double step = 1.0;
+  while (step * 10 <= x) step *= 10;
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * step >= x) return m * step;
+  return 10 * step;
+}
+
 std::string distRow(const std::string& name, const Distribution& d, int decimals = 3) {
   return "<tr><td>" + name + "</td><td>" + std::to_string(d.n) + "</td><td>" + fmt(d.mean, decimals) + "</td><td>" +
          fmt(d.p50, decimals) + "</td><td>" + fmt(d.p95, decimals) + "</td><td>" + fmt(d.max, decimals) + "</td></tr>";
@@ -93,14 +113,16 @@ std::string distRow(const std::string& name, const Distribution& d, int decimals
 bool writeReport(const std::string& path, const sim::Scenario& sc, const SessionResult& r) {
   const auto& f = r.frames;
   const SessionStats& st = r.stats;
-  std::vector<double> el, er, tot, fe, ov, headSpeed, drError, drBound;
+  std::vector<double> el, er, capture, detect, trackUs, ov, present, headSpeed, drError, drBound;
   std::array<std::vector<double>, kPredictionCount> predicted;
   for (const FrameOutcome& o : f) {
     el.push_back(o.haveError ? o.errorPx[0] : std::nan(""));
     er.push_back(o.haveError ? o.errorPx[1] : std::nan(""));
-    tot.push_back(o.totalUs / 1000.0);
-    fe.push_back(o.stageUs[std::size_t(app::Stage::kFrontEnd)] / 1000.0);
-    ov.push_back(o.stageUs[std::size_t(app::Stage::kOverlay)] / 1000.0);
+    capture.push_back(o.stageUs[std::size_t(app::Stage::kCapture)] / 1000.0);
+    detect.push_back(o.detectUs);
+    trackUs.push_back(o.stageUs[std::size_t(app::Stage::kTrack)]);
+    ov.push_back(o.stageUs[std::size_t(app::Stage::kOverlay)]);
+    present.push_back(o.stageUs[std::size_t(app::Stage::kPresent)]);
     for (std::size_t k = 0; k < kPredictionCount; ++k)
       predicted[k].push_back(o.havePredictionError ? o.predictionErrorPx[k] : std::nan(""));
     headSpeed.push_back(o.headSpeedDps);
@@ -126,8 +148,14 @@ bool writeReport(const std::string& path, const sim::Scenario& sc, const Session
   o << "<h2>Dead reckoning (display px: the error of overlays drawn by the gyro alone, and their bound)</h2>"
     << plot(f, {{"error", drError}, {"bound", drBound}}, {"#a5c", "#999"}, 20.0, "px (clamped at 20)");
   o << "<h2>Status</h2>" << statusStrip(f);
-  o << "<h2>Stage times (ms, host monotonic clock)</h2>"
-    << plot(f, {{"total", tot}, {"front end", fe}, {"overlay", ov}}, {"#333", "#c63", "#393"}, 20.0, "ms");
+  // the firmware's stages on their own scale (tens of us); the capture stage apart: in the simulation it holds the
+  // wait for the renderer, milliseconds
+  const double stageScale = niceScale(std::max({percentile(detect, 0.99), percentile(ov, 0.99), 10.0}));
+  o << "<h2>Firmware stage times (us, host monotonic clock)</h2>"
+    << plot(f, {{"detect", detect}, {"track", trackUs}, {"overlay", ov}, {"present", present}},
+            {"#c63", "#36c", "#393", "#999"}, stageScale, "us (clamped)")
+    << "<h2>Capture (ms: in the simulation, the wait for the renderer)</h2>"
+    << plot(f, {{"capture", capture}}, {"#333"}, niceScale(std::max(percentile(capture, 0.99), 1.0)), "ms (clamped)");
   o << "<h2>Summary</h2><table><tr><th>figure</th><th>value</th></tr>";
   auto row = [&](const std::string& k, const std::string& v) {
     o << "<tr><td>" << k << "</td><td>" << v << "</td></tr>";
