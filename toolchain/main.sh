@@ -4,8 +4,10 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 ARREG_PRESETS=host
-# Only the main job's programs (the test command builds everything).
+# Only the main job's packages and programs, tests and benchmarks off (the test command builds everything).
+ARREG_JOB=main
 ARREG_TARGETS="arreg arreg-session arreg-render"
+ARREG_CMAKE_ARGS="-DARREG_BUILD_TESTS=OFF -DARREG_BUILD_BENCH=OFF"
 install_packages
 build_presets
 cd "$ARREG_ROOT"

@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
-# arreg set-up on Debian 12: installs the Debian packages the build and the tests use (as root), then configures
-# and builds the presets named in $ARREG_PRESETS (default: host). Sourced by main.sh and test.sh; also runnable.
+# arreg set-up on Debian 12: installs the Debian packages the job uses (as root: the main job's, or with the tests'),
+# then configures and builds the presets named in $ARREG_PRESETS (default: host). Sourced by main.sh and test.sh;
+# also runnable.
 set -euo pipefail
 
 ARREG_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 export ARREG_ROOT
 
-# Everything the scripts, the build and the tests use. amd64 unless suffixed; :arm64 through Debian multiarch.
-ARREG_PACKAGES_HOST=(build-essential cmake ninja-build pkg-config python3 ca-certificates
-  libeigen3-dev libgpiod-dev libpng-dev zlib1g-dev googletest libgtest-dev libbenchmark-dev
-  libgif-dev valgrind
+# What the main job builds and runs (main.sh: the host programs, tests and benchmarks off). amd64 unless suffixed;
+# :arm64 through Debian multiarch.
+ARREG_PACKAGES_MAIN=(build-essential cmake ninja-build pkg-config python3 ca-certificates
+  libeigen3-dev libgpiod-dev libpng-dev zlib1g-dev libgif-dev)
+# What the tests add (test.sh): GoogleTest, Google Benchmark, callgrind, the linters, the HIL VMs.
+ARREG_PACKAGES_TEST=(googletest libgtest-dev libbenchmark-dev valgrind
   clang-format clang-tidy   # tests/lint; clang-tidy-14 pulls libclang-common-14-dev (clang's immintrin.h etc.)
   qemu-system-x86 qemu-system-arm busybox-static)   # HIL tests (tests/hil): TCG VMs; busybox for guests + depmod
 ARREG_PACKAGES_BOARD=(g++-aarch64-linux-gnu qemu-user libgpiod-dev:arm64 libpng-dev:arm64 zlib1g-dev:arm64)
@@ -33,8 +36,10 @@ missing_packages() {
   done
 }
 
+# ARREG_JOB=main (main.sh): the main job's packages only; otherwise the tests' as well.
 install_packages() {
-  local want=("${ARREG_PACKAGES_HOST[@]}" "${ARREG_PACKAGES_BENCH[@]}")
+  local want=("${ARREG_PACKAGES_MAIN[@]}")
+  [ "${ARREG_JOB:-test}" = main ] || want+=("${ARREG_PACKAGES_TEST[@]}" "${ARREG_PACKAGES_BENCH[@]}")
   if [[ " ${ARREG_PRESETS:-host} " == *" board-aarch64 "* ]]; then
     want+=("${ARREG_PACKAGES_BOARD[@]}")
     dpkg --print-foreign-architectures | grep -qx arm64 || as_root dpkg --add-architecture arm64
@@ -56,7 +61,8 @@ build_presets() {
   cd "$ARREG_ROOT"
   for preset in ${ARREG_PRESETS:-host}; do
     log "configure + build: $preset"
-    cmake --preset "$preset" -DARREG_HOST_BIN_DIR="$ARREG_ROOT/build/host/bin" >/dev/null
+    # shellcheck disable=SC2086
+    cmake --preset "$preset" -DARREG_HOST_BIN_DIR="$ARREG_ROOT/build/host/bin" ${ARREG_CMAKE_ARGS:-} >/dev/null
     # ARREG_TARGETS (optional): build only these targets, e.g. the main job's programs.
     # shellcheck disable=SC2086
     cmake --build --preset "$preset" -j "$(nproc)" ${ARREG_TARGETS:+--target $ARREG_TARGETS}
