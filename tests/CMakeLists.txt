@@ -73,6 +73,14 @@ if(ARREG_PYTHON3 AND NOT CMAKE_CROSSCOMPILING)
   set_tests_properties(docs.check docs.check_rejects_wrong_copies PROPERTIES LABELS unit TIMEOUT 60)
 endif()
 
+# The set-up is sized to the job: the main job installs none of the tests' packages (setup/package_lists.sh).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME setup.package_lists COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup/package_lists.sh ${PROJECT_SOURCE_DIR})
+  add_test(NAME setup.package_lists_catches
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup/package_lists.sh ${PROJECT_SOURCE_DIR} --self-test)
+  set_tests_properties(setup.package_lists setup.package_lists_catches PROPERTIES LABELS unit TIMEOUT 60)
+endif()
+
 # Benchmarks (Google Benchmark), only with ARREG_BUILD_BENCH.
 if(ARREG_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

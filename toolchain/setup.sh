@@ -36,18 +36,24 @@ missing_packages() {
   done
 }
 
-# ARREG_JOB=main (main.sh): the main job's packages only; otherwise the tests' as well.
+# The packages of the job, one a line: ARREG_JOB=main (main.sh) the main job's only; otherwise the tests' as well,
+# and the board libraries of the presets in $ARREG_PRESETS.
+wanted_packages() {
+  printf '%s\n' "${ARREG_PACKAGES_MAIN[@]}"
+  [ "${ARREG_JOB:-test}" = main ] || printf '%s\n' "${ARREG_PACKAGES_TEST[@]}" "${ARREG_PACKAGES_BENCH[@]}"
+  [[ " ${ARREG_PRESETS:-host} " != *" board-aarch64 "* ]] || printf '%s\n' "${ARREG_PACKAGES_BOARD[@]}"
+  [[ " ${ARREG_PRESETS:-host} " != *" board-armhf "* ]] || printf '%s\n' "${ARREG_PACKAGES_ARMHF[@]}"
+}
+
 install_packages() {
-  local want=("${ARREG_PACKAGES_MAIN[@]}")
-  [ "${ARREG_JOB:-test}" = main ] || want+=("${ARREG_PACKAGES_TEST[@]}" "${ARREG_PACKAGES_BENCH[@]}")
   if [[ " ${ARREG_PRESETS:-host} " == *" board-aarch64 "* ]]; then
-    want+=("${ARREG_PACKAGES_BOARD[@]}")
     dpkg --print-foreign-architectures | grep -qx arm64 || as_root dpkg --add-architecture arm64
   fi
   if [[ " ${ARREG_PRESETS:-host} " == *" board-armhf "* ]]; then
-    want+=("${ARREG_PACKAGES_ARMHF[@]}")
     dpkg --print-foreign-architectures | grep -qx armhf || as_root dpkg --add-architecture armhf
   fi
+  local want
+  mapfile -t want < <(wanted_packages)
   mapfile -t missing < <(missing_packages "${want[@]}")
   if [ "${#missing[@]}" -eq 0 ]; then log "Debian packages: all present"; return 0; fi
   log "installing Debian packages: ${missing[*]}"
