@@ -110,25 +110,105 @@ std::string distRow(const std::string& name, const Distribution& d, int decimals
 
 }  // namespace
 
-bool writeReport(const std::string& path, const sim::Scenario& sc, const SessionResult& r) {
-  const auto& f = r.frames;
-  const SessionStats& st = r.stats;
+namespace {
+
+/// The per-frame series the plots draw.
+struct Series {
   std::vector<double> el, er, capture, detect, trackUs, ov, present, headSpeed, drError, drBound;
   std::array<std::vector<double>, kPredictionCount> predicted;
+};
+
+Series seriesOf(const std::vector<FrameOutcome>& f) {
+  Series v;
   for (const FrameOutcome& o : f) {
-    el.push_back(o.haveError ? o.errorPx[0] : std::nan(""));
-    er.push_back(o.haveError ? o.errorPx[1] : std::nan(""));
-    capture.push_back(o.stageUs[std::size_t(app::Stage::kCapture)] / 1000.0);
-    detect.push_back(o.detectUs);
-    trackUs.push_back(o.stageUs[std::size_t(app::Stage::kTrack)]);
-    ov.push_back(o.stageUs[std::size_t(app::Stage::kOverlay)]);
-    present.push_back(o.stageUs[std::size_t(app::Stage::kPresent)]);
+    v.el.push_back(o.haveError ? o.errorPx[0] : std::nan(""));
+    v.er.push_back(o.haveError ? o.errorPx[1] : std::nan(""));
+    v.capture.push_back(o.stageUs[std::size_t(app::Stage::kCapture)] / 1000.0);
+    v.detect.push_back(o.detectUs);
+    v.trackUs.push_back(o.stageUs[std::size_t(app::Stage::kTrack)]);
+    v.ov.push_back(o.stageUs[std::size_t(app::Stage::kOverlay)]);
+    v.present.push_back(o.stageUs[std::size_t(app::Stage::kPresent)]);
     for (std::size_t k = 0; k < kPredictionCount; ++k)
-      predicted[k].push_back(o.havePredictionError ? o.predictionErrorPx[k] : std::nan(""));
-    headSpeed.push_back(o.headSpeedDps);
-    drError.push_back(o.deadReckoned ? o.deadReckoningErrorPx : std::nan(""));
-    drBound.push_back(o.deadReckoned ? o.deadReckoningBoundPx : std::nan(""));
+      v.predicted[k].push_back(o.havePredictionError ? o.predictionErrorPx[k] : std::nan(""));
+    v.headSpeed.push_back(o.headSpeedDps);
+    v.drError.push_back(o.deadReckoned ? o.deadReckoningErrorPx : std::nan(""));
+    v.drBound.push_back(o.deadReckoned ? o.deadReckoningBoundPx : std::nan(""));
   }
+  return v;
+}
+
+void writePlots(std::ostream& o, const std::vector<FrameOutcome>& f) {
+  const Series v = seriesOf(f);
+  o << "<h2>Registration error (display px, mean over drawn overlay vertices)</h2>"
+    << plot(f, {{"left", v.el}, {"right", v.er}}, {"#c33", "#36c"}, 10.0, "px (clamped at 10)");
+  o << plot(f, {{"left", v.el}, {"right", v.er}}, {"#c33", "#36c"}, 2.0, "px (zoom, clamped at 2)");
+  o << "<h2>Prediction to display time (display px, both eyes; the inertial one is drawn)</h2>"
+    << plot(f, {{"none", v.predicted[0]}, {"vision-only", v.predicted[1]}, {"inertial", v.predicted[2]}},
+            {"#999", "#c63", "#36c"}, 20.0, "px (clamped at 20)")
+    << plot(f, {{"head", v.headSpeed}}, {"#333"}, 200.0, "head deg/s");
+  o << "<h2>Dead reckoning (display px: the error of overlays drawn by the gyro alone, and their bound)</h2>"
+    << plot(f, {{"error", v.drError}, {"bound", v.drBound}}, {"#a5c", "#999"}, 20.0, "px (clamped at 20)");
+  o << "<h2>Status</h2>" << statusStrip(f);
+  // the firmware's stages on their own scale (tens of us); the capture stage apart: in the simulation it holds the
+  // wait for the renderer, milliseconds
+  const double stageScale = niceScale(std::max({percentile(v.detect, 0.99), percentile(v.ov, 0.99), 10.0}));
+  o << "<h2>Firmware stage times (us, host monotonic clock)</h2>"
+    << plot(f, {{"detect", v.detect}, {"track", v.trackUs}, {"overlay", v.ov}, {"present", v.present}},
+            {"#c63", "#36c", "#393", "#999"}, stageScale, "us (clamped)")
+    << "<h2>Capture (ms: in the simulation, the wait for the renderer)</h2>"
+    << plot(f, {{"capture", v.capture}}, {"#333"}, niceScale(std::max(percentile(v.capture, 0.99), 1.0)),
+            "ms (clamped)");
+}
+
+void row(std::ostream& o, const std::string& k, const std::string& v) {
+  o << "<tr><td>" << k << "</td><td>" << v << "</td></tr>";
+}
+
+void writeSummaryTable(std::ostream& o, const SessionStats& st) {
+  o << "<h2>Summary</h2><table><tr><th>figure</th><th>value</th></tr>";
+  row(o, "frames", std::to_string(st.frames));
+  row(o, "session wall time (s)", fmt(st.wallS, 1));
+  row(o, "frames with a target fully in view", std::to_string(st.fullyInViewFrames));
+  row(o, "registered when fully in view",
+      std::to_string(st.registeredWhenInView) + " (" + fmt(st.registeredPct, 2) + " %)");
+  row(o, "correct pattern when fully in view", std::to_string(st.correctPatternWhenInView));
+  row(o, "pattern A drawn (frames, first..last)",
+      std::to_string(st.framesA) + ", " + std::to_string(st.firstA) + ".." + std::to_string(st.lastA));
+  row(o, "pattern B drawn (frames, first..last)",
+      std::to_string(st.framesB) + ", " + std::to_string(st.firstB) + ".." + std::to_string(st.lastB));
+  row(o, "still frames", std::to_string(st.stillFrames));
+  row(o, "status LED level changes", std::to_string(st.ledChanges));
+  row(o, "camera trigger level changes", std::to_string(st.triggerChanges));
+  row(o, "IMU bytes read", std::to_string(st.imuBytes));
+  o << "</table>";
+}
+
+void writeErrorTables(std::ostream& o, const SessionStats& st) {
+  o << "<h3>Registration error per frame (display px)</h3><table><tr><th>set</th><th>frames</th><th>mean</th>"
+       "<th>p50</th><th>p95</th><th>max</th></tr>";
+  o << distRow("still, left eye", st.stillError[0]) << distRow("still, right eye", st.stillError[1])
+    << distRow("motion, left eye", st.motionError[0]) << distRow("motion, right eye", st.motionError[1]);
+  for (std::size_t k = 0; k < kPredictionCount; ++k)
+    o << distRow(std::string("motion, ") + predictionName(Prediction(k)) + " prediction", st.motionPrediction[k])
+      << distRow(std::string("still, ") + predictionName(Prediction(k)) + " prediction", st.stillPrediction[k]);
+  o << distRow("dead reckoning, first second", st.deadReckoningFirstSecond);
+  o << "</table><h3>Dead reckoning and re-acquisition</h3><table><tr><th>figure</th><th>value</th></tr>";
+  row(o, "frames drawn by dead reckoning", std::to_string(st.deadReckoningFrames));
+  row(o, "returns to the view", std::to_string(st.returns));
+  row(o, "most frames from a return to its registration", std::to_string(st.reacquireMaxFrames));
+  row(o, "returns registered from the gyro's windows", std::to_string(st.reacquiredByWindows));
+  row(o, "full-frame fallbacks during returns", std::to_string(st.reacquireFallbacks));
+  row(o, "tracked frames in the gyro's windows", std::to_string(st.inertialWindowFrames));
+  o << "</table><h3>Stage times (us)</h3><table><tr><th>stage</th><th>frames</th><th>mean</th><th>p50</th><th>p95</th>"
+       "<th>max</th></tr>";
+  for (std::size_t k = 0; k < app::kStageCount; ++k) o << distRow(app::stageName(app::Stage(k)), st.stageUs[k], 0);
+  o << distRow("total", st.totalUs, 0) << "</table>";
+}
+
+}  // namespace
+
+bool writeReport(const std::string& path, const sim::Scenario& sc, const SessionResult& r) {
+  const SessionStats& st = r.stats;
   std::ofstream o(path);
   o << "<!doctype html><html><head><meta charset='utf-8'><title>arreg session: " << sc.name << "</title>"
     << "<style>body{font-family:sans-serif;max-width:1000px;margin:1em auto}table{border-collapse:collapse}"
@@ -138,61 +218,9 @@ bool writeReport(const std::string& path, const sim::Scenario& sc, const Session
     << fmt(sc.durationS, 1) << " s of scenario), run in " << fmt(st.wallS, 1)
     << " s wall time. Shaded: frames where head and PC have been still for at least " << fmt(sc.stillWindowS, 1)
     << " s.</p>";
-  o << "<h2>Registration error (display px, mean over drawn overlay vertices)</h2>"
-    << plot(f, {{"left", el}, {"right", er}}, {"#c33", "#36c"}, 10.0, "px (clamped at 10)");
-  o << plot(f, {{"left", el}, {"right", er}}, {"#c33", "#36c"}, 2.0, "px (zoom, clamped at 2)");
-  o << "<h2>Prediction to display time (display px, both eyes; the inertial one is drawn)</h2>"
-    << plot(f, {{"none", predicted[0]}, {"vision-only", predicted[1]}, {"inertial", predicted[2]}},
-            {"#999", "#c63", "#36c"}, 20.0, "px (clamped at 20)")
-    << plot(f, {{"head", headSpeed}}, {"#333"}, 200.0, "head deg/s");
-  o << "<h2>Dead reckoning (display px: the error of overlays drawn by the gyro alone, and their bound)</h2>"
-    << plot(f, {{"error", drError}, {"bound", drBound}}, {"#a5c", "#999"}, 20.0, "px (clamped at 20)");
-  o << "<h2>Status</h2>" << statusStrip(f);
-  // the firmware's stages on their own scale (tens of us); the capture stage apart: in the simulation it holds the
-  // wait for the renderer, milliseconds
-  const double stageScale = niceScale(std::max({percentile(detect, 0.99), percentile(ov, 0.99), 10.0}));
-  o << "<h2>Firmware stage times (us, host monotonic clock)</h2>"
-    << plot(f, {{"detect", detect}, {"track", trackUs}, {"overlay", ov}, {"present", present}},
-            {"#c63", "#36c", "#393", "#999"}, stageScale, "us (clamped)")
-    << "<h2>Capture (ms: in the simulation, the wait for the renderer)</h2>"
-    << plot(f, {{"capture", capture}}, {"#333"}, niceScale(std::max(percentile(capture, 0.99), 1.0)), "ms (clamped)");
-  o << "<h2>Summary</h2><table><tr><th>figure</th><th>value</th></tr>";
-  auto row = [&](const std::string& k, const std::string& v) {
-    o << "<tr><td>" << k << "</td><td>" << v << "</td></tr>";
-  };
-  row("frames", std::to_string(st.frames));
-  row("session wall time (s)", fmt(st.wallS, 1));
-  row("frames with a target fully in view", std::to_string(st.fullyInViewFrames));
-  row("registered when fully in view",
-      std::to_string(st.registeredWhenInView) + " (" + fmt(st.registeredPct, 2) + " %)");
-  row("correct pattern when fully in view", std::to_string(st.correctPatternWhenInView));
-  row("pattern A drawn (frames, first..last)",
-      std::to_string(st.framesA) + ", " + std::to_string(st.firstA) + ".." + std::to_string(st.lastA));
-  row("pattern B drawn (frames, first..last)",
-      std::to_string(st.framesB) + ", " + std::to_string(st.firstB) + ".." + std::to_string(st.lastB));
-  row("still frames", std::to_string(st.stillFrames));
-  row("status LED level changes", std::to_string(st.ledChanges));
-  row("camera trigger level changes", std::to_string(st.triggerChanges));
-  row("IMU bytes read", std::to_string(st.imuBytes));
-  o << "</table><h3>Registration error per frame (display px)</h3><table><tr><th>set</th><th>frames</th><th>mean</th>"
-       "<th>p50</th><th>p95</th><th>max</th></tr>";
-  o << distRow("still, left eye", st.stillError[0]) << distRow("still, right eye", st.stillError[1])
-    << distRow("motion, left eye", st.motionError[0]) << distRow("motion, right eye", st.motionError[1]);
-  for (std::size_t k = 0; k < kPredictionCount; ++k)
-    o << distRow(std::string("motion, ") + predictionName(Prediction(k)) + " prediction", st.motionPrediction[k])
-      << distRow(std::string("still, ") + predictionName(Prediction(k)) + " prediction", st.stillPrediction[k]);
-  o << distRow("dead reckoning, first second", st.deadReckoningFirstSecond);
-  o << "</table><h3>Dead reckoning and re-acquisition</h3><table><tr><th>figure</th><th>value</th></tr>";
-  row("frames drawn by dead reckoning", std::to_string(st.deadReckoningFrames));
-  row("returns to the view", std::to_string(st.returns));
-  row("most frames from a return to its registration", std::to_string(st.reacquireMaxFrames));
-  row("returns registered from the gyro's windows", std::to_string(st.reacquiredByWindows));
-  row("full-frame fallbacks during returns", std::to_string(st.reacquireFallbacks));
-  row("tracked frames in the gyro's windows", std::to_string(st.inertialWindowFrames));
-  o << "</table><h3>Stage times (us)</h3><table><tr><th>stage</th><th>frames</th><th>mean</th><th>p50</th><th>p95</th>"
-       "<th>max</th></tr>";
-  for (std::size_t k = 0; k < app::kStageCount; ++k) o << distRow(app::stageName(app::Stage(k)), st.stageUs[k], 0);
-  o << distRow("total", st.totalUs, 0) << "</table>";
+  writePlots(o, r.frames);
+  writeSummaryTable(o, st);
+  writeErrorTables(o, st);
   o << "<h2>Pictures</h2>";
   for (const std::string& file : r.files)
     if (file.size() > 4 && file.substr(file.size() - 4) == ".png")
