@@ -1,6 +1,8 @@
 #include "session/gif_writer.hpp"
 
+#include <fcntl.h>
 #include <gif_lib.h>
+#include <unistd.h>
 
 namespace arreg::session {
 
@@ -8,8 +10,15 @@ GifWriter::~GifWriter() { (void)close(); }
 
 bool GifWriter::open(const std::string& path, int width, int height, const Palette& palette) {
   int err = 0;
-  GifFileType* g = EGifOpenFileName(path.c_str(), false, &err);
-  if (g == nullptr) return false;
+  // Opened here rather than with EGifOpenFileName, which creates the file with mode 0600: the GIF gets the usual
+  // permissions of a new file, 0666 less the umask, as the session's other outputs.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) return false;
+  GifFileType* g = EGifOpenFileHandle(fd, &err);
+  if (g == nullptr) {
+    ::close(fd);
+    return false;
+  }
   GifColorType colours[256];
   for (int i = 0; i < 256; ++i)
     colours[i] = {palette[std::size_t(i)][0], palette[std::size_t(i)][1], palette[std::size_t(i)][2]};
