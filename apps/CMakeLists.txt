@@ -1,4 +1,5 @@
 # apps/: host programs (and `arreg`, also built for the board for the identity checks). They may use anything.
+add_subdirectory(common)
 add_subdirectory(arreg)
 if(ARREG_BUILD_SIM)
   add_subdirectory(render)

@@ -14,7 +14,7 @@ target_link_libraries(arreg PRIVATE arreg_cli arreg_io arreg_hal_linux arreg_fir
 if(TARGET arreg_sim)
   add_library(arreg_calibrate STATIC src/imu_recording.cpp src/calibrate_imu.cpp src/calibrate_imu_command.cpp)
   target_include_directories(arreg_calibrate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(arreg_calibrate PUBLIC arreg_fusion arreg_sim Eigen3::Eigen PRIVATE arreg_warnings)
+  target_link_libraries(arreg_calibrate PUBLIC arreg_fusion arreg_sim Eigen3::Eigen PRIVATE arreg_cli_args arreg_warnings)
   target_link_libraries(arreg PRIVATE arreg_calibrate)
   target_compile_definitions(arreg PRIVATE ARREG_CALIBRATE_IMU=1)
 endif()

@@ -9,6 +9,7 @@
 
 #include "cli/calibrate_imu.hpp"
 #include "cli/imu_recording.hpp"
+#include "cli_args/cli_args.hpp"
 
 namespace arreg::cli {
 
@@ -28,19 +29,14 @@ namespace {
 
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 1;
-constexpr int kExitUsage = 2;
+constexpr int kExitUsage = cli_args::kExitUsage;
+constexpr const char kProgram[] = "arreg: calibrate-imu";
 
 struct CommandLine {
   ImuCalibrationOptions options;
   const char* recording = nullptr;
   const char* out = nullptr;
 };
-
-bool number(const char* text, double& out) {
-  char* end = nullptr;
-  out = std::strtod(text, &end);
-  return end != text && *end == '\0';
-}
 
 /// Parses argv; false with a message on stderr.
 bool parse(int argc, char** argv, CommandLine& cl) {
@@ -51,14 +47,17 @@ bool parse(int argc, char** argv, CommandLine& cl) {
                      : std::strcmp(a, "--min-speed-dps") == 0 ? &cl.options.minSpeedDps
                      : std::strcmp(a, "--max-shift-ms") == 0  ? &cl.options.maxShiftMs
                                                               : nullptr;
+    const bool takesValue = target != nullptr || std::strcmp(a, "--out") == 0;
+    if (takesValue && !more) return cli_args::missingValue(kProgram, a);
     if (target != nullptr) {
-      if (!more || !number(argv[++i], *target) || *target < 0.0) {
-        std::fprintf(stderr, "arreg: calibrate-imu: %s needs a number >= 0\n", a);
+      if (!cli_args::parseDouble(kProgram, a, argv[++i], 0.0, false, 1e9, "expected a number >= 0", *target))
         return false;
-      }
-    } else if (std::strcmp(a, "--out") == 0 && more) {
+    } else if (std::strcmp(a, "--out") == 0) {
       cl.out = argv[++i];
-    } else if (a[0] == '-' || cl.recording != nullptr) {
+    } else if (a[0] == '-' && a[1] != '\0') {
+      std::fprintf(stderr, "%s: unknown option '%s'\n", kProgram, a);
+      return false;
+    } else if (cl.recording != nullptr) {
       std::fprintf(stderr, "arreg: calibrate-imu: unexpected argument '%s'\n", a);
       return false;
     } else {
@@ -101,9 +100,11 @@ bool writeJson(const char* path, const std::string& json) {
 
 int calibrateImuCommand(int argc, char** argv) {
   CommandLine cl;
-  if (argc == 1 && (std::strcmp(argv[0], "--help") == 0 || std::strcmp(argv[0], "-h") == 0)) {
-    std::fputs(kCalibrateImuUsage, stdout);
-    return kExitOk;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::fputs(kCalibrateImuUsage, stdout);
+      return kExitOk;
+    }
   }
   if (!parse(argc, argv, cl)) {
     std::fputs("try arreg calibrate-imu --help\n", stderr);

@@ -1,5 +1,6 @@
 // arreg-render: writes N seeded synthetic frames (PGM, optionally PNG) and truth.jsonl into a directory.
 // Host tool for README sample frames and golden frames; not part of any firmware build.
+#include "cli_args/cli_args.hpp"
 #include "sim/image_io.hpp"
 #include "sim/render.hpp"
 
@@ -29,45 +30,70 @@ struct Args {
   int supersample = 4;
 };
 
-void usage() {
-  std::cerr << "usage: arreg-render --out DIR --count N --seed S [--noise 3] [--blur 0.8] [--clutter 10]\n"
-               "                    [--pattern A|B|both|none] [--black] [--png] [--gradient 0] [--supersample 4]\n";
-}
+constexpr const char kProgram[] = "arreg-render";
 
-bool parseArgs(int argc, char** argv, Args& a) {
+constexpr const char kUsage[] =
+    "usage: arreg-render --out DIR --count N --seed S [--noise 3] [--blur 0.8] [--clutter 10]\n"
+    "                    [--pattern A|B|both|none] [--black] [--png] [--gradient 0] [--supersample 4]\n"
+    "       arreg-render --help\n"
+    "Writes N seeded synthetic frames (DIR/frame_NNNN.pgm, .png with --png) and their truth (DIR/truth.jsonl).\n"
+    "  --count 1..100000, --noise and --blur >= 0 (grey levels, px), --clutter 0..1000, --gradient >= 0,\n"
+    "  --supersample 1..16. Exit status: 0 ok, 1 a frame failed, 2 usage error.\n";
+
+enum class Parse : int { kRun, kHelp, kError };
+
+Parse parseArgs(int argc, char** argv, Args& a) {
+  namespace ca = arreg::cli_args;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     const bool hasValue = i + 1 < argc;
-    if (k == "--black") {
+    long long n = 0;
+    bool ok = true;
+    if (k == "--help" || k == "-h") {
+      return Parse::kHelp;
+    } else if (k == "--black") {
       a.black = true;
     } else if (k == "--png") {
       a.png = true;
+    } else if (k != "--out" && k != "--count" && k != "--seed" && k != "--noise" && k != "--blur" && k != "--clutter" &&
+               k != "--pattern" && k != "--gradient" && k != "--supersample") {
+      std::fprintf(stderr, "%s: unknown option '%s'\n", kProgram, k.c_str());
+      return Parse::kError;
     } else if (!hasValue) {
-      return false;
+      ca::missingValue(kProgram, k.c_str());
+      return Parse::kError;
     } else if (k == "--out") {
       a.outDir = argv[++i];
     } else if (k == "--count") {
-      a.count = std::atoi(argv[++i]);
+      ok = ca::parseInt(kProgram, "--count", argv[++i], 1, 100000, "expected a count in 1..100000", n);
+      a.count = int(n);
     } else if (k == "--seed") {
-      a.seed = std::strtoull(argv[++i], nullptr, 10);
+      ok = ca::parseU64(kProgram, "--seed", argv[++i], "expected a whole number >= 0", a.seed);
     } else if (k == "--noise") {
-      a.noise = std::atof(argv[++i]);
+      ok =
+          ca::parseDouble(kProgram, "--noise", argv[++i], 0.0, false, 255.0, "expected grey levels in 0..255", a.noise);
     } else if (k == "--blur") {
-      a.blur = std::atof(argv[++i]);
+      ok = ca::parseDouble(kProgram, "--blur", argv[++i], 0.0, false, 100.0, "expected pixels in 0..100", a.blur);
     } else if (k == "--clutter") {
-      a.clutter = std::atoi(argv[++i]);
+      ok = ca::parseInt(kProgram, "--clutter", argv[++i], 0, 1000, "expected a count in 0..1000", n);
+      a.clutter = int(n);
     } else if (k == "--pattern") {
       a.pattern = argv[++i];
+      if (a.pattern != "A" && a.pattern != "B" && a.pattern != "both" && a.pattern != "none")
+        ok = ca::reject(kProgram, "--pattern", "expected A, B, both or none", a.pattern.c_str());
     } else if (k == "--gradient") {
-      a.gradient = std::atof(argv[++i]);
-    } else if (k == "--supersample") {
-      a.supersample = std::atoi(argv[++i]);
+      ok = ca::parseDouble(kProgram, "--gradient", argv[++i], 0.0, false, 1e6, "expected a number >= 0", a.gradient);
     } else {
-      return false;
+      ok = ca::parseInt(kProgram, "--supersample", argv[++i], 1, 16, "expected a factor in 1..16", n);
+      a.supersample = int(n);
     }
+    if (!ok) return Parse::kError;
   }
-  return !a.outDir.empty() && a.count > 0 &&
-         (a.pattern == "A" || a.pattern == "B" || a.pattern == "both" || a.pattern == "none");
+  if (a.outDir.empty()) {
+    std::fprintf(stderr, "%s: --out DIR is required\n", kProgram);
+    return Parse::kError;
+  }
+  return Parse::kRun;
 }
 
 bool boxesOverlap(const BoxPx& a, const BoxPx& b) {
@@ -157,9 +183,10 @@ bool renderFrame(const CameraModel& cam, const Args& a, int index, std::ofstream
 
 int main(int argc, char** argv) {
   Args args;
-  if (!parseArgs(argc, argv, args)) {
-    usage();
-    return 2;
+  switch (parseArgs(argc, argv, args)) {
+    case Parse::kHelp: std::fputs(kUsage, stdout); return 0;
+    case Parse::kError: std::fprintf(stderr, "try %s --help\n", kProgram); return arreg::cli_args::kExitUsage;
+    case Parse::kRun: break;
   }
   std::error_code ec;
   std::filesystem::create_directories(args.outDir, ec);
