@@ -16,4 +16,4 @@ target_link_libraries(arreg_session PUBLIC arreg_app arreg_overlay arreg_hal_sim
 
 add_executable(arreg-session src/session_main.cpp)
 target_compile_definitions(arreg-session PRIVATE ARREG_DEFAULT_SCENARIO="${PROJECT_SOURCE_DIR}/sim/scenarios/pc_maintenance.json")
-target_link_libraries(arreg-session PRIVATE arreg_session arreg_warnings)
+target_link_libraries(arreg-session PRIVATE arreg_session arreg_cli_args arreg_warnings)

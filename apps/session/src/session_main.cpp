@@ -1,11 +1,15 @@
 // arreg-session: runs a scenario (default sim/scenarios/pc_maintenance.json) through hal/sim and the firmware
 // frame loop and writes out/session (see session_runner.hpp). Host tool.
 #include <malloc.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
+#include "cli_args/cli_args.hpp"
 #include "session/session_runner.hpp"
 #include "sim/scenario.hpp"
 
@@ -15,14 +19,86 @@
 
 namespace {
 
-void usage() {
-  std::fprintf(stderr,
-               "usage: arreg-session [--scenario FILE.json] [--out DIR] [--duration S] [--threads N] [--no-gif]\n"
-               "                     [--no-images] [--no-filter] [--no-tracking] [--no-seeds] [--record FILE.jsonl]\n"
-               "  defaults: --scenario " ARREG_DEFAULT_SCENARIO
-               " --out out/session --threads 2\n"
-               "  --record: the camera-IMU calibration recording for arreg calibrate-imu (docs/imu_calibration.md)\n");
+constexpr const char kProgram[] = "arreg-session";
+
+constexpr const char kUsage[] =
+    "usage: arreg-session [--scenario FILE.json] [--out DIR] [--duration S] [--threads N] [--no-gif]\n"
+    "                     [--no-images] [--no-filter] [--no-tracking] [--no-seeds] [--record FILE.jsonl]\n"
+    "       arreg-session --help\n"
+    "  defaults: --scenario " ARREG_DEFAULT_SCENARIO
+    " --out out/session --threads 2\n"
+    "  --duration: seconds of the scenario to run (> 0; default: the scenario's)\n"
+    "  --threads: render threads (1..64)\n"
+    "  --record: the camera-IMU calibration recording for arreg calibrate-imu (docs/imu_calibration.md)\n"
+    "A progress line goes to stderr when it is a terminal. Exit status: 0 ok, 1 the scenario or the run failed,\n"
+    "2 usage error.\n";
+
+enum class Parse : int { kRun, kHelp, kError };
+
+Parse parseArgs(int argc, char** argv, std::string& scenarioPath, arreg::session::SessionOptions& opt,
+                double& duration) {
+  namespace ca = arreg::cli_args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool more = i + 1 < argc;
+    const bool takesValue =
+        a == "--scenario" || a == "--out" || a == "--duration" || a == "--threads" || a == "--record";
+    if (a == "--help" || a == "-h") return Parse::kHelp;
+    if (takesValue && !more) {
+      ca::missingValue(kProgram, a.c_str());
+      return Parse::kError;
+    }
+    if (a == "--scenario") scenarioPath = argv[++i];
+    else if (a == "--out") opt.outDir = argv[++i];
+    else if (a == "--duration") {
+      if (!ca::parseDouble(kProgram, "--duration", argv[++i], 0.0, true, 1e6, "expected seconds > 0", duration))
+        return Parse::kError;
+    } else if (a == "--threads") {
+      long long n = 0;
+      if (!ca::parseInt(kProgram, "--threads", argv[++i], 1, 64, "expected a count in 1..64", n)) return Parse::kError;
+      opt.renderThreads = int(n);
+    } else if (a == "--no-gif") opt.writeGif = false;
+    else if (a == "--no-images") opt.writeImages = false;
+    else if (a == "--no-filter") opt.poseFilter = false;
+    else if (a == "--no-tracking") opt.roiTracking = false;
+    else if (a == "--no-seeds") opt.roiSeeds = false;
+    else if (a == "--record") opt.recordPath = argv[++i];
+    else {
+      std::fprintf(stderr, "%s: unknown option '%s'\n", kProgram, a.c_str());
+      return Parse::kError;
+    }
+  }
+  return Parse::kRun;
 }
+
+/// The progress line on a terminal's stderr: "\r  frame 240/1200 (20 %)", redrawn at most 5 times a second.
+class Progress {
+ public:
+  explicit Progress(int total) : enabled_(::isatty(2) == 1), total_(total > 0 ? total : 1) {}
+  void frame(int done) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (shown_ && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    shown_ = true;
+    const int pct = std::min(100, int(100LL * done / total_));
+    std::fprintf(stderr, "\r  frame %d/%d (%d %%)", done, total_, pct);
+    std::fflush(stderr);
+  }
+  /// Ends the line (the cursor back at the start of an empty line).
+  void end() {
+    if (!enabled_ || !shown_) return;
+    std::fputs("\r\033[K", stderr);
+    std::fflush(stderr);
+    shown_ = false;
+  }
+
+ private:
+  bool enabled_;
+  int total_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point last_{};
+};
 
 }  // namespace
 
@@ -35,23 +111,10 @@ int main(int argc, char** argv) {
   arreg::session::SessionOptions opt;
   opt.outDir = "out/session";
   double duration = 0.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool more = i + 1 < argc;
-    if (a == "--scenario" && more) scenarioPath = argv[++i];
-    else if (a == "--out" && more) opt.outDir = argv[++i];
-    else if (a == "--duration" && more) duration = std::atof(argv[++i]);
-    else if (a == "--threads" && more) opt.renderThreads = std::atoi(argv[++i]);
-    else if (a == "--no-gif") opt.writeGif = false;
-    else if (a == "--no-images") opt.writeImages = false;
-    else if (a == "--no-filter") opt.poseFilter = false;
-    else if (a == "--no-tracking") opt.roiTracking = false;
-    else if (a == "--no-seeds") opt.roiSeeds = false;
-    else if (a == "--record" && more) opt.recordPath = argv[++i];
-    else {
-      usage();
-      return 2;
-    }
+  switch (parseArgs(argc, argv, scenarioPath, opt, duration)) {
+    case Parse::kHelp: std::fputs(kUsage, stdout); return 0;
+    case Parse::kError: std::fprintf(stderr, "try %s --help\n", kProgram); return arreg::cli_args::kExitUsage;
+    case Parse::kRun: break;
   }
   arreg::sim::Scenario scenario;
   std::string error;
@@ -61,7 +124,11 @@ int main(int argc, char** argv) {
   }
   if (duration > 0.0) scenario.durationS = duration;
   arreg::session::SessionResult result;
-  if (!arreg::session::runSession(scenario, opt, result, error)) {
+  Progress progress(scenario.frameCount());
+  opt.onFrame = [&progress](int done) { progress.frame(done); };
+  const bool ok = arreg::session::runSession(scenario, opt, result, error);
+  progress.end();
+  if (!ok) {
     std::fprintf(stderr, "arreg-session: %s\n", error.c_str());
     return 1;
   }

@@ -307,6 +307,7 @@ bool runSession(const sim::Scenario& scenario, const SessionOptions& options, Se
     const sim::FrameTruth truth = world.truthAt(double(r.captureNs) * 1e-9, double(r.displayNs) * 1e-9);
     result.frames.push_back(score(r, world, *setup, truth, visionTrack));
     if (!out.frame(r, result.frames.back(), truth, error)) return false;
+    if (options.onFrame) options.onFrame(int(result.frames.size()));
   }
   loop.shutdown();
   if (!recording.close(error)) return false;

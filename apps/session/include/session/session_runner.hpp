@@ -29,6 +29,8 @@ struct SessionOptions {
   /// Called on the loop's thread right before and after each FrameLoop::step() (allocation counting in tests).
   std::function<void()> beforeStep;
   std::function<void()> afterStep;
+  /// Called after each scored frame with the number of frames done (the program's progress line).
+  std::function<void(int)> onFrame;
 };
 
 /// The scored outcome of one frame.
