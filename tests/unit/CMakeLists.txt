@@ -37,6 +37,17 @@ target_compile_definitions(cli_test PRIVATE ARREG_EXE="$<TARGET_FILE:arreg>" ARR
 string(REPLACE ";" "|" arreg_emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
 target_compile_definitions(cli_test PRIVATE ARREG_EMULATOR="${arreg_emulator}")
 add_dependencies(cli_test arreg)
+# The host programs' --help, option errors and output permissions, as processes (host builds: no emulator).
+if(NOT CMAKE_CROSSCOMPILING AND TARGET arreg_calibrate AND TARGET arreg-render)
+  arreg_add_gtest(host_cli_test LABEL unit SOURCES host_cli_test.cpp LIBS)
+  target_compile_definitions(host_cli_test PRIVATE ARREG_EXE="$<TARGET_FILE:arreg>"
+                                                   ARREG_RENDER_EXE="$<TARGET_FILE:arreg-render>")
+  add_dependencies(host_cli_test arreg arreg-render)
+  if(TARGET arreg-session)
+    target_compile_definitions(host_cli_test PRIVATE ARREG_SESSION_EXE="$<TARGET_FILE:arreg-session>")
+    add_dependencies(host_cli_test arreg-session)
+  endif()
+endif()
 if(TARGET arreg_hal_sim)
   arreg_add_gtest(hal_sim_test LABEL unit SOURCES hal_sim_test.cpp LIBS arreg_hal_sim arreg_imu)
   # hal/sim is built without RTTI; UBSan's vptr check (sanitizer builds) needs its typeinfo.

@@ -130,7 +130,13 @@ TEST_F(FwCliTest, CheckConfigExitsZeroSilentlyOrTwoNamingTheProblem) {
 TEST_F(FwCliTest, UsageErrorsExitTwo) {
   EXPECT_EQ(runFw(dir, {}).exitCode, 2);
   EXPECT_EQ(runFw(dir, {"--config"}).exitCode, 2);
-  EXPECT_EQ(runFw(dir, {"--config", config("/dev/x", 100), "--max-frames", "ten"}).exitCode, 2);
+  const FwRun badCount = runFw(dir, {"--config", config("/dev/x", 100), "--max-frames", "ten"});
+  EXPECT_EQ(badCount.exitCode, 2);
+  EXPECT_NE(badCount.err.find("--max-frames: expected a count, got 'ten'"), std::string::npos) << badCount.err;
+  const FwRun negative = runFw(dir, {"--config", config("/dev/x", 100), "--max-frames=-5"});
+  EXPECT_EQ(negative.exitCode, 2);
+  EXPECT_NE(negative.err.find("--max-frames: expected a count, got '-5'"), std::string::npos) << negative.err;
+  EXPECT_EQ(runFw(dir, {"-h"}).exitCode, 0);
   EXPECT_EQ(runFw(dir, {"--config", config("/dev/x", 100), "--bogus"}).exitCode, 2);
   const FwRun help = runFw(dir, {"--help"});
   EXPECT_EQ(help.exitCode, 0);
