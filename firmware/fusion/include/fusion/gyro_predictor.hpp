@@ -52,7 +52,7 @@ struct GyroParams {
   /// it. The simulated MTi's noise (0.1 deg/s per sample at 200 Hz) makes a curvature of 170 rad/s^3 rms, so a
   /// smooth turn's noise is not amplified by the horizon squared (pc_maintenance: motion p95 0.45 px, 0.80 with
   /// no band), while an eased turn's curvature (the 0.12 s segments of a shake: 1900 rad/s^3) mostly passes
-  /// (fast_turns up to 110 deg/s: p95 1.31 px, 2.36 along the line alone).
+  /// (fast_turns with the IMU on time, up to 110 deg/s: p95 1.31 px, 2.36 along the line alone).
   S curvatureBandRadPerS3 = S(400);
 };
 
