@@ -129,7 +129,8 @@ Status<FrameLoopError> FrameLoop::step() {
   const int64_t exposed = int64_t(frame.value().captureNs) - config_.exposureMidOffsetNs;
   record_.captureNs = exposed > 0 ? uint64_t(exposed) : 0;
   record_.displayNs = record_.captureNs + config_.displayLatencyNs;
-  drainImu();     // the gyro up to this capture, for the prediction to display time
+  drainImu();  // the gyro up to this capture, for the prediction to display time
+  spanMotion_.valid = false;
   carryTracks();  // each pattern's pose at this capture, for the windows and dead reckoning
   mark(Stage::kCapture, t);
   const bool hit = config_.roiTracking && trackStep(frame.value(), t);
@@ -410,28 +411,35 @@ void FrameLoop::predictTravel(DrawnTarget& d) {
   fusion::Mat3<Q32> since;
   const uint64_t intervalNs = record_.captureNs - before.captureNs;
   if (!before.valid || intervalNs == 0 || intervalNs > kMaxTravelIntervalNs ||
-      gyro_.motion(before.captureNs, record_.captureNs, since) != fusion::GyroGap::kNone)
+      motionToCapture(before.captureNs, since) != fusion::GyroGap::kNone)
     return;
   const fusion::Vec3<Q32> carried = fusion::times(since, before.pose.tMm);  // the old position, seen now
   const Q32 k = Q32(int(record_.displayNs - record_.captureNs)) / Q32(int(intervalNs));
   for (std::size_t j = 0; j < 3; ++j) d.drawn.tMm[j] = d.drawn.tMm[j] + (d.drawn.tMm[j] - carried[j]) * k;
 }
 
+/// The gyro's motion from `fromNs` to this capture, asked once per span and frame: the tracks' carry and the
+/// vision poses' travel want the same span from the last capture (the gyro gets no sample between them).
+fusion::GyroGap FrameLoop::motionToCapture(uint64_t fromNs, fusion::Mat3<Q32>& M) {
+  SpanMotion& c = spanMotion_;
+  if (!c.valid || c.fromNs != fromNs || c.toNs != record_.captureNs) {
+    c.gap = gyro_.motion(fromNs, record_.captureNs, c.M);
+    c.fromNs = fromNs;
+    c.toNs = record_.captureNs;
+    c.valid = true;
+  }
+  M = c.M;
+  return c.gap;
+}
+
 void FrameLoop::carryTracks() {
   if (!config_.inertialPrediction) return;
   // every active track stands at the last capture (carried to it or restarted there): one motion serves them all
-  fusion::Mat3<Q32> M;
-  fusion::GyroGap gap = fusion::GyroGap::kNone;
-  uint64_t fromNs = 0;
-  bool asked = false;
   for (std::size_t p = 0; p < config_.target->patterns.size(); ++p) {
     fusion::InertialTrack& tr = inertial_[p];
     if (!tr.active()) continue;
-    if (!asked || tr.poseNs() != fromNs) {
-      fromNs = tr.poseNs();
-      gap = gyro_.motion(fromNs, record_.captureNs, M);
-      asked = true;
-    }
+    fusion::Mat3<Q32> M;
+    const fusion::GyroGap gap = motionToCapture(tr.poseNs(), M);
     const fusion::TrackStop stop = tr.carry(record_.captureNs, M, gap, config_.deadReckoning, config_.camera.fx);
     if (stop != fusion::TrackStop::kNone) {
       ++record_.trackStops[std::size_t(stop)];

@@ -266,6 +266,7 @@ class FrameLoop {
   void addGyroSample(const imu::ImuSample& s);
   /// Every pattern's gyro-carried pose brought to this capture; the windows hinted from it.
   void carryTracks();
+  fusion::GyroGap motionToCapture(uint64_t fromNs, fusion::Mat3<Q32>& M);
   void hintWindows(std::size_t pattern, const fusion::InertialTrack& track);
   /// After the vision poses: their tracks restart from them; the others, still carried, become dead-reckoned
   /// targets while their bound allows drawing.
@@ -303,6 +304,14 @@ class FrameLoop {
   fusion::ImuClock imuClock_;
   fusion::GyroPredictor<Q32> gyro_;
   std::array<fusion::InertialTrack, limits::kMaxPatterns> inertial_{};
+  /// The last motionToCapture() span this frame (reset by each drain).
+  struct SpanMotion {
+    bool valid = false;
+    uint64_t fromNs = 0, toNs = 0;
+    fusion::Mat3<Q32> M;
+    fusion::GyroGap gap = fusion::GyroGap::kNone;
+  };
+  SpanMotion spanMotion_;
   /// The last drawn capture-time pose of each pattern: the vision track the camera's travel is taken from.
   struct PoseHistory {
     bool valid = false;
