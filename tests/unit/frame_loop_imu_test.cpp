@@ -62,7 +62,8 @@ using test::StepClock;
 
 app::FrameLoop gLoop;
 
-TEST(FrameLoopImu, BytesAreParsedAndAnOverrunTruncatesTheBrokenMessage) {
+/// The loop's devices, model and overlays, and a configuration that uses them.
+struct LoopRig {
   BlankCamera camera;
   ScriptedImu imu;
   NullOutput led, trigger;
@@ -70,14 +71,23 @@ TEST(FrameLoopImu, BytesAreParsedAndAnOverrunTruncatesTheBrokenMessage) {
   StepClock clock, prof;
   hal::Platform platform{camera, imu, led, trigger, display, clock, prof};
   TargetModel model;
-  test::fillDefaultModel(model);
-  static overlay::OverlayLibrary overlays;
-  ASSERT_TRUE(overlay::buildPcMaintenanceLibrary(overlays).isOk());
+  overlay::OverlayLibrary overlays;
   app::FrameLoopConfig cfg;
-  cfg.camera = test::DCamera{}.toFixed();
-  cfg.target = &model;
-  cfg.overlays = &overlays;
-  cfg.stereo = overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
+  LoopRig() {
+    test::fillDefaultModel(model);
+    EXPECT_TRUE(overlay::buildPcMaintenanceLibrary(overlays).isOk());
+    cfg.camera = test::DCamera{}.toFixed();
+    cfg.target = &model;
+    cfg.overlays = &overlays;
+    cfg.stereo = overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
+  }
+};
+
+TEST(FrameLoopImu, BytesAreParsedAndAnOverrunTruncatesTheBrokenMessage) {
+  static LoopRig rig;  // static: the overlay library is large
+  ScriptedImu& imu = rig.imu;
+  hal::Platform& platform = rig.platform;
+  app::FrameLoopConfig cfg = rig.cfg;
   // The documented example message: counter, SampleTimeFine, Float32 acceleration and rate, status word.
   cfg.imu = imu::XbusOutputConfig{imu::xbus::Precision::kFloat32, imu::xbus::Precision::kFloat32, true, true, true};
   ASSERT_TRUE(gLoop.init(platform, cfg).isOk());
@@ -105,21 +115,9 @@ TEST(FrameLoopImu, BytesAreParsedAndAnOverrunTruncatesTheBrokenMessage) {
 }
 
 TEST(FrameLoopImu, TheFrameTimeIsTheExposureMiddle) {
-  BlankCamera camera;
-  ScriptedImu imu;
-  NullOutput led, trigger;
-  BufferDisplay display;
-  StepClock clock, prof;
-  hal::Platform platform{camera, imu, led, trigger, display, clock, prof};
-  TargetModel model;
-  test::fillDefaultModel(model);
-  static overlay::OverlayLibrary overlays;
-  ASSERT_TRUE(overlay::buildPcMaintenanceLibrary(overlays).isOk());
-  app::FrameLoopConfig cfg;
-  cfg.camera = test::DCamera{}.toFixed();
-  cfg.target = &model;
-  cfg.overlays = &overlays;
-  cfg.stereo = overlay::makeStereo(overlay::HeadModel{}, overlay::DisplayParams{}).value();
+  static LoopRig rig;  // static: the overlay library is large
+  hal::Platform& platform = rig.platform;
+  app::FrameLoopConfig cfg = rig.cfg;
   cfg.exposureMidOffsetNs = 4000000;  // a driver stamping the frame's end, 8 ms of exposure
   ASSERT_TRUE(gLoop.init(platform, cfg).isOk());
   ASSERT_TRUE(gLoop.step().isOk());  // stamped 0: clamped, not wrapped
