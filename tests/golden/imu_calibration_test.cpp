@@ -21,16 +21,7 @@ namespace {
 
 /// Frame minus device clock, us, as the firmware's ImuClock puts it with `linkDelayUs`.
 double clockOffsetUs(const cli::ImuRecording& rec, double linkDelayUs) {
-  fusion::ImuClock clock;
-  clock.configure(uint64_t(std::llround(linkDelayUs * 1e3)));
-  for (const cli::RecordedSample& s : rec.samples) {
-    imu::ImuSample sample;
-    sample.arrivalNs = s.arrivalNs;
-    sample.sampleTimeFine = s.sampleTimeFine;
-    sample.fields = imu::ImuSample::kHasSampleTimeFine;
-    (void)clock.sampleTimeNs(sample);
-  }
-  return double(clock.offsetNs()) * 1e-3;
+  return double(cli::recordedClockOffsetNs(rec, uint64_t(std::llround(linkDelayUs * 1e3)))) * 1e-3;
 }
 
 TEST(ImuCalibrationSession, RecoversTheMountingAndTheClockOffsetFromASimulatedRecording) {

@@ -76,21 +76,14 @@ std::vector<VisionRate> visionRates(const ImuRecording& rec, double t0Ns, double
 /// The samples on the frame clock (seconds from t0Ns) as the firmware's ImuClock puts them with `linkDelayNs`,
 /// using the offset it holds after the whole recording. Returns that offset, frame minus device clock, ns.
 int64_t gyroTrack(const ImuRecording& rec, uint64_t linkDelayNs, double t0Ns, GyroTrack& track) {
-  fusion::ImuClock clock;
-  clock.configure(linkDelayNs);
   std::vector<double> deviceNs;
   uint64_t ticks = 0;
   for (std::size_t i = 0; i < rec.samples.size(); ++i) {
     const RecordedSample& s = rec.samples[i];
-    imu::ImuSample sample;
-    sample.arrivalNs = s.arrivalNs;
-    sample.sampleTimeFine = s.sampleTimeFine;
-    sample.fields = imu::ImuSample::kHasSampleTimeFine;
-    (void)clock.sampleTimeNs(sample);
     ticks = i == 0 ? s.sampleTimeFine : ticks + uint32_t(s.sampleTimeFine - rec.samples[i - 1].sampleTimeFine);
     deviceNs.push_back(double(ticks) * kNsPerTick);
   }
-  const int64_t offset = clock.offsetNs();
+  const int64_t offset = recordedClockOffsetNs(rec, linkDelayNs);
   for (std::size_t i = 0; i < rec.samples.size(); ++i)
     track.add((deviceNs[i] + double(offset) - t0Ns) * 1e-9, rec.samples[i].gyroRadPerS);
   return offset;
@@ -192,6 +185,19 @@ Eigen::Vector3d yprDegFromRotation(const Eigen::Matrix3d& R) {
   const double yaw = std::atan2(R(0, 2), R(2, 2));
   const double roll = std::atan2(R(1, 0), R(1, 1));
   return Eigen::Vector3d(yaw, pitch, roll) * kRadToDeg;
+}
+
+int64_t recordedClockOffsetNs(const ImuRecording& rec, uint64_t linkDelayNs) {
+  fusion::ImuClock clock;
+  clock.configure(linkDelayNs);
+  for (const RecordedSample& s : rec.samples) {
+    imu::ImuSample sample;
+    sample.arrivalNs = s.arrivalNs;
+    sample.sampleTimeFine = s.sampleTimeFine;
+    sample.fields = imu::ImuSample::kHasSampleTimeFine;
+    (void)clock.sampleTimeNs(sample);
+  }
+  return clock.offsetNs();
 }
 
 bool calibrateImu(const ImuRecording& rec, const ImuCalibrationOptions& opt, ImuCalibration& out, std::string& error) {

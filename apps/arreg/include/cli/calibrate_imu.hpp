@@ -44,6 +44,10 @@ struct ImuCalibration {
 /// Estimates the calibration; false with a message when the recording has too little motion or data.
 bool calibrateImu(const ImuRecording& rec, const ImuCalibrationOptions& opt, ImuCalibration& out, std::string& error);
 
+/// The offset, frame minus device clock, ns, that the firmware's fusion::ImuClock holds after every sample of `rec`
+/// with `linkDelayNs` configured.
+int64_t recordedClockOffsetNs(const ImuRecording& rec, uint64_t linkDelayNs);
+
 /// [yaw, pitch, roll] in degrees of R = Ry(yaw) Rx(pitch) Rz(roll) (the scenario files' convention).
 Eigen::Vector3d yprDegFromRotation(const Eigen::Matrix3d& R);
 
