@@ -10,45 +10,7 @@
 #include "ccc_painter.hpp"
 #include "frontend/front_end.hpp"
 
-extern "C" {
-void* __real_malloc(std::size_t n);
-void* __real_calloc(std::size_t n, std::size_t m);
-void* __real_realloc(void* p, std::size_t n);
-}
-
-namespace {
-std::atomic<bool> gCounting{false};
-std::atomic<long> gAllocations{0};
-void count() {
-  if (gCounting.load(std::memory_order_relaxed)) gAllocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* __wrap_malloc(std::size_t n) {
-  count();
-  return __real_malloc(n);
-}
-void* __wrap_calloc(std::size_t n, std::size_t m) {
-  count();
-  return __real_calloc(n, m);
-}
-void* __wrap_realloc(void* p, std::size_t n) {
-  count();
-  return __real_realloc(p, n);
-}
-}
-
-void* operator new(std::size_t n) {
-  count();
-  if (void* p = __real_malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "alloc_counter.hpp"
 
 namespace arreg {
 namespace {
